@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Installs tuberflow's build and test dependencies from Debian 12 packages (run as root).
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q cmake g++ make ccache libdeal.ii-dev libeigen3-dev libhdf5-openmpi-dev \
+  libmetis-dev openmpi-bin libgtest-dev python3-matplotlib python3-numpy

@@ -1,0 +1,85 @@
+#pragma once
+// A DEM case as read from a .prm file: one plain struct per component, filled and validated by
+// read_case() from a deal.II ParameterHandler. Named entities (materials, walls, motion segments,
+// insertion batches) are declared from the `names` lists, so the file reads
+//   subsection Materials / set names = glass, steel / subsection glass ... end
+// and every key of every entity is validated and documented (`tuberflow run --print-parameters`).
+#include "dem/contact_law.h"
+#include "dem/domain.h"
+#include "dem/insertion.h"
+#include "dem/material.h"
+#include "dem/solver.h"
+#include "dem/walls.h"
+
+#include <string>
+#include <vector>
+
+namespace tuberflow::apps
+{
+struct WallSpec
+{
+  std::string name;
+  dem::WallGeometry geometry;
+  std::string material;
+  dem::Kinematics motion;
+  std::string mesh_file; ///< for meshes (checked to exist before the run starts)
+  double mesh_scale = 1; ///< factor from the STL file's units to m
+};
+
+struct InsertionSpec
+{
+  std::string name;
+  enum class Type
+  {
+    lattice,
+    data_file
+  } type = Type::lattice;
+  std::string material;
+  dem::LatticeInsertion lattice; ///< lattice: region, count, radius, ...
+  std::string file;              ///< data file
+};
+
+struct OutputSpec
+{
+  double snapshot_interval = 0;    ///< [s], 0: no snapshots
+  double time_series_interval = 0; ///< [s], 0: every 100 steps
+  double checkpoint_interval = 0;  ///< [s], 0: only the final checkpoint
+  bool final_checkpoint = true;
+  double progress_interval = 2;    ///< wall-clock seconds between progress lines
+};
+
+struct CaseSetup
+{
+  std::string name;     ///< case file stem
+  double end_time = 0;  ///< [s]
+  double rayleigh_fraction = 0.2;
+  long long warmup_steps = 0; ///< steps excluded from the throughput figure
+  dem::SolverParameters solver;
+  dem::DomainParameters domain;
+  dem::RestitutionMapping restitution_mapping = dem::RestitutionMapping::exact;
+  std::vector<dem::Material> materials;
+  std::vector<dem::InteractionProperties> interactions; ///< n x n, symmetric
+  std::vector<WallSpec> walls;
+  std::vector<InsertionSpec> insertions;
+  OutputSpec output;
+};
+
+/// Reads and validates a case. `overrides` are "section/subsection/key=value" strings applied
+/// after the file. Throws tuberflow::InputError with a message that names the key, the value and
+/// the allowed range (or the file and line).
+CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>& overrides);
+
+/// Writes every declared key with its documentation (for `tuberflow run --print-parameters`).
+void print_parameters(const std::string& prm_file, std::ostream& out);
+
+/// Builds the particles of all insertion batches (same list on every rank). Throws InputError
+/// (e.g. an insertion region that cannot hold the requested count).
+dem::ParticleStore make_particles(const CaseSetup& c);
+
+/// Time step: the given one, or rayleigh_fraction x the smallest Rayleigh time of the particles.
+double choose_time_step(const CaseSetup& c, const dem::ParticleStore& particles);
+
+/// Material table and walls (walls' meshes read here).
+dem::MaterialTable make_material_table(const CaseSetup& c);
+std::vector<dem::Wall> make_walls(const CaseSetup& c);
+} // namespace tuberflow::apps

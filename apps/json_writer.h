@@ -1,0 +1,75 @@
+#pragma once
+// A tiny JSON object writer for summary files (flat keys, numbers, strings, arrays of numbers,
+// nested objects). Keeps the output stable and readable without a dependency.
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace tuberflow::apps
+{
+class JsonObject
+{
+public:
+  JsonObject& add(const std::string& key, double v)
+  {
+    std::ostringstream o;
+    if (std::isfinite(v))
+      o << std::setprecision(17) << v;
+    else
+      o << "null";
+    return raw(key, o.str());
+  }
+  JsonObject& add(const std::string& key, long long v) { return raw(key, std::to_string(v)); }
+  JsonObject& add(const std::string& key, int v) { return raw(key, std::to_string(v)); }
+  JsonObject& add(const std::string& key, long v) { return raw(key, std::to_string(v)); }
+  JsonObject& add(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
+  JsonObject& add(const std::string& key, const std::string& v) { return raw(key, quote(v)); }
+  JsonObject& add(const std::string& key, const char* v) { return raw(key, quote(v)); }
+  JsonObject& add(const std::string& key, const std::vector<double>& v)
+  {
+    std::ostringstream o;
+    o << std::setprecision(17) << "[";
+    for (std::size_t i = 0; i < v.size(); ++i)
+      o << (i ? ", " : "") << v[i];
+    o << "]";
+    return raw(key, o.str());
+  }
+  JsonObject& add(const std::string& key, const JsonObject& obj) { return raw(key, obj.str(indent_ + 2)); }
+
+  std::string str(int indent = 0) const
+  {
+    std::string pad(indent + 2, ' ');
+    std::string s = "{\n";
+    for (std::size_t i = 0; i < items_.size(); ++i)
+      s += pad + quote(items_[i].first) + ": " + items_[i].second + (i + 1 < items_.size() ? ",\n" : "\n");
+    return s + std::string(indent, ' ') + "}";
+  }
+
+private:
+  JsonObject& raw(const std::string& k, const std::string& v)
+  {
+    items_.emplace_back(k, v);
+    return *this;
+  }
+  static std::string quote(const std::string& s)
+  {
+    std::string q = "\"";
+    for (char c : s)
+    {
+      if (c == '"' || c == '\\')
+        q += '\\';
+      if (c == '\n')
+      {
+        q += "\\n";
+        continue;
+      }
+      q += c;
+    }
+    return q + "\"";
+  }
+  std::vector<std::pair<std::string, std::string>> items_;
+  int indent_ = 0;
+};
+} // namespace tuberflow::apps

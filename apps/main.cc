@@ -1,0 +1,92 @@
+// tuberflow: coupled DEM–FEM simulation of potato harvesting machines. main() only initialises
+// MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/.
+#include "cli.h"
+#include "commands.h"
+
+#include <mpi.h>
+
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <string>
+
+namespace
+{
+struct Entry
+{
+  tuberflow::apps::Command command;
+  const char* help;
+};
+
+const std::map<std::string, Entry>& commands()
+{
+  using namespace tuberflow::apps;
+  static const std::map<std::string, Entry> c = {
+      {"run", {run_command, "run a DEM case from a .prm file (tuberflow run --help)"}},
+      {"compare", {compare_command, "compare two checkpoints particle by particle"}},
+      {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},
+#ifdef TUBERFLOW_HAVE_FEM
+      {"fem", {fem_command, "run a finite-element case of a deformable machine part"}},
+#endif
+  };
+  return c;
+}
+
+void usage(std::ostream& out)
+{
+  out << "usage: tuberflow COMMAND [ARGS]   (tuberflow COMMAND --help for details)\n\ncommands:\n";
+  for (const auto& [name, e] : commands())
+    out << "  " << name << std::string(14 - name.size(), ' ') << e.help << "\n";
+  out << "\nexit codes: 0 success, 1 failure, 2 bad input\n";
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  int code = 0;
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)
+  {
+    if (rank == 0)
+      usage(argc < 2 ? std::cerr : std::cout);
+    code = argc < 2 ? 2 : 0;
+  }
+  else if (const auto it = commands().find(argv[1]); it == commands().end())
+  {
+    if (rank == 0)
+    {
+      std::cerr << "tuberflow: unknown command '" << argv[1] << "'\n";
+      usage(std::cerr);
+    }
+    code = 2;
+  }
+  else
+  {
+    const tuberflow::apps::Args args(argv + 2, argv + argc);
+    try
+    {
+      code = it->second.command(args, MPI_COMM_WORLD);
+    }
+    catch (const tuberflow::apps::HelpRequested& h)
+    {
+      if (rank == 0)
+        std::cout << h.what();
+      code = 0;
+    }
+    catch (const std::invalid_argument& e)
+    {
+      if (rank == 0)
+        std::cerr << "input error: " << e.what() << std::endl;
+      code = 2;
+    }
+    catch (const std::exception& e)
+    {
+      std::cerr << "error (rank " << rank << "): " << e.what() << std::endl;
+      MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+  }
+  MPI_Finalize();
+  return code;
+}

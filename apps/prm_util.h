@@ -1,0 +1,62 @@
+#pragma once
+// Helpers around deal.II's ParameterHandler: typed, range-checked reads whose errors name the full
+// key path, the value and the allowed range; --set overrides; and conversion of deal.II's parse
+// exceptions into one-line InputError messages.
+#include "cli.h"
+#include "dem/vec3.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace tuberflow::apps
+{
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+/// Runs f; deal.II exceptions (unknown key, value not matching its pattern, malformed line)
+/// become InputError with the "Additional information" part of deal.II's message on one line.
+void run_guarded(const std::function<void()>& f);
+
+/// Applies "a/b/key=value" overrides to prm (entering subsections a, b). With skip_undefined,
+/// keys not (yet) declared are ignored; otherwise they are an InputError.
+void apply_overrides(dealii::ParameterHandler& prm, const std::vector<std::string>& overrides,
+                     bool skip_undefined);
+
+/// Reads values of the current subsection path, with messages naming "Path/To/key".
+class Section
+{
+public:
+  explicit Section(dealii::ParameterHandler& prm) : prm_(prm) {}
+  void enter(const std::string& s)
+  {
+    prm_.enter_subsection(s);
+    path_.push_back(s);
+  }
+  void leave()
+  {
+    prm_.leave_subsection();
+    path_.pop_back();
+  }
+  std::string path(const std::string& key) const;
+
+  std::string text(const std::string& key) { return prm_.get(key); }
+  double real(const std::string& key) { return prm_.get_double(key); }
+  long long integer(const std::string& key) { return prm_.get_integer(key); }
+  bool boolean(const std::string& key) { return prm_.get_bool(key); }
+  dem::Vec3 vec(const std::string& key);
+  dem::Vec3 unit_vec(const std::string& key); ///< normalised; zero vector is an error
+  double positive(const std::string& key) { return in_range(key, 0, inf, true, true); }
+  /// Value must lie in the interval from lo to hi; *_open excludes that end.
+  double in_range(const std::string& key, double lo, double hi, bool lo_open, bool hi_open);
+  /// As in_range for a free-text entry that must be given (empty = not set).
+  double required_in_range(const std::string& key, double lo, double hi, bool lo_open, bool hi_open);
+
+private:
+  double check(const std::string& key, const std::string& text, double v, double lo, double hi,
+               bool lo_open, bool hi_open);
+  dealii::ParameterHandler& prm_;
+  std::vector<std::string> path_;
+};
+} // namespace tuberflow::apps

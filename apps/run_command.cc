@@ -1,0 +1,313 @@
+// `tuberflow run CASE.prm [--output DIR] [--set section/key=value ...] [--restart FILE]`
+#include "case_setup.h"
+#include "cli.h"
+#include "commands.h"
+#include "json_writer.h"
+
+#include "dem/output.h"
+#include "dem/restitution.h"
+#include "dem/solver.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace tuberflow::apps
+{
+namespace
+{
+const char* run_usage =
+    "usage: tuberflow run CASE.prm [--output DIR] [--set section/key=value ...] [--restart FILE]\n"
+    "       tuberflow run --print-parameters [CASE.prm]\n"
+    "Runs a DEM case. Writes DIR/summary.json (headline results), DIR/timeseries.csv,\n"
+    "DIR/particles.xdmf + DIR/snapshots/*.h5 (ParaView), DIR/checkpoint.h5 (restart).\n"
+    "DIR defaults to output/<case name>. --restart continues from a checkpoint.\n";
+
+struct RunOptions
+{
+  std::string case_file, output_dir, restart;
+  std::vector<std::string> overrides;
+  bool print_parameters = false;
+};
+
+RunOptions parse_args(const Args& args)
+{
+  RunOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= args.size())
+        throw InputError(a + " needs a value\n" + run_usage);
+      return args[++i];
+    };
+    if (a == "--output" || a == "-o")
+      o.output_dir = value();
+    else if (a == "--set")
+      o.overrides.push_back(value());
+    else if (a == "--restart")
+      o.restart = value();
+    else if (a == "--print-parameters")
+      o.print_parameters = true;
+    else if (a == "--help" || a == "-h")
+      throw HelpRequested(run_usage);
+    else if (!a.empty() && a[0] == '-')
+      throw InputError("unknown option " + a + "\n" + run_usage);
+    else if (o.case_file.empty())
+      o.case_file = a;
+    else
+      throw InputError("more than one case file given (" + o.case_file + ", " + a + ")\n" + run_usage);
+  }
+  if (o.case_file.empty() && !o.print_parameters)
+    throw InputError(std::string("no case file given\n") + run_usage);
+  return o;
+}
+
+std::string fmt(double v, int prec = 3)
+{
+  std::ostringstream o;
+  o << std::setprecision(prec) << v;
+  return o.str();
+}
+
+class CsvSeries
+{
+public:
+  CsvSeries(std::string file, bool active) : file_(std::move(file)), active_(active)
+  {
+    if (active_)
+      out_.open(file_ + ".part");
+  }
+  void header(const std::vector<dem::Wall>& walls)
+  {
+    if (!active_)
+      return;
+    out_ << "step,time_s,particles,contacts,wall_contacts,kinetic_translational_J,"
+            "kinetic_rotational_J,max_overlap_ratio";
+    for (const auto& w : walls)
+      out_ << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
+    out_ << "\n";
+  }
+  void row(const dem::DemSolver& s, const dem::SolverStats& st)
+  {
+    if (!active_)
+      return;
+    out_ << s.step_count() << "," << std::setprecision(10) << s.time() << "," << st.particles << ","
+         << st.contacts << "," << st.wall_contacts << "," << std::setprecision(8)
+         << st.kinetic_translational << "," << st.kinetic_rotational << "," << st.max_overlap_ratio;
+    for (const auto& w : s.walls())
+      out_ << "," << w.total_force.x << "," << w.total_force.y << "," << w.total_force.z;
+    out_ << "\n";
+  }
+  void commit()
+  {
+    if (!active_)
+      return;
+    out_.close();
+    dem::commit_file(file_);
+  }
+
+private:
+  std::string file_;
+  bool active_;
+  std::ofstream out_;
+};
+
+long long steps_for(double interval, double dt)
+{
+  return interval > 0 ? std::max(1LL, std::llround(interval / dt)) : 0;
+}
+} // namespace
+
+int run_command(const Args& args, MPI_Comm comm)
+{
+  int rank = 0, n_ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &n_ranks);
+  const RunOptions opt = parse_args(args);
+  if (opt.print_parameters)
+  {
+    if (rank == 0)
+      print_parameters(opt.case_file, std::cout);
+    return 0;
+  }
+
+  // 1. Everything that can fail on bad input happens before any output exists.
+  const CaseSetup c = read_case(opt.case_file, opt.overrides);
+  dem::ParticleStore particles = make_particles(c);
+  dem::SolverParameters sp = c.solver;
+  sp.time_step = choose_time_step(c, particles);
+  std::vector<dem::Wall> walls = make_walls(c);
+  dem::MaterialTable table = make_material_table(c);
+  if (!opt.restart.empty() && !std::ifstream(opt.restart).good())
+    throw InputError("--restart " + opt.restart + ": checkpoint file not found");
+
+  const std::string dir = opt.output_dir.empty() ? "output/" + c.name : opt.output_dir;
+  namespace fs = std::filesystem;
+  if (rank == 0)
+  {
+    fs::create_directories(dir);
+    if (c.output.snapshot_interval > 0)
+      fs::create_directories(dir + "/snapshots");
+  }
+  MPI_Barrier(comm);
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  dem::DemSolver solver(comm, sp, c.domain, std::move(table), std::move(walls));
+  if (opt.restart.empty())
+    solver.add_particles(particles);
+  else
+  {
+    try
+    {
+      dem::read_checkpoint(solver, opt.restart);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError(std::string("--restart: ") + e.what());
+    }
+  }
+  particles = dem::ParticleStore{};
+  solver.setup();
+
+  const double dt = sp.time_step;
+  const long long n_steps = std::llround(c.end_time / dt);
+  const long long ts_every = c.output.time_series_interval > 0 ? steps_for(c.output.time_series_interval, dt) : 100;
+  const long long snap_every = steps_for(c.output.snapshot_interval, dt);
+  const long long ckpt_every = steps_for(c.output.checkpoint_interval, dt);
+
+  if (rank == 0)
+  {
+    std::cout << "tuberflow run " << opt.case_file << " on " << n_ranks << " rank(s): dt = " << dt
+              << " s, " << n_steps << " steps to t = " << c.end_time << " s, output in " << dir
+              << "\n";
+    for (std::size_t m = 0; m < c.materials.size(); ++m)
+      for (std::size_t q = m; q < c.materials.size(); ++q)
+      {
+        const auto& pp = solver.materials()(static_cast<int>(m), static_cast<int>(q));
+        if (pp.restitution > 0 && c.solver.normal_model == dem::NormalModel::hertz)
+          std::cout << "  " << c.materials[m].name << "-" << c.materials[q].name << ": e = " << pp.restitution
+                    << ", beta = " << pp.beta << " ("
+                    << (c.restitution_mapping == dem::RestitutionMapping::exact ? "exact" : "edem")
+                    << " map; Hertz rebound e = "
+                    << fmt(dem::hertz_restitution_from_beta(pp.beta, c.solver.contact.limit_normal_force), 5)
+                    << ")\n";
+      }
+  }
+
+  CsvSeries csv(dir + "/timeseries.csv", rank == 0);
+  csv.header(solver.walls());
+  dem::XdmfIndex xdmf(dir + "/particles.xdmf");
+  int snap_index = 0;
+  auto snapshot = [&](long long n_particles) {
+    char name[64];
+    std::snprintf(name, sizeof name, "snapshots/particles_%06d.h5", snap_index++);
+    dem::write_snapshot(solver, dir + "/" + name);
+    if (rank == 0)
+    {
+      xdmf.add(solver.time(), name, static_cast<long>(n_particles));
+      xdmf.write();
+    }
+  };
+
+  dem::SolverStats st = solver.stats();
+  csv.row(solver, st);
+  if (snap_every > 0)
+    snapshot(st.particles);
+
+  const long long first_step = solver.step_count();
+  const long long timed_from = first_step + c.warmup_steps;
+  double t_timed_start = MPI_Wtime();
+  long long particles_at_timing = st.particles;
+  auto last_progress = std::chrono::steady_clock::now();
+  while (solver.step_count() < n_steps)
+  {
+    if (solver.step_count() == timed_from)
+    {
+      MPI_Barrier(comm);
+      t_timed_start = MPI_Wtime();
+      particles_at_timing = st.particles;
+    }
+    solver.step();
+    const long long s = solver.step_count();
+    const bool ts = s % ts_every == 0 || s == n_steps;
+    if (ts)
+    {
+      st = solver.stats();
+      csv.row(solver, st);
+      const auto now = std::chrono::steady_clock::now();
+      if (rank == 0 && std::chrono::duration<double>(now - last_progress).count() >= c.output.progress_interval)
+      {
+        last_progress = now;
+        const double elapsed = std::chrono::duration<double>(now - wall_start).count();
+        const double frac = double(s - first_step) / double(std::max(1LL, n_steps - first_step));
+        std::cout << "  step " << s << "/" << n_steps << " (" << fmt(100 * frac, 3) << " %)  t = "
+                  << fmt(solver.time(), 4) << " s  particles " << st.particles << "  contacts "
+                  << st.contacts << "  KE " << fmt(st.kinetic_translational + st.kinetic_rotational)
+                  << " J  elapsed " << fmt(elapsed, 3) << " s  ETA "
+                  << fmt(frac > 0 ? elapsed * (1 - frac) / frac : 0.0, 3) << " s" << std::endl;
+      }
+    }
+    if (snap_every > 0 && s % snap_every == 0)
+    {
+      if (!ts)
+        st = solver.stats();
+      snapshot(st.particles);
+    }
+    if (ckpt_every > 0 && s % ckpt_every == 0 && s != n_steps)
+      dem::write_checkpoint(solver, dir + "/checkpoint_" + std::to_string(s) + ".h5");
+  }
+  MPI_Barrier(comm);
+  const double timed = MPI_Wtime() - t_timed_start;
+  const long long timed_steps = solver.step_count() - std::max(timed_from, first_step);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  st = solver.stats();
+  if (c.output.final_checkpoint)
+    dem::write_checkpoint(solver, dir + "/checkpoint.h5");
+  csv.commit();
+
+  const double pps = timed > 0 && timed_steps > 0 ? double(particles_at_timing) * double(timed_steps) / timed : 0.0;
+  if (rank == 0)
+  {
+    JsonObject walls_json;
+    for (const auto& w : solver.walls())
+      walls_json.add(w.name(), JsonObject()
+                                   .add("force_N", std::vector<double>{w.total_force.x, w.total_force.y, w.total_force.z})
+                                   .add("torque_Nm", std::vector<double>{w.total_torque.x, w.total_torque.y, w.total_torque.z}));
+    JsonObject j;
+    j.add("case", c.name)
+        .add("ranks", n_ranks)
+        .add("time_step_s", dt)
+        .add("steps", solver.step_count())
+        .add("end_time_s", solver.time())
+        .add("particles", static_cast<long long>(st.particles))
+        .add("particles_removed", static_cast<long long>(solver.dropped()))
+        .add("contacts", static_cast<long long>(st.contacts))
+        .add("wall_contacts", static_cast<long long>(st.wall_contacts))
+        .add("contacts_per_particle", st.particles > 0 ? 2.0 * double(st.contacts) / double(st.particles) : 0.0)
+        .add("kinetic_energy_J", st.kinetic_translational + st.kinetic_rotational)
+        .add("max_overlap_ratio", st.max_overlap_ratio)
+        .add("neighbour_rebuilds", static_cast<long long>(solver.rebuilds()))
+        .add("rebalances", static_cast<long long>(solver.rebalances()))
+        .add("wall_time_s", wall)
+        .add("timed_steps", timed_steps)
+        .add("timed_loop_s", timed)
+        .add("particle_steps_per_s", pps)
+        .add("walls", walls_json);
+    {
+      std::ofstream out(dir + "/summary.json.part");
+      out << j.str() << "\n";
+    }
+    dem::commit_file(dir + "/summary.json");
+    std::cout << "done: " << solver.step_count() << " steps, " << st.particles << " particles, "
+              << fmt(wall, 4) << " s wall, " << fmt(pps, 4) << " particle-steps/s -> " << dir
+              << "/summary.json" << std::endl;
+  }
+  return 0;
+}
+} // namespace tuberflow::apps

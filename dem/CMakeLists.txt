@@ -1,0 +1,22 @@
+# dem/: the discrete element library. Plain C++17 + MPI (+ HDF5 for output); no deal.II here, so
+# the hot loop compiles in seconds and is optimised on its own terms.
+add_library(tuberflow_dem
+  src/contact_law.cc
+  src/domain.cc
+  src/halo.cc
+  src/history.cc
+  src/insertion.cc
+  src/kinematics.cc
+  src/material.cc
+  src/neighbor_list.cc
+  src/output.cc
+  src/particles.cc
+  src/restitution.cc
+  src/solver.cc
+  src/walls.cc
+)
+target_include_directories(tuberflow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(tuberflow_dem SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(tuberflow_dem PUBLIC MPI::MPI_CXX ${HDF5_C_LIBRARIES})
+target_compile_options(tuberflow_dem PRIVATE ${TUBERFLOW_WARNINGS})
+target_compile_features(tuberflow_dem PUBLIC cxx_std_17)

@@ -1,0 +1,39 @@
+#pragma once
+// Verlet neighbour list built from a cell list: all pairs (a, b) with gid_a < gid_b, at least one
+// of them owned, and |x_b - x_a| < r_a + r_b + skin. Pairs are stored sorted by (gid_a, gid_b):
+// the force loop adds pair forces in that order, so every owned particle sums its contacts in
+// ascending partner id on any number of ranks (the basis of bitwise reproducibility).
+#include "dem/domain.h"
+#include "dem/history.h"
+#include "dem/particles.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace tuberflow::dem
+{
+class NeighborList
+{
+public:
+  /// Rebuilds the list over owned particles and ghosts; `region` must contain all of them.
+  void build(const ParticleStore& p, double skin, const Box& region);
+
+  /// Saves the state of every touching pair as records of its owned member(s).
+  void save_history(const ParticleStore& p, HistoryRecords& rec) const;
+  /// Restores pair states from records (sorted) after a rebuild.
+  void restore_history(const ParticleStore& p, const HistoryRecords& rec);
+
+  std::size_t size() const { return a.size(); }
+
+  int history_width = 0;
+  std::vector<std::uint32_t> a, b; ///< local indices of the pair members
+  std::vector<double> history;     ///< history_width doubles per pair
+
+private:
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::vector<std::uint32_t> order_, scratch_;
+};
+
+/// Local index of owned particle with global id g (owned are sorted by gid), or -1.
+std::int64_t find_owned(const ParticleStore& p, GlobalId g);
+} // namespace tuberflow::dem

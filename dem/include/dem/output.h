@@ -1,0 +1,54 @@
+#pragma once
+// Output: particle snapshots in HDF5 with an XDMF index (ParaView: open particles.xdmf),
+// checkpoint/restart in HDF5, and file helpers that never leave half-written files (write to
+// NAME.part, rename when complete).
+#include "dem/solver.h"
+
+#include <mpi.h>
+
+#include <string>
+#include <vector>
+
+namespace tuberflow::dem
+{
+/// Collective: writes the owned particles of all ranks to `filename` (parallel HDF5).
+void write_snapshot(const DemSolver& s, const std::string& filename);
+
+/// Rank 0 keeps the list of snapshots and rewrites the XDMF temporal collection atomically.
+class XdmfIndex
+{
+public:
+  explicit XdmfIndex(std::string filename) : filename_(std::move(filename)) {}
+  void add(double time, const std::string& h5_basename, long n_particles);
+  void write() const;
+
+private:
+  struct Entry
+  {
+    double time;
+    std::string file;
+    long n;
+  };
+  std::string filename_;
+  std::vector<Entry> entries_;
+};
+
+/// Collective: the complete restartable state (particles incl. forces, contact histories, step).
+void write_checkpoint(const DemSolver& s, const std::string& filename);
+
+/// Collective: reads a checkpoint into a constructed (not yet set up) solver. Throws
+/// std::invalid_argument if the file is missing or its history layout does not match the model.
+void read_checkpoint(DemSolver& s, const std::string& filename);
+
+/// Particle state of a checkpoint, sorted by global id (for comparisons).
+struct StateTable
+{
+  std::vector<long long> gid;
+  std::vector<double> x, v, w; ///< 3 per particle
+  long long step = 0;
+};
+StateTable read_state(const std::string& checkpoint_file);
+
+/// Renames `filename + ".part"` to `filename` (POSIX rename is atomic).
+void commit_file(const std::string& filename);
+} // namespace tuberflow::dem

@@ -1,0 +1,21 @@
+#pragma once
+// Maps between the coefficient of restitution e and the damping ratio beta of the Tsuji-type
+// dashpot F_d = -2 sqrt(5/6) beta sqrt(S m*) v used with a Hertz spring.
+
+namespace tuberflow::dem
+{
+/// beta(e) = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992 / DEM Solutions). Exact for a linear
+/// spring-dashpot; with a Hertz spring the output restitution differs by a few percent
+/// (Thornton et al. 2013, Powder Technol. 233).
+double beta_edem(double e);
+
+/// Restitution produced by a Hertz spring with Tsuji damping of ratio beta, found by integrating
+/// the contact ODE in its dimensionless form. With s = d/X, tau = t v0/X, X = (m* v0^2/K)^(2/5),
+/// K = 4/3 E* sqrt(R*), the equation m* d'' = -K d^(3/2) - 2 sqrt(5/6) |beta| sqrt(S_n m*) d'
+/// becomes s'' = -s^(3/2) - sqrt(5) |beta| s^(1/4) s', independent of v0, E*, R*, m*.
+/// `limit_force`: the total normal force is clamped at zero (no tension), as in the DEM kernel.
+double hertz_restitution_from_beta(double beta, bool limit_force);
+
+/// Inverse of hertz_restitution_from_beta (bisection, |e_out - e| < 1e-9).
+double beta_exact_hertz(double e, bool limit_force);
+} // namespace tuberflow::dem

@@ -1,0 +1,115 @@
+#pragma once
+// The DEM time loop: velocity Verlet over owned particles, neighbour-list rebuilds with migration,
+// ghost exchange and load balancing, contact forces between particles and with walls.
+//
+//   step():  half kick + drift -> move walls -> (rebuild if the skin is exceeded | update ghosts)
+//            -> pair forces -> wall forces -> gravity -> half kick
+#include "dem/contact_law.h"
+#include "dem/domain.h"
+#include "dem/halo.h"
+#include "dem/history.h"
+#include "dem/material.h"
+#include "dem/neighbor_list.h"
+#include "dem/particles.h"
+#include "dem/walls.h"
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace tuberflow::dem
+{
+struct SolverParameters
+{
+  double time_step = 0;           ///< dt [s] (> 0)
+  Vec3 gravity{0, 0, -9.81};      ///< [m/s^2], any direction
+  double skin = 1e-3;             ///< Verlet skin [m]
+  NormalModel normal_model = NormalModel::hertz;
+  RollingModel rolling_model = RollingModel::none;
+  ContactOptions contact;         ///< contact.dt is set from time_step
+  int balance_interval = 1000;    ///< steps between load-balance checks (0: never)
+  double balance_tolerance = 1.1; ///< rebalance when max/mean rank load exceeds this [-]
+  enum class BalanceWeight
+  {
+    particles, ///< every particle costs 1
+    contacts   ///< a particle costs 1 + its number of contacts (measured cost of the force loop)
+  } balance_weight = BalanceWeight::particles;
+};
+
+/// Global diagnostics (collective to compute).
+struct SolverStats
+{
+  std::int64_t particles = 0;
+  std::int64_t contacts = 0;      ///< particle–particle contacts
+  std::int64_t wall_contacts = 0;
+  double kinetic_translational = 0; ///< [J]
+  double kinetic_rotational = 0;    ///< [J]
+  double max_overlap_ratio = 0;     ///< max delta / R_min of any contact [-]
+};
+
+class DemSolver
+{
+public:
+  DemSolver(MPI_Comm comm, const SolverParameters& params, const DomainParameters& domain,
+            MaterialTable materials, std::vector<Wall> walls);
+
+  /// Adds particles (call on every rank with the same list, before setup(); each rank keeps the
+  /// ones inside its box). Global ids must be unique.
+  void add_particles(const ParticleStore& fresh);
+
+  /// Decomposes, builds ghosts and lists; computes the forces at t = 0 unless restarted.
+  void setup();
+  void step();
+
+  double time() const { return static_cast<double>(step_) * params_.time_step; }
+  std::int64_t step_count() const { return step_; }
+  const SolverParameters& parameters() const { return params_; }
+  const Domain& domain() const { return domain_; }
+  const Decomposition& decomposition() const { return dec_; }
+  const MaterialTable& materials() const { return materials_; }
+  MPI_Comm comm() const { return comm_; }
+
+  ParticleStore& particles() { return p_; }
+  const ParticleStore& particles() const { return p_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+
+  /// Collective. Wall forces are summed over ranks into each wall's force/torque.
+  SolverStats stats();
+  std::int64_t rebuilds() const { return rebuilds_; }
+  std::int64_t dropped() const { return dropped_; }
+  std::int64_t rebalances() const { return rebalances_; }
+
+  // Checkpoint support (see output.h): the complete state that a continuation needs.
+  void collect_history(HistoryRecords& pairs, HistoryRecords& walls) const;
+  void restore(std::int64_t step, std::int64_t dropped, ParticleStore owned, HistoryRecords pairs,
+               HistoryRecords walls);
+
+private:
+  void rebuild(bool force_balance);
+  void build_mesh_candidates(Wall& w);
+  void compute_forces();
+  double ghost_cutoff();
+
+  MPI_Comm comm_;
+  int rank_ = 0, n_ranks_ = 1;
+  SolverParameters params_;
+  Domain domain_;
+  Decomposition dec_;
+  MaterialTable materials_;
+  ContactModel model_;
+  std::vector<Wall> walls_;
+  ParticleStore p_;
+  Halo halo_;
+  NeighborList nlist_;
+  std::vector<Vec3> x_ref_;
+  std::vector<std::uint16_t> contacts_of_; ///< per owned particle, for cost-weighted balancing
+  HistoryRecords pending_pairs_, pending_walls_;
+  std::int64_t step_ = 0, rebuilds_ = 0, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
+  bool restarted_ = false, set_up_ = false;
+  // local tallies of the last force evaluation
+  std::int64_t local_contacts_ = 0, local_wall_contacts_ = 0;
+  double local_max_overlap_ratio_ = 0;
+};
+} // namespace tuberflow::dem

@@ -1,0 +1,148 @@
+#pragma once
+// Machine geometry seen by the particles: analytic primitives (half-space plane, finite plate,
+// finite cylinder for rods, box) and triangle meshes (STL, or vertices set from outside each step,
+// e.g. by the FEM coupling). Each wall has a material, a prescribed motion and its own contact
+// history (tangential springs) for the particles touching it.
+#include "dem/kinematics.h"
+#include "dem/particles.h"
+#include "dem/vec3.h"
+
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace tuberflow::dem
+{
+/// Result of a closest-point query of a sphere against a wall.
+struct WallHit
+{
+  Vec3 point;         ///< closest point on the wall surface [m]
+  Vec3 normal;        ///< unit normal from the wall to the particle centre
+  double distance = 0; ///< signed distance of the centre from the surface along `normal` [m]
+  std::int32_t element = 0; ///< triangle index for meshes, face index for boxes, 0 otherwise
+  Vec3 bary;          ///< meshes: barycentric coordinates of `point` on the triangle
+  bool face = true;   ///< meshes: closest point in the triangle interior (not edge/vertex)
+};
+
+/// Half-space bounded by the plane through `point` with unit `normal` (particles on the normal side).
+struct PlaneGeometry
+{
+  Vec3 point, normal{0, 0, 1};
+  bool closest(const Vec3& p, double reach, WallHit& h) const;
+};
+
+/// Two-sided finite rectangle: centre, unit normal, unit in-plane axis u, half-widths along u and
+/// v = normal x u.
+struct PlateGeometry
+{
+  Vec3 centre, normal{0, 0, 1}, u_axis{1, 0, 0};
+  double half_u = 0, half_v = 0;
+  bool closest(const Vec3& p, double reach, WallHit& h) const;
+};
+
+/// Solid finite cylinder (rods, shafts) touched from outside: centre, unit axis, radius,
+/// half-length; the flat end caps are part of the surface.
+struct CylinderGeometry
+{
+  Vec3 centre, axis{0, 1, 0};
+  double radius = 0, half_length = 0;
+  bool closest(const Vec3& p, double reach, WallHit& h) const;
+};
+
+/// Axis-aligned box (in body coordinates): `inside` = container walls (particles inside), else a
+/// solid block touched from outside.
+struct BoxGeometry
+{
+  Vec3 lo, hi;
+  bool inside = true;
+  /// Box interiors can touch up to three faces at once: fills up to 6 hits, returns their count.
+  int closest_all(const Vec3& p, double reach, WallHit* hits) const;
+};
+
+/// Triangle mesh with per-vertex positions and velocities in world coordinates.
+struct MeshGeometry
+{
+  std::vector<Vec3> body_vertices;               ///< as read (body frame)
+  std::vector<std::array<std::int32_t, 3>> triangles;
+  std::vector<Vec3> vertices;                    ///< current world positions
+  std::vector<Vec3> vertex_velocities;           ///< current world velocities
+  std::vector<Vec3> vertex_forces;               ///< force received from this rank's particles
+  bool externally_driven = false;                ///< vertices set by set_vertices(), not by motion
+
+  /// Closest point on triangle `t` to p (Ericson 2005, Real-Time Collision Detection, 5.1.5).
+  WallHit closest_on_triangle(const Vec3& p, std::int32_t t) const;
+};
+
+/// Reads an STL file (ASCII or binary), merging coincident vertices. Throws InputError-style
+/// std::invalid_argument naming the file on failure.
+MeshGeometry read_stl(const std::string& filename, double scale = 1.0);
+
+using WallGeometry =
+    std::variant<PlaneGeometry, PlateGeometry, CylinderGeometry, BoxGeometry, MeshGeometry>;
+
+/// Contact history of one wall: entries sorted by (owner local index, element), rebuilt every
+/// step from the previous one (so only touching particles cost memory).
+struct WallHistory
+{
+  int width = 0;
+  std::vector<std::uint32_t> owner;
+  std::vector<std::int32_t> element;
+  std::vector<double> data;
+
+  void clear() { owner.clear(), element.clear(), data.clear(); }
+  std::size_t size() const { return owner.size(); }
+};
+
+class Wall
+{
+public:
+  Wall(std::string name, WallGeometry geometry, int material, Kinematics motion);
+
+  const std::string& name() const { return name_; }
+  int material() const { return material_; }
+  const WallGeometry& geometry() const { return geometry_; }
+  const Kinematics& motion() const { return motion_; }
+  bool is_mesh() const { return std::holds_alternative<MeshGeometry>(geometry_); }
+  MeshGeometry& mesh() { return std::get<MeshGeometry>(geometry_); }
+  const MeshGeometry& mesh() const { return std::get<MeshGeometry>(geometry_); }
+
+  /// Moves the wall to time t (mesh vertices follow the motion unless externally driven).
+  void move_to(double t);
+  const Pose& pose() const { return pose_; }
+  Vec3 velocity_at(const Vec3& xw) const { return motion_.velocity(pose_, xw); }
+
+  /// FEM coupling entry point: sets the world positions and velocities of all mesh vertices
+  /// (the mesh then ignores its own motion). Sizes must match the mesh.
+  void set_vertices(const std::vector<Vec3>& x, const std::vector<Vec3>& v);
+  /// Sums the per-vertex forces over all ranks (collective); returns the global per-vertex forces.
+  std::vector<Vec3> reduce_vertex_forces(MPI_Comm comm) const;
+
+  /// Largest displacement of any wall point since the last call to mark_reference() (meshes),
+  /// used to decide when the particle–triangle candidate lists must be rebuilt.
+  double max_displacement_since_reference() const;
+  void mark_reference();
+
+  // Sensors: force and torque (about the pose centre) this rank's particles exert on the wall in
+  // the last force evaluation, and their sums over all ranks (set by DemSolver::stats()).
+  Vec3 force, torque;
+  Vec3 total_force, total_torque;
+
+  WallHistory history, history_next;
+  /// Meshes: candidate triangles per owned particle (CSR), rebuilt when needed.
+  std::vector<std::uint32_t> cand_start;
+  std::vector<std::int32_t> cand_tri;
+
+private:
+  std::string name_;
+  WallGeometry geometry_;
+  int material_;
+  Kinematics motion_;
+  Pose pose_;
+  std::vector<Vec3> ref_vertices_;
+  Pose ref_pose_;
+};
+} // namespace tuberflow::dem

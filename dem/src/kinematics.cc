@@ -1,0 +1,130 @@
+#include "dem/kinematics.h"
+
+#include <cmath>
+
+namespace tuberflow::dem
+{
+namespace
+{
+constexpr double pi = 3.14159265358979323846;
+
+/// Applies `seg` for time tau to the pose p (world-frame composition).
+Pose advance(const Pose& p, const MotionSegment& seg, double tau)
+{
+  Pose q = p;
+  q.v_c = {};
+  q.omega = {};
+  switch (seg.type)
+  {
+    case MotionSegment::Type::rest: break;
+    case MotionSegment::Type::translate:
+      q.c = p.c + tau * seg.velocity;
+      q.v_c = seg.velocity;
+      break;
+    case MotionSegment::Type::rotate:
+    {
+      // Axis in world coordinates at the segment start; x' = R_theta (x - a) + a.
+      const Vec3 a = p.to_world(seg.axis_point);
+      const Vec3 dir = normalized(p.R * seg.axis);
+      const Mat3 Rt = rotation_matrix(dir, seg.angular_speed * tau);
+      q.R = Rt * p.R;
+      q.c = Rt * (p.c - a) + a;
+      q.omega = seg.angular_speed * dir;
+      q.v_c = cross(q.omega, q.c - a);
+      break;
+    }
+  }
+  return q;
+}
+} // namespace
+
+double ChainPath::length() const { return 2.0 * norm(c2 - c1) + 2.0 * pi * radius; }
+
+void ChainPath::at(double s, Vec3& point, Vec3& tangent) const
+{
+  const double L = norm(c2 - c1);
+  const Vec3 u = (1.0 / L) * (c2 - c1);
+  const Vec3 m = normalized(cross(plane_normal, u)); // "up" in the chain plane
+  const double total = length();
+  s = std::fmod(s, total);
+  if (s < 0)
+    s += total;
+  const double arc = pi * radius;
+  if (s < L) // upper strand c1 -> c2
+  {
+    point = c1 + radius * m + s * u;
+    tangent = u;
+  }
+  else if (s < L + arc) // around c2
+  {
+    const double phi = (s - L) / radius;
+    point = c2 + radius * (std::cos(phi) * m + std::sin(phi) * u);
+    tangent = -std::sin(phi) * m + std::cos(phi) * u;
+  }
+  else if (s < 2 * L + arc) // lower strand c2 -> c1
+  {
+    point = c2 - radius * m - (s - L - arc) * u;
+    tangent = -u;
+  }
+  else // around c1
+  {
+    const double phi = (s - 2 * L - arc) / radius;
+    point = c1 + radius * (-std::cos(phi) * m - std::sin(phi) * u);
+    tangent = std::sin(phi) * m - std::cos(phi) * u;
+  }
+}
+
+Pose Kinematics::at(double t) const
+{
+  Pose p;
+  const double tau = t - start_time;
+  switch (type)
+  {
+    case Type::fixed: return p;
+    case Type::chain:
+    {
+      Vec3 x0, x, tan;
+      chain.at(chain.phase, x0, tan);
+      chain.at(chain.phase + chain.speed * std::max(tau, 0.0), x, tan);
+      p.c = x - x0;
+      p.v_c = tau >= 0 ? chain.speed * tan : Vec3{};
+      return p;
+    }
+    case Type::sequence:
+    {
+      if (tau <= 0 || segments.empty())
+        return p;
+      double period = 0;
+      for (const auto& s : segments)
+        period += s.duration;
+      double remaining = tau;
+      if (cyclic && std::isfinite(period) && period > 0)
+      {
+        // Whole cycles compose to a fixed pose increment; apply them one by one would drift,
+        // so cycles are evaluated exactly by repeating the composition n times.
+        const double n = std::floor(remaining / period);
+        remaining -= n * period;
+        Pose cycle;
+        for (const auto& s : segments)
+          cycle = advance(cycle, s, s.duration);
+        for (long k = 0; k < static_cast<long>(n); ++k)
+        {
+          p.R = cycle.R * p.R;
+          p.c = cycle.R * p.c + cycle.c;
+        }
+      }
+      for (std::size_t k = 0; k < segments.size(); ++k)
+      {
+        const auto& s = segments[k];
+        if (remaining < s.duration) // an infinite duration always ends here
+          return advance(p, s, remaining);
+        p = advance(p, s, s.duration);
+        remaining -= s.duration;
+      }
+      p.v_c = {}, p.omega = {}; // all segments done: the part rests at its final pose
+      return p;
+    }
+  }
+  return p;
+}
+} // namespace tuberflow::dem

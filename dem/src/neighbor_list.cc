@@ -1,0 +1,167 @@
+#include "dem/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace tuberflow::dem
+{
+std::int64_t find_owned(const ParticleStore& p, GlobalId g)
+{
+  const auto end = p.gid.begin() + static_cast<std::ptrdiff_t>(p.n_owned);
+  const auto it = std::lower_bound(p.gid.begin(), end, g);
+  return it != end && *it == g ? it - p.gid.begin() : -1;
+}
+
+void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
+{
+  const std::size_t n = p.size();
+  a.clear(), b.clear();
+  if (n == 0)
+  {
+    history.clear();
+    return;
+  }
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    r_max = std::max(r_max, p.radius[i]);
+  const double cutoff = 2.0 * r_max + skin;
+
+  // Cell grid over the region, cells at least `cutoff` wide, at most ~4M cells.
+  int dims[3];
+  double inv_h[3];
+  const Vec3 ext = region.extent();
+  double h = cutoff;
+  for (;;)
+  {
+    long total = 1;
+    for (int d = 0; d < 3; ++d)
+      total *= std::max(1L, static_cast<long>(ext[d] / h));
+    if (total <= (1L << 22))
+      break;
+    h *= 1.26;
+  }
+  for (int d = 0; d < 3; ++d)
+  {
+    dims[d] = std::max(1, static_cast<int>(ext[d] / h));
+    inv_h[d] = dims[d] / ext[d];
+  }
+  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
+  cell_start_.assign(n_cells + 1, 0);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3 q = p.position(i) - region.lo;
+    int c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp(static_cast<int>(q[d] * inv_h[d]), 0, dims[d] - 1);
+    cell_of_[i] = static_cast<std::uint32_t>((std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0]);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c)
+    cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Canonical order of all local particles: merge owned (sorted by gid) and ghosts (sorted by
+  // gid, image).
+  order_.resize(n);
+  {
+    std::size_t io = 0, ig = p.n_owned, k = 0;
+    while (io < p.n_owned || ig < n)
+    {
+      const bool take_owned =
+          ig >= n || (io < p.n_owned && (p.gid[io] < p.gid[ig] ||
+                                         (p.gid[io] == p.gid[ig] && p.image[io] <= p.image[ig])));
+      order_[k++] = static_cast<std::uint32_t>(take_owned ? io++ : ig++);
+    }
+  }
+
+  a.reserve(4 * n), b.reserve(4 * n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const std::uint32_t i = order_[k];
+    const bool i_owned = p.is_owned(i);
+    const Vec3 xi = p.position(i);
+    const int ci = static_cast<int>(cell_of_[i]);
+    const int cx = ci % dims[0], cy = (ci / dims[0]) % dims[1], cz = ci / (dims[0] * dims[1]);
+    scratch_.clear();
+    for (int dz = -1; dz <= 1; ++dz)
+    {
+      const int z = cz + dz;
+      if (z < 0 || z >= dims[2])
+        continue;
+      for (int dy = -1; dy <= 1; ++dy)
+      {
+        const int y = cy + dy;
+        if (y < 0 || y >= dims[1])
+          continue;
+        for (int dx = -1; dx <= 1; ++dx)
+        {
+          const int x = cx + dx;
+          if (x < 0 || x >= dims[0])
+            continue;
+          const std::size_t c = (std::size_t(z) * dims[1] + y) * dims[0] + x;
+          for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
+          {
+            const std::uint32_t j = cell_items_[s];
+            if (p.gid[j] <= p.gid[i] || (!i_owned && !p.is_owned(j)))
+              continue;
+            const double reach = p.radius[i] + p.radius[j] + skin;
+            if (norm2(p.position(j) - xi) < reach * reach)
+              scratch_.push_back(j);
+          }
+        }
+      }
+    }
+    std::sort(scratch_.begin(), scratch_.end(), [&](std::uint32_t u, std::uint32_t v) {
+      return p.gid[u] != p.gid[v] ? p.gid[u] < p.gid[v] : p.image[u] < p.image[v];
+    });
+    for (std::uint32_t j : scratch_)
+      a.push_back(i), b.push_back(j);
+  }
+  history.assign(a.size() * static_cast<std::size_t>(history_width), 0.0);
+}
+
+void NeighborList::save_history(const ParticleStore& p, HistoryRecords& rec) const
+{
+  rec.width = history_width;
+  const int W = history_width;
+  for (std::size_t k = 0; k < a.size(); ++k)
+  {
+    const double* h = history.data() + k * W;
+    bool active = false;
+    for (int c = 0; c < W; ++c)
+      active = active || h[c] != 0.0;
+    if (!active)
+      continue;
+    if (p.is_owned(a[k]))
+      rec.push_back(p.gid[a[k]], p.gid[b[k]], h);
+    if (p.is_owned(b[k]))
+      rec.push_back(p.gid[b[k]], p.gid[a[k]], h);
+  }
+}
+
+void NeighborList::restore_history(const ParticleStore& p, const HistoryRecords& rec)
+{
+  const int W = history_width;
+  if (rec.size() == 0 || W == 0)
+    return;
+  for (std::size_t k = 0; k < a.size(); ++k)
+  {
+    const bool a_owned = p.is_owned(a[k]);
+    const GlobalId owner = a_owned ? p.gid[a[k]] : p.gid[b[k]];
+    const GlobalId partner = a_owned ? p.gid[b[k]] : p.gid[a[k]];
+    for (std::size_t r = rec.find_owner(owner); r < rec.size() && rec.owner[r] == owner; ++r)
+      if (rec.key[r] == partner)
+      {
+        std::copy_n(rec.data.data() + r * W, W, history.data() + k * W);
+        break;
+      }
+  }
+}
+} // namespace tuberflow::dem

@@ -1,0 +1,318 @@
+#include "dem/output.h"
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <numeric>
+#include <stdexcept>
+#include <sys/stat.h>
+
+namespace tuberflow::dem
+{
+void commit_file(const std::string& filename)
+{
+  if (std::rename((filename + ".part").c_str(), filename.c_str()) != 0)
+    throw std::runtime_error("cannot rename " + filename + ".part to " + filename);
+}
+
+namespace
+{
+/// Collective writer of row-distributed 2D datasets (each rank contributes `rows` rows).
+class H5Out
+{
+public:
+  H5Out(const std::string& filename, MPI_Comm comm) : comm_(comm)
+  {
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
+    file_ = H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    if (file_ < 0)
+      throw std::runtime_error("cannot create HDF5 file " + filename);
+  }
+  ~H5Out() { H5Fclose(file_); }
+
+  template <class T>
+  void write(const char* name, const T* data, std::size_t rows, int cols, hid_t type)
+  {
+    unsigned long long local = rows, offset = 0, total = 0;
+    MPI_Exscan(&local, &offset, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+    int rank;
+    MPI_Comm_rank(comm_, &rank);
+    if (rank == 0)
+      offset = 0;
+    MPI_Allreduce(&local, &total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm_);
+    const hsize_t gdims[2] = {total, static_cast<hsize_t>(cols)};
+    const hsize_t ldims[2] = {local, static_cast<hsize_t>(cols)};
+    const hsize_t start[2] = {offset, 0};
+    hid_t fspace = H5Screate_simple(2, gdims, nullptr);
+    hid_t dset = H5Dcreate2(file_, name, type, fspace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t mspace = H5Screate_simple(2, ldims, nullptr);
+    if (local > 0)
+      H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, ldims, nullptr);
+    else
+    {
+      H5Sselect_none(fspace);
+      H5Sselect_none(mspace);
+    }
+    hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
+    H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
+    const herr_t err = H5Dwrite(dset, type, mspace, fspace, xfer, data);
+    H5Pclose(xfer), H5Sclose(mspace), H5Dclose(dset), H5Sclose(fspace);
+    if (err < 0)
+      throw std::runtime_error(std::string("HDF5 write of dataset ") + name + " failed");
+  }
+
+  void attribute(const char* name, double value) { attr(name, &value, H5T_NATIVE_DOUBLE); }
+  void attribute(const char* name, long long value) { attr(name, &value, H5T_NATIVE_LLONG); }
+
+private:
+  void attr(const char* name, const void* value, hid_t type)
+  {
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(file_, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, type, value);
+    H5Aclose(a), H5Sclose(space);
+  }
+  MPI_Comm comm_;
+  hid_t file_;
+};
+
+/// Serial reader (every rank reads what it needs).
+class H5In
+{
+public:
+  explicit H5In(const std::string& filename)
+  {
+    struct stat st;
+    if (stat(filename.c_str(), &st) != 0)
+      throw std::invalid_argument("checkpoint file '" + filename + "' does not exist");
+    file_ = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (file_ < 0)
+      throw std::invalid_argument("'" + filename + "' is not an HDF5 file");
+  }
+  ~H5In() { H5Fclose(file_); }
+
+  template <class T>
+  std::vector<T> read(const char* name, hid_t type, int& cols)
+  {
+    hid_t dset = H5Dopen2(file_, name, H5P_DEFAULT);
+    if (dset < 0)
+      throw std::invalid_argument(std::string("checkpoint lacks dataset ") + name);
+    hid_t space = H5Dget_space(dset);
+    hsize_t dims[2] = {0, 1};
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    cols = static_cast<int>(dims[1]);
+    std::vector<T> out(dims[0] * dims[1]);
+    if (!out.empty())
+      H5Dread(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+    H5Sclose(space), H5Dclose(dset);
+    return out;
+  }
+  double attribute_double(const char* name)
+  {
+    double v = 0;
+    hid_t a = H5Aopen(file_, name, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_DOUBLE, &v);
+    H5Aclose(a);
+    return v;
+  }
+  long long attribute_ll(const char* name)
+  {
+    long long v = 0;
+    hid_t a = H5Aopen(file_, name, H5P_DEFAULT);
+    H5Aread(a, H5T_NATIVE_LLONG, &v);
+    H5Aclose(a);
+    return v;
+  }
+
+private:
+  hid_t file_;
+};
+
+void barrier_and_commit(const std::string& filename, MPI_Comm comm)
+{
+  MPI_Barrier(comm);
+  int rank;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0)
+    commit_file(filename);
+  MPI_Barrier(comm);
+}
+
+const double* flat(const std::vector<Vec3>& v) { return reinterpret_cast<const double*>(v.data()); }
+} // namespace
+
+void write_snapshot(const DemSolver& s, const std::string& filename)
+{
+  const ParticleStore& p = s.particles();
+  const std::size_t n = p.n_owned;
+  {
+    H5Out out(filename + ".part", s.comm());
+    out.write("position", flat(p.x), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("velocity", flat(p.v), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("angular_velocity", flat(p.w), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("radius", p.radius.data(), n, 1, H5T_NATIVE_DOUBLE);
+    out.write("id", p.gid.data(), n, 1, H5T_NATIVE_INT64);
+    out.write("material", p.material.data(), n, 1, H5T_NATIVE_INT);
+    out.attribute("time", s.time());
+    out.attribute("step", static_cast<long long>(s.step_count()));
+  }
+  barrier_and_commit(filename, s.comm());
+}
+
+void XdmfIndex::add(double time, const std::string& h5, long n)
+{
+  entries_.push_back({time, h5, n});
+}
+
+void XdmfIndex::write() const
+{
+  {
+    std::ofstream x(filename_ + ".part");
+    x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+         "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const auto& e : entries_)
+    {
+      x << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << e.time << "\"/>\n"
+        << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.n << "\"/>\n"
+        << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << e.n
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file
+        << ":/position</DataItem></Geometry>\n";
+      const char* vec[][2] = {{"velocity", "velocity"}, {"angular_velocity", "angular_velocity"}};
+      for (const auto& a : vec)
+        x << "    <Attribute Name=\"" << a[0] << "\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\""
+          << e.n << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file << ":/" << a[1]
+          << "</DataItem></Attribute>\n";
+      x << "    <Attribute Name=\"radius\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\""
+        << e.n << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file
+        << ":/radius</DataItem></Attribute>\n"
+        << "    <Attribute Name=\"id\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\""
+        << e.n << "\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">" << e.file
+        << ":/id</DataItem></Attribute>\n"
+        << "    <Attribute Name=\"material\" AttributeType=\"Scalar\" Center=\"Node\"><DataItem Dimensions=\""
+        << e.n << "\" NumberType=\"Int\" Precision=\"4\" Format=\"HDF\">" << e.file
+        << ":/material</DataItem></Attribute>\n   </Grid>\n";
+    }
+    x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+  }
+  commit_file(filename_);
+}
+
+void write_checkpoint(const DemSolver& s, const std::string& filename)
+{
+  const ParticleStore& p = s.particles();
+  const std::size_t n = p.n_owned;
+  HistoryRecords pairs, walls;
+  s.collect_history(pairs, walls);
+  {
+    H5Out out(filename + ".part", s.comm());
+    out.write("id", p.gid.data(), n, 1, H5T_NATIVE_INT64);
+    out.write("material", p.material.data(), n, 1, H5T_NATIVE_INT);
+    out.write("radius", p.radius.data(), n, 1, H5T_NATIVE_DOUBLE);
+    out.write("mass", p.mass.data(), n, 1, H5T_NATIVE_DOUBLE);
+    out.write("inv_mass", p.inv_mass.data(), n, 1, H5T_NATIVE_DOUBLE);
+    out.write("inv_inertia", p.inv_inertia.data(), n, 1, H5T_NATIVE_DOUBLE);
+    out.write("position", flat(p.x), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("velocity", flat(p.v), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("angular_velocity", flat(p.w), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("force", flat(p.f), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("torque", flat(p.t), n, 3, H5T_NATIVE_DOUBLE);
+    const int W = std::max(1, pairs.width);
+    out.write("pair_owner", pairs.owner.data(), pairs.size(), 1, H5T_NATIVE_INT64);
+    out.write("pair_key", pairs.key.data(), pairs.size(), 1, H5T_NATIVE_INT64);
+    out.write("pair_data", pairs.data.data(), pairs.size(), W, H5T_NATIVE_DOUBLE);
+    out.write("wall_owner", walls.owner.data(), walls.size(), 1, H5T_NATIVE_INT64);
+    out.write("wall_key", walls.key.data(), walls.size(), 1, H5T_NATIVE_INT64);
+    out.write("wall_data", walls.data.data(), walls.size(), W, H5T_NATIVE_DOUBLE);
+    out.attribute("step", static_cast<long long>(s.step_count()));
+    out.attribute("time", s.time());
+    out.attribute("time_step", s.parameters().time_step);
+    out.attribute("dropped", static_cast<long long>(s.dropped()));
+    out.attribute("history_width", static_cast<long long>(pairs.width));
+  }
+  barrier_and_commit(filename, s.comm());
+}
+
+void read_checkpoint(DemSolver& s, const std::string& filename)
+{
+  H5In in(filename);
+  int c = 0;
+  const auto id = in.read<long long>("id", H5T_NATIVE_LLONG, c);
+  const auto mat = in.read<int>("material", H5T_NATIVE_INT, c);
+  const auto radius = in.read<double>("radius", H5T_NATIVE_DOUBLE, c);
+  const auto mass = in.read<double>("mass", H5T_NATIVE_DOUBLE, c);
+  const auto inv_mass = in.read<double>("inv_mass", H5T_NATIVE_DOUBLE, c);
+  const auto inv_inertia = in.read<double>("inv_inertia", H5T_NATIVE_DOUBLE, c);
+  const auto x = in.read<double>("position", H5T_NATIVE_DOUBLE, c);
+  const auto v = in.read<double>("velocity", H5T_NATIVE_DOUBLE, c);
+  const auto w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
+  const auto f = in.read<double>("force", H5T_NATIVE_DOUBLE, c);
+  const auto t = in.read<double>("torque", H5T_NATIVE_DOUBLE, c);
+  const long long width = in.attribute_ll("history_width");
+  const double dt = in.attribute_double("time_step");
+  if (dt != s.parameters().time_step)
+    throw std::invalid_argument("checkpoint '" + filename + "' was written with time step " +
+                                std::to_string(dt) + " s, the input asks for " +
+                                std::to_string(s.parameters().time_step) + " s");
+  int rank;
+  MPI_Comm_rank(s.comm(), &rank);
+  ParticleStore p;
+  std::vector<GlobalId> kept;
+  for (std::size_t i = 0; i < id.size(); ++i)
+  {
+    const Vec3 xi{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
+    if (s.decomposition().owner(s.domain().wrap(xi)) != rank)
+      continue;
+    p.gid.push_back(id[i]), p.material.push_back(mat[i]), p.radius.push_back(radius[i]);
+    p.mass.push_back(mass[i]), p.inv_mass.push_back(inv_mass[i]), p.inv_inertia.push_back(inv_inertia[i]);
+    p.x.push_back(xi), p.v.push_back({v[3 * i], v[3 * i + 1], v[3 * i + 2]});
+    p.w.push_back({w[3 * i], w[3 * i + 1], w[3 * i + 2]});
+    p.f.push_back({f[3 * i], f[3 * i + 1], f[3 * i + 2]});
+    p.t.push_back({t[3 * i], t[3 * i + 1], t[3 * i + 2]});
+    p.shift.push_back({}), p.image.push_back(13);
+    kept.push_back(id[i]);
+  }
+  std::sort(kept.begin(), kept.end());
+  auto records = [&](const char* owner, const char* key, const char* data) {
+    HistoryRecords r;
+    r.width = static_cast<int>(width);
+    int cc = 0, cw = 0;
+    const auto o = in.read<long long>(owner, H5T_NATIVE_LLONG, cc);
+    const auto k = in.read<long long>(key, H5T_NATIVE_LLONG, cc);
+    const auto d = in.read<double>(data, H5T_NATIVE_DOUBLE, cw);
+    for (std::size_t i = 0; i < o.size(); ++i)
+      if (std::binary_search(kept.begin(), kept.end(), static_cast<GlobalId>(o[i])))
+        r.push_back(o[i], k[i], d.data() + i * cw);
+    return r;
+  };
+  HistoryRecords pairs = records("pair_owner", "pair_key", "pair_data");
+  HistoryRecords walls = records("wall_owner", "wall_key", "wall_data");
+  s.restore(in.attribute_ll("step"), in.attribute_ll("dropped"), std::move(p), std::move(pairs),
+            std::move(walls));
+}
+
+StateTable read_state(const std::string& filename)
+{
+  H5In in(filename);
+  int c = 0;
+  const auto id = in.read<long long>("id", H5T_NATIVE_LLONG, c);
+  const auto x = in.read<double>("position", H5T_NATIVE_DOUBLE, c);
+  const auto v = in.read<double>("velocity", H5T_NATIVE_DOUBLE, c);
+  const auto w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
+  std::vector<std::size_t> order(id.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+  StateTable s;
+  s.step = in.attribute_ll("step");
+  for (std::size_t i : order)
+  {
+    s.gid.push_back(id[i]);
+    for (int k = 0; k < 3; ++k)
+      s.x.push_back(x[3 * i + k]), s.v.push_back(v[3 * i + k]), s.w.push_back(w[3 * i + k]);
+  }
+  return s;
+}
+} // namespace tuberflow::dem

@@ -1,0 +1,76 @@
+#include "dem/restitution.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tuberflow::dem
+{
+namespace
+{
+constexpr double pi = 3.14159265358979323846;
+}
+
+double beta_edem(double e)
+{
+  if (e >= 1.0)
+    return 0.0;
+  const double l = std::log(e);
+  return l / std::sqrt(l * l + pi * pi);
+}
+
+double hertz_restitution_from_beta(double beta, bool limit_force)
+{
+  // s'' = -s^(3/2) - c s^(1/4) s',  s(0) = 0, s'(0) = 1, c = sqrt(5) |beta|  (see header).
+  // Classical RK4; the undamped contact lasts tau ~ 3.2 in these units, so h = 1e-4 gives
+  // ~3e4 steps and a restitution accurate to better than 1e-7 (checked against h = 2e-5 in the
+  // unit tests).
+  const double c = std::sqrt(5.0) * std::abs(beta);
+  auto accel = [&](double s, double v) {
+    if (s <= 0.0)
+      return 0.0;
+    const double r = std::sqrt(s);
+    double f = s * r + c * std::sqrt(r) * v; // s^(3/2) + c s^(1/4) s'
+    if (limit_force)
+      f = std::max(f, 0.0);
+    return -f;
+  };
+  const double h = 1e-4;
+  double s = 0.0, v = 1.0;
+  for (int it = 0; it < 10000000; ++it)
+  {
+    const double k1s = v, k1v = accel(s, v);
+    const double k2s = v + 0.5 * h * k1v, k2v = accel(s + 0.5 * h * k1s, v + 0.5 * h * k1v);
+    const double k3s = v + 0.5 * h * k2v, k3v = accel(s + 0.5 * h * k2s, v + 0.5 * h * k2v);
+    const double k4s = v + h * k3v, k4v = accel(s + h * k3s, v + h * k3v);
+    const double s_new = s + h / 6.0 * (k1s + 2 * k2s + 2 * k3s + k4s);
+    const double v_new = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    if (s_new <= 0.0 && it > 0)
+      return -v_new; // separation: velocity at the crossing (force is ~0 there)
+    s = s_new, v = v_new;
+  }
+  return 0.0;
+}
+
+double beta_exact_hertz(double e, bool limit_force)
+{
+  if (e >= 1.0)
+    return 0.0;
+  // e(beta) falls monotonically from 1 at beta = 0; bracket in beta in [-1, 0] (e(-1) ~ 0.02).
+  double lo = -1.0, hi = 0.0;
+  if (hertz_restitution_from_beta(lo, limit_force) > e)
+  {
+    // Very low restitution: extend the bracket (beta -> -inf means overdamped).
+    while (hertz_restitution_from_beta(lo, limit_force) > e && lo > -1e3)
+      lo *= 2.0;
+  }
+  for (int it = 0; it < 48; ++it)
+  {
+    const double mid = 0.5 * (lo + hi);
+    if (hertz_restitution_from_beta(mid, limit_force) > e)
+      hi = mid;
+    else
+      lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+} // namespace tuberflow::dem

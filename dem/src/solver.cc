@@ -1,0 +1,563 @@
+#include "dem/solver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace tuberflow::dem
+{
+namespace
+{
+constexpr int max_wall_hits = 32;
+
+/// Sphere–sphere kinematics for the canonical pair (a, b) (input contract of the contact laws).
+template <class Law>
+inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
+                        const MaterialTable& mt, std::int64_t& contacts, double& max_ratio,
+                        std::vector<std::uint16_t>* contacts_of)
+{
+  constexpr int W = Law::history_size;
+  const std::size_t n_pairs = nl.size();
+  const std::uint32_t* A = nl.a.data();
+  const std::uint32_t* B = nl.b.data();
+  double* hist = nl.history.data();
+  const Vec3* x = p.x.data();
+  const Vec3* sh = p.shift.data();
+  const Vec3* v = p.v.data();
+  const Vec3* w = p.w.data();
+  const double* R = p.radius.data();
+  const double* m = p.mass.data();
+  const int* mat = p.material.data();
+  Vec3* f = p.f.data();
+  Vec3* t = p.t.data();
+  const std::size_t n_owned = p.n_owned;
+
+  for (std::size_t k = 0; k < n_pairs; ++k)
+  {
+    const std::uint32_t i = A[k], j = B[k];
+    double* h = hist + k * W;
+    const Vec3 d = (x[j] - x[i]) + (sh[j] - sh[i]);
+    const double r2 = norm2(d);
+    const double rs = R[i] + R[j];
+    if (r2 >= rs * rs)
+    {
+      for (int c = 0; c < W; ++c)
+        h[c] = 0.0; // contact ended: its history is discarded
+      continue;
+    }
+    const double dist = std::sqrt(r2);
+    ContactKinematics ck;
+    ck.n = (1.0 / dist) * d;
+    ck.overlap = rs - dist;
+    const double la = R[i] - 0.5 * ck.overlap, lb = R[j] - 0.5 * ck.overlap;
+    ck.v_rel = (v[j] - lb * cross(w[j], ck.n)) - (v[i] + la * cross(w[i], ck.n));
+    ck.w_rel = w[i] - w[j];
+    ck.R_eff = R[i] * R[j] / rs;
+    ck.m_eff = m[i] * m[j] / (m[i] + m[j]);
+    if constexpr (W > 3)
+    {
+      const double Ia = 1.4 * m[i] * R[i] * R[i], Ib = 1.4 * m[j] * R[j] * R[j]; // I + m R^2
+      ck.I_roll_eff = Ia * Ib / (Ia + Ib);
+    }
+    const ContactResult res = law(ck, mt(mat[i], mat[j]), h);
+    const Vec3 nxF = cross(ck.n, res.force_on_a);
+    f[i] += res.force_on_a;
+    t[i] += la * nxF + res.rolling_torque_on_a;
+    f[j] -= res.force_on_a;
+    t[j] += lb * nxF - res.rolling_torque_on_a;
+    if (i < n_owned)
+    {
+      ++contacts;
+      max_ratio = std::max(max_ratio, ck.overlap / std::min(R[i], R[j]));
+    }
+    if (contacts_of)
+    {
+      if (i < n_owned)
+        ++(*contacts_of)[i];
+      if (j < n_owned)
+        ++(*contacts_of)[j];
+    }
+  }
+}
+
+/// Applies one wall contact to owned particle i; `hit` from the wall geometry.
+template <class Law>
+inline void wall_contact(const Law& law, ParticleStore& p, Wall& wall, const PairProperties& pp,
+                         std::size_t i, const WallHit& hit, const Vec3& v_wall,
+                         const Vec3& omega_wall, double* h, MeshGeometry* mesh)
+{
+  constexpr int W = Law::history_size;
+  const double r = p.radius[i];
+  ContactKinematics ck;
+  ck.n = -hit.normal; // from the particle (a) to the wall (b)
+  ck.overlap = r - hit.distance;
+  const double la = r - 0.5 * ck.overlap;
+  ck.v_rel = v_wall - (p.v[i] + la * cross(p.w[i], ck.n));
+  ck.w_rel = p.w[i] - omega_wall;
+  ck.R_eff = r;
+  ck.m_eff = p.mass[i];
+  if constexpr (W > 3)
+    ck.I_roll_eff = 1.4 * p.mass[i] * r * r;
+  const ContactResult res = law(ck, pp, h);
+  p.f[i] += res.force_on_a;
+  p.t[i] += la * cross(ck.n, res.force_on_a) + res.rolling_torque_on_a;
+  wall.force -= res.force_on_a;
+  wall.torque += cross(hit.point - wall.pose().c, -res.force_on_a) - res.rolling_torque_on_a;
+  if (mesh)
+  {
+    const auto& tri = mesh->triangles[hit.element];
+    for (int c = 0; c < 3; ++c)
+      mesh->vertex_forces[tri[c]] -= hit.bary[c] * res.force_on_a;
+  }
+}
+
+/// Finds the history of (i, element) in the previous list (cursor advances monotonically) and
+/// appends a fresh entry to the next list; returns a pointer to the next entry's data.
+inline double* carry_history(const WallHistory& old, std::size_t& cursor, WallHistory& next,
+                             std::uint32_t i, std::int32_t element)
+{
+  const int W = old.width;
+  while (cursor < old.size() && old.owner[cursor] < i)
+    ++cursor;
+  next.owner.push_back(i);
+  next.element.push_back(element);
+  const std::size_t base = next.data.size();
+  next.data.resize(base + W, 0.0);
+  for (std::size_t k = cursor; k < old.size() && old.owner[k] == i; ++k)
+    if (old.element[k] == element)
+    {
+      std::copy_n(old.data.data() + k * W, W, next.data.data() + base);
+      break;
+    }
+  return next.data.data() + base;
+}
+
+template <class Law>
+void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material,
+                 const MaterialTable& mt, std::int64_t& wall_contacts)
+{
+  WallHistory& old = wall.history;
+  WallHistory& next = wall.history_next;
+  next.clear();
+  next.width = old.width = Law::history_size;
+  std::size_t cursor = 0;
+  const Vec3 omega = wall.pose().omega;
+  WallHit hits[max_wall_hits];
+  std::visit(
+      [&](auto& g) {
+        using G = std::decay_t<decltype(g)>;
+        for (std::size_t i = 0; i < p.n_owned; ++i)
+        {
+          const double r = p.radius[i];
+          int n_hits = 0;
+          const Vec3 xi = p.x[i];
+          if constexpr (std::is_same_v<G, MeshGeometry>)
+          {
+            for (std::uint32_t c = wall.cand_start[i]; c < wall.cand_start[i + 1]; ++c)
+            {
+              const WallHit hh = g.closest_on_triangle(xi, wall.cand_tri[c]);
+              if (hh.distance < r && n_hits < max_wall_hits)
+                hits[n_hits++] = hh;
+            }
+            // A sphere on an edge or vertex shared by several triangles touches the surface once:
+            // keep an edge/vertex hit only if no face hit and no earlier hit has the same point.
+            int kept = 0;
+            for (int a = 0; a < n_hits; ++a)
+            {
+              bool duplicate = false;
+              for (int b = 0; b < n_hits && !duplicate; ++b)
+                if (b != a && !hits[a].face && (hits[b].face || b < a) &&
+                    norm2(hits[a].point - hits[b].point) < 1e-18 + 1e-12 * r * r)
+                  duplicate = true;
+              if (!duplicate)
+                hits[kept++] = hits[a];
+            }
+            n_hits = kept;
+          }
+          else if constexpr (std::is_same_v<G, BoxGeometry>)
+            n_hits = g.closest_all(wall.pose().to_body(xi), r, hits);
+          else
+            n_hits = g.closest(wall.pose().to_body(xi), r, hits[0]) ? 1 : 0;
+          if (n_hits == 0)
+            continue;
+          const PairProperties& pp = mt(p.material[i], wall_material);
+          for (int k = 0; k < n_hits; ++k)
+          {
+            WallHit hit = hits[k];
+            Vec3 v_wall;
+            if constexpr (std::is_same_v<G, MeshGeometry>)
+            {
+              const auto& tri = g.triangles[hit.element];
+              v_wall = hit.bary[0] * g.vertex_velocities[tri[0]] +
+                       hit.bary[1] * g.vertex_velocities[tri[1]] +
+                       hit.bary[2] * g.vertex_velocities[tri[2]] + wall.motion().surface_velocity;
+            }
+            else
+            {
+              // primitives work in body coordinates: back to world
+              hit.point = wall.pose().to_world(hit.point);
+              hit.normal = wall.pose().R * hit.normal;
+              v_wall = wall.velocity_at(hit.point);
+            }
+            double* h = carry_history(old, cursor, next, static_cast<std::uint32_t>(i), hit.element);
+            MeshGeometry* mesh = nullptr;
+            Vec3 om = omega;
+            if constexpr (std::is_same_v<G, MeshGeometry>)
+            {
+              mesh = &g;
+              if (g.externally_driven) // a deforming surface has no single angular velocity
+                om = Vec3{};
+            }
+            wall_contact(law, p, wall, pp, i, hit, v_wall, om, h, mesh);
+            ++wall_contacts;
+          }
+        }
+      },
+      const_cast<WallGeometry&>(wall.geometry()));
+  std::swap(old, next);
+}
+} // namespace
+
+DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const DomainParameters& domain,
+                     MaterialTable materials, std::vector<Wall> walls)
+    : comm_(comm), params_(params), domain_(domain), dec_(domain_, [&] {
+        int s;
+        MPI_Comm_size(comm, &s);
+        return s;
+      }()),
+      materials_(std::move(materials)), walls_(std::move(walls)), halo_(comm)
+{
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &n_ranks_);
+  if (!(params_.time_step > 0))
+    throw std::invalid_argument("DemSolver: time step must be > 0");
+  params_.contact.dt = params_.time_step;
+  model_ = make_contact_model(params_.normal_model, params_.rolling_model, params_.contact);
+  nlist_.history_width = history_size(model_);
+  for (auto& w : walls_)
+    w.history.width = w.history_next.width = nlist_.history_width;
+  pending_pairs_.width = pending_walls_.width = nlist_.history_width;
+}
+
+void DemSolver::add_particles(const ParticleStore& fresh)
+{
+  if (set_up_)
+    throw std::logic_error("DemSolver::add_particles after setup()");
+  // Keep the ones inside this rank's box (each particle lands on exactly one rank).
+  ParticleStore mine = std::move(p_);
+  mine.resize(mine.n_owned);
+  for (std::size_t k = 0; k < fresh.size(); ++k)
+  {
+    const Vec3 x = domain_.wrap(fresh.x[k]);
+    if (!domain_.outside(x) && dec_.owner(x) == rank_)
+    {
+      mine.push_back_from(fresh, k);
+      mine.x.back() = x;
+    }
+  }
+  mine.n_owned = mine.size();
+  p_ = std::move(mine);
+}
+
+double DemSolver::ghost_cutoff()
+{
+  double r_max = 0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    r_max = std::max(r_max, p_.radius[i]);
+  double g = 0;
+  MPI_Allreduce(&r_max, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return 2.0 * g + params_.skin;
+}
+
+void DemSolver::setup()
+{
+  const double cutoff = ghost_cutoff();
+  for (int d = 0; d < 3; ++d)
+    if (domain_.periodic(d) && domain_.length()[d] < 2.0 * cutoff)
+      throw std::invalid_argument("the periodic box length along axis " + std::to_string(d) +
+                                  " must be at least twice the interaction range (" +
+                                  std::to_string(2 * cutoff) + " m)");
+  rebuild(true);
+  if (!restarted_)
+    compute_forces();
+  set_up_ = true;
+}
+
+void DemSolver::rebuild(bool force_balance)
+{
+  HistoryRecords pairs, wrec;
+  if (set_up_ || !restarted_)
+  {
+    pairs.width = wrec.width = nlist_.history_width;
+    collect_history(pairs, wrec);
+  }
+  else
+  {
+    pairs = std::move(pending_pairs_);
+    wrec = std::move(pending_walls_);
+  }
+  p_.resize(p_.n_owned);
+
+  // Load balance: recursive bisection on particle counts or contact-weighted costs.
+  const bool due = params_.balance_interval > 0 && step_ - last_balance_ >= params_.balance_interval;
+  if (n_ranks_ > 1 && (force_balance || due))
+  {
+    std::vector<double> weight(p_.n_owned, 1.0);
+    if (params_.balance_weight == SolverParameters::BalanceWeight::contacts && contacts_of_.size() == p_.n_owned)
+      for (std::size_t i = 0; i < p_.n_owned; ++i)
+        weight[i] += contacts_of_[i];
+    double local = std::accumulate(weight.begin(), weight.end(), 0.0), mx = 0, sum = 0;
+    MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
+    MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    if (force_balance || mx > params_.balance_tolerance * sum / n_ranks_)
+    {
+      std::vector<Vec3> wrapped(p_.n_owned);
+      for (std::size_t i = 0; i < p_.n_owned; ++i)
+        wrapped[i] = domain_.wrap(p_.x[i]);
+      dec_.balance(domain_, wrapped, weight, p_.n_owned, comm_);
+      ++rebalances_;
+    }
+    last_balance_ = step_;
+  }
+
+  const std::size_t dropped = halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_);
+  std::int64_t d = static_cast<std::int64_t>(dropped), dg = 0;
+  MPI_Allreduce(&d, &dg, 1, MPI_INT64_T, MPI_SUM, comm_);
+  dropped_ += dg;
+
+  const double cutoff = ghost_cutoff();
+  halo_.build_ghosts(p_, domain_, dec_, cutoff);
+  Box region = dec_.box(rank_);
+  for (int k = 0; k < 3; ++k)
+  {
+    region.lo[k] -= cutoff;
+    region.hi[k] += cutoff;
+  }
+  // Owned particles may sit on the global box's upper face: extend non-periodic outer faces.
+  nlist_.build(p_, params_.skin, region);
+  nlist_.restore_history(p_, pairs);
+
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+  {
+    WallHistory& h = walls_[w].history;
+    h.clear();
+    h.width = nlist_.history_width;
+    for (std::size_t r = 0; r < wrec.size(); ++r)
+      if ((wrec.key[r] >> 32) == static_cast<std::int64_t>(w))
+      {
+        const std::int64_t i = find_owned(p_, wrec.owner[r]);
+        if (i < 0)
+          continue;
+        h.owner.push_back(static_cast<std::uint32_t>(i));
+        h.element.push_back(static_cast<std::int32_t>(wrec.key[r] & 0xffffffff));
+        h.data.insert(h.data.end(), wrec.data.begin() + r * wrec.width,
+                      wrec.data.begin() + (r + 1) * wrec.width);
+      }
+    if (walls_[w].is_mesh())
+      build_mesh_candidates(walls_[w]);
+  }
+  x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
+  contacts_of_.assign(p_.n_owned, 0);
+  ++rebuilds_;
+}
+
+void DemSolver::collect_history(HistoryRecords& pairs, HistoryRecords& wrec) const
+{
+  pairs.width = wrec.width = nlist_.history_width;
+  nlist_.save_history(p_, pairs);
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+  {
+    const WallHistory& h = walls_[w].history;
+    for (std::size_t k = 0; k < h.size(); ++k)
+      wrec.push_back(p_.gid[h.owner[k]], wall_key(static_cast<int>(w), h.element[k]),
+                     h.data.data() + k * h.width);
+  }
+}
+
+void DemSolver::restore(std::int64_t step, std::int64_t dropped, ParticleStore owned,
+                        HistoryRecords pairs, HistoryRecords walls)
+{
+  step_ = step;
+  last_balance_ = step;
+  dropped_ = dropped;
+  p_ = std::move(owned);
+  p_.n_owned = p_.size();
+  pending_pairs_ = std::move(pairs);
+  pending_walls_ = std::move(walls);
+  restarted_ = true;
+  for (auto& w : walls_)
+    w.move_to(time());
+}
+
+void DemSolver::build_mesh_candidates(Wall& w)
+{
+  MeshGeometry& m = w.mesh();
+  w.cand_start.assign(p_.n_owned + 1, 0);
+  w.cand_tri.clear();
+  double r_max = 0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    r_max = std::max(r_max, p_.radius[i]);
+  const double reach = r_max + params_.skin;
+  // Uniform grid over the mesh's bounding box, triangles binned by their reach-expanded boxes.
+  Box bb{m.vertices.empty() ? Vec3{} : m.vertices[0], m.vertices.empty() ? Vec3{} : m.vertices[0]};
+  for (const Vec3& v : m.vertices)
+    for (int k = 0; k < 3; ++k)
+      bb.lo[k] = std::min(bb.lo[k], v[k]), bb.hi[k] = std::max(bb.hi[k], v[k]);
+  for (int k = 0; k < 3; ++k)
+    bb.lo[k] -= reach, bb.hi[k] += reach;
+  int dims[3];
+  double h[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    const double e = bb.hi[k] - bb.lo[k];
+    dims[k] = std::clamp(static_cast<int>(e / std::max(2.0 * reach, 1e-12)), 1, 48);
+    h[k] = e / dims[k];
+  }
+  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
+  std::vector<std::vector<std::int32_t>> cells(n_cells);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    Vec3 lo = m.vertices[m.triangles[t][0]], hi = lo;
+    for (int c = 1; c < 3; ++c)
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], m.vertices[m.triangles[t][c]][k]);
+        hi[k] = std::max(hi[k], m.vertices[m.triangles[t][c]][k]);
+      }
+    int c0[3], c1[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      c0[k] = std::clamp(static_cast<int>((lo[k] - reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
+      c1[k] = std::clamp(static_cast<int>((hi[k] + reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
+    }
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x)
+          cells[(std::size_t(z) * dims[1] + y) * dims[0] + x].push_back(static_cast<std::int32_t>(t));
+  }
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    const Vec3& x = p_.x[i];
+    if (bb.distance(x) == 0.0)
+    {
+      int c[3];
+      for (int k = 0; k < 3; ++k)
+        c[k] = std::clamp(static_cast<int>((x[k] - bb.lo[k]) / h[k]), 0, dims[k] - 1);
+      for (std::int32_t t : cells[(std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0]])
+        if (m.closest_on_triangle(x, t).distance < p_.radius[i] + params_.skin)
+          w.cand_tri.push_back(t);
+    }
+    w.cand_start[i + 1] = static_cast<std::uint32_t>(w.cand_tri.size());
+  }
+  w.mark_reference();
+}
+
+void DemSolver::compute_forces()
+{
+  const std::size_t n = p_.size();
+  std::fill(p_.f.begin(), p_.f.begin() + static_cast<std::ptrdiff_t>(n), Vec3{});
+  std::fill(p_.t.begin(), p_.t.begin() + static_cast<std::ptrdiff_t>(n), Vec3{});
+  local_contacts_ = 0;
+  local_wall_contacts_ = 0;
+  local_max_overlap_ratio_ = 0;
+  const bool count = params_.balance_weight == SolverParameters::BalanceWeight::contacts;
+  if (count)
+    std::fill(contacts_of_.begin(), contacts_of_.end(), 0);
+  for (auto& w : walls_)
+  {
+    w.force = {}, w.torque = {};
+    if (w.is_mesh())
+      std::fill(w.mesh().vertex_forces.begin(), w.mesh().vertex_forces.end(), Vec3{});
+  }
+  std::visit(
+      [&](const auto& law) {
+        pair_forces(law, p_, nlist_, materials_, local_contacts_, local_max_overlap_ratio_,
+                    count ? &contacts_of_ : nullptr);
+        for (auto& w : walls_)
+          wall_forces(law, p_, w, w.material(), materials_, local_wall_contacts_);
+      },
+      model_);
+  // Gravity last, after all contact forces (fixed summation order).
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    p_.f[i] += p_.mass[i] * params_.gravity;
+}
+
+void DemSolver::step()
+{
+  const double dt = params_.time_step;
+  const double half = 0.5 * dt;
+  // Velocity Verlet (Swope et al. 1982), first half: v(t+dt/2) = v(t) + dt/2 F(t)/m,
+  // x(t+dt) = x(t) + dt v(t+dt/2); the same for omega with I = 2/5 m R^2 (spheres).
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
+    p_.w[i] += (half * p_.inv_inertia[i]) * p_.t[i];
+    p_.x[i] += dt * p_.v[i];
+  }
+  ++step_;
+  const double t = time();
+  for (auto& w : walls_)
+    w.move_to(t);
+
+  // Rebuild when any particle moved more than skin/2 since the last build or left the box.
+  double crit = 0;
+  const double limit2 = 0.25 * params_.skin * params_.skin;
+  const Box& gb = domain_.box();
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
+    if (!gb.contains(p_.x[i]))
+      crit = 2.0;
+  }
+  double g = 0;
+  MPI_Allreduce(&crit, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  if (g > 1.0)
+    rebuild(false);
+  else
+  {
+    halo_.update_ghosts(p_);
+    for (auto& w : walls_)
+      if (w.is_mesh() && w.max_displacement_since_reference() > 0.5 * params_.skin)
+        build_mesh_candidates(w);
+  }
+
+  compute_forces();
+
+  // Second half: v(t+dt) = v(t+dt/2) + dt/2 F(t+dt)/m.
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
+    p_.w[i] += (half * p_.inv_inertia[i]) * p_.t[i];
+  }
+}
+
+SolverStats DemSolver::stats()
+{
+  SolverStats s;
+  double e[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    e[0] += 0.5 * p_.mass[i] * norm2(p_.v[i]);
+    e[1] += 0.5 / p_.inv_inertia[i] * norm2(p_.w[i]);
+  }
+  double eg[3];
+  MPI_Allreduce(e, eg, 2, MPI_DOUBLE, MPI_SUM, comm_);
+  std::int64_t c[3] = {static_cast<std::int64_t>(p_.n_owned), local_contacts_, local_wall_contacts_};
+  std::int64_t cg[3];
+  MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, comm_);
+  double mo = 0;
+  MPI_Allreduce(&local_max_overlap_ratio_, &mo, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  for (auto& w : walls_)
+  {
+    double l[6] = {w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z}, gsum[6];
+    MPI_Allreduce(l, gsum, 6, MPI_DOUBLE, MPI_SUM, comm_);
+    w.total_force = {gsum[0], gsum[1], gsum[2]};
+    w.total_torque = {gsum[3], gsum[4], gsum[5]};
+  }
+  s.particles = cg[0], s.contacts = cg[1], s.wall_contacts = cg[2];
+  s.kinetic_translational = eg[0], s.kinetic_rotational = eg[1];
+  s.max_overlap_ratio = mo;
+  return s;
+}
+} // namespace tuberflow::dem

@@ -1,0 +1,347 @@
+#include "dem/walls.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace tuberflow::dem
+{
+namespace
+{
+double clamp(double v, double lo, double hi) { return std::max(lo, std::min(v, hi)); }
+
+/// Fills the hit from the closest point q of a solid touched from outside (q != p), or from the
+/// nearest surface point q with outward normal when p is inside the solid (distance negative).
+bool finish(const Vec3& p, const Vec3& q, double reach, WallHit& h)
+{
+  const Vec3 d = p - q;
+  const double dist = norm(d);
+  if (dist >= reach)
+    return false;
+  h.point = q;
+  h.normal = (1.0 / dist) * d;
+  h.distance = dist;
+  return true;
+}
+} // namespace
+
+bool PlaneGeometry::closest(const Vec3& p, double reach, WallHit& h) const
+{
+  const double d = dot(p - point, normal);
+  if (d >= reach)
+    return false;
+  h.distance = d;
+  h.normal = normal;
+  h.point = p - d * normal;
+  h.element = 0;
+  return true;
+}
+
+bool PlateGeometry::closest(const Vec3& p, double reach, WallHit& h) const
+{
+  const Vec3 v_axis = cross(normal, u_axis);
+  const Vec3 r = p - centre;
+  const double w = dot(r, normal);
+  if (std::abs(w) >= reach)
+    return false;
+  const Vec3 q =
+      centre + clamp(dot(r, u_axis), -half_u, half_u) * u_axis + clamp(dot(r, v_axis), -half_v, half_v) * v_axis;
+  const Vec3 d = p - q;
+  const double dist = norm(d);
+  if (dist >= reach)
+    return false;
+  h.point = q;
+  h.distance = dist;
+  h.normal = dist > 0 ? (1.0 / dist) * d : normal;
+  h.element = 0;
+  return true;
+}
+
+bool CylinderGeometry::closest(const Vec3& p, double reach, WallHit& h) const
+{
+  const Vec3 r = p - centre;
+  const double s = dot(r, axis);
+  const Vec3 rho = r - s * axis;
+  const double rho_abs = norm(rho);
+  h.element = 0;
+  if (std::abs(s) <= half_length && rho_abs <= radius)
+  {
+    // Centre inside the solid: leave through the nearer of mantle and cap.
+    const double to_mantle = radius - rho_abs, to_cap = half_length - std::abs(s);
+    if (to_mantle <= to_cap && rho_abs > 0)
+    {
+      h.normal = (1.0 / rho_abs) * rho;
+      h.point = centre + s * axis + radius * h.normal;
+      h.distance = -to_mantle;
+    }
+    else
+    {
+      h.normal = (s >= 0 ? 1.0 : -1.0) * axis;
+      h.point = p + to_cap * h.normal;
+      h.distance = -to_cap;
+    }
+    return true;
+  }
+  const Vec3 rho_c = rho_abs > radius ? (radius / rho_abs) * rho : rho;
+  return finish(p, centre + clamp(s, -half_length, half_length) * axis + rho_c, reach, h);
+}
+
+int BoxGeometry::closest_all(const Vec3& p, double reach, WallHit* hits) const
+{
+  int n = 0;
+  if (inside)
+  {
+    for (int d = 0; d < 3; ++d)
+    {
+      const double to_lo = p[d] - lo[d], to_hi = hi[d] - p[d];
+      if (to_lo < reach)
+      {
+        WallHit& h = hits[n++];
+        h.normal = {};
+        h.normal[d] = 1;
+        h.distance = to_lo;
+        h.point = p;
+        h.point[d] = lo[d];
+        h.element = 2 * d;
+      }
+      if (to_hi < reach)
+      {
+        WallHit& h = hits[n++];
+        h.normal = {};
+        h.normal[d] = -1;
+        h.distance = to_hi;
+        h.point = p;
+        h.point[d] = hi[d];
+        h.element = 2 * d + 1;
+      }
+    }
+    return n;
+  }
+  Vec3 q;
+  bool in = true;
+  for (int d = 0; d < 3; ++d)
+  {
+    q[d] = clamp(p[d], lo[d], hi[d]);
+    in = in && q[d] == p[d];
+  }
+  WallHit& h = hits[0];
+  h.element = 0;
+  if (in)
+  {
+    // Centre inside the block: push out through the nearest face.
+    double best = 1e300;
+    for (int d = 0; d < 3; ++d)
+      for (int side = 0; side < 2; ++side)
+      {
+        const double dist = side == 0 ? p[d] - lo[d] : hi[d] - p[d];
+        if (dist < best)
+        {
+          best = dist;
+          h.normal = {};
+          h.normal[d] = side == 0 ? -1 : 1;
+          h.point = p;
+          h.point[d] = side == 0 ? lo[d] : hi[d];
+          h.distance = -dist;
+        }
+      }
+    return 1;
+  }
+  return finish(p, q, reach, h) ? 1 : 0;
+}
+
+WallHit MeshGeometry::closest_on_triangle(const Vec3& p, std::int32_t t) const
+{
+  const Vec3& a = vertices[triangles[t][0]];
+  const Vec3& b = vertices[triangles[t][1]];
+  const Vec3& c = vertices[triangles[t][2]];
+  WallHit h;
+  h.element = t;
+  h.face = false;
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    h.point = a, h.bary = {1, 0, 0};
+  else
+  {
+    const Vec3 bp = p - b;
+    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+    const Vec3 cp = p - c;
+    const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+    const double vc = d1 * d4 - d3 * d2, vb = d5 * d2 - d1 * d6, va = d3 * d6 - d5 * d4;
+    if (d3 >= 0 && d4 <= d3)
+      h.point = b, h.bary = {0, 1, 0};
+    else if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    {
+      const double v = d1 / (d1 - d3);
+      h.point = a + v * ab, h.bary = {1 - v, v, 0};
+    }
+    else if (d6 >= 0 && d5 <= d6)
+      h.point = c, h.bary = {0, 0, 1};
+    else if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    {
+      const double w = d2 / (d2 - d6);
+      h.point = a + w * ac, h.bary = {1 - w, 0, w};
+    }
+    else if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    {
+      const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+      h.point = b + w * (c - b), h.bary = {0, 1 - w, w};
+    }
+    else
+    {
+      const double denom = 1.0 / (va + vb + vc);
+      const double v = vb * denom, w = vc * denom;
+      h.point = a + v * ab + w * ac, h.bary = {1 - v - w, v, w};
+      h.face = true;
+    }
+  }
+  const Vec3 d = p - h.point;
+  h.distance = norm(d);
+  const Vec3 tri_n = normalized(cross(ab, ac));
+  if (h.distance > 0)
+    h.normal = (1.0 / h.distance) * d;
+  else
+    h.normal = tri_n;
+  return h;
+}
+
+// ------------------------------------------------------------------------------------------------
+MeshGeometry read_stl(const std::string& filename, double scale)
+{
+  std::ifstream in(filename, std::ios::binary);
+  if (!in)
+    throw std::invalid_argument("cannot open mesh file '" + filename + "'");
+  std::string content((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<Vec3> corners;
+  std::uint32_t n_binary = 0;
+  if (content.size() >= 84)
+    std::memcpy(&n_binary, content.data() + 80, 4);
+  const bool binary = content.size() >= 84 && content.size() == 84 + 50 * std::size_t(n_binary);
+  if (binary)
+  {
+    for (std::uint32_t t = 0; t < n_binary; ++t)
+      for (int k = 0; k < 3; ++k)
+      {
+        float xyz[3];
+        std::memcpy(xyz, content.data() + 84 + 50 * std::size_t(t) + 12 + 12 * k, 12);
+        corners.push_back({xyz[0], xyz[1], xyz[2]});
+      }
+  }
+  else
+  {
+    if (content.compare(0, 5, "solid") != 0)
+      throw std::invalid_argument("mesh file '" + filename +
+                                  "' is neither binary STL (size 84 + 50 n) nor ASCII STL");
+    std::istringstream s(content);
+    std::string word;
+    while (s >> word)
+      if (word == "vertex")
+      {
+        Vec3 v;
+        if (!(s >> v.x >> v.y >> v.z))
+          throw std::invalid_argument("mesh file '" + filename + "': malformed vertex line");
+        corners.push_back(v);
+      }
+    if (corners.size() % 3 != 0)
+      throw std::invalid_argument("mesh file '" + filename + "': facet with other than 3 vertices");
+  }
+  if (corners.empty())
+    throw std::invalid_argument("mesh file '" + filename + "' holds no triangles");
+
+  MeshGeometry m;
+  std::map<std::array<double, 3>, std::int32_t> index;
+  for (std::size_t t = 0; t < corners.size() / 3; ++t)
+  {
+    std::array<std::int32_t, 3> tri{};
+    for (int k = 0; k < 3; ++k)
+    {
+      const Vec3 v = scale * corners[3 * t + k];
+      const auto [it, inserted] =
+          index.emplace(std::array<double, 3>{v.x, v.y, v.z}, static_cast<std::int32_t>(m.body_vertices.size()));
+      if (inserted)
+        m.body_vertices.push_back(v);
+      tri[k] = it->second;
+    }
+    if (tri[0] != tri[1] && tri[1] != tri[2] && tri[0] != tri[2])
+      m.triangles.push_back(tri);
+  }
+  m.vertices = m.body_vertices;
+  m.vertex_velocities.assign(m.vertices.size(), {});
+  m.vertex_forces.assign(m.vertices.size(), {});
+  return m;
+}
+
+// ------------------------------------------------------------------------------------------------
+Wall::Wall(std::string name, WallGeometry geometry, int material, Kinematics motion)
+    : name_(std::move(name)), geometry_(std::move(geometry)), material_(material),
+      motion_(std::move(motion))
+{
+  if (is_mesh())
+  {
+    auto& m = mesh();
+    if (m.vertices.size() != m.body_vertices.size())
+      m.vertices = m.body_vertices;
+    m.vertex_velocities.assign(m.vertices.size(), {});
+    m.vertex_forces.assign(m.vertices.size(), {});
+  }
+  move_to(0.0);
+  mark_reference();
+}
+
+void Wall::move_to(double t)
+{
+  pose_ = motion_.at(t);
+  if (is_mesh() && !mesh().externally_driven)
+  {
+    auto& m = mesh();
+    for (std::size_t k = 0; k < m.vertices.size(); ++k)
+    {
+      m.vertices[k] = pose_.to_world(m.body_vertices[k]);
+      m.vertex_velocities[k] = motion_.velocity(pose_, m.vertices[k]);
+    }
+  }
+}
+
+void Wall::set_vertices(const std::vector<Vec3>& x, const std::vector<Vec3>& v)
+{
+  auto& m = mesh();
+  if (x.size() != m.vertices.size() || v.size() != m.vertices.size())
+    throw std::invalid_argument("wall '" + name_ + "': set_vertices got " + std::to_string(x.size()) +
+                                " positions for a mesh of " + std::to_string(m.vertices.size()) +
+                                " vertices");
+  m.externally_driven = true;
+  m.vertices = x;
+  m.vertex_velocities = v;
+}
+
+std::vector<Vec3> Wall::reduce_vertex_forces(MPI_Comm comm) const
+{
+  const auto& local = mesh().vertex_forces;
+  std::vector<Vec3> global(local.size());
+  MPI_Allreduce(local.data(), global.data(), static_cast<int>(3 * local.size()), MPI_DOUBLE,
+                MPI_SUM, comm);
+  return global;
+}
+
+double Wall::max_displacement_since_reference() const
+{
+  if (!is_mesh())
+    return 0.0;
+  const auto& m = mesh();
+  double d2 = 0;
+  for (std::size_t k = 0; k < m.vertices.size(); ++k)
+    d2 = std::max(d2, norm2(m.vertices[k] - ref_vertices_[k]));
+  return std::sqrt(d2);
+}
+
+void Wall::mark_reference()
+{
+  ref_pose_ = pose_;
+  if (is_mesh())
+    ref_vertices_ = mesh().vertices;
+}
+} // namespace tuberflow::dem
