@@ -1,1 +1,12 @@
-
+# DEM tests: unit (laws, geometry, maps) and verification (analytic solutions) as GoogleTest
+# executables; mpi and regression tests run the tuberflow executable (see ../apps).
+include(GoogleTest)
+foreach(suite unit verification)
+  add_executable(dem_${suite}_tests test_main.cc)
+  target_link_libraries(dem_${suite}_tests PRIVATE tuberflow_dem GTest::gtest)
+  target_compile_options(dem_${suite}_tests PRIVATE ${TUBERFLOW_WARNINGS})
+endforeach()
+target_sources(dem_unit_tests PRIVATE test_units.cc)
+target_sources(dem_verification_tests PRIVATE test_chung_ooi.cc test_rolling.cc)
+gtest_discover_tests(dem_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(dem_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
