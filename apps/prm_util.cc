@@ -41,15 +41,10 @@ std::string format_range(double lo, double hi, bool lo_open, bool hi_open)
 }
 } // namespace
 
-void run_guarded(const std::function<void()>& f)
+/// The "Additional information" part of a deal.II exception message, on one line.
+std::string dealii_message(std::string what)
 {
-  try
   {
-    f();
-  }
-  catch (const dealii::ExceptionBase& e)
-  {
-    std::string what = e.what();
     const auto info = what.find("Additional information:");
     if (info != std::string::npos)
       what = what.substr(info + std::string("Additional information:").size());
@@ -59,7 +54,19 @@ void run_guarded(const std::function<void()>& f)
     const auto stack = what.find("Stacktrace:");
     if (stack != std::string::npos)
       what.resize(stack);
-    throw InputError(one_line(what));
+    return one_line(what);
+  }
+}
+
+void run_guarded(const std::function<void()>& f)
+{
+  try
+  {
+    f();
+  }
+  catch (const dealii::ExceptionBase& e)
+  {
+    throw InputError(dealii_message(e.what()));
   }
 }
 
@@ -90,11 +97,10 @@ void apply_overrides(dealii::ParameterHandler& prm, const std::vector<std::strin
         prm.leave_subsection();
       if (skip_undefined)
         continue;
-      std::string what = e.what();
-      throw InputError("--set " + o + ": " +
-                       (what.find("does not match") != std::string::npos || what.find("pattern") != std::string::npos
-                            ? "the value does not match the key's pattern"
-                            : "no such key"));
+      const std::string what = e.what();
+      if (what.find("does not match") != std::string::npos)
+        throw InputError("--set " + o + ": " + dealii_message(what));
+      throw InputError("--set " + o + ": no such key");
     }
     for (std::size_t k = 0; k + 1 < parts.size(); ++k)
       prm.leave_subsection();

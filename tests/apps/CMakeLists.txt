@@ -1,1 +1,53 @@
+# Tests of the tuberflow executable: MPI bitwise reproducibility, migration and load balancing,
+# checkpoint/restart, bad input, and small regression runs of every app.
+set(EXE $<TARGET_FILE:tuberflow>)
+set(DATA ${CMAKE_SOURCE_DIR}/tests/data)
+set(WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+set(MPI_CMD "${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe")
+file(MAKE_DIRECTORY ${WORK})
 
+# Dense colliding system, periodic in x and y, rotating paddle, EPSD history: 2,000 steps.
+add_test(NAME mpi_bitwise_dense_collide
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/dense_collide.prm ${WORK}/bitwise)
+set_tests_properties(mpi_bitwise_dense_collide PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+
+# A pile pushed across the ranks: migration and rebalancing; bitwise equal at 1, 2, 3 ranks,
+# and particles are conserved (in the box or counted as removed).
+add_test(NAME mpi_moving_pile_migration_balance
+         COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh '${MPI_CMD}' ${EXE} ${DATA}/moving_pile.prm ${WORK}/pile && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/pile/np3/summary.json 'particles + particles_removed == 800' 'rebalances >= 5' 'ranks == 3'")
+set_tests_properties(mpi_moving_pile_migration_balance PROPERTIES LABELS "mpi" PROCESSORS 2)
+
+add_test(NAME restart_bitwise
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/dense_collide.prm ${WORK}/restart 0.05 1000)
+set_tests_properties(restart_bitwise PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+
+# Bad input: exit 2, the message names the key, no output written.
+set(BASE ${DATA}/bad/base.prm)
+function(bad_input name expected)
+  add_test(NAME bad_input_${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} ${WORK}/bad_${name} "${expected}" ${ARGN})
+  set_tests_properties(bad_input_${name} PROPERTIES LABELS "regression")
+endfunction()
+bad_input(unknown_key "end tme" ${DATA}/bad/unknown_key.prm)
+bad_input(unknown_override "no such key" ${BASE} --set "Simulation/end tme=1")
+bad_input(negative_modulus "Materials/grain/Young's modulus = -5e6 is outside the allowed range (0, inf)"
+          ${BASE} --set "Materials/grain/Young's modulus=-5e6")
+bad_input(poisson_ratio "Materials/grain/Poisson ratio = 0.5 is outside the allowed range (-1, 0.5)"
+          ${BASE} --set "Materials/grain/Poisson ratio=0.5")
+bad_input(restitution_zero "Interactions/grain-grain/restitution = 0 is outside the allowed range (0, 1]"
+          ${BASE} --set "Interactions/grain-grain/restitution=0")
+bad_input(restitution_above_one "Interactions/grain-steel/restitution = 1.2 is outside the allowed range (0, 1]"
+          ${BASE} --set "Interactions/grain-steel/restitution=1.2")
+bad_input(negative_friction "Interactions/grain-grain/friction = -0.1 is outside the allowed range [0, inf)"
+          ${BASE} --set "Interactions/grain-grain/friction=-0.1")
+bad_input(missing_mesh "Walls/floor/file = 'no_such.stl': mesh file not found"
+          ${BASE} --set "Walls/floor/type=mesh" --set "Walls/floor/file=no_such.stl")
+bad_input(empty_region "the insertion region is empty" ${BASE} --set "Insertion/grains/upper corner=0.0, 0.1, 0.3")
+bad_input(overfull_region "holds only" ${BASE} --set "Insertion/grains/count=100000")
+bad_input(unknown_material "does not match the given pattern <[Selection grain|steel ]>" ${BASE} --set "Walls/floor/material=wood")
+bad_input(missing_case "does not exist" ${DATA}/bad/no_such_case.prm)
+
+# The demo (README main job), shortened: runs on 2 ranks and writes all its outputs.
+add_test(NAME regression_demo
+         COMMAND bash -c "rm -rf ${WORK}/demo && ${MPI_CMD} -np 2 ${EXE} run ${CMAKE_SOURCE_DIR}/inputs/demo.prm --output ${WORK}/demo --set 'Simulation/end time=0.05' && test -s ${WORK}/demo/particles.xdmf && test -s ${WORK}/demo/timeseries.csv && test -s ${WORK}/demo/snapshots/particles_000001.h5 && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/demo/summary.json 'particles + particles_removed == 2000' 'steps == 733' 'kinetic_energy_J > 0'")
+set_tests_properties(regression_demo PROPERTIES LABELS "regression" PROCESSORS 2)
