@@ -1,0 +1,144 @@
+// Walls in the solver: triangle meshes against the analytic plane (including a sphere landing on a
+// shared edge, which must count once), the per-vertex force report, an externally driven
+// (deforming-mesh) wall, and the conveyor surface velocity.
+#include "test_util.h"
+
+#include <cmath>
+
+using namespace tuberflow::dem;
+using namespace tuberflow::dem::test;
+
+namespace
+{
+constexpr double R = 0.01, rho = 2500, E = 1e7, nu = 0.3;
+
+/// Square [-0.1, 0.1]^2 at z = 0 as two triangles sharing the diagonal (0,0)-(1,1).
+MeshGeometry square()
+{
+  MeshGeometry m;
+  m.body_vertices = {{-0.1, -0.1, 0}, {0.1, -0.1, 0}, {0.1, 0.1, 0}, {-0.1, 0.1, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.vertices = m.body_vertices;
+  return m;
+}
+
+struct Drop
+{
+  double max_force = 0, rebound = 0;
+};
+
+Drop drop(bool mesh, const Vec3& x0, int* max_contacts = nullptr)
+{
+  System s;
+  const int m = s.material("ball", E, nu, rho);
+  const int w = s.material("wall", E, nu, rho);
+  s.interaction(m, w, 0.6, 0.3);
+  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
+  s.params.skin = 1e-3;
+  if (mesh)
+    s.walls.emplace_back("mesh", square(), w, Kinematics{});
+  else
+    s.walls.emplace_back("plane", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, Kinematics{});
+  s.sphere(1, m, R, x0, {0, 0, -1.0});
+  auto solver = s.build();
+  Drop d;
+  for (int k = 0; k < 20000 && solver->particles().v[0].z <= 0.5; ++k)
+  {
+    solver->step();
+    d.max_force = std::max(d.max_force, norm(solver->particles().f[0]));
+    if (max_contacts)
+      *max_contacts = std::max<int>(*max_contacts, static_cast<int>(solver->stats().wall_contacts));
+    if (solver->particles().x[0].z > R + 1e-4 && solver->particles().v[0].z > 0)
+      break;
+  }
+  d.rebound = solver->particles().v[0].z;
+  return d;
+}
+} // namespace
+
+TEST(Walls, MeshFaceAndSharedEdgeImpactsMatchThePlane)
+{
+  const Drop plane = drop(false, {0.03, -0.05, R + 1e-4});
+  const Drop face = drop(true, {0.03, -0.05, R + 1e-4});
+  int contacts = 0;
+  const Drop edge = drop(true, {0.02, 0.02, R + 1e-4}, &contacts); // on the shared diagonal
+  EXPECT_NEAR(face.max_force / plane.max_force, 1.0, 1e-9);
+  EXPECT_NEAR(face.rebound / plane.rebound, 1.0, 1e-9);
+  EXPECT_NEAR(edge.max_force / plane.max_force, 1.0, 1e-6) << "edge shared by two triangles counts once";
+  EXPECT_NEAR(edge.rebound / plane.rebound, 1.0, 1e-6);
+  EXPECT_EQ(contacts, 1);
+}
+
+TEST(Walls, VertexForcesSumToTheReactionAndSplitBarycentrically)
+{
+  System s;
+  const int m = s.material("ball", E, nu, rho);
+  const int w = s.material("wall", E, nu, rho);
+  s.interaction(m, w, 0.3, 0.3);
+  s.params.gravity = {0, 0, -9.81};
+  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
+  s.walls.emplace_back("mesh", square(), w, Kinematics{});
+  const Vec3 at{0.05, -0.03, R};
+  s.sphere(1, m, R, at);
+  auto solver = s.build();
+  for (int k = 0; k < 20000; ++k)
+    solver->step();
+  const std::vector<Vec3> f = solver->walls()[0].reduce_vertex_forces(MPI_COMM_WORLD);
+  Vec3 sum, moment;
+  const auto& verts = solver->walls()[0].mesh().vertices;
+  for (std::size_t k = 0; k < f.size(); ++k)
+    sum += f[k], moment += cross(verts[k], f[k]);
+  const double weight = s.mass(m, R) * 9.81;
+  EXPECT_NEAR(sum.z / -weight, 1.0, 1e-4) << "vertex forces carry the particle's weight (at rest)";
+  // The vertex forces' resultant acts at the contact point (barycentric split is consistent).
+  EXPECT_NEAR(moment.x / (at.y * sum.z), 1.0, 1e-3);
+  EXPECT_NEAR(moment.y / (-at.x * sum.z), 1.0, 1e-3);
+}
+
+TEST(Walls, ExternallyDrivenMeshLiftsTheParticle)
+{
+  // The FEM coupling's entry point: vertex positions and velocities set from outside each step.
+  System s;
+  const int m = s.material("ball", E, nu, rho);
+  const int w = s.material("wall", E, nu, rho);
+  s.interaction(m, w, 0.3, 0.3);
+  s.params.gravity = {0, 0, -9.81};
+  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
+  s.walls.emplace_back("belt", square(), w, Kinematics{});
+  s.sphere(1, m, R, {0, -0.05, R});
+  auto solver = s.build();
+  const double u = 0.2; // lift speed [m/s]
+  Wall& wall = solver->walls()[0];
+  const std::vector<Vec3> x0 = wall.mesh().body_vertices;
+  for (int k = 0; k < 20000; ++k)
+  {
+    std::vector<Vec3> x = x0, v(x0.size(), Vec3{0, 0, u});
+    for (auto& p : x)
+      p.z += u * (solver->time() + solver->parameters().time_step);
+    wall.set_vertices(x, v);
+    solver->step();
+  }
+  EXPECT_NEAR(solver->particles().v[0].z / u, 1.0, 0.02) << "carried at the wall speed (2 %)";
+  EXPECT_NEAR((solver->particles().x[0].z - R) / (u * solver->time()), 1.0, 0.02);
+}
+
+TEST(Walls, ConveyorSurfaceVelocityBringsSphereToRollingAtTwoSevenths)
+{
+  // A sphere dropped onto a belt moving at u slides until its contact point moves with the belt:
+  // m v = J, (2/5) m R^2 omega = J R, v + omega R = u  =>  v = 2/7 u (impulse theory).
+  System s;
+  const int m = s.material("ball", E, nu, rho);
+  const int w = s.material("wall", E, nu, rho);
+  s.interaction(m, w, 0.3, 0.5);
+  s.params.gravity = {0, 0, -9.81};
+  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
+  s.domain = {{-1, -1, -1}, {3, 1, 1}, {false, false, false}};
+  Kinematics belt;
+  belt.surface_velocity = {1.0, 0, 0};
+  s.walls.emplace_back("belt", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, belt);
+  s.sphere(1, m, R, {0, 0, R});
+  auto solver = s.build();
+  for (int k = 0; k < 40000; ++k)
+    solver->step();
+  EXPECT_NEAR(solver->particles().v[0].x / (2.0 / 7.0), 1.0, 0.02) << "v = 2/7 u (2 %)";
+}
