@@ -574,6 +574,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   // Interaction properties of every pair of materials that can meet.
   const int n = static_cast<int>(c.materials.size());
   c.interactions.assign(static_cast<std::size_t>(n * n), {});
+  c.pairs_meet.assign(static_cast<std::size_t>(n * n), 0);
   s.enter("Interactions");
   for (int i = 0; i < n; ++i)
     for (int j = i; j < n; ++j)
@@ -584,6 +585,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
                         (particle_mats.count(b) && wall_mats.count(a));
       s.enter(a + "-" + b);
       dem::InteractionProperties ip;
+      c.pairs_meet[i * n + j] = c.pairs_meet[j * n + i] = meet;
       if (meet)
       {
         ip.restitution = s.required_in_range("restitution", 0, 1, true, false);

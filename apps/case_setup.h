@@ -59,6 +59,7 @@ struct CaseSetup
   dem::RestitutionMapping restitution_mapping = dem::RestitutionMapping::exact;
   std::vector<dem::Material> materials;
   std::vector<dem::InteractionProperties> interactions; ///< n x n, symmetric
+  std::vector<char> pairs_meet; ///< n x n: 1 where the two materials can touch (particle involved)
   std::vector<WallSpec> walls;
   std::vector<InsertionSpec> insertions;
   OutputSpec output;

@@ -36,14 +36,25 @@ public:
     o << "]";
     return raw(key, o.str());
   }
-  JsonObject& add(const std::string& key, const JsonObject& obj) { return raw(key, obj.str(indent_ + 2)); }
+  JsonObject& add(const std::string& key, const JsonObject& obj)
+  {
+    items_.emplace_back(key, std::string());
+    children_.emplace_back(items_.size() - 1, obj);
+    return *this;
+  }
 
   std::string str(int indent = 0) const
   {
     std::string pad(indent + 2, ' ');
     std::string s = "{\n";
     for (std::size_t i = 0; i < items_.size(); ++i)
-      s += pad + quote(items_[i].first) + ": " + items_[i].second + (i + 1 < items_.size() ? ",\n" : "\n");
+    {
+      std::string value = items_[i].second;
+      for (const auto& [index, child] : children_)
+        if (index == i)
+          value = child.str(indent + 2);
+      s += pad + quote(items_[i].first) + ": " + value + (i + 1 < items_.size() ? ",\n" : "\n");
+    }
     return s + std::string(indent, ' ') + "}";
   }
 
@@ -70,6 +81,6 @@ private:
     return q + "\"";
   }
   std::vector<std::pair<std::string, std::string>> items_;
-  int indent_ = 0;
+  std::vector<std::pair<std::size_t, JsonObject>> children_;
 };
 } // namespace tuberflow::apps

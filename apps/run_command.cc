@@ -190,7 +190,7 @@ int run_command(const Args& args, MPI_Comm comm)
       for (std::size_t q = m; q < c.materials.size(); ++q)
       {
         const auto& pp = solver.materials()(static_cast<int>(m), static_cast<int>(q));
-        if (pp.restitution > 0 && c.solver.normal_model == dem::NormalModel::hertz)
+        if (c.pairs_meet[m * c.materials.size() + q] && c.solver.normal_model == dem::NormalModel::hertz)
           std::cout << "  " << c.materials[m].name << "-" << c.materials[q].name << ": e = " << pp.restitution
                     << ", beta = " << pp.beta << " ("
                     << (c.restitution_mapping == dem::RestitutionMapping::exact ? "exact" : "edem")
