@@ -671,7 +671,8 @@ double choose_time_step(const CaseSetup& c, const dem::ParticleStore& p)
 
 dem::MaterialTable make_material_table(const CaseSetup& c)
 {
-  return dem::MaterialTable(c.materials, c.interactions, c.restitution_mapping);
+  return dem::MaterialTable(c.materials, c.interactions, c.restitution_mapping,
+                           c.solver.contact.limit_normal_force);
 }
 
 std::vector<dem::Wall> make_walls(const CaseSetup& c)

@@ -9,7 +9,7 @@ namespace tuberflow::dem
 {
 MaterialTable::MaterialTable(std::vector<Material> materials,
                              const std::vector<InteractionProperties>& interactions,
-                             RestitutionMapping mapping)
+                             RestitutionMapping mapping, bool limit_normal_force)
     : n_(static_cast<int>(materials.size())), materials_(std::move(materials)),
       pairs_(static_cast<std::size_t>(n_ * n_))
 {
@@ -30,7 +30,7 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
                         (2.0 - b.poisson_ratio) / b.shear_modulus());
       p.restitution = ip.restitution;
       p.beta = mapping == RestitutionMapping::edem ? beta_edem(ip.restitution)
-                                                   : beta_exact_hertz(ip.restitution, true);
+                                                   : beta_exact_hertz(ip.restitution, limit_normal_force);
       p.friction = ip.friction;
       p.rolling_friction = ip.rolling_friction;
       pairs_[i * n_ + j] = p;

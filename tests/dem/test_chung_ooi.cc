@@ -164,9 +164,9 @@ TEST(ChungOoi, Test3RestitutionExactMap)
 
 TEST(ChungOoi, Test3RestitutionEdemMapThorntonOffset)
 {
-  // The EDEM beta(e) is exact for a linear spring; with a Hertz spring the rebound restitution is
-  // off by a few percent (Thornton et al. 2013). The DEM reproduces the offset predicted by the
-  // contact ODE (within 1 %), and the offset itself is reported.
+  // With the no-tension clamp the EDEM beta(e) gives a higher rebound restitution for a Hertz
+  // spring (cf. Thornton et al. 2013). The DEM reproduces the offset predicted by the contact ODE
+  // (within 1 %), and the offset itself is reported.
   for (double e : {0.1, 0.3, 0.5, 0.7, 0.9})
   {
     const double out = rebound_restitution(380e9, 0.23, 4000, e, RestitutionMapping::edem);
@@ -177,6 +177,32 @@ TEST(ChungOoi, Test3RestitutionEdemMapThorntonOffset)
   }
   EXPECT_GT(std::abs(hertz_restitution_from_beta(beta_edem(0.5), true) - 0.5), 0.01)
       << "the known offset exists";
+}
+
+TEST(ChungOoi, Test3RestitutionEdemMapWithTensionIsExact)
+{
+  // Without the clamp (LIGGGHTS' default, limitForce off) the Tsuji dashpot with the EDEM beta
+  // reproduces the requested restitution for a Hertz spring (1 %), in the DEM as in the ODE.
+  for (double e : {0.1, 0.5, 0.9})
+  {
+    EXPECT_NEAR(hertz_restitution_from_beta(beta_edem(e), false) / e, 1.0, 1e-3);
+    const double R = 2.5e-3, v = 3.9;
+    System s;
+    s.mapping = RestitutionMapping::edem;
+    s.params.contact.limit_normal_force = false;
+    const int m = s.material("m", 380e9, 0.23, 4000);
+    const int w = s.rigid();
+    s.interaction(m, w, e, 0.0);
+    const HertzPrediction h = hertz(e_star(s.materials[m], s.materials[w]), R, s.mass(m, R), v);
+    s.params.time_step = dt_for(h);
+    s.params.skin = 1e-5;
+    s.domain = {{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
+    s.walls.emplace_back("plane", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, Kinematics{});
+    s.sphere(1, m, R, {0, 0, R + v * s.params.time_step}, {0, 0, -v});
+    auto solver = s.build();
+    const ImpactRecord r = run_impact(*solver, false, 100000);
+    EXPECT_NEAR(r.v1.z / v / e, 1.0, 1e-2) << "e = " << e;
+  }
 }
 
 // Test 4: oblique impact on a rigid plane at 3.9 m/s, incidence theta from the normal.

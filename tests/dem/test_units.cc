@@ -145,13 +145,14 @@ TEST(UnitRestitution, ExactMapInvertsTheHertzRestitution)
     EXPECT_LT(beta, 0.0);
   }
   EXPECT_EQ(beta_exact_hertz(1.0, true), 0.0);
+  EXPECT_NEAR(beta_exact_hertz(0.3, false), beta_edem(0.3), 1e-4) << "without the clamp EDEM is exact";
   EXPECT_NEAR(hertz_restitution_from_beta(0.0, true), 1.0, 1e-7) << "undamped Hertz rebounds fully";
 }
 
-TEST(UnitRestitution, EdemMapDeviatesForHertzAsThorntonReports)
+TEST(UnitRestitution, EdemMapDeviatesForHertzOnceTensionIsClamped)
 {
-  // Thornton et al. (2013): with a Hertz spring the EDEM beta(e) gives a rebound e above the input
-  // for small e and a few percent off elsewhere.
+  // With the no-tension clamp the EDEM beta(e) gives a rebound e above the input for a Hertz
+  // spring (cf. Thornton et al. 2013); the deviation grows as e falls.
   for (double e : {0.1, 0.3, 0.5, 0.7, 0.9})
   {
     const double out = hertz_restitution_from_beta(beta_edem(e), true);

@@ -53,7 +53,7 @@ struct System
       interactions[pair_keys[k][0] * n + pair_keys[k][1]] = pair_values[k];
       interactions[pair_keys[k][1] * n + pair_keys[k][0]] = pair_values[k];
     }
-    auto s = std::make_unique<DemSolver>(comm, params, domain, MaterialTable(materials, interactions, mapping),
+    auto s = std::make_unique<DemSolver>(comm, params, domain, MaterialTable(materials, interactions, mapping, params.contact.limit_normal_force),
                                          walls);
     s->add_particles(particles);
     s->setup();

@@ -30,6 +30,7 @@ enum class RestitutionMapping
 {
   edem,  ///< beta = ln e / sqrt(ln^2 e + pi^2) (DEM Solutions; exact only for a linear spring)
   exact, ///< beta solved so that a Hertz contact with Tsuji damping rebounds with exactly e
+         ///< (differs from edem only when the normal force is clamped at zero)
 };
 
 /// Derived contact properties of one material pair (both orders give the same entry).
@@ -48,9 +49,11 @@ class MaterialTable
 {
 public:
   /// `interactions[i * n + j]` must be given for every pair (symmetric; i <= j is read).
+  /// `limit_normal_force`: whether the contact law clamps the normal force at zero; the exact
+  /// restitution map depends on it (with tension allowed the EDEM map is already exact).
   MaterialTable(std::vector<Material> materials,
                 const std::vector<InteractionProperties>& interactions,
-                RestitutionMapping mapping);
+                RestitutionMapping mapping, bool limit_normal_force = true);
 
   const PairProperties& operator()(int mi, int mj) const { return pairs_[mi * n_ + mj]; }
   const Material& material(int m) const { return materials_[m]; }

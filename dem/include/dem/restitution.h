@@ -4,9 +4,11 @@
 
 namespace tuberflow::dem
 {
-/// beta(e) = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992 / DEM Solutions). Exact for a linear
-/// spring-dashpot; with a Hertz spring the output restitution differs by a few percent
-/// (Thornton et al. 2013, Powder Technol. 233).
+/// beta(e) = ln e / sqrt(ln^2 e + pi^2) (Tsuji et al. 1992 / DEM Solutions). With the factor
+/// 2 sqrt(5/6) of the Tsuji dashpot it reproduces e for a Hertz spring as long as the contact may
+/// pull at the end of the rebound; once the normal force is clamped at zero (no tension, as a
+/// non-cohesive contact must) the rebound restitution is higher, by +10 % at e = 0.5 and +150 %
+/// at e = 0.1 (measured here; cf. Thornton et al. 2013, Powder Technol. 233).
 double beta_edem(double e);
 
 /// Restitution produced by a Hertz spring with Tsuji damping of ratio beta, found by integrating
