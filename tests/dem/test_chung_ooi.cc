@@ -132,11 +132,13 @@ TEST(ChungOoi, Test2ElasticSpherePlaneMagnesium) { sphere_plane_elastic(40e9, 0.
 // Test 3: output restitution vs input restitution, sphere onto a rigid plane.
 namespace
 {
-double rebound_restitution(double E, double nu, double rho, double e, RestitutionMapping map)
+double rebound_restitution(double E, double nu, double rho, double e, RestitutionMapping map,
+                           bool limit_normal_force = true)
 {
   const double R = 2.5e-3, v = 3.9;
   System s;
   s.mapping = map;
+  s.params.contact.limit_normal_force = limit_normal_force;
   const int m = s.material("m", E, nu, rho);
   const int w = s.rigid();
   s.interaction(m, w, e, 0.0);
@@ -186,22 +188,8 @@ TEST(ChungOoi, Test3RestitutionEdemMapWithTensionIsExact)
   for (double e : {0.1, 0.5, 0.9})
   {
     EXPECT_NEAR(hertz_restitution_from_beta(beta_edem(e), false) / e, 1.0, 1e-3);
-    const double R = 2.5e-3, v = 3.9;
-    System s;
-    s.mapping = RestitutionMapping::edem;
-    s.params.contact.limit_normal_force = false;
-    const int m = s.material("m", 380e9, 0.23, 4000);
-    const int w = s.rigid();
-    s.interaction(m, w, e, 0.0);
-    const HertzPrediction h = hertz(e_star(s.materials[m], s.materials[w]), R, s.mass(m, R), v);
-    s.params.time_step = dt_for(h);
-    s.params.skin = 1e-5;
-    s.domain = {{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
-    s.walls.emplace_back("plane", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, Kinematics{});
-    s.sphere(1, m, R, {0, 0, R + v * s.params.time_step}, {0, 0, -v});
-    auto solver = s.build();
-    const ImpactRecord r = run_impact(*solver, false, 100000);
-    EXPECT_NEAR(r.v1.z / v / e, 1.0, 1e-2) << "e = " << e;
+    const double out = rebound_restitution(380e9, 0.23, 4000, e, RestitutionMapping::edem, false);
+    EXPECT_NEAR(out / e, 1.0, 1e-2) << "e = " << e;
   }
 }
 
