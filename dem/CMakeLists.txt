@@ -12,6 +12,7 @@ add_library(tuberflow_dem
   src/output.cc
   src/particles.cc
   src/restitution.cc
+  src/rigid_body.cc
   src/solver.cc
   src/walls.cc
 )
