@@ -2,10 +2,11 @@
 
 #include "cli.h"
 #include "dem/material.h"
+#include "prm_reader.h"
 #include "prm_util.h"
 
-#include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -14,8 +15,8 @@
 
 namespace tuberflow::apps
 {
-using dealii::ParameterHandler;
-namespace Patterns = dealii::Patterns;
+using prm::ParameterHandler;
+namespace Patterns = prm::Patterns;
 
 namespace
 {
@@ -247,12 +248,13 @@ void declare_all(ParameterHandler& prm, const Names& names)
   prm.leave_subsection();
 }
 
-Names read_names(ParameterHandler& prm)
+/// The names as parsed; segment lists only of walls already declared in this pass.
+Names read_names(ParameterHandler& prm, const Names& declared)
 {
   Names n;
   auto list = [&](const char* sec) {
     prm.enter_subsection(sec);
-    auto v = dealii::Utilities::split_string_list(prm.get("names"));
+    auto v = prm::split_string_list(prm.get("names"));
     prm.leave_subsection();
     return v;
   };
@@ -262,9 +264,11 @@ Names read_names(ParameterHandler& prm)
   prm.enter_subsection("Walls");
   for (const auto& w : n.walls)
   {
+    if (std::find(declared.walls.begin(), declared.walls.end(), w) == declared.walls.end())
+      continue;
     prm.enter_subsection(w);
     prm.enter_subsection("Motion");
-    n.segments[w] = dealii::Utilities::split_string_list(prm.get("segments"));
+    n.segments[w] = prm::split_string_list(prm.get("segments"));
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -294,7 +298,7 @@ void parse(ParameterHandler& prm, const std::string& file, const std::vector<std
     declare_all(prm, names);
     prm.parse_input(file, "", /*skip_undefined=*/true);
     apply_overrides(prm, overrides, /*skip_undefined=*/true);
-    Names now = read_names(prm);
+    Names now = read_names(prm, names);
     if (now == names)
       break;
     names = std::move(now);
@@ -327,7 +331,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   if (!file_exists(prm_file))
     throw InputError("case file '" + prm_file + "' does not exist");
   ParameterHandler prm;
-  run_guarded([&] { parse(prm, prm_file, overrides); });
+  parse(prm, prm_file, overrides);
   const std::string base = dir_of(prm_file);
 
   CaseSetup c;
@@ -351,7 +355,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   c.domain.lower = s.vec("lower corner");
   c.domain.upper = s.vec("upper corner");
   {
-    const auto p = dealii::Utilities::split_string_list(s.text("periodic"));
+    const auto p = prm::split_string_list(s.text("periodic"));
     for (int d = 0; d < 3; ++d)
       c.domain.periodic[d] = p[d] == "true";
     for (int d = 0; d < 3; ++d)
@@ -393,7 +397,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   s.leave();
 
   s.enter("Materials");
-  const auto material_names = dealii::Utilities::split_string_list(s.text("names"));
+  const auto material_names = prm::split_string_list(s.text("names"));
   if (material_names.empty())
     throw InputError("Materials/names is empty: define at least one material");
   for (const auto& m : material_names)
@@ -412,7 +416,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   // Which materials meet: particle materials with every particle and wall material.
   std::set<std::string> particle_mats, wall_mats;
   s.enter("Insertion");
-  for (const auto& b : dealii::Utilities::split_string_list(s.text("names")))
+  for (const auto& b : prm::split_string_list(s.text("names")))
   {
     s.enter(b);
     InsertionSpec ins;
@@ -453,7 +457,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     throw InputError("Insertion/names is empty: the case has no particles");
 
   s.enter("Walls");
-  for (const auto& w : dealii::Utilities::split_string_list(s.text("names")))
+  for (const auto& w : prm::split_string_list(s.text("names")))
   {
     s.enter(w);
     WallSpec ws;
@@ -532,7 +536,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     {
       k.type = dem::Kinematics::Type::sequence;
       k.cyclic = s.boolean("cyclic");
-      const auto segs = dealii::Utilities::split_string_list(s.text("segments"));
+      const auto segs = prm::split_string_list(s.text("segments"));
       if (segs.empty())
         throw InputError(s.path("segments") + " is empty: a sequence needs at least one segment");
       for (std::size_t q = 0; q < segs.size(); ++q)
@@ -611,7 +615,7 @@ void print_parameters(const std::string& prm_file, std::ostream& out)
 {
   ParameterHandler prm;
   if (!prm_file.empty())
-    run_guarded([&] { parse(prm, prm_file, {}); });
+    parse(prm, prm_file, {});
   else
     declare_all(prm, Names{});
   prm.print_parameters(out, ParameterHandler::PRM);

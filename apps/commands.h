@@ -13,7 +13,6 @@ struct HelpRequested : std::runtime_error
 int run_command(const Args& args, MPI_Comm comm);     ///< run a DEM case
 int compare_command(const Args& args, MPI_Comm comm); ///< compare two checkpoints
 int restitution_command(const Args& args, MPI_Comm comm); ///< e <-> beta maps for Hertz
-#ifdef TUBERFLOW_HAVE_FEM
-int fem_command(const std::vector<std::string>& args, MPI_Comm comm); ///< FEM part (fem/)
-#endif
+/// FEM part (fem/, apps/fem_command.cc); reached through the plugin fem_plugin.cc.
+int fem_command(const std::vector<std::string>& args, MPI_Comm comm);
 } // namespace tuberflow::apps

@@ -5,6 +5,9 @@
 
 #include <mpi.h>
 
+#include <dlfcn.h>
+#include <unistd.h>
+
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -12,6 +15,26 @@
 
 namespace
 {
+#ifdef TUBERFLOW_HAVE_FEM
+/// `tuberflow fem`: loads the FEM plugin (next to this executable) and runs it.
+int fem_via_plugin(const tuberflow::apps::Args& args, MPI_Comm comm)
+{
+  char exe[4096] = {};
+  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  std::string dir = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string("./tuberflow");
+  dir.resize(dir.find_last_of('/') + 1);
+  const std::string path = dir + "libtuberflow_fem_plugin.so";
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (!handle)
+    throw std::runtime_error("cannot load the FEM plugin " + path + ": " + dlerror());
+  using Main = int (*)(const std::vector<std::string>*, MPI_Comm);
+  auto entry = reinterpret_cast<Main>(dlsym(handle, "tuberflow_fem_plugin_main"));
+  if (!entry)
+    throw std::runtime_error("the FEM plugin " + path + " lacks tuberflow_fem_plugin_main");
+  return entry(&args, comm); // the plugin stays loaded until exit (deal.II cannot be unloaded)
+}
+#endif
+
 struct Entry
 {
   tuberflow::apps::Command command;
@@ -26,7 +49,7 @@ const std::map<std::string, Entry>& commands()
       {"compare", {compare_command, "compare two checkpoints particle by particle"}},
       {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},
 #ifdef TUBERFLOW_HAVE_FEM
-      {"fem", {fem_command, "run a finite-element case of a deformable machine part"}},
+      {"fem", {fem_via_plugin, "run a finite-element case of a deformable machine part (deal.II)"}},
 #endif
   };
   return c;

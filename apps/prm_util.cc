@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <functional>
-#include <regex>
 #include <sstream>
 
 namespace tuberflow::apps
@@ -41,36 +40,7 @@ std::string format_range(double lo, double hi, bool lo_open, bool hi_open)
 }
 } // namespace
 
-/// The "Additional information" part of a deal.II exception message, on one line.
-std::string dealii_message(std::string what)
-{
-  {
-    const auto info = what.find("Additional information:");
-    if (info != std::string::npos)
-      what = what.substr(info + std::string("Additional information:").size());
-    const auto dashes = what.find("-----");
-    if (dashes != std::string::npos)
-      what.resize(dashes);
-    const auto stack = what.find("Stacktrace:");
-    if (stack != std::string::npos)
-      what.resize(stack);
-    return one_line(what);
-  }
-}
-
-void run_guarded(const std::function<void()>& f)
-{
-  try
-  {
-    f();
-  }
-  catch (const dealii::ExceptionBase& e)
-  {
-    throw InputError(dealii_message(e.what()));
-  }
-}
-
-void apply_overrides(dealii::ParameterHandler& prm, const std::vector<std::string>& overrides,
+void apply_overrides(prm::ParameterHandler& prm, const std::vector<std::string>& overrides,
                      bool skip_undefined)
 {
   for (const auto& o : overrides)
@@ -85,22 +55,28 @@ void apply_overrides(dealii::ParameterHandler& prm, const std::vector<std::strin
       parts.push_back(p);
     if (parts.empty())
       throw InputError("--set " + o + ": empty key");
-    for (std::size_t k = 0; k + 1 < parts.size(); ++k)
-      prm.enter_subsection(parts[k]);
+    try
+    {
+      for (std::size_t k = 0; k + 1 < parts.size(); ++k)
+        prm.enter_subsection(parts[k]);
+    }
+    catch (const std::exception&)
+    {
+      if (skip_undefined)
+        continue;
+      throw InputError("--set " + o + ": no such subsection");
+    }
     try
     {
       prm.set(parts.back(), value);
     }
-    catch (const dealii::ExceptionBase& e)
+    catch (const InputError& e)
     {
       for (std::size_t k = 0; k + 1 < parts.size(); ++k)
         prm.leave_subsection();
       if (skip_undefined)
         continue;
-      const std::string what = e.what();
-      if (what.find("does not match") != std::string::npos)
-        throw InputError("--set " + o + ": " + dealii_message(what));
-      throw InputError("--set " + o + ": no such key");
+      throw InputError("--set " + o + ": " + e.what());
     }
     for (std::size_t k = 0; k + 1 < parts.size(); ++k)
       prm.leave_subsection();
@@ -117,7 +93,7 @@ std::string Section::path(const std::string& key) const
 
 dem::Vec3 Section::vec(const std::string& key)
 {
-  const auto v = dealii::Utilities::split_string_list(prm_.get(key));
+  const auto v = prm::split_string_list(prm_.get(key));
   return {std::stod(v.at(0)), std::stod(v.at(1)), std::stod(v.at(2))};
 }
 

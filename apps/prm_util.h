@@ -1,11 +1,9 @@
 #pragma once
-// Helpers around deal.II's ParameterHandler: typed, range-checked reads whose errors name the full
-// key path, the value and the allowed range; --set overrides; and conversion of deal.II's parse
-// exceptions into one-line InputError messages.
+// Helpers around the .prm reader: typed, range-checked reads whose errors name the full key path,
+// the value and the allowed range, and --set overrides.
 #include "cli.h"
 #include "dem/vec3.h"
-
-#include <deal.II/base/parameter_handler.h>
+#include "prm_reader.h"
 
 #include <limits>
 #include <string>
@@ -15,20 +13,16 @@ namespace tuberflow::apps
 {
 constexpr double inf = std::numeric_limits<double>::infinity();
 
-/// Runs f; deal.II exceptions (unknown key, value not matching its pattern, malformed line)
-/// become InputError with the "Additional information" part of deal.II's message on one line.
-void run_guarded(const std::function<void()>& f);
-
 /// Applies "a/b/key=value" overrides to prm (entering subsections a, b). With skip_undefined,
 /// keys not (yet) declared are ignored; otherwise they are an InputError.
-void apply_overrides(dealii::ParameterHandler& prm, const std::vector<std::string>& overrides,
+void apply_overrides(prm::ParameterHandler& prm, const std::vector<std::string>& overrides,
                      bool skip_undefined);
 
 /// Reads values of the current subsection path, with messages naming "Path/To/key".
 class Section
 {
 public:
-  explicit Section(dealii::ParameterHandler& prm) : prm_(prm) {}
+  explicit Section(prm::ParameterHandler& prm) : prm_(prm) {}
   void enter(const std::string& s)
   {
     prm_.enter_subsection(s);
@@ -56,7 +50,7 @@ public:
 private:
   double check(const std::string& key, const std::string& text, double v, double lo, double hi,
                bool lo_open, bool hi_open);
-  dealii::ParameterHandler& prm_;
+  prm::ParameterHandler& prm_;
   std::vector<std::string> path_;
 };
 } // namespace tuberflow::apps
