@@ -171,7 +171,13 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
   std::ifstream in(filename);
   if (!in)
     throw InputError("cannot open parameter file '" + filename + "'");
-  std::vector<std::string> saved = path_;
+  const std::vector<std::string> saved = path_;
+  struct Restore // leave the handler where it was, also when a line is rejected
+  {
+    std::vector<std::string>& path;
+    const std::vector<std::string>& saved;
+    ~Restore() { path = saved; }
+  } restore{path_, saved};
   int skipping = 0; // depth inside undeclared subsections (skip_undefined)
   std::string line, raw;
   int line_no = 0, first_line = 0;
@@ -248,7 +254,6 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
   }
   if (path_.size() != saved.size() || skipping != 0)
     throw InputError("file <" + filename + ">: a subsection is not closed with 'end'");
-  path_ = saved;
 }
 
 void ParameterHandler::set(const std::string& name, const std::string& value)

@@ -51,3 +51,10 @@ bad_input(missing_case "does not exist" ${DATA}/bad/no_such_case.prm)
 add_test(NAME regression_demo
          COMMAND bash -c "rm -rf ${WORK}/demo && ${MPI_CMD} -np 2 ${EXE} run ${CMAKE_SOURCE_DIR}/inputs/demo.prm --output ${WORK}/demo --set 'Simulation/end time=0.05' && test -s ${WORK}/demo/particles.xdmf && test -s ${WORK}/demo/timeseries.csv && test -s ${WORK}/demo/snapshots/particles_000001.h5 && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/demo/summary.json 'particles + particles_removed == 2000' 'steps == 733' 'kinetic_energy_J > 0'")
 set_tests_properties(regression_demo PROPERTIES LABELS "regression" PROCESSORS 2)
+
+# The .prm reader (unit).
+include(GoogleTest)
+add_executable(prm_reader_tests test_prm_reader.cc)
+target_link_libraries(prm_reader_tests PRIVATE tuberflow_cases GTest::gtest_main)
+target_compile_options(prm_reader_tests PRIVATE ${TUBERFLOW_WARNINGS})
+gtest_discover_tests(prm_reader_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
