@@ -28,6 +28,7 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
       // 1/G* = (2-nu_i)/G_i + (2-nu_j)/G_j (Mindlin 1949)
       p.G_star = 1.0 / ((2.0 - a.poisson_ratio) / a.shear_modulus() +
                         (2.0 - b.poisson_ratio) / b.shear_modulus());
+      p.sqrt_St_over_Sn = std::sqrt(4.0 * p.G_star / p.E_star);
       p.restitution = ip.restitution;
       p.beta = mapping == RestitutionMapping::edem ? beta_edem(ip.restitution)
                                                    : beta_exact_hertz(ip.restitution, limit_normal_force);

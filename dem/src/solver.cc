@@ -28,6 +28,7 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
   const Vec3* w = p.w.data();
   const double* R = p.radius.data();
   const double* m = p.mass.data();
+  const double* inv_m = p.inv_mass.data();
   const int* mat = p.material.data();
   Vec3* f = p.f.data();
   Vec3* t = p.t.data();
@@ -54,7 +55,7 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
     ck.v_rel = (v[j] - lb * cross(w[j], ck.n)) - (v[i] + la * cross(w[i], ck.n));
     ck.w_rel = w[i] - w[j];
     ck.R_eff = R[i] * R[j] / rs;
-    ck.m_eff = m[i] * m[j] / (m[i] + m[j]);
+    ck.m_eff = 1.0 / (inv_m[i] + inv_m[j]);
     if constexpr (W > 3)
     {
       const double Ia = 1.4 * m[i] * R[i] * R[i], Ib = 1.4 * m[j] * R[j] * R[j]; // I + m R^2

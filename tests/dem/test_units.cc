@@ -20,6 +20,7 @@ PairProperties props(double E_star, double G_star, double e, double mu, double m
   PairProperties p;
   p.E_star = E_star, p.G_star = G_star, p.restitution = e, p.beta = beta_edem(e);
   p.friction = mu, p.rolling_friction = mu_r;
+  p.sqrt_St_over_Sn = std::sqrt(4 * G_star / E_star);
   return p;
 }
 ContactKinematics kin(double overlap, const Vec3& v_rel, double R = 0.005, double m = 1e-3)

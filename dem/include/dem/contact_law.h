@@ -73,9 +73,9 @@ struct HertzNormal
     const double S_n = 2.0 * p.E_star * sqrt_Rd;
     const double S_t = 8.0 * p.G_star * sqrt_Rd;
     constexpr double two_sqrt_5_6 = 1.8257418583505538; // 2 sqrt(5/6)
-    return {2.0 / 3.0 * S_n * k.overlap, S_n, S_t,
-            -two_sqrt_5_6 * p.beta * std::sqrt(S_n * k.m_eff),
-            -two_sqrt_5_6 * p.beta * std::sqrt(S_t * k.m_eff)};
+    const double gamma_n = -two_sqrt_5_6 * p.beta * std::sqrt(S_n * k.m_eff);
+    // sqrt(S_t m*) = sqrt(S_n m*) sqrt(S_t / S_n), and S_t / S_n = 4 G* / E* is a pair constant.
+    return {2.0 / 3.0 * S_n * k.overlap, S_n, S_t, gamma_n, gamma_n * p.sqrt_St_over_Sn};
   }
 };
 
@@ -183,10 +183,10 @@ struct ContactLaw
     Vec3 xi = project_to_tangent_plane({h[0], h[1], h[2]}, k.n) + options.dt * v_t;
     Vec3 f_t = r.S_t * xi + r.gamma_t * v_t;
     const double f_t_max = p.friction * std::abs(f_n);
-    const double f_t_abs = norm(f_t);
-    if (f_t_abs > f_t_max)
+    const double f_t2 = norm2(f_t);
+    if (f_t2 > f_t_max * f_t_max) // sliding (compare squares: no square root while sticking)
     {
-      f_t *= f_t_abs > 0.0 ? f_t_max / f_t_abs : 0.0;
+      f_t *= f_t_max / std::sqrt(f_t2);
       xi = (1.0 / r.S_t) * f_t;
     }
     h[0] = xi.x, h[1] = xi.y, h[2] = xi.z;

@@ -42,6 +42,7 @@ struct PairProperties
   double beta = 0;          ///< damping ratio used by the dashpots, < 0 for e < 1 [-]
   double friction = 0;      ///< mu_s [-]
   double rolling_friction = 0; ///< mu_r [-]
+  double sqrt_St_over_Sn = 0;  ///< sqrt(S_t / S_n) = sqrt(4 G* / E*) of the Hertz–Mindlin law [-]
 };
 
 /// Symmetric n x n table of PairProperties, looked up as table(mi, mj) in the contact loop.
