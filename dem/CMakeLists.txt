@@ -2,6 +2,7 @@
 # the hot loop compiles in seconds and is optimised on its own terms.
 add_library(tuberflow_dem
   src/contact_law.cc
+  src/impact_law.cc
   src/domain.cc
   src/halo.cc
   src/history.cc

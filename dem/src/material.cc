@@ -10,7 +10,7 @@ namespace tuberflow::dem
 MaterialTable::MaterialTable(std::vector<Material> materials,
                              const std::vector<InteractionProperties>& interactions,
                              RestitutionMapping mapping, bool limit_normal_force)
-    : n_(static_cast<int>(materials.size())), materials_(std::move(materials)),
+    : n_(static_cast<int>(materials.size())), mapping_(mapping), materials_(std::move(materials)),
       pairs_(static_cast<std::size_t>(n_ * n_))
 {
   if (interactions.size() != pairs_.size())
@@ -33,6 +33,26 @@ MaterialTable::MaterialTable(std::vector<Material> materials,
       p.beta = mapping == RestitutionMapping::edem ? beta_edem(ip.restitution)
                                                    : beta_exact_hertz(ip.restitution, limit_normal_force);
       p.friction = ip.friction;
+      // Adaptive sides contribute (1-nu^2)/E(h) and (2-nu)/G(h) = 2 (2-nu)(1+nu)/E(h).
+      for (const Material* side : {&a, &b})
+      {
+        const double nu = side->poisson_ratio;
+        if (side->impact.type == ImpactLaw::Type::off)
+        {
+          p.fixed_compliance_E += (1.0 - nu * nu) / side->youngs_modulus;
+          p.fixed_compliance_G += (2.0 - nu) / side->shear_modulus();
+        }
+        else
+        {
+          if (p.adaptive && (a.name != b.name))
+            throw std::invalid_argument("materials '" + a.name + "' and '" + b.name +
+                                        "' both have impact laws; adaptive pairs need one law");
+          p.adaptive = true;
+          p.impact = side->impact;
+          p.adaptive_factor_E += 1.0 - nu * nu;
+          p.adaptive_factor_G += 2.0 * (2.0 - nu) * (1.0 + nu);
+        }
+      }
       p.rolling_friction = ip.rolling_friction;
       pairs_[i * n_ + j] = p;
       pairs_[j * n_ + i] = p;

@@ -18,7 +18,7 @@ double beta_edem(double e)
   return l / std::sqrt(l * l + pi * pi);
 }
 
-double hertz_restitution_from_beta(double beta, bool limit_force)
+double hertz_restitution_from_beta(double beta, bool limit_force, double h)
 {
   // s'' = -s^(3/2) - c s^(1/4) s',  s(0) = 0, s'(0) = 1, c = sqrt(5) |beta|  (see header).
   // Classical RK4; the undamped contact lasts tau ~ 3.2 in these units, so h = 1e-4 gives
@@ -34,7 +34,6 @@ double hertz_restitution_from_beta(double beta, bool limit_force)
       f = std::max(f, 0.0);
     return -f;
   };
-  const double h = 1e-4;
   double s = 0.0, v = 1.0;
   for (int it = 0; it < 10000000; ++it)
   {
@@ -44,8 +43,8 @@ double hertz_restitution_from_beta(double beta, bool limit_force)
     const double k4s = v + h * k3v, k4v = accel(s + h * k3s, v + h * k3v);
     const double s_new = s + h / 6.0 * (k1s + 2 * k2s + 2 * k3s + k4s);
     const double v_new = v + h / 6.0 * (k1v + 2 * k2v + 2 * k3v + k4v);
-    if (s_new <= 0.0 && it > 0)
-      return -v_new; // separation: velocity at the crossing (force is ~0 there)
+    if (s_new <= 0.0 && it > 0) // separation: velocity interpolated to the crossing s = 0
+      return -(v + (v_new - v) * s / (s - s_new));
     s = s_new, v = v_new;
   }
   return 0.0;
@@ -72,5 +71,32 @@ double beta_exact_hertz(double e, bool limit_force)
       lo = mid;
   }
   return 0.5 * (lo + hi);
+}
+BetaTable::BetaTable(RestitutionMapping mapping, bool limit_normal_force) : mapping_(mapping)
+{
+  if (mapping == RestitutionMapping::edem)
+    return; // analytic
+  // Forward solves e(beta) on a grid of beta in [-4, 0] (e from ~0.01 to 1), inverted by
+  // interpolation: one ODE solve per point instead of a bisection per contact.
+  const int n = 400;
+  for (int k = n; k >= 0; --k)
+  {
+    const double beta = -4.0 * k / n;
+    beta_.push_back(beta);
+    e_.push_back(hertz_restitution_from_beta(beta, limit_normal_force, 4e-4));
+  }
+}
+
+double BetaTable::operator()(double e) const
+{
+  if (mapping_ == RestitutionMapping::edem)
+    return beta_edem(e);
+  if (e <= e_.front())
+    return beta_.front();
+  if (e >= 1.0)
+    return 0.0;
+  const std::size_t k = static_cast<std::size_t>(std::upper_bound(e_.begin(), e_.end(), e) - e_.begin());
+  const double s = (e - e_[k - 1]) / (e_[k] - e_[k - 1]);
+  return beta_[k - 1] + s * (beta_[k] - beta_[k - 1]);
 }
 } // namespace tuberflow::dem

@@ -234,7 +234,13 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
   if (!(params_.time_step > 0))
     throw std::invalid_argument("DemSolver: time step must be > 0");
   params_.contact.dt = params_.time_step;
-  model_ = make_contact_model(params_.normal_model, params_.rolling_model, params_.contact);
+  bool adaptive = false;
+  for (int m = 0; m < materials_.size(); ++m)
+    adaptive = adaptive || materials_.material(m).impact.type != ImpactLaw::Type::off;
+  if (adaptive)
+    params_.contact.beta_table = std::make_shared<const BetaTable>(
+        materials_.restitution_mapping(), params_.contact.limit_normal_force);
+  model_ = make_contact_model(params_.normal_model, params_.rolling_model, adaptive, params_.contact);
   nlist_.history_width = history_size(model_);
   for (auto& w : walls_)
     w.history.width = w.history_next.width = nlist_.history_width;

@@ -46,6 +46,8 @@ bad_input(empty_region "the insertion region is empty" ${BASE} --set "Insertion/
 bad_input(overfull_region "holds only" ${BASE} --set "Insertion/grains/count=100000")
 bad_input(unknown_material "does not match the given pattern <[Selection grain|steel ]>" ${BASE} --set "Walls/floor/material=wood")
 bad_input(missing_case "does not exist" ${DATA}/bad/no_such_case.prm)
+bad_input(impact_table_lengths "impact table heights, Young's moduli and restitutions must be non-empty lists of the same length"
+          ${BASE} --set "Materials/grain/impact law=table" --set "Materials/grain/impact table restitutions=0.6")
 
 # The demo (README main job), shortened: runs on 2 ranks and writes all its outputs.
 add_test(NAME regression_demo

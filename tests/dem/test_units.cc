@@ -164,7 +164,7 @@ TEST(UnitRestitution, EdemMapDeviatesForHertzOnceTensionIsClamped)
 
 TEST(UnitMaterial, PairTableCombinesPropertiesSymmetrically)
 {
-  std::vector<Material> m = {{"a", 5e6, 0.3, 1000}, {"b", 2e11, 0.25, 7800}};
+  std::vector<Material> m = {{"a", 5e6, 0.3, 1000, {}}, {"b", 2e11, 0.25, 7800, {}}};
   std::vector<InteractionProperties> ip(4);
   ip[1] = ip[2] = {0.6, 0.4, 0.05};
   ip[0] = {0.5, 0.5, 0.1};
@@ -182,7 +182,7 @@ TEST(UnitMaterial, PairTableCombinesPropertiesSymmetrically)
 
 TEST(UnitMaterial, RayleighTime)
 {
-  const Material m{"x", 5e6, 0.3, 1500};
+  const Material m{"x", 5e6, 0.3, 1500, {}};
   const double G = 5e6 / 2.6;
   EXPECT_NEAR(rayleigh_time(0.005, m), pi * 0.005 * std::sqrt(1500 / G) / (0.1631 * 0.3 + 0.8766), 1e-15);
 }

@@ -26,7 +26,7 @@ struct System
 
   int material(const std::string& name, double E, double nu, double rho)
   {
-    materials.push_back({name, E, nu, rho});
+    materials.push_back({name, E, nu, rho, {}});
     return static_cast<int>(materials.size()) - 1;
   }
   /// A practically rigid material for walls (E* -> E of the other body / (1 - nu^2)).

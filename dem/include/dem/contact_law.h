@@ -13,10 +13,12 @@
 // Output: force on a (force on b is its negative) and the rolling torque on a (on b: negative);
 // the torque of the tangential force about each centre is added by the caller with its lever arm.
 #include "dem/material.h"
+#include "dem/restitution.h"
 #include "dem/vec3.h"
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <variant>
 
 namespace tuberflow::dem
@@ -47,6 +49,13 @@ struct ContactOptions
   double linear_kn = 0;          ///< linear law: normal stiffness k_n [N/m]
   double linear_kt_ratio = 2.0 / 7.0; ///< linear law: k_t / k_n [-]
   double epsd_damping_ratio = 0.3; ///< EPSD: viscous damping ratio eta_r of the rolling dashpot [-]
+  std::shared_ptr<const BetaTable> beta_table; ///< adaptive model: beta of a contact's own e
+};
+
+/// The elastic and damping constants a contact uses: the pair's, or its own (adaptive model).
+struct ContactConstants
+{
+  double E_star, G_star, beta, sqrt_St_over_Sn;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -66,7 +75,7 @@ struct NormalResponse
 ///   gamma = -2 sqrt(5/6) beta sqrt(S m*).
 struct HertzNormal
 {
-  static NormalResponse response(const ContactKinematics& k, const PairProperties& p,
+  static NormalResponse response(const ContactKinematics& k, const ContactConstants& p,
                                  const ContactOptions&)
   {
     const double sqrt_Rd = std::sqrt(k.R_eff * k.overlap);
@@ -83,7 +92,7 @@ struct HertzNormal
 /// gamma = -2 beta sqrt(k m*), which with beta = ln e / sqrt(ln^2 e + pi^2) gives exactly e.
 struct LinearNormal
 {
-  static NormalResponse response(const ContactKinematics& k, const PairProperties& p,
+  static NormalResponse response(const ContactKinematics& k, const ContactConstants& p,
                                  const ContactOptions& o)
   {
     const double kn = o.linear_kn, kt = o.linear_kt_ratio * o.linear_kn;
@@ -164,16 +173,39 @@ struct EpsdRolling
 /// plane and advanced by v_t dt; trial force on a F_t = S_t xi + gamma_t v_t; if |F_t| > mu_s F_n
 /// the force is scaled to mu_s F_n and the spring is truncated to xi = F_t / S_t (Cundall & Strack
 /// 1979), so the spring never stores more than the Coulomb limit.
-template <class Normal, class Rolling>
+///
+/// Adaptive (Paper 1, Fig. 3): when a side of the pair has an impact law, the contact's E*, G*
+/// and beta are set at its first touch from the normal approach speed and kept in the history
+/// (slots after the rolling state) until the contact ends, when the history is discarded.
+template <class Normal, class Rolling, bool Adaptive = false>
 struct ContactLaw
 {
-  static constexpr int history_size = 3 + Rolling::history_size;
+  static constexpr int adaptive_slot = 3 + Rolling::history_size;
+  static constexpr int history_size = adaptive_slot + (Adaptive ? 3 : 0);
 
   ContactOptions options;
 
+  ContactConstants constants(const ContactKinematics& k, const PairProperties& p, double* h) const
+  {
+    if constexpr (Adaptive)
+      if (p.adaptive)
+      {
+        double* a = h + adaptive_slot;
+        if (a[0] == 0.0) // first touch: E*, G*, beta of this contact from its impact
+        {
+          const auto [E, e] = p.impact.at_speed(std::max(-dot(k.v_rel, k.n), 0.0));
+          a[0] = 1.0 / (p.fixed_compliance_E + p.adaptive_factor_E / E);
+          a[1] = 1.0 / (p.fixed_compliance_G + p.adaptive_factor_G / E);
+          a[2] = (*options.beta_table)(e);
+        }
+        return {a[0], a[1], a[2], std::sqrt(4.0 * a[1] / a[0])};
+      }
+    return {p.E_star, p.G_star, p.beta, p.sqrt_St_over_Sn};
+  }
+
   ContactResult operator()(const ContactKinematics& k, const PairProperties& p, double* h) const
   {
-    const NormalResponse r = Normal::response(k, p, options);
+    const NormalResponse r = Normal::response(k, constants(k, p, h), options);
     const double v_n = dot(k.v_rel, k.n);
     double f_n = r.f_elastic - r.gamma_n * v_n; // approaching: v_n < 0 adds to the repulsion
     if (options.limit_normal_force)
@@ -205,7 +237,9 @@ using ContactModel =
     std::variant<ContactLaw<HertzNormal, NoRolling>, ContactLaw<HertzNormal, ConstantTorqueRolling>,
                  ContactLaw<HertzNormal, EpsdRolling>, ContactLaw<LinearNormal, NoRolling>,
                  ContactLaw<LinearNormal, ConstantTorqueRolling>,
-                 ContactLaw<LinearNormal, EpsdRolling>>;
+                 ContactLaw<LinearNormal, EpsdRolling>, ContactLaw<HertzNormal, NoRolling, true>,
+                 ContactLaw<HertzNormal, ConstantTorqueRolling, true>,
+                 ContactLaw<HertzNormal, EpsdRolling, true>>;
 
 enum class NormalModel
 {
@@ -219,7 +253,9 @@ enum class RollingModel
   epsd
 };
 
-ContactModel make_contact_model(NormalModel normal, RollingModel rolling, const ContactOptions& o);
+/// `adaptive`: some material has an impact law (Hertz only; o.beta_table must be set).
+ContactModel make_contact_model(NormalModel normal, RollingModel rolling, bool adaptive,
+                                const ContactOptions& o);
 
 /// Number of history doubles per contact for the selected model.
 int history_size(const ContactModel& m);

@@ -1,5 +1,8 @@
 #pragma once
 // Materials and the symmetric table of material-pair contact properties, computed once at set-up.
+#include "dem/impact_law.h"
+#include "dem/restitution.h"
+
 #include <string>
 #include <vector>
 
@@ -12,6 +15,7 @@ struct Material
   double youngs_modulus = 0; ///< E [Pa], > 0
   double poisson_ratio = 0;  ///< nu [-], in (-1, 0.5)
   double density = 0;        ///< rho [kg/m^3], > 0
+  ImpactLaw impact;          ///< adaptive model: E and e of its contacts set at first touch
 
   /// Shear modulus G = E / (2 (1 + nu)) [Pa].
   double shear_modulus() const { return youngs_modulus / (2.0 * (1.0 + poisson_ratio)); }
@@ -25,14 +29,6 @@ struct InteractionProperties
   double rolling_friction = 0.0; ///< mu_r, rolling resistance coefficient [-], >= 0
 };
 
-/// How the requested restitution e is turned into the damping ratio beta of the Tsuji-type dashpot.
-enum class RestitutionMapping
-{
-  edem,  ///< beta = ln e / sqrt(ln^2 e + pi^2) (DEM Solutions; exact only for a linear spring)
-  exact, ///< beta solved so that a Hertz contact with Tsuji damping rebounds with exactly e
-         ///< (differs from edem only when the normal force is clamped at zero)
-};
-
 /// Derived contact properties of one material pair (both orders give the same entry).
 struct PairProperties
 {
@@ -43,6 +39,13 @@ struct PairProperties
   double friction = 0;      ///< mu_s [-]
   double rolling_friction = 0; ///< mu_r [-]
   double sqrt_St_over_Sn = 0;  ///< sqrt(S_t / S_n) = sqrt(4 G* / E*) of the Hertz–Mindlin law [-]
+
+  // Adaptive model (a side whose material has an impact law): at first touch E* and G* follow
+  // from that side's E(h): 1/E* = fixed_compliance_E + adaptive_factor_E / E(h), likewise G*.
+  bool adaptive = false;
+  ImpactLaw impact;
+  double fixed_compliance_E = 0, adaptive_factor_E = 0; ///< [1/Pa], [-]
+  double fixed_compliance_G = 0, adaptive_factor_G = 0; ///< [1/Pa], [-]
 };
 
 /// Symmetric n x n table of PairProperties, looked up as table(mi, mj) in the contact loop.
@@ -60,9 +63,11 @@ public:
   const Material& material(int m) const { return materials_[m]; }
   int size() const { return n_; }
   int index_of(const std::string& name) const; ///< -1 when unknown
+  RestitutionMapping restitution_mapping() const { return mapping_; }
 
 private:
   int n_;
+  RestitutionMapping mapping_;
   std::vector<Material> materials_;
   std::vector<PairProperties> pairs_;
 };
