@@ -15,6 +15,7 @@ add_library(tuberflow_dem
   src/restitution.cc
   src/rigid_body.cc
   src/solver.cc
+  src/tuber.cc
   src/walls.cc
 )
 target_include_directories(tuberflow_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
