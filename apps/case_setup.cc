@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 
 namespace tuberflow::apps
@@ -238,7 +239,14 @@ void declare_all(ParameterHandler& prm, const Names& names)
                       "read_data file (Atoms: id type diameter density x y z).");
     prm.declare_entry("material", names.materials.empty() ? "" : names.materials[0],
                       Patterns::Selection(mats), "Particle material.");
-    prm.declare_entry("count", "0", Patterns::Integer(0), "lattice: number of spheres");
+    prm.declare_entry("shape", "sphere", Patterns::Selection("sphere|tuber"),
+                      "sphere; tuber: Paper 1 six-sphere rigid clumps (Table 1), scaled per tuber by "
+                      "its mass (Eq. 1), centres on a lattice in the region, random orientations");
+    prm.declare_entry("tuber mean mass", "0.1199", Patterns::Double(0), "tuber: mean mass [kg]");
+    prm.declare_entry("tuber mass std", "0.030", Patterns::Double(0), "tuber: mass standard deviation [kg]");
+    prm.declare_entry("tuber length", "0.0748", Patterns::Double(0), "tuber: mean length [m]");
+    prm.declare_entry("tuber tip radius", "0.0214", Patterns::Double(0), "tuber: mean tip radius [m]");
+    prm.declare_entry("count", "0", Patterns::Integer(0), "lattice: number of spheres or tubers");
     prm.declare_entry("radius", "0.005", Patterns::Double(0), "lattice: mean radius [m] (> 0)");
     prm.declare_entry("radius spread", "0", Patterns::Double(0, 0.9),
                       "lattice: radii uniform in radius x [1 - spread, 1 + spread] [-]");
@@ -493,6 +501,22 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     ins.name = b;
     ins.material = s.text("material");
     particle_mats.insert(ins.material);
+    ins.shape = s.text("shape") == "tuber" ? InsertionSpec::Shape::tuber : InsertionSpec::Shape::sphere;
+    if (ins.shape == InsertionSpec::Shape::tuber)
+    {
+      ins.tuber.mean_mass = s.positive("tuber mean mass");
+      ins.tuber.mass_std = s.real("tuber mass std");
+      ins.tuber.length = s.positive("tuber length");
+      ins.tuber.tip_radius = s.positive("tuber tip radius");
+      if (!(ins.tuber.length > 2 * ins.tuber.tip_radius))
+        throw InputError(s.path("tuber length") + " = " + s.text("tuber length") +
+                         " must exceed twice the tip radius (" + s.text("tuber tip radius") + ")");
+      if (!(ins.tuber.mass_std < 0.5 * ins.tuber.mean_mass))
+        throw InputError(s.path("tuber mass std") + " = " + s.text("tuber mass std") +
+                         " must be below half the mean mass (masses are drawn within 2 std)");
+      if (s.text("type") != "lattice")
+        throw InputError(s.path("type") + ": tubers are inserted on a lattice");
+    }
     if (s.text("type") == "lattice")
     {
       ins.type = InsertionSpec::Type::lattice;
@@ -697,6 +721,8 @@ dem::ParticleStore make_particles(const CaseSetup& c)
   dem::GlobalId next_id = 1;
   for (const auto& ins : c.insertions)
   {
+    if (ins.shape == InsertionSpec::Shape::tuber)
+      continue;
     int mat = -1;
     for (std::size_t m = 0; m < c.materials.size(); ++m)
       if (c.materials[m].name == ins.material)
@@ -731,6 +757,74 @@ dem::ParticleStore make_particles(const CaseSetup& c)
   if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
     throw InputError("Insertion: two batches produce the same particle id; put data-file batches first");
   return all;
+}
+
+std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, const dem::ParticleStore& spheres)
+{
+  dem::BodyStore bodies;
+  dem::ParticleStore members;
+  dem::GlobalId next_sphere = 1, next_clump = 1;
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    next_sphere = std::max(next_sphere, spheres.gid[i] + 1);
+  for (std::size_t b = 0; b < c.insertions.size(); ++b)
+  {
+    const InsertionSpec& ins = c.insertions[b];
+    if (ins.shape != InsertionSpec::Shape::tuber)
+      continue;
+    int mat = 0;
+    for (std::size_t m = 0; m < c.materials.size(); ++m)
+      if (c.materials[m].name == ins.material)
+        mat = static_cast<int>(m);
+    dem::TuberModel model = ins.tuber;
+    model.density = c.materials[mat].density;
+    dem::ClumpShape mean;
+    try
+    {
+      mean = dem::mean_tuber(model);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError("Insertion/" + ins.name + ": " + e.what());
+    }
+    const auto masses = dem::tuber_masses(static_cast<int>(ins.lattice.count), model.mean_mass, model.mass_std,
+                                          ins.lattice.seed);
+    // Centres on a lattice with room for the largest tuber in any orientation.
+    const double s_max = std::cbrt((model.mean_mass + 2.2 * model.mass_std) / mean.mass);
+    const double reach = s_max * 0.5 * model.length;
+    dem::LatticeInsertion L = ins.lattice;
+    L.radius = reach / (1.0 + 0.0);
+    L.radius_spread = 0;
+    L.density = model.density;
+    L.material = mat;
+    dem::ParticleStore sites;
+    try
+    {
+      sites = dem::make_lattice(L, 0);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError("Insertion/" + ins.name + ": " + e.what());
+    }
+    std::mt19937_64 rng(ins.lattice.seed + 7919);
+    std::normal_distribution<double> n01(0.0, 1.0);
+    for (std::size_t k = 0; k < sites.size(); ++k)
+    {
+      const dem::ClumpShape t = dem::scale_to_mass(mean, masses[k]);
+      dem::Quaternion q{n01(rng), n01(rng), n01(rng), n01(rng)}; // uniform random orientation
+      q.normalize();
+      const dem::GlobalId id = next_clump++;
+      bodies.push_back(id, t.mass, t.inertia, sites.x[k], ins.lattice.velocity, q, {});
+      for (std::size_t m = 0; m < t.offsets.size(); ++m)
+      {
+        members.push_back_sphere(next_sphere++, mat, t.radii[m], t.mass, sites.x[k] + q.rotate(t.offsets[m]),
+                                 ins.lattice.velocity, {});
+        members.clump.back() = id;
+        members.body_offset.back() = t.offsets[m];
+      }
+    }
+  }
+  members.n_owned = members.size();
+  return {bodies, members};
 }
 
 double choose_time_step(const CaseSetup& c, const dem::ParticleStore& p)

@@ -9,6 +9,7 @@
 #include "dem/insertion.h"
 #include "dem/material.h"
 #include "dem/solver.h"
+#include "dem/tuber.h"
 #include "dem/walls.h"
 
 #include <string>
@@ -35,6 +36,13 @@ struct InsertionSpec
     data_file
   } type = Type::lattice;
   std::string material;
+  enum class Shape
+  {
+    sphere,
+    tuber ///< Paper 1 six-sphere tuber clumps, scaled per tuber by mass (Eq. 1)
+  } shape = Shape::sphere;
+  dem::TuberModel tuber;         ///< tuber: model (length, tip radius, mean mass, spread; density
+                                 ///< from the material)
   dem::LatticeInsertion lattice; ///< lattice: region, count, radius, ...
   std::string file;              ///< data file
 };
@@ -76,6 +84,10 @@ void print_parameters(const std::string& prm_file, std::ostream& out);
 /// Builds the particles of all insertion batches (same list on every rank). Throws InputError
 /// (e.g. an insertion region that cannot hold the requested count).
 dem::ParticleStore make_particles(const CaseSetup& c);
+
+/// Builds the rigid clumps of all tuber batches (same on every rank): the clumps and their member
+/// spheres, with ids after those of `spheres`.
+std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, const dem::ParticleStore& spheres);
 
 /// Time step: the given one, or rayleigh_fraction x the smallest Rayleigh time of the particles.
 double choose_time_step(const CaseSetup& c, const dem::ParticleStore& particles);

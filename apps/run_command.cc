@@ -140,8 +140,14 @@ int run_command(const Args& args, MPI_Comm comm)
   // 1. Everything that can fail on bad input happens before any output exists.
   const CaseSetup c = read_case(opt.case_file, opt.overrides);
   dem::ParticleStore particles = make_particles(c);
+  auto [clumps, members] = make_clumps(c, particles);
   dem::SolverParameters sp = c.solver;
-  sp.time_step = choose_time_step(c, particles);
+  {
+    dem::ParticleStore all = particles;
+    for (std::size_t i = 0; i < members.size(); ++i)
+      all.push_back_from(members, i);
+    sp.time_step = choose_time_step(c, all);
+  }
   std::vector<dem::Wall> walls = make_walls(c);
   dem::MaterialTable table = make_material_table(c);
   if (!opt.restart.empty() && !std::ifstream(opt.restart).good())
@@ -160,7 +166,10 @@ int run_command(const Args& args, MPI_Comm comm)
   const auto wall_start = std::chrono::steady_clock::now();
   dem::DemSolver solver(comm, sp, c.domain, std::move(table), std::move(walls));
   if (opt.restart.empty())
+  {
     solver.add_particles(particles);
+    solver.add_clumps(clumps, members);
+  }
   else
   {
     try
@@ -173,6 +182,8 @@ int run_command(const Args& args, MPI_Comm comm)
     }
   }
   particles = dem::ParticleStore{};
+  members = dem::ParticleStore{};
+  clumps = dem::BodyStore{};
   solver.setup();
 
   const double dt = sp.time_step;

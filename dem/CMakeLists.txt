@@ -1,6 +1,7 @@
 # dem/: the discrete element library. Plain C++17 + MPI (+ HDF5 for output); no deal.II here, so
 # the hot loop compiles in seconds and is optimised on its own terms.
 add_library(tuberflow_dem
+  src/bodies.cc
   src/contact_law.cc
   src/impact_law.cc
   src/domain.cc

@@ -30,8 +30,10 @@ Vec3 get3(const double*& q)
   return v;
 }
 
+} // namespace
+
 /// Exchanges variable-length double buffers with every rank (counts first).
-std::vector<double> exchange(const std::vector<std::vector<double>>& out, MPI_Comm comm,
+std::vector<double> exchange_buffers(const std::vector<std::vector<double>>& out, MPI_Comm comm,
                              std::vector<int>& recv_counts)
 {
   int size;
@@ -54,13 +56,16 @@ std::vector<double> exchange(const std::vector<std::vector<double>>& out, MPI_Co
   return in;
 }
 
-constexpr int particle_slots = 21;
+namespace
+{
+constexpr int particle_slots = 25;
 
 void pack_particle(const ParticleStore& p, std::size_t i, std::vector<double>& buf)
 {
   buf.push_back(bits(p.gid[i])), buf.push_back(p.material[i]), buf.push_back(p.radius[i]);
   buf.push_back(p.mass[i]), buf.push_back(p.inv_mass[i]), buf.push_back(p.inv_inertia[i]);
   put(buf, p.x[i]), put(buf, p.v[i]), put(buf, p.w[i]), put(buf, p.f[i]), put(buf, p.t[i]);
+  buf.push_back(bits(p.clump[i])), put(buf, p.body_offset[i]);
 }
 
 void unpack_particle(const double*& q, ParticleStore& p)
@@ -72,6 +77,7 @@ void unpack_particle(const double*& q, ParticleStore& p)
   p.x.push_back(get3(q)), p.v.push_back(get3(q)), p.w.push_back(get3(q));
   p.f.push_back(get3(q)), p.t.push_back(get3(q));
   p.shift.push_back({}), p.image.push_back(13);
+  p.clump.push_back(unbits(*q++)), p.body_offset.push_back(get3(q));
 }
 } // namespace
 
@@ -82,7 +88,8 @@ Halo::Halo(MPI_Comm comm) : comm_(comm)
 }
 
 std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records,
-                          const Domain& domain, const Decomposition& dec)
+                          const Domain& domain, const Decomposition& dec,
+                          const std::vector<int>& member_dest)
 {
   // Drop ghosts; wrap; find destinations.
   p.resize(p.n_owned);
@@ -90,6 +97,11 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
   std::vector<int> dest(p.n_owned);
   for (std::size_t i = 0; i < p.n_owned; ++i)
   {
+    if (!member_dest.empty() && p.is_member(i))
+    {
+      dest[i] = member_dest[i]; // clump members go where their clump goes, unwrapped
+      continue;
+    }
     p.x[i] = domain.wrap(p.x[i]);
     dest[i] = domain.outside(p.x[i]) ? -1 : dec.owner(p.x[i]);
   }
@@ -138,7 +150,7 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
   }
 
   std::vector<int> counts;
-  const std::vector<double> in = exchange(out, comm_, counts);
+  const std::vector<double> in = exchange_buffers(out, comm_, counts);
   const double* q = in.data();
   const double* end = in.data() + in.size();
   while (q < end)
@@ -218,10 +230,11 @@ void Halo::build_ghosts(ParticleStore& p, const Domain& domain, const Decomposit
       buf.push_back(p.mass[i]), buf.push_back(p.inv_mass[i]), buf.push_back(p.inv_inertia[i]);
       buf.push_back(image);
       put(buf, p.x[i]), put(buf, p.v[i]), put(buf, p.w[i]);
+      buf.push_back(bits(p.clump[i]));
     }
-  constexpr int ghost_slots = 16;
+  constexpr int ghost_slots = 17;
   std::vector<int> counts;
-  const std::vector<double> in = exchange(out, comm_, counts);
+  const std::vector<double> in = exchange_buffers(out, comm_, counts);
 
   const std::size_t n_ghost = in.size() / ghost_slots;
   ParticleStore& g = p;
@@ -244,6 +257,7 @@ void Halo::build_ghosts(ParticleStore& p, const Domain& domain, const Decomposit
     g.shift.push_back({ix * L.x, iy * L.y, iz * L.z});
     g.x.push_back({q[7], q[8], q[9]}), g.v.push_back({q[10], q[11], q[12]});
     g.w.push_back({q[13], q[14], q[15]}), g.f.push_back({}), g.t.push_back({});
+    g.clump.push_back(unbits(q[16])), g.body_offset.push_back({});
   }
   // Sort ghosts by (gid, image); remember where each arrival went.
   std::vector<std::size_t> order(n_ghost);

@@ -109,7 +109,8 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
           for (std::uint32_t s = cell_start_[c]; s < cell_start_[c + 1]; ++s)
           {
             const std::uint32_t j = cell_items_[s];
-            if (p.gid[j] <= p.gid[i] || (!i_owned && !p.is_owned(j)))
+            if (p.gid[j] <= p.gid[i] || (!i_owned && !p.is_owned(j)) ||
+                (p.clump[i] != 0 && p.clump[i] == p.clump[j])) // spheres of one rigid clump
               continue;
             const double reach = p.radius[i] + p.radius[j] + skin;
             if (norm2(p.position(j) - xi) < reach * reach)

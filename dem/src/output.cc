@@ -59,7 +59,8 @@ public:
     }
     hid_t xfer = H5Pcreate(H5P_DATASET_XFER);
     H5Pset_dxpl_mpio(xfer, H5FD_MPIO_COLLECTIVE);
-    const herr_t err = H5Dwrite(dset, type, mspace, fspace, xfer, data);
+    static const double dummy = 0; // HDF5 rejects a null buffer even for an empty selection
+    const herr_t err = total == 0 ? 0 : H5Dwrite(dset, type, mspace, fspace, xfer, data ? static_cast<const void*>(data) : &dummy);
     H5Pclose(xfer), H5Sclose(mspace), H5Dclose(dset), H5Sclose(fspace);
     if (err < 0)
       throw std::runtime_error(std::string("HDF5 write of dataset ") + name + " failed");
@@ -220,6 +221,22 @@ void write_checkpoint(const DemSolver& s, const std::string& filename)
     out.write("angular_velocity", flat(p.w), n, 3, H5T_NATIVE_DOUBLE);
     out.write("force", flat(p.f), n, 3, H5T_NATIVE_DOUBLE);
     out.write("torque", flat(p.t), n, 3, H5T_NATIVE_DOUBLE);
+    out.write("clump", p.clump.data(), n, 1, H5T_NATIVE_INT64);
+    out.write("body_offset", flat(p.body_offset), n, 3, H5T_NATIVE_DOUBLE);
+    const BodyStore& b = s.bodies();
+    const std::size_t nb = b.size();
+    std::vector<double> bq(4 * nb);
+    for (std::size_t k = 0; k < nb; ++k)
+      bq[4 * k] = b.q[k].w, bq[4 * k + 1] = b.q[k].x, bq[4 * k + 2] = b.q[k].y, bq[4 * k + 3] = b.q[k].z;
+    out.write("body_id", b.gid.data(), nb, 1, H5T_NATIVE_INT64);
+    out.write("body_mass", b.mass.data(), nb, 1, H5T_NATIVE_DOUBLE);
+    out.write("body_inertia", flat(b.inertia), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_position", flat(b.X), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_velocity", flat(b.V), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_orientation", bq.data(), nb, 4, H5T_NATIVE_DOUBLE);
+    out.write("body_angular_momentum", flat(b.L), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_force", flat(b.F), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_torque", flat(b.T), nb, 3, H5T_NATIVE_DOUBLE);
     const int W = std::max(1, pairs.width);
     out.write("pair_owner", pairs.owner.data(), pairs.size(), 1, H5T_NATIVE_INT64);
     out.write("pair_key", pairs.key.data(), pairs.size(), 1, H5T_NATIVE_INT64);
@@ -251,6 +268,17 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
   const auto w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
   const auto f = in.read<double>("force", H5T_NATIVE_DOUBLE, c);
   const auto t = in.read<double>("torque", H5T_NATIVE_DOUBLE, c);
+  const auto clump = in.read<long long>("clump", H5T_NATIVE_LLONG, c);
+  const auto offset = in.read<double>("body_offset", H5T_NATIVE_DOUBLE, c);
+  const auto b_id = in.read<long long>("body_id", H5T_NATIVE_LLONG, c);
+  const auto b_mass = in.read<double>("body_mass", H5T_NATIVE_DOUBLE, c);
+  const auto b_I = in.read<double>("body_inertia", H5T_NATIVE_DOUBLE, c);
+  const auto b_X = in.read<double>("body_position", H5T_NATIVE_DOUBLE, c);
+  const auto b_V = in.read<double>("body_velocity", H5T_NATIVE_DOUBLE, c);
+  const auto b_q = in.read<double>("body_orientation", H5T_NATIVE_DOUBLE, c);
+  const auto b_L = in.read<double>("body_angular_momentum", H5T_NATIVE_DOUBLE, c);
+  const auto b_F = in.read<double>("body_force", H5T_NATIVE_DOUBLE, c);
+  const auto b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
   const long long width = in.attribute_ll("history_width");
   const double dt = in.attribute_double("time_step");
   if (dt != s.parameters().time_step)
@@ -259,12 +287,25 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
                                 std::to_string(s.parameters().time_step) + " s");
   int rank;
   MPI_Comm_rank(s.comm(), &rank);
+  // Clumps go to the owner of their centre of mass, their members with them.
+  auto v3 = [](const std::vector<double>& a, std::size_t i) { return Vec3{a[3 * i], a[3 * i + 1], a[3 * i + 2]}; };
+  BodyStore bodies;
+  for (std::size_t k = 0; k < b_id.size(); ++k)
+  {
+    const Vec3 X = v3(b_X, k);
+    if (s.decomposition().owner(s.domain().wrap(X)) != rank)
+      continue;
+    bodies.push_back(b_id[k], b_mass[k], v3(b_I, k), X, v3(b_V, k),
+                     {b_q[4 * k], b_q[4 * k + 1], b_q[4 * k + 2], b_q[4 * k + 3]}, v3(b_L, k));
+    bodies.F.back() = v3(b_F, k), bodies.T.back() = v3(b_T, k);
+  }
+  bodies.sort_by_id();
   ParticleStore p;
   std::vector<GlobalId> kept;
   for (std::size_t i = 0; i < id.size(); ++i)
   {
     const Vec3 xi{x[3 * i], x[3 * i + 1], x[3 * i + 2]};
-    if (s.decomposition().owner(s.domain().wrap(xi)) != rank)
+    if (clump[i] != 0 ? bodies.find(clump[i]) < 0 : s.decomposition().owner(s.domain().wrap(xi)) != rank)
       continue;
     p.gid.push_back(id[i]), p.material.push_back(mat[i]), p.radius.push_back(radius[i]);
     p.mass.push_back(mass[i]), p.inv_mass.push_back(inv_mass[i]), p.inv_inertia.push_back(inv_inertia[i]);
@@ -273,6 +314,7 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
     p.f.push_back({f[3 * i], f[3 * i + 1], f[3 * i + 2]});
     p.t.push_back({t[3 * i], t[3 * i + 1], t[3 * i + 2]});
     p.shift.push_back({}), p.image.push_back(13);
+    p.clump.push_back(clump[i]), p.body_offset.push_back({offset[3 * i], offset[3 * i + 1], offset[3 * i + 2]});
     kept.push_back(id[i]);
   }
   std::sort(kept.begin(), kept.end());
@@ -290,8 +332,8 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
   };
   HistoryRecords pairs = records("pair_owner", "pair_key", "pair_data");
   HistoryRecords walls = records("wall_owner", "wall_key", "wall_data");
-  s.restore(in.attribute_ll("step"), in.attribute_ll("dropped"), std::move(p), std::move(pairs),
-            std::move(walls));
+  s.restore(in.attribute_ll("step"), in.attribute_ll("dropped"), std::move(p), std::move(bodies),
+            std::move(pairs), std::move(walls));
 }
 
 StateTable read_state(const std::string& filename)

@@ -6,7 +6,7 @@ void ParticleStore::resize(std::size_t n)
 {
   gid.resize(n), material.resize(n), radius.resize(n), mass.resize(n), inv_mass.resize(n);
   inv_inertia.resize(n), x.resize(n), v.resize(n), w.resize(n), f.resize(n), t.resize(n);
-  shift.resize(n), image.resize(n, 13);
+  shift.resize(n), image.resize(n, 13), clump.resize(n, 0), body_offset.resize(n);
   if (n_owned > n)
     n_owned = n;
 }
@@ -15,7 +15,7 @@ void ParticleStore::reserve(std::size_t n)
 {
   gid.reserve(n), material.reserve(n), radius.reserve(n), mass.reserve(n), inv_mass.reserve(n);
   inv_inertia.reserve(n), x.reserve(n), v.reserve(n), w.reserve(n), f.reserve(n), t.reserve(n);
-  shift.reserve(n), image.reserve(n);
+  shift.reserve(n), image.reserve(n), clump.reserve(n), body_offset.reserve(n);
 }
 
 void ParticleStore::push_back_from(const ParticleStore& o, std::size_t j)
@@ -24,7 +24,7 @@ void ParticleStore::push_back_from(const ParticleStore& o, std::size_t j)
   mass.push_back(o.mass[j]), inv_mass.push_back(o.inv_mass[j]);
   inv_inertia.push_back(o.inv_inertia[j]), x.push_back(o.x[j]), v.push_back(o.v[j]);
   w.push_back(o.w[j]), f.push_back(o.f[j]), t.push_back(o.t[j]), shift.push_back(o.shift[j]);
-  image.push_back(o.image[j]);
+  image.push_back(o.image[j]), clump.push_back(o.clump[j]), body_offset.push_back(o.body_offset[j]);
 }
 
 void ParticleStore::push_back_sphere(GlobalId id, int mat, double r, double m, const Vec3& pos,
@@ -33,7 +33,7 @@ void ParticleStore::push_back_sphere(GlobalId id, int mat, double r, double m, c
   gid.push_back(id), material.push_back(mat), radius.push_back(r), mass.push_back(m);
   inv_mass.push_back(1.0 / m), inv_inertia.push_back(1.0 / (2.0 / 5.0 * m * r * r));
   x.push_back(pos), v.push_back(vel), w.push_back(omega), f.push_back({}), t.push_back({});
-  shift.push_back({}), image.push_back(13);
+  shift.push_back({}), image.push_back(13), clump.push_back(0), body_offset.push_back({});
 }
 
 namespace
@@ -61,5 +61,6 @@ void ParticleStore::permute(std::size_t begin, const std::vector<std::size_t>& o
   apply(inv_inertia, begin, order, td);
   apply(x, begin, order, tv), apply(v, begin, order, tv), apply(w, begin, order, tv);
   apply(f, begin, order, tv), apply(t, begin, order, tv), apply(shift, begin, order, tv);
+  apply(clump, begin, order, ti), apply(body_offset, begin, order, tv);
 }
 } // namespace tuberflow::dem

@@ -267,18 +267,122 @@ void DemSolver::add_particles(const ParticleStore& fresh)
   p_ = std::move(mine);
 }
 
+void DemSolver::add_clumps(const BodyStore& fresh, const ParticleStore& members)
+{
+  if (set_up_)
+    throw std::logic_error("DemSolver::add_clumps after setup()");
+  for (std::size_t k = 0; k < fresh.size(); ++k)
+  {
+    const Vec3 x = domain_.wrap(fresh.X[k]);
+    if (!domain_.outside(x) && dec_.owner(x) == rank_)
+    {
+      bodies_.append(fresh, k);
+      bodies_.X.back() = x;
+    }
+  }
+  bodies_.sort_by_id();
+  p_.resize(p_.n_owned);
+  for (std::size_t i = 0; i < members.size(); ++i)
+    if (const std::int64_t k = bodies_.find(members.clump[i]); k >= 0)
+    {
+      p_.push_back_from(members, i);
+      p_.x.back() = bodies_.X[k] + bodies_.q[k].rotate(members.body_offset[i]);
+    }
+  p_.n_owned = p_.size();
+  // Owned spheres sorted by global id (as after every migration).
+  std::vector<std::size_t> order(p_.n_owned);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p_.gid[a] < p_.gid[b]; });
+  p_.permute(0, order);
+  link_members();
+  place_members(true);
+}
+
+void DemSolver::link_members()
+{
+  body_of_.assign(p_.n_owned, -1);
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (p_.clump[i] != 0)
+    {
+      body_of_[i] = static_cast<std::int32_t>(bodies_.find(p_.clump[i]));
+      if (body_of_[i] < 0)
+        throw std::logic_error("clump member without its clump on this rank");
+    }
+}
+
+void DemSolver::place_members(bool positions)
+{
+  // x_i = X + q r_i, v_i = V + omega x (x_i - X), omega_i = omega (rigid-body kinematics).
+  std::vector<Vec3> omega(bodies_.size());
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    omega[k] = bodies_.omega(k);
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (const std::int32_t k = body_of_[i]; k >= 0)
+    {
+      const Vec3 r = bodies_.q[k].rotate(p_.body_offset[i]);
+      if (positions)
+        p_.x[i] = bodies_.X[k] + r;
+      p_.v[i] = bodies_.V[k] + cross(omega[k], r);
+      p_.w[i] = omega[k];
+    }
+}
+
 double DemSolver::ghost_cutoff()
 {
-  double r_max = 0;
+  // Members may sit up to their offset outside their rank's box (the clump's centre decides the
+  // owner), so the ghost range grows by the largest member offset.
+  double local[2] = {0, 0};
   for (std::size_t i = 0; i < p_.n_owned; ++i)
-    r_max = std::max(r_max, p_.radius[i]);
-  double g = 0;
-  MPI_Allreduce(&r_max, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
-  return 2.0 * g + params_.skin;
+  {
+    local[0] = std::max(local[0], p_.radius[i]);
+    if (p_.clump[i] != 0)
+      local[1] = std::max(local[1], norm(p_.body_offset[i]));
+  }
+  double g[2] = {0, 0};
+  MPI_Allreduce(local, g, 2, MPI_DOUBLE, MPI_MAX, comm_);
+  return 2.0 * g[0] + params_.skin + g[1];
+}
+
+void DemSolver::migrate_clumps(std::vector<int>& member_dest)
+{
+  // Each clump goes to the rank owning its (wrapped) centre of mass, its members with it; a clump
+  // whose centre left a non-periodic side is removed with its members.
+  std::vector<int> body_dest(bodies_.size());
+  std::vector<Vec3> wrap_shift(bodies_.size());
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+  {
+    const Vec3 xw = domain_.wrap(bodies_.X[k]);
+    wrap_shift[k] = xw - bodies_.X[k];
+    bodies_.X[k] = xw;
+    body_dest[k] = domain_.outside(xw) ? -1 : dec_.owner(xw);
+  }
+  member_dest.assign(p_.n_owned, -1);
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (const std::int32_t k = body_of_[i]; k >= 0)
+    {
+      p_.x[i] += wrap_shift[k];
+      member_dest[i] = body_dest[k];
+    }
+  std::vector<std::vector<double>> out(n_ranks_);
+  BodyStore keep;
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+  {
+    if (body_dest[k] == rank_)
+      keep.append(bodies_, k);
+    else if (body_dest[k] >= 0)
+      bodies_.pack(k, out[body_dest[k]]);
+  }
+  std::vector<int> counts;
+  const std::vector<double> in = exchange_buffers(out, comm_, counts);
+  for (std::size_t o = 0; o + BodyStore::slots <= in.size(); o += BodyStore::slots)
+    keep.unpack(in.data() + o);
+  keep.sort_by_id();
+  bodies_ = std::move(keep);
 }
 
 void DemSolver::setup()
 {
+  link_members();
   const double cutoff = ghost_cutoff();
   for (int d = 0; d < 3; ++d)
     if (domain_.periodic(d) && domain_.length()[d] < 2.0 * cutoff)
@@ -328,7 +432,10 @@ void DemSolver::rebuild(bool force_balance)
     last_balance_ = step_;
   }
 
-  const std::size_t dropped = halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_);
+  std::vector<int> member_dest;
+  migrate_clumps(member_dest);
+  const std::size_t dropped = halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_, member_dest);
+  link_members();
   std::int64_t d = static_cast<std::int64_t>(dropped), dg = 0;
   MPI_Allreduce(&d, &dg, 1, MPI_INT64_T, MPI_SUM, comm_);
   dropped_ += dg;
@@ -383,13 +490,16 @@ void DemSolver::collect_history(HistoryRecords& pairs, HistoryRecords& wrec) con
 }
 
 void DemSolver::restore(std::int64_t step, std::int64_t dropped, ParticleStore owned,
-                        HistoryRecords pairs, HistoryRecords walls)
+                        BodyStore bodies, HistoryRecords pairs, HistoryRecords walls)
 {
   step_ = step;
   last_balance_ = step;
   dropped_ = dropped;
   p_ = std::move(owned);
   p_.n_owned = p_.size();
+  bodies_ = std::move(bodies);
+  bodies_.sort_by_id();
+  link_members();
   pending_pairs_ = std::move(pairs);
   pending_walls_ = std::move(walls);
   restarted_ = true;
@@ -485,9 +595,23 @@ void DemSolver::compute_forces()
           wall_forces(law, p_, w, w.material(), materials_, local_wall_contacts_);
       },
       model_);
-  // Gravity last, after all contact forces (fixed summation order).
+  // Gravity last, after all contact forces (fixed summation order). Clump members carry no
+  // gravity of their own: their clump's weight acts at its centre of mass.
   for (std::size_t i = 0; i < p_.n_owned; ++i)
-    p_.f[i] += p_.mass[i] * params_.gravity;
+    if (body_of_[i] < 0)
+      p_.f[i] += p_.mass[i] * params_.gravity;
+  // Sum the members' contact forces onto their clumps: F = sum f_i, T = sum (x_i - X) x f_i + t_i,
+  // in ascending member id (the owned order), then the clump's weight.
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    bodies_.F[k] = {}, bodies_.T[k] = {};
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (const std::int32_t k = body_of_[i]; k >= 0)
+    {
+      bodies_.F[k] += p_.f[i];
+      bodies_.T[k] += cross(p_.x[i] - bodies_.X[k], p_.f[i]) + p_.t[i];
+    }
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    bodies_.F[k] += bodies_.mass[k] * params_.gravity;
 }
 
 void DemSolver::step()
@@ -498,10 +622,21 @@ void DemSolver::step()
   // x(t+dt) = x(t) + dt v(t+dt/2); the same for omega with I = 2/5 m R^2 (spheres).
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
+    if (body_of_[i] >= 0)
+      continue; // clump members move with their clump
     p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
     p_.w[i] += (half * p_.inv_inertia[i]) * p_.t[i];
     p_.x[i] += dt * p_.v[i];
   }
+  // Clumps: V(t+dt/2) = V + dt/2 F/M, L_b += dt/2 q^-1 T, X += dt V, then the free rotation.
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+  {
+    bodies_.V[k] += (half / bodies_.mass[k]) * bodies_.F[k];
+    bodies_.L[k] += half * bodies_.q[k].unrotate(bodies_.T[k]);
+    bodies_.X[k] += dt * bodies_.V[k];
+    rotate_free(bodies_.q[k], bodies_.L[k], bodies_.inertia[k], dt);
+  }
+  place_members(true);
   ++step_;
   const double t = time();
   for (auto& w : walls_)
@@ -514,9 +649,12 @@ void DemSolver::step()
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
     crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
-    if (!gb.contains(p_.x[i]))
+    if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
       crit = 2.0;
   }
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    if (!gb.contains(bodies_.X[k]))
+      crit = 2.0;
   double g = 0;
   MPI_Allreduce(&crit, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
   if (g > 1.0)
@@ -534,9 +672,17 @@ void DemSolver::step()
   // Second half: v(t+dt) = v(t+dt/2) + dt/2 F(t+dt)/m.
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
+    if (body_of_[i] >= 0)
+      continue;
     p_.v[i] += (half * p_.inv_mass[i]) * p_.f[i];
     p_.w[i] += (half * p_.inv_inertia[i]) * p_.t[i];
   }
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+  {
+    bodies_.V[k] += (half / bodies_.mass[k]) * bodies_.F[k];
+    bodies_.L[k] += half * bodies_.q[k].unrotate(bodies_.T[k]);
+  }
+  place_members(false);
 }
 
 SolverStats DemSolver::stats()
@@ -544,13 +690,24 @@ SolverStats DemSolver::stats()
   SolverStats s;
   double e[3] = {0, 0, 0};
   for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (body_of_[i] < 0)
+    {
+      e[0] += 0.5 * p_.mass[i] * norm2(p_.v[i]);
+      e[1] += 0.5 / p_.inv_inertia[i] * norm2(p_.w[i]);
+    }
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
   {
-    e[0] += 0.5 * p_.mass[i] * norm2(p_.v[i]);
-    e[1] += 0.5 / p_.inv_inertia[i] * norm2(p_.w[i]);
+    const Vec3 &L = bodies_.L[k], &I = bodies_.inertia[k];
+    e[0] += 0.5 * bodies_.mass[k] * norm2(bodies_.V[k]);
+    e[1] += 0.5 * (L.x * L.x / I.x + L.y * L.y / I.y + L.z * L.z / I.z);
   }
   double eg[3];
   MPI_Allreduce(e, eg, 2, MPI_DOUBLE, MPI_SUM, comm_);
-  std::int64_t c[3] = {static_cast<std::int64_t>(p_.n_owned), local_contacts_, local_wall_contacts_};
+  std::int64_t free_spheres = 0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    free_spheres += body_of_[i] < 0;
+  std::int64_t c[3] = {free_spheres + static_cast<std::int64_t>(bodies_.size()), local_contacts_,
+                       local_wall_contacts_};
   std::int64_t cg[3];
   MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, comm_);
   double mo = 0;

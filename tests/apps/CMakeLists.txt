@@ -17,6 +17,14 @@ add_test(NAME mpi_moving_pile_migration_balance
          COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh '${MPI_CMD}' ${EXE} ${DATA}/moving_pile.prm ${WORK}/pile && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/pile/np3/summary.json 'particles + particles_removed == 800' 'rebalances >= 5' 'ranks == 3'")
 set_tests_properties(mpi_moving_pile_migration_balance PROPERTIES LABELS "mpi" PROCESSORS 2)
 
+# Rigid clumps (Paper 1 tubers, adaptive contact model): migrate and ghost whole, bitwise at 1/2/3 ranks.
+add_test(NAME mpi_bitwise_tubers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/tubers)
+set_tests_properties(mpi_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+add_test(NAME restart_bitwise_tubers
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/restart_tubers 0.05 1000)
+set_tests_properties(restart_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+
 add_test(NAME restart_bitwise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/dense_collide.prm ${WORK}/restart 0.05 1000)
 set_tests_properties(restart_bitwise PROPERTIES LABELS "mpi;regression" PROCESSORS 2)

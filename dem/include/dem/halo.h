@@ -13,6 +13,11 @@
 
 namespace tuberflow::dem
 {
+/// Exchanges variable-length buffers of doubles with every rank of comm (counts, then data);
+/// out[r] goes to rank r, the result holds what arrived, in rank order; recv_counts per rank.
+std::vector<double> exchange_buffers(const std::vector<std::vector<double>>& out, MPI_Comm comm,
+                                     std::vector<int>& recv_counts);
+
 class Halo
 {
 public:
@@ -21,8 +26,10 @@ public:
   /// Wraps periodic positions, drops particles that left the (non-periodic) box and sends every
   /// owned particle with its records to its owner rank. Returns the number dropped on this rank.
   /// Owned particles are sorted by gid afterwards; records sorted by (owner, key).
+  /// `member_dest` (optional, per owned particle): destination rank of clump members (-1: drop),
+  /// decided by their clump; members are never wrapped on their own.
   std::size_t migrate(ParticleStore& p, std::vector<HistoryRecords*> records, const Domain& domain,
-                      const Decomposition& dec);
+                      const Decomposition& dec, const std::vector<int>& member_dest = {});
 
   /// Removes old ghosts and creates new ones (sorted by gid, image).
   void build_ghosts(ParticleStore& p, const Domain& domain, const Decomposition& dec, double cutoff);

@@ -34,10 +34,13 @@ struct ParticleStore
   std::vector<Vec3> t;             ///< torque [N m]
   std::vector<Vec3> shift;         ///< periodic image offset [m] (ghosts)
   std::vector<int> image;          ///< periodic image code (ghosts; 13 = no shift)
+  std::vector<GlobalId> clump;     ///< id of the rigid clump the sphere belongs to, 0: free sphere
+  std::vector<Vec3> body_offset;   ///< clump members: centre in the clump's principal frame [m]
 
   std::size_t size() const { return gid.size(); }
   std::size_t n_ghost() const { return size() - n_owned; }
   bool is_owned(std::size_t i) const { return i < n_owned; }
+  bool is_member(std::size_t i) const { return clump[i] != 0; }
 
   void resize(std::size_t n);
   void reserve(std::size_t n);

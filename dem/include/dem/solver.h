@@ -4,6 +4,7 @@
 //
 //   step():  half kick + drift -> move walls -> (rebuild if the skin is exceeded | update ghosts)
 //            -> pair forces -> wall forces -> gravity -> half kick
+#include "dem/bodies.h"
 #include "dem/contact_law.h"
 #include "dem/domain.h"
 #include "dem/halo.h"
@@ -58,6 +59,10 @@ public:
   /// ones inside its box). Global ids must be unique.
   void add_particles(const ParticleStore& fresh);
 
+  /// Adds rigid clumps with their member spheres (members: `clump` = the clump's id, `body_offset`
+  /// set; ids unique among all spheres). Same list on every rank, before setup().
+  void add_clumps(const BodyStore& bodies, const ParticleStore& members);
+
   /// Decomposes, builds ghosts and lists; computes the forces at t = 0 unless restarted.
   void setup();
   void step();
@@ -72,6 +77,7 @@ public:
 
   ParticleStore& particles() { return p_; }
   const ParticleStore& particles() const { return p_; }
+  const BodyStore& bodies() const { return bodies_; }
   std::vector<Wall>& walls() { return walls_; }
   const std::vector<Wall>& walls() const { return walls_; }
 
@@ -83,11 +89,14 @@ public:
 
   // Checkpoint support (see output.h): the complete state that a continuation needs.
   void collect_history(HistoryRecords& pairs, HistoryRecords& walls) const;
-  void restore(std::int64_t step, std::int64_t dropped, ParticleStore owned, HistoryRecords pairs,
-               HistoryRecords walls);
+  void restore(std::int64_t step, std::int64_t dropped, ParticleStore owned, BodyStore bodies,
+               HistoryRecords pairs, HistoryRecords walls);
 
 private:
   void rebuild(bool force_balance);
+  void migrate_clumps(std::vector<int>& member_dest);
+  void link_members();
+  void place_members(bool positions);
   void build_mesh_candidates(Wall& w);
   void compute_forces();
   double ghost_cutoff();
@@ -101,6 +110,8 @@ private:
   ContactModel model_;
   std::vector<Wall> walls_;
   ParticleStore p_;
+  BodyStore bodies_;
+  std::vector<std::int32_t> body_of_; ///< per owned sphere: local index of its clump, -1 if free
   Halo halo_;
   NeighborList nlist_;
   std::vector<Vec3> x_ref_;
