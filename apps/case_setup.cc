@@ -792,7 +792,7 @@ std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, co
     const double s_max = std::cbrt((model.mean_mass + 2.2 * model.mass_std) / mean.mass);
     const double reach = s_max * 0.5 * model.length;
     dem::LatticeInsertion L = ins.lattice;
-    L.radius = reach / (1.0 + 0.0);
+    L.radius = reach;
     L.radius_spread = 0;
     L.density = model.density;
     L.material = mat;

@@ -17,7 +17,6 @@ std::pair<double, double> ImpactLaw::at_speed(double v) const
   }
   else
   {
-    const std::size_t n = heights.size();
     if (h <= heights.front())
       E = youngs_moduli.front(), e = restitutions.front();
     else if (h >= heights.back())
@@ -29,7 +28,6 @@ std::pair<double, double> ImpactLaw::at_speed(double v) const
       E = youngs_moduli[k - 1] + s * (youngs_moduli[k] - youngs_moduli[k - 1]);
       e = restitutions[k - 1] + s * (restitutions[k] - restitutions[k - 1]);
     }
-    (void)n;
   }
   return {E, std::clamp(e, 1e-3, 1.0)};
 }

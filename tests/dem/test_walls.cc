@@ -22,6 +22,19 @@ MeshGeometry square()
   return m;
 }
 
+/// A ball on one wall (the ball's material index 0, the wall's 1), gravity down.
+System ball_and_wall(WallGeometry wall, double e, double mu, Kinematics motion = {})
+{
+  System s;
+  const int m = s.material("ball", E, nu, rho);
+  const int w = s.material("wall", E, nu, rho);
+  s.interaction(m, w, e, mu);
+  s.params.gravity = {0, 0, -9.81};
+  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
+  s.walls.emplace_back("wall", std::move(wall), w, motion);
+  return s;
+}
+
 struct Drop
 {
   double max_force = 0, rebound = 0;
@@ -71,15 +84,9 @@ TEST(Walls, MeshFaceAndSharedEdgeImpactsMatchThePlane)
 
 TEST(Walls, VertexForcesSumToTheReactionAndSplitBarycentrically)
 {
-  System s;
-  const int m = s.material("ball", E, nu, rho);
-  const int w = s.material("wall", E, nu, rho);
-  s.interaction(m, w, 0.3, 0.3);
-  s.params.gravity = {0, 0, -9.81};
-  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
-  s.walls.emplace_back("mesh", square(), w, Kinematics{});
+  System s = ball_and_wall(square(), 0.3, 0.3);
   const Vec3 at{0.05, -0.03, R};
-  s.sphere(1, m, R, at);
+  s.sphere(1, 0, R, at);
   auto solver = s.build();
   for (int k = 0; k < 20000; ++k)
     solver->step();
@@ -88,7 +95,7 @@ TEST(Walls, VertexForcesSumToTheReactionAndSplitBarycentrically)
   const auto& verts = solver->walls()[0].mesh().vertices;
   for (std::size_t k = 0; k < f.size(); ++k)
     sum += f[k], moment += cross(verts[k], f[k]);
-  const double weight = s.mass(m, R) * 9.81;
+  const double weight = s.mass(0, R) * 9.81;
   EXPECT_NEAR(sum.z / -weight, 1.0, 1e-4) << "vertex forces carry the particle's weight (at rest)";
   // The vertex forces' resultant acts at the contact point (barycentric split is consistent).
   EXPECT_NEAR(moment.x / (at.y * sum.z), 1.0, 1e-3);
@@ -98,14 +105,8 @@ TEST(Walls, VertexForcesSumToTheReactionAndSplitBarycentrically)
 TEST(Walls, ExternallyDrivenMeshLiftsTheParticle)
 {
   // The FEM coupling's entry point: vertex positions and velocities set from outside each step.
-  System s;
-  const int m = s.material("ball", E, nu, rho);
-  const int w = s.material("wall", E, nu, rho);
-  s.interaction(m, w, 0.3, 0.3);
-  s.params.gravity = {0, 0, -9.81};
-  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
-  s.walls.emplace_back("belt", square(), w, Kinematics{});
-  s.sphere(1, m, R, {0, -0.05, R});
+  System s = ball_and_wall(square(), 0.3, 0.3);
+  s.sphere(1, 0, R, {0, -0.05, R});
   auto solver = s.build();
   const double u = 0.2; // lift speed [m/s]
   Wall& wall = solver->walls()[0];
@@ -126,17 +127,11 @@ TEST(Walls, ConveyorSurfaceVelocityBringsSphereToRollingAtTwoSevenths)
 {
   // A sphere dropped onto a belt moving at u slides until its contact point moves with the belt:
   // m v = J, (2/5) m R^2 omega = J R, v + omega R = u  =>  v = 2/7 u (impulse theory).
-  System s;
-  const int m = s.material("ball", E, nu, rho);
-  const int w = s.material("wall", E, nu, rho);
-  s.interaction(m, w, 0.3, 0.5);
-  s.params.gravity = {0, 0, -9.81};
-  s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
-  s.domain = {{-1, -1, -1}, {3, 1, 1}, {false, false, false}};
   Kinematics belt;
   belt.surface_velocity = {1.0, 0, 0};
-  s.walls.emplace_back("belt", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, belt);
-  s.sphere(1, m, R, {0, 0, R});
+  System s = ball_and_wall(PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, 0.3, 0.5, belt);
+  s.domain = {{-1, -1, -1}, {3, 1, 1}, {false, false, false}};
+  s.sphere(1, 0, R, {0, 0, R});
   auto solver = s.build();
   for (int k = 0; k < 40000; ++k)
     solver->step();
