@@ -112,6 +112,7 @@ private:
   ParticleStore p_;
   BodyStore bodies_;
   std::vector<std::int32_t> body_of_; ///< per owned sphere: local index of its clump, -1 if free
+  std::vector<Vec3> body_omega_;      ///< scratch: angular velocity per clump
   Halo halo_;
   NeighborList nlist_;
   std::vector<Vec3> x_ref_;
