@@ -16,7 +16,7 @@ std::int64_t find_owned(const ParticleStore& p, GlobalId g)
 void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
 {
   const std::size_t n = p.size();
-  a.clear(), b.clear();
+  a.clear(), b.clear(), periodic.clear();
   if (n == 0)
   {
     history.clear();
@@ -123,7 +123,10 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
       return p.gid[u] != p.gid[v] ? p.gid[u] < p.gid[v] : p.image[u] < p.image[v];
     });
     for (std::uint32_t j : scratch_)
+    {
       a.push_back(i), b.push_back(j);
+      periodic.push_back(p.image[i] != 13 || p.image[j] != 13);
+    }
   }
   history.assign(a.size() * static_cast<std::size_t>(history_width), 0.0);
 }

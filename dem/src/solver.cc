@@ -34,17 +34,32 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
   Vec3* t = p.t.data();
   const std::size_t n_owned = p.n_owned;
 
+  const std::uint8_t* periodic = nl.periodic.data();
+  constexpr std::size_t ahead = 8; // prefetch distance for the partner's data (latency bound)
   for (std::size_t k = 0; k < n_pairs; ++k)
   {
+    if (k + ahead < n_pairs)
+    {
+      const std::uint32_t jn = B[k + ahead];
+      __builtin_prefetch(&x[jn]), __builtin_prefetch(&v[jn]), __builtin_prefetch(&w[jn]);
+    }
     const std::uint32_t i = A[k], j = B[k];
     double* h = hist + k * W;
-    const Vec3 d = (x[j] - x[i]) + (sh[j] - sh[i]);
+    // (x_b - x_a) + (s_b - s_a): the shifts are added only for pairs across a periodic boundary;
+    // for all others they are zero and the sum would be the same bits.
+    Vec3 d = x[j] - x[i];
+    if (periodic[k])
+      d += sh[j] - sh[i];
     const double r2 = norm2(d);
     const double rs = R[i] + R[j];
     if (r2 >= rs * rs)
     {
+      bool stale = false; // contact ended: its history is discarded (written only if set)
       for (int c = 0; c < W; ++c)
-        h[c] = 0.0; // contact ended: its history is discarded
+        stale = stale || h[c] != 0.0;
+      if (stale)
+        for (int c = 0; c < W; ++c)
+          h[c] = 0.0;
       continue;
     }
     const double dist = std::sqrt(r2);

@@ -27,6 +27,7 @@ public:
 
   int history_width = 0;
   std::vector<std::uint32_t> a, b; ///< local indices of the pair members
+  std::vector<std::uint8_t> periodic; ///< 1 if a member carries a periodic shift (rare)
   std::vector<double> history;     ///< history_width doubles per pair
 
 private:
