@@ -3,7 +3,12 @@
 // keep their memory footprint small.
 #include "commands.h"
 
+#include <deal.II/base/config.h>
+
 #include <petscsys.h>
+#ifdef DEAL_II_WITH_P4EST
+#  include <p4est_bits.h>
+#endif
 
 extern "C" int tuberflow_fem_plugin_main(const std::vector<std::string>* args, MPI_Comm comm)
 {
@@ -12,6 +17,16 @@ extern "C" int tuberflow_fem_plugin_main(const std::vector<std::string>* args, M
   PetscInitialized(&petsc_was_up);
   if (!petsc_was_up)
     PetscInitializeNoArguments();
+#ifdef DEAL_II_WITH_P4EST
+  // As deal.II's MPI_InitFinalize does: p4est (distributed meshes) initialised, and silent.
+  static bool p4est_up = false;
+  if (!p4est_up)
+  {
+    sc_init(comm, 0, 0, nullptr, SC_LP_SILENT);
+    p4est_init(nullptr, SC_LP_SILENT);
+    p4est_up = true;
+  }
+#endif
   int code = 0;
   try
   {

@@ -1,1 +1,24 @@
-# fem/: the deal.II finite-element library (in progress; see the FEM issue).
+# tuberflow_fem: deal.II elastodynamics of deformable machine parts (rubber blades, pintle belts).
+add_library(tuberflow_fem STATIC
+  src/boundary_conditions.cc
+  src/elastic_solver.cc
+  src/fem_case.cc
+  src/frequency_estimate.cc
+  src/linear_solver.cc
+  src/material.cc
+  src/output_writer.cc
+  src/part_geometry.cc
+  src/point_loads.cc
+  src/point_locator.cc
+  src/surface_mesh.cc
+  src/time_integrator.cc
+)
+target_include_directories(tuberflow_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+DEAL_II_SETUP_TARGET(tuberflow_fem)
+target_compile_options(tuberflow_fem PRIVATE ${TUBERFLOW_WARNINGS})
+
+# The `tuberflow fem` subcommand (apps/fem_command.cc); the lead links it into `tuberflow`.
+add_library(tuberflow_fem_app STATIC ${CMAKE_CURRENT_SOURCE_DIR}/../apps/fem_command.cc)
+target_link_libraries(tuberflow_fem_app tuberflow_fem)
+DEAL_II_SETUP_TARGET(tuberflow_fem_app)
+target_compile_options(tuberflow_fem_app PRIVATE ${TUBERFLOW_WARNINGS})

@@ -68,3 +68,13 @@ add_executable(prm_reader_tests test_prm_reader.cc)
 target_link_libraries(prm_reader_tests PRIVATE tuberflow_cases GTest::gtest_main)
 target_compile_options(prm_reader_tests PRIVATE ${TUBERFLOW_WARNINGS})
 gtest_discover_tests(prm_reader_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# `tuberflow fem` through the executable and its plugin (regression + bad input).
+if(TUBERFLOW_WITH_FEM)
+  add_test(NAME regression_fem_cantilever
+           COMMAND bash -c "rm -rf ${WORK}/fem && ${MPI_CMD} -np 2 ${EXE} fem ${CMAKE_SOURCE_DIR}/inputs/fem/cantilever.prm --output ${WORK}/fem && test -s ${WORK}/fem/solution.pvd && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/fem/summary.json 'ranks == 2' 'steps == 150' 'abs(energy_final_J / energy_initial_J - 1) < 1e-6'")
+  set_tests_properties(regression_fem_cantilever PROPERTIES LABELS "regression;fem" PROCESSORS 2)
+  add_test(NAME bad_input_fem_missing_case
+           COMMAND bash -c "${EXE} fem ${DATA}/bad/no_such_case.prm --output ${WORK}/bad_fem; test $? -eq 2 && test ! -e ${WORK}/bad_fem")
+  set_tests_properties(bad_input_fem_missing_case PROPERTIES LABELS "regression;fem")
+endif()

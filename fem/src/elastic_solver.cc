@@ -1,0 +1,364 @@
+#include "fem/elastic_solver.h"
+
+#include "fem/input_error.h"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <petscmat.h>
+#include <petscpc.h>
+#include <petscoptions.h>
+#include <petscvec.h>
+
+#include <iostream>
+
+namespace tuberflow::fem
+{
+using namespace dealii;
+
+namespace
+{
+/// PETSc's smoothed-aggregation AMG (deal.II 9.4 has no wrapper): uses the near-null space
+/// attached to the matrix (rigid-body modes), the standard choice for elasticity.
+class PreconditionGAMG : public PETScWrappers::PreconditionBase
+{
+public:
+  PreconditionGAMG(const PETScWrappers::MatrixBase& m, const double threshold)
+  {
+    matrix = static_cast<Mat>(m);
+    create_pc();
+    PCSetType(pc, PCGAMG);
+    const PetscReal thresholds[1] = {threshold};
+    PCGAMGSetThreshold(pc, const_cast<PetscReal*>(thresholds), 1);
+    PCSetFromOptions(pc);
+    PCSetUp(pc);
+  }
+};
+} // namespace
+
+ElasticSolver::ElasticSolver(const parallel::distributed::Triangulation<3>& triangulation,
+                             const MaterialTable& materials, const unsigned int degree,
+                             const LinearSolverParameters& solver_parameters,
+                             const std::set<types::boundary_id>& dirichlet_ids)
+  : triangulation_(triangulation), materials_(materials), solver_parameters_(solver_parameters),
+    dirichlet_ids_(dirichlet_ids), fe_(FE_Q<3>(degree), 3), dof_handler_(triangulation),
+    pcout_(std::cout, Utilities::MPI::this_mpi_process(triangulation.get_communicator()) == 0),
+    timer_(triangulation.get_communicator(), pcout_, TimerOutput::never, TimerOutput::wall_times)
+{
+}
+
+void ElasticSolver::setup()
+{
+  TimerOutput::Scope scope(timer_, "setup");
+  for (const auto& cell : triangulation_.active_cell_iterators())
+    if (cell->is_locally_owned())
+      require(materials_.count(cell->material_id()) > 0, "cell material id",
+              static_cast<unsigned int>(cell->material_id()), "an id with a \"Material <id>\" section");
+
+  dof_handler_.distribute_dofs(fe_);
+  locally_owned_ = dof_handler_.locally_owned_dofs();
+  DoFTools::extract_locally_relevant_dofs(dof_handler_, locally_relevant_);
+
+  constraints_.clear();
+  constraints_.reinit(locally_relevant_);
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
+  for (const auto id : dirichlet_ids_)
+    VectorTools::interpolate_boundary_values(mapping_, dof_handler_, id,
+                                             Functions::ZeroFunction<3>(3), constraints_);
+  constraints_.close();
+
+  // keep_constrained_dofs = true: the same pattern holds the unconstrained M and K.
+  DynamicSparsityPattern dsp(locally_relevant_);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, true);
+  SparsityTools::distribute_sparsity_pattern(dsp, locally_owned_, communicator(),
+                                             locally_relevant_);
+  mass_.reinit(locally_owned_, locally_owned_, dsp, communicator());
+  stiffness_.reinit(locally_owned_, locally_owned_, dsp, communicator());
+  operator_.reinit(locally_owned_, locally_owned_, dsp, communicator());
+  operator_c_M_ = operator_c_K_ = -1.0;
+  amg_.reset();
+  set_up_nodal_amg();
+  assemble_operator(0.0, 1.0);
+}
+
+void ElasticSolver::set_up_nodal_amg()
+{
+  constexpr unsigned int dim = 3;
+  // Node-wise numbering: owned range starts at a multiple of 3 and dof i has component i % 3.
+  std::array<IndexSet, dim> component_dofs;
+  for (unsigned int c = 0; c < dim; ++c)
+  {
+    ComponentMask mask(dim, false);
+    mask.set(c, true);
+    component_dofs[c] = DoFTools::extract_dofs(dof_handler_, mask);
+  }
+  const types::global_dof_index first = locally_owned_.n_elements() > 0 ? *locally_owned_.begin() : 0;
+  bool interleaved = locally_owned_.is_contiguous() && first % dim == 0 &&
+                     locally_owned_.n_elements() % dim == 0;
+  for (const auto i : locally_owned_)
+    if (!interleaved || !component_dofs[i % dim].is_element(i))
+    {
+      interleaved = false;
+      break;
+    }
+  nodal_amg_ = Utilities::MPI::min(interleaved ? 1 : 0, communicator()) == 1;
+  if (!nodal_amg_)
+    return;
+
+  std::map<types::global_dof_index, Point<dim>> support_points;
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support_points);
+  Vec coordinates;
+  VecCreateMPI(communicator(), static_cast<PetscInt>(locally_owned_.n_elements()), PETSC_DETERMINE,
+               &coordinates);
+  VecSetBlockSize(coordinates, dim);
+  PetscScalar* x;
+  VecGetArray(coordinates, &x);
+  std::size_t k = 0;
+  for (const auto i : locally_owned_)
+    x[k++] = support_points.at(i)[i % dim];
+  VecRestoreArray(coordinates, &x);
+  MatNullSpace rigid_body_modes;
+  MatNullSpaceCreateRigidBody(coordinates, &rigid_body_modes);
+  for (MatrixType* m : {&operator_})
+  {
+    MatSetBlockSize(*m, dim);
+    MatSetNearNullSpace(*m, rigid_body_modes);
+  }
+  MatNullSpaceDestroy(&rigid_body_modes);
+  VecDestroy(&coordinates);
+}
+
+VectorType ElasticSolver::make_vector() const
+{
+  return VectorType(locally_owned_, communicator());
+}
+
+VectorType ElasticSolver::make_ghosted_vector() const
+{
+  return VectorType(locally_owned_, locally_relevant_, communicator());
+}
+
+void ElasticSolver::assemble_operator(const double c_M, const double c_K)
+{
+  TimerOutput::Scope scope(timer_, "assemble");
+  const bool assemble_mk = operator_c_M_ < 0.0; // M, K assembled once per setup()
+  if (assemble_mk)
+  {
+    mass_ = 0.0;
+    stiffness_ = 0.0;
+  }
+  operator_ = 0.0;
+
+  const QGauss<3> quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature,
+                        update_values | update_gradients | update_JxW_values);
+  const unsigned int n = fe_.n_dofs_per_cell();
+  FullMatrix<double> cell_mass(n, n), cell_stiffness(n, n), cell_operator(n, n);
+  std::vector<types::global_dof_index> dofs(n);
+  std::vector<SymmetricTensor<2, 3>> eps(n);
+  std::vector<double> div(n);
+  const FEValuesExtractors::Vector displacement(0);
+  const AffineConstraints<double> no_constraints;
+
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    if (!cell->is_locally_owned())
+      continue;
+    fe_values.reinit(cell);
+    const Material& m = materials_.at(cell->material_id());
+    const double lambda = m.lambda(), mu = m.mu();
+    cell_mass = 0.0;
+    cell_stiffness = 0.0;
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+    {
+      const double JxW = fe_values.JxW(q);
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        eps[i] = fe_values[displacement].symmetric_gradient(i, q);
+        div[i] = trace(eps[i]);
+      }
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        const unsigned int ci = fe_.system_to_component_index(i).first;
+        for (unsigned int j = 0; j <= i; ++j)
+        {
+          // lambda div(N_i) div(N_j) + 2 mu eps(N_i) : eps(N_j)
+          cell_stiffness(i, j) += (lambda * div[i] * div[j] + 2.0 * mu * (eps[i] * eps[j])) * JxW;
+          if (ci == fe_.system_to_component_index(j).first)
+            cell_mass(i, j) += m.density * fe_values.shape_value(i, q) *
+                               fe_values.shape_value(j, q) * JxW;
+        }
+      }
+    }
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int j = 0; j < i; ++j)
+      {
+        cell_stiffness(j, i) = cell_stiffness(i, j);
+        cell_mass(j, i) = cell_mass(i, j);
+      }
+    cell_operator.equ(c_M, cell_mass, c_K, cell_stiffness);
+    cell->get_dof_indices(dofs);
+    if (assemble_mk)
+    {
+      no_constraints.distribute_local_to_global(cell_mass, dofs, mass_);
+      no_constraints.distribute_local_to_global(cell_stiffness, dofs, stiffness_);
+    }
+    constraints_.distribute_local_to_global(cell_operator, dofs, operator_);
+  }
+  if (assemble_mk)
+  {
+    mass_.compress(VectorOperation::add);
+    stiffness_.compress(VectorOperation::add);
+  }
+  operator_.compress(VectorOperation::add);
+  operator_c_M_ = c_M;
+  operator_c_K_ = c_K;
+
+  if (solver_parameters_.preconditioner == PreconditionerType::gamg)
+  {
+    amg_ = std::make_unique<PreconditionGAMG>(operator_, solver_parameters_.gamg_threshold);
+    return;
+  }
+  PETScWrappers::PreconditionBoomerAMG::AdditionalData amg_data;
+  amg_data.symmetric_operator = true;
+  amg_data.strong_threshold = solver_parameters_.amg_strong_threshold;
+  // hypre options through PETSc's options database (read by PCSetFromOptions inside
+  // initialize(), cleared afterwards): PMIS coarsening with extended+i interpolation truncated to
+  // 4 entries per row keeps the operator complexity of the dense Q2 stencils low (hypre manual,
+  // recommended for 3D); nodal coarsening and interpolation of the rigid-body modes for
+  // elasticity when the dofs are numbered node by node.
+  std::vector<std::pair<const char*, const char*>> options = {
+    {"-pc_hypre_boomeramg_coarsen_type", "PMIS"},
+    {"-pc_hypre_boomeramg_interp_type", "ext+i"},
+    {"-pc_hypre_boomeramg_P_max", "4"}};
+  if (nodal_amg_)
+  {
+    options.emplace_back("-pc_hypre_boomeramg_nodal_coarsen", "6");
+    options.emplace_back("-pc_hypre_boomeramg_vec_interp_variant", "2");
+  }
+  for (const auto& [key, value] : options)
+    PetscOptionsSetValue(nullptr, key, value);
+  auto boomer_amg = std::make_unique<PETScWrappers::PreconditionBoomerAMG>();
+  boomer_amg->initialize(operator_, amg_data);
+  amg_ = std::move(boomer_amg);
+  for (const auto& [key, value] : options)
+    PetscOptionsClearValue(nullptr, key);
+}
+
+void ElasticSolver::assemble_load(const Tensor<1, 3>& gravity,
+                                  const std::vector<types::boundary_id>& traction_ids,
+                                  const Tensor<1, 3>& traction, VectorType& f) const
+{
+  f = 0.0;
+  const QGauss<3> quadrature(fe_.degree + 1);
+  const QGauss<2> face_quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
+  FEFaceValues<3> fe_face_values(mapping_, fe_, face_quadrature, update_values | update_JxW_values);
+  const unsigned int n = fe_.n_dofs_per_cell();
+  Vector<double> cell_f(n);
+  std::vector<types::global_dof_index> dofs(n);
+  const std::set<types::boundary_id> loaded(traction_ids.begin(), traction_ids.end());
+  const AffineConstraints<double> no_constraints;
+  const bool has_gravity = gravity.norm() > 0.0;
+
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    if (!cell->is_locally_owned())
+      continue;
+    cell_f = 0.0;
+    if (has_gravity)
+    {
+      fe_values.reinit(cell);
+      const double rho = materials_.at(cell->material_id()).density;
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int i = 0; i < n; ++i)
+          cell_f(i) += rho * gravity[fe_.system_to_component_index(i).first] *
+                       fe_values.shape_value(i, q) * fe_values.JxW(q);
+    }
+    for (const auto f_no : cell->face_indices())
+      if (cell->face(f_no)->at_boundary() && loaded.count(cell->face(f_no)->boundary_id()) > 0)
+      {
+        fe_face_values.reinit(cell, f_no);
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+          for (unsigned int i = 0; i < n; ++i)
+            cell_f(i) += traction[fe_.system_to_component_index(i).first] *
+                         fe_face_values.shape_value(i, q) * fe_face_values.JxW(q);
+      }
+    cell->get_dof_indices(dofs);
+    no_constraints.distribute_local_to_global(cell_f, dofs, f);
+  }
+  f.compress(VectorOperation::add);
+}
+
+SolveStatistics ElasticSolver::solve(const double c_M, const double c_K, const VectorType& b,
+                                     const DirichletValues& dirichlet, VectorType& u)
+{
+  if (c_M != operator_c_M_ || c_K != operator_c_K_)
+    assemble_operator(c_M, c_K);
+  TimerOutput::Scope scope(timer_, "solve");
+
+  // u = w + u_D: u_D carries the Dirichlet values, w solves the condensed system
+  // A w = b - (c_M M + c_K K) u_D with w = 0 on the Dirichlet dofs.
+  VectorType u_D = make_vector();
+  for (const auto& [dof, value] : dirichlet)
+    if (locally_owned_.is_element(dof))
+      u_D[dof] = value;
+  u_D.compress(VectorOperation::insert);
+
+  VectorType r = make_vector();
+  VectorType tmp = make_vector();
+  r = b;
+  if (c_M != 0.0)
+  {
+    mass_.vmult(tmp, u_D);
+    r.add(-c_M, tmp);
+  }
+  if (c_K != 0.0)
+  {
+    stiffness_.vmult(tmp, u_D);
+    r.add(-c_K, tmp);
+  }
+  constraints_.set_zero(r);
+
+  // Initial guess: the incoming u (e.g. a predictor) with the Dirichlet entries removed.
+  VectorType w = make_vector();
+  w = u;
+  constraints_.set_zero(w);
+  SolveStatistics stats;
+  const double r_norm = r.l2_norm();
+  if (r_norm == 0.0)
+    w = 0.0;
+  else
+  {
+    SolverControl control(solver_parameters_.max_iterations,
+                          solver_parameters_.relative_tolerance * r_norm);
+    SolverCG<VectorType> cg(control);
+    cg.solve(operator_, w, r, *amg_);
+    stats.iterations = control.last_step();
+    stats.residual = control.last_value();
+  }
+  constraints_.distribute(w);
+  u = w;
+  u += u_D;
+  return stats;
+}
+
+double ElasticSolver::strain_energy(const VectorType& u) const
+{
+  return 0.5 * stiffness_.matrix_scalar_product(u, u);
+}
+
+double ElasticSolver::kinetic_energy(const VectorType& v) const
+{
+  return 0.5 * mass_.matrix_scalar_product(v, v);
+}
+} // namespace tuberflow::fem

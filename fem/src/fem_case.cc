@@ -1,0 +1,295 @@
+#include "fem/fem_case.h"
+
+#include "fem/elastic_solver.h"
+#include "fem/frequency_estimate.h"
+#include "fem/input_error.h"
+#include "fem/output_writer.h"
+#include "fem/point_locator.h"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace tuberflow::fem
+{
+using namespace dealii;
+
+namespace
+{
+/// Collapses all whitespace runs of a (multi-line) deal.II message into single spaces.
+std::string one_line(const std::string& text)
+{
+  std::istringstream in(text);
+  std::string word, out;
+  while (in >> word)
+    out += (out.empty() ? "" : " ") + word;
+  return out;
+}
+
+Point<3> parse_point(const std::string& text)
+{
+  const auto v = Utilities::string_to_double(Utilities::split_string_list(text));
+  return Point<3>(v[0], v[1], v[2]);
+}
+
+/// External load f(t) = f_gravity + r(t) f_traction (zero for t > 0 after a release).
+class LoadHistory
+{
+public:
+  LoadHistory(const ElasticSolver& solver, const BoundaryParameters& bc, const bool release)
+    : gravity_(solver.make_vector()), traction_(solver.make_vector()), ramp_time_(bc.ramp_time),
+      release_(release)
+  {
+    solver.assemble_load(bc.gravity, {}, Tensor<1, 3>(), gravity_);
+    solver.assemble_load(Tensor<1, 3>(), bc.traction_ids, bc.traction, traction_);
+  }
+
+  /// f at time t; `full` ignores ramp and release (used for a static preload).
+  void at(const double t, VectorType& f, const bool full = false) const
+  {
+    if (release_ && !full && t > 0.0)
+    {
+      f = 0.0;
+      return;
+    }
+    f = gravity_;
+    f.add(full ? 1.0 : ramp_factor(t, ramp_time_), traction_);
+  }
+
+private:
+  VectorType gravity_, traction_;
+  double ramp_time_;
+  bool release_;
+};
+
+/// Records the displacement at the monitor point after every step.
+class Monitor
+{
+public:
+  Monitor(const ElasticSolver& solver, const OutputParameters& output)
+    : locator_(solver), location_(locator_.locate({output.monitor_point})),
+      component_(output.monitor_component), ghosted_(solver.make_ghosted_vector())
+  {
+  }
+
+  void record(const VectorType& u, const double t, CaseSummary& summary)
+  {
+    ghosted_ = u;
+    const Tensor<1, 3> value = locator_.values(ghosted_, location_)[0];
+    summary.monitor_displacement = value;
+    summary.monitor_times.push_back(t);
+    summary.monitor_values.push_back(value[component_]);
+    summary.monitor_max_abs = std::max(summary.monitor_max_abs, std::abs(value[component_]));
+  }
+
+private:
+  PointLocator locator_;
+  std::vector<PointLocation> location_;
+  unsigned int component_;
+  VectorType ghosted_;
+};
+} // namespace
+
+void OutputParameters::declare_parameters(ParameterHandler& prm)
+{
+  using namespace Patterns;
+  prm.enter_subsection("Output");
+  prm.declare_entry("Write VTU", "false", Bool(), "Write a VTU/PVTU time series (+ .pvd)");
+  prm.declare_entry("Interval", "10", Integer(1), "Write every n-th time step [-]");
+  prm.declare_entry("Monitor point", "0, 0, 0", List(Double(), 3, 3),
+                    "Point (reference configuration) whose displacement is recorded [m]");
+  prm.declare_entry("Monitor component", "2", Integer(0, 2),
+                    "Displacement component used for the frequency estimate, 0 = x [-]");
+  prm.declare_entry("Verbose", "false", Bool(), "Progress and timing table on rank 0");
+  prm.leave_subsection();
+}
+
+void OutputParameters::parse_parameters(ParameterHandler& prm)
+{
+  prm.enter_subsection("Output");
+  write_vtu = prm.get_bool("Write VTU");
+  interval = prm.get_integer("Interval");
+  monitor_point = parse_point(prm.get("Monitor point"));
+  monitor_component = prm.get_integer("Monitor component");
+  verbose = prm.get_bool("Verbose");
+  prm.leave_subsection();
+}
+
+void CaseParameters::declare_parameters(ParameterHandler& prm)
+{
+  prm.enter_subsection("Discretisation");
+  prm.declare_entry("Polynomial degree", "2", Patterns::Integer(1, 4),
+                    "Degree of the FE_Q displacement elements [-]; use 2 for rubber (nu ~ 0.47)");
+  prm.leave_subsection();
+  GeometryParameters::declare_parameters(prm);
+  MaterialParameters::declare_parameters(prm);
+  BoundaryParameters::declare_parameters(prm);
+  TimeParameters::declare_parameters(prm);
+  LinearSolverParameters::declare_parameters(prm);
+  OutputParameters::declare_parameters(prm);
+}
+
+void CaseParameters::parse_parameters(ParameterHandler& prm)
+{
+  prm.enter_subsection("Discretisation");
+  degree = prm.get_integer("Polynomial degree");
+  prm.leave_subsection();
+  geometry.parse_parameters(prm);
+  materials.parse_parameters(prm);
+  boundary.parse_parameters(prm);
+  time.parse_parameters(prm);
+  solver.parse_parameters(prm);
+  output.parse_parameters(prm);
+}
+
+CaseParameters CaseParameters::read(const std::string& file)
+{
+  std::ifstream in(file);
+  require(in.good(), "parameter file", "'" + file + "'", "an existing, readable .prm file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse(text.str(), file);
+}
+
+CaseParameters CaseParameters::parse(const std::string& text, const std::string& source)
+{
+  ParameterHandler prm;
+  declare_parameters(prm);
+  try
+  {
+    prm.parse_input_from_string(text);
+  }
+  catch (const ExceptionBase& e)
+  {
+    // print_info() holds the user-facing part (line, key, value, pattern).
+    std::ostringstream info;
+    e.print_info(info);
+    std::string message = one_line(info.str());
+    const std::string generic_source = " of file <input string>";
+    if (const auto pos = message.find(generic_source); pos != std::string::npos)
+      message.erase(pos, generic_source.size());
+    throw InputError(source + ": " + message);
+  }
+  CaseParameters p;
+  p.parse_parameters(prm);
+  return p;
+}
+
+CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
+                     const std::string& output_directory)
+{
+  Timer wall_timer(comm, true);
+  ConditionalOStream pcout(std::cout,
+                           parameters.output.verbose && Utilities::MPI::this_mpi_process(comm) == 0);
+  CaseSummary summary;
+  summary.n_ranks = Utilities::MPI::n_mpi_processes(comm);
+  summary.scheme = parameters.time.scheme_name();
+
+  parallel::distributed::Triangulation<3> triangulation(comm);
+  create_part_mesh(parameters.geometry, triangulation);
+  parameters.boundary.validate(triangulation);
+  const DirichletBoundary dirichlet(parameters.boundary);
+
+  ElasticSolver solver(triangulation, parameters.materials.materials, parameters.degree,
+                       parameters.solver, dirichlet.ids());
+  solver.setup();
+  summary.n_dofs = solver.dof_handler().n_dofs();
+  summary.n_cells = triangulation.n_global_active_cells();
+  pcout << "fem: " << summary.n_cells << " cells, " << summary.n_dofs << " dofs on "
+        << summary.n_ranks << " rank(s), scheme " << summary.scheme << std::endl;
+
+  const TimeParameters& tp = parameters.time;
+  const LoadHistory loads(solver, parameters.boundary, tp.release_loads);
+  Monitor monitor(solver, parameters.output);
+  std::unique_ptr<OutputWriter> writer;
+  if (parameters.output.write_vtu && !output_directory.empty())
+    writer = std::make_unique<OutputWriter>(solver, output_directory, "solution");
+  VectorType u_ghosted = solver.make_ghosted_vector(), v_ghosted = solver.make_ghosted_vector();
+  const auto write = [&](const DynamicState& s) {
+    if (!writer)
+      return;
+    u_ghosted = s.u;
+    v_ghosted = s.v;
+    summary.output_files.push_back(writer->write(u_ghosted, v_ghosted, s.time));
+  };
+  const auto count = [&](const SolveStatistics& stats) {
+    summary.iterations_total += stats.iterations;
+    summary.iterations_max = std::max(summary.iterations_max, stats.iterations);
+  };
+
+  DynamicState state{solver.make_vector(), solver.make_vector(), solver.make_vector(), 0.0};
+  VectorType f_n = solver.make_vector(), f_np1 = solver.make_vector();
+
+  if (tp.scheme == TimeScheme::static_solve)
+  {
+    state.time = tp.end_time;
+    loads.at(state.time, f_n, true);
+    Timer step_timer(comm, true);
+    count(solver.solve(0.0, 1.0, f_n, dirichlet.values(solver.dof_handler(), state.time), state.u));
+    summary.time_per_step = step_timer.wall_time();
+    summary.iterations_per_step = summary.iterations_total;
+    summary.n_steps = 1;
+    monitor.record(state.u, state.time, summary);
+    summary.energy_initial = summary.energy_final = solver.strain_energy(state.u);
+    write(state);
+  }
+  else
+  {
+    if (tp.start_from_static)
+    {
+      loads.at(0.0, f_n, true);
+      count(solver.solve(0.0, 1.0, f_n, dirichlet.values(solver.dof_handler(), 0.0), state.u));
+    }
+    const GeneralizedAlphaCoefficients coefficients =
+      tp.scheme == TimeScheme::newmark ? GeneralizedAlphaCoefficients::newmark_average_acceleration()
+                                       : GeneralizedAlphaCoefficients::chung_hulbert(tp.rho_infinity);
+    TimeIntegrator integrator(solver, coefficients, tp.rayleigh_alpha, tp.rayleigh_beta,
+                              tp.time_step);
+    loads.at(0.0, f_n);
+    if (tp.release_loads)
+      f_n = 0.0;
+    count(integrator.initialize(state, f_n));
+    summary.energy_initial = integrator.energy(state);
+    monitor.record(state.u, state.time, summary);
+    write(state);
+
+    const unsigned int n_steps = static_cast<unsigned int>(std::lround(tp.end_time / tp.time_step));
+    Timer step_timer(comm, true);
+    unsigned int step_iterations = 0;
+    for (unsigned int step = 1; step <= n_steps; ++step)
+    {
+      const double t_np1 = step * tp.time_step;
+      loads.at(t_np1, f_np1);
+      const SolveStatistics stats =
+        integrator.advance(state, f_n, f_np1, dirichlet.values(solver.dof_handler(), t_np1));
+      count(stats);
+      step_iterations += stats.iterations;
+      f_n = f_np1;
+      monitor.record(state.u, state.time, summary);
+      if (step % parameters.output.interval == 0)
+        write(state);
+    }
+    step_timer.stop();
+    summary.n_steps = n_steps;
+    summary.time_per_step = n_steps > 0 ? step_timer.wall_time() / n_steps : 0.0;
+    summary.iterations_per_step = n_steps > 0 ? double(step_iterations) / n_steps : 0.0;
+    summary.energy_final = integrator.energy(state);
+    summary.first_frequency =
+      frequency_from_crossings(summary.monitor_times, summary.monitor_values);
+  }
+  summary.wall_time = wall_timer.wall_time();
+  pcout << "fem: " << summary.n_steps << " step(s), " << summary.iterations_total
+        << " CG iterations, " << summary.time_per_step << " s/step" << std::endl;
+  if (parameters.output.verbose)
+    solver.timer().print_summary();
+  return summary;
+}
+} // namespace tuberflow::fem

@@ -1,0 +1,121 @@
+#include "fem/output_writer.h"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace tuberflow::fem
+{
+using namespace dealii;
+
+namespace
+{
+void rename_or_throw(const std::string& from, const std::string& to)
+{
+  if (std::rename(from.c_str(), to.c_str()) != 0)
+    throw std::runtime_error("fem::OutputWriter: cannot rename " + from + " to " + to);
+}
+
+class VonMisesPostprocessor : public DataPostprocessorScalar<3>
+{
+public:
+  explicit VonMisesPostprocessor(const MaterialTable& materials)
+    : DataPostprocessorScalar<3>("von_mises_stress", update_gradients), materials_(materials)
+  {
+  }
+
+  void evaluate_vector_field(const DataPostprocessorInputs::Vector<3>& inputs,
+                             std::vector<Vector<double>>& computed) const override
+  {
+    const auto cell = inputs.template get_cell<3>();
+    const Material& m = materials_.at(cell->material_id());
+    for (unsigned int q = 0; q < computed.size(); ++q)
+    {
+      Tensor<2, 3> grad;
+      for (unsigned int c = 0; c < 3; ++c)
+        grad[c] = inputs.solution_gradients[q][c];
+      computed[q](0) = von_mises_stress(symmetrize(grad), m);
+    }
+  }
+
+private:
+  const MaterialTable& materials_;
+};
+} // namespace
+
+double von_mises_stress(const SymmetricTensor<2, 3>& strain, const Material& material)
+{
+  const SymmetricTensor<2, 3> sigma = material.lambda() * trace(strain) * unit_symmetric_tensor<3>() +
+                                      2.0 * material.mu() * strain;
+  const SymmetricTensor<2, 3> s = deviator(sigma);
+  return std::sqrt(3.0 / 2.0 * (s * s));
+}
+
+OutputWriter::OutputWriter(const ElasticSolver& solver, std::string directory,
+                           std::string basename)
+  : solver_(solver), directory_(std::move(directory)), basename_(std::move(basename))
+{
+}
+
+std::string OutputWriter::write(const VectorType& u, const VectorType& v, const double time)
+{
+  const MPI_Comm comm = solver_.communicator();
+  const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+  const unsigned int step = records_.size();
+  constexpr unsigned int n_digits = 4;
+
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_field(
+    3, DataComponentInterpretation::component_is_part_of_vector);
+  const VonMisesPostprocessor von_mises(solver_.materials());
+  DataOut<3> data_out;
+  data_out.attach_dof_handler(solver_.dof_handler());
+  data_out.add_data_vector(u, std::vector<std::string>(3, "displacement"),
+                           DataOut<3>::type_dof_data, vector_field);
+  data_out.add_data_vector(v, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data,
+                           vector_field);
+  data_out.add_data_vector(u, von_mises);
+  Vector<float> material(solver_.dof_handler().get_triangulation().n_active_cells());
+  for (const auto& cell : solver_.dof_handler().active_cell_iterators())
+    if (cell->is_locally_owned())
+      material(cell->active_cell_index()) = cell->material_id();
+  data_out.add_data_vector(material, "material_id");
+  data_out.build_patches(solver_.mapping(), solver_.dof_handler().get_fe().degree);
+
+  const std::string stem = basename_ + "_" + Utilities::int_to_string(step, n_digits);
+  const std::string piece = stem + "." + Utilities::int_to_string(rank, n_digits) + ".vtu";
+  {
+    std::ofstream out(directory_ + "/" + piece + ".tmp");
+    data_out.write_vtu(out);
+  }
+  rename_or_throw(directory_ + "/" + piece + ".tmp", directory_ + "/" + piece);
+  MPI_Barrier(comm); // all pieces complete before the record points to them
+
+  const std::string record = stem + ".pvtu";
+  records_.emplace_back(time, record);
+  if (rank == 0)
+  {
+    std::vector<std::string> pieces;
+    for (unsigned int r = 0; r < n_ranks; ++r)
+      pieces.push_back(stem + "." + Utilities::int_to_string(r, n_digits) + ".vtu");
+    {
+      std::ofstream out(directory_ + "/" + record + ".tmp");
+      data_out.write_pvtu_record(out, pieces);
+    }
+    rename_or_throw(directory_ + "/" + record + ".tmp", directory_ + "/" + record);
+    const std::string pvd = directory_ + "/" + basename_ + ".pvd";
+    {
+      std::ofstream out(pvd + ".tmp");
+      DataOutBase::write_pvd_record(out, records_);
+    }
+    rename_or_throw(pvd + ".tmp", pvd);
+  }
+  return record;
+}
+} // namespace tuberflow::fem

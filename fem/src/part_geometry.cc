@@ -1,0 +1,292 @@
+#include "fem/part_geometry.h"
+
+#include "fem/input_error.h"
+
+#include <deal.II/base/table.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace tuberflow::fem
+{
+namespace
+{
+using dealii::Point;
+using dealii::types::boundary_id;
+using dealii::types::material_id;
+
+constexpr material_id rubber_id = 0;
+constexpr material_id steel_id = 1;
+
+/// Relative tolerance for "face lies on the plane x = c".
+constexpr double plane_tolerance = 1.0e-8;
+
+bool on_plane(const double x, const double c, const double size)
+{
+  return std::abs(x - c) <= plane_tolerance * size;
+}
+
+/// Number of cells needed to resolve `length` with cells of at most `h`.
+unsigned int n_cells(const double length, const double h)
+{
+  return std::max(1u, static_cast<unsigned int>(std::ceil(length / h - plane_tolerance)));
+}
+
+/// Sets boundary ids by face position: x = x_root -> 0, x = x_tip -> 1, z = z_top -> `top_id`
+/// (if top_id != other_id), else `other_id`.
+void colour_faces(dealii::Triangulation<3>& tria, const double x_root, const double x_tip,
+                  const double z_top, const boundary_id top_id, const boundary_id other_id,
+                  const double size)
+{
+  for (const auto& cell : tria.active_cell_iterators())
+    for (const auto& face : cell->face_iterators())
+      if (face->at_boundary())
+      {
+        const Point<3> c = face->center();
+        if (on_plane(c[0], x_root, size))
+          face->set_boundary_id(0);
+        else if (on_plane(c[0], x_tip, size))
+          face->set_boundary_id(1);
+        else if (top_id != other_id && on_plane(c[2], z_top, size))
+          face->set_boundary_id(top_id);
+        else
+          face->set_boundary_id(other_id);
+      }
+}
+
+void make_cantilever(const CantileverGeometry& g, dealii::Triangulation<3>& tria)
+{
+  const std::vector<unsigned int> reps = {g.cells_along, g.cells_across, g.cells_across};
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+    tria, reps, Point<3>(0.0, -g.width / 2, -g.height / 2),
+    Point<3>(g.length, g.width / 2, g.height / 2));
+  colour_faces(tria, 0.0, g.length, g.height / 2, 2, 2, g.length);
+  for (const auto& cell : tria.active_cell_iterators())
+    cell->set_material_id(rubber_id);
+}
+
+void make_blade(const BladeGeometry& g, dealii::Triangulation<3>& tria)
+{
+  const std::vector<unsigned int> reps = {n_cells(g.length, g.element_size),
+                                          n_cells(g.width, g.element_size),
+                                          n_cells(g.thickness, g.element_size)};
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+    tria, reps, Point<3>(g.hub_radius, -g.width / 2, -g.thickness / 2),
+    Point<3>(g.hub_radius + g.length, g.width / 2, g.thickness / 2));
+  colour_faces(tria, g.hub_radius, g.hub_radius + g.length, g.thickness / 2, 2, 3,
+               g.hub_radius + g.length);
+  for (const auto& cell : tria.active_cell_iterators())
+    cell->set_material_id(rubber_id);
+}
+
+/// Splits `segments` (lengths, with a flag each) into cells of at most h; returns step sizes and,
+/// per step, the flag of its segment.
+void subdivide(const std::vector<std::pair<double, bool>>& segments, const double h,
+               std::vector<double>& steps, std::vector<bool>& flags)
+{
+  for (const auto& [length, flag] : segments)
+  {
+    const unsigned int n = n_cells(length, h);
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      steps.push_back(length / n);
+      flags.push_back(flag);
+    }
+  }
+}
+
+void make_pintle_belt(const PintleBeltGeometry& g, dealii::Triangulation<3>& tria)
+{
+  const unsigned int n_rods =
+    std::max(1u, static_cast<unsigned int>(std::lround(g.span / g.rod_pitch)));
+  const double pitch = g.span / n_rods;
+  const double half_gap = (pitch - g.rod_width) / 2;
+
+  // x: per pitch [half gap | rod | half gap]; flag = "is rod"
+  std::vector<std::pair<double, bool>> x_segments;
+  for (unsigned int r = 0; r < n_rods; ++r)
+  {
+    x_segments.push_back({half_gap, false});
+    x_segments.push_back({g.rod_width, true});
+    x_segments.push_back({half_gap, false});
+  }
+  // y: [strap | void between straps | strap]; flag = "is strap"
+  const std::vector<std::pair<double, bool>> y_segments = {
+    {g.strap_width, true}, {g.width - 2 * g.strap_width, false}, {g.strap_width, true}};
+
+  std::vector<std::vector<double>> steps(3);
+  std::vector<bool> is_rod, is_strap, unused;
+  subdivide(x_segments, g.element_size, steps[0], is_rod);
+  subdivide(y_segments, g.element_size, steps[1], is_strap);
+  subdivide({{g.thickness, true}}, g.element_size, steps[2], unused);
+
+  dealii::Table<3, material_id> ids(steps[0].size(), steps[1].size(), steps[2].size());
+  for (unsigned int i = 0; i < steps[0].size(); ++i)
+    for (unsigned int j = 0; j < steps[1].size(); ++j)
+      for (unsigned int k = 0; k < steps[2].size(); ++k)
+        ids[i][j][k] = is_rod[i] ? steel_id
+                                 : (is_strap[j] ? rubber_id : dealii::numbers::invalid_material_id);
+
+  dealii::GridGenerator::subdivided_hyper_rectangle(
+    tria, steps, Point<3>(0.0, -g.width / 2, -g.thickness / 2), ids);
+  colour_faces(tria, 0.0, g.span, g.thickness / 2, 2, 3, g.span);
+}
+
+void read_gmsh(const std::string& file, dealii::Triangulation<3>& tria)
+{
+  dealii::GridIn<3> grid_in(tria);
+  std::ifstream in(file);
+  try
+  {
+    grid_in.read_msh(in);
+  }
+  catch (const dealii::ExceptionBase& e)
+  {
+    std::ostringstream info;
+    e.print_info(info);
+    std::string one_line;
+    for (const char c : info.str())
+      one_line += (c == '\n') ? ' ' : c;
+    throw InputError("Geometry/Mesh file = '" + file + "' is invalid: allowed a gmsh .msh file "
+                     "(format 2 or 4) with hexahedra; " + one_line);
+  }
+}
+} // namespace
+
+void GeometryParameters::declare_parameters(dealii::ParameterHandler& prm)
+{
+  using namespace dealii::Patterns;
+  prm.enter_subsection("Geometry");
+  prm.declare_entry("Part", "cantilever", Selection("cantilever|blade|pintle belt|gmsh"),
+                    "Which part to mesh; boundary/material id conventions in fem/part_geometry.h");
+  prm.declare_entry("Global refinements", "0", Integer(0, 6),
+                    "Uniform refinements of the generated or imported mesh [-]");
+  prm.declare_entry("Mesh file", "", Anything(), "gmsh .msh file, used when Part = gmsh");
+
+  prm.enter_subsection("Cantilever");
+  prm.declare_entry("Length", "1.0", Double(0.0), "Beam length L along x [m]");
+  prm.declare_entry("Width", "0.1", Double(0.0), "Cross-section width b along y [m]");
+  prm.declare_entry("Height", "0.1", Double(0.0), "Cross-section height h along z [m]");
+  prm.declare_entry("Cells along length", "10", Integer(1, 1000), "Cells along x [-]");
+  prm.declare_entry("Cells across", "1", Integer(1, 100), "Cells along y and along z [-]");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Blade");
+  prm.declare_entry("Hub radius", "0.05", Double(0.0), "Radius of the blade root on the hub [m]");
+  prm.declare_entry("Length", "0.15", Double(0.0), "Free radial length of the blade [m]");
+  prm.declare_entry("Width", "0.1", Double(0.0), "Blade extent along the hub axis (y) [m]");
+  prm.declare_entry("Thickness", "0.01", Double(0.0), "Blade thickness (z) [m]");
+  prm.declare_entry("Element size", "0.01", Double(0.0), "Target cell edge length [m]");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Pintle belt");
+  prm.declare_entry("Span", "0.2", Double(0.0), "Distance between the two supports (x) [m]");
+  prm.declare_entry("Width", "0.3", Double(0.0), "Total belt width (y) [m]");
+  prm.declare_entry("Thickness", "0.01", Double(0.0), "Strap and rod thickness (z) [m]");
+  prm.declare_entry("Strap width", "0.05", Double(0.0), "Width of each of the two straps [m]");
+  prm.declare_entry("Rod pitch", "0.04", Double(0.0), "Rod spacing along x [m]");
+  prm.declare_entry("Rod width", "0.01", Double(0.0), "Rod extent along x [m], < pitch");
+  prm.declare_entry("Element size", "0.01", Double(0.0), "Target cell edge length [m]");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
+{
+  prm.enter_subsection("Geometry");
+  const std::string p = prm.get("Part");
+  part = p == "cantilever" ? PartType::cantilever
+         : p == "blade"    ? PartType::blade
+         : p == "gmsh"     ? PartType::gmsh
+                           : PartType::pintle_belt;
+  global_refinements = prm.get_integer("Global refinements");
+  mesh_file = prm.get("Mesh file");
+
+  prm.enter_subsection("Cantilever");
+  cantilever.length = prm.get_double("Length");
+  cantilever.width = prm.get_double("Width");
+  cantilever.height = prm.get_double("Height");
+  cantilever.cells_along = prm.get_integer("Cells along length");
+  cantilever.cells_across = prm.get_integer("Cells across");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Blade");
+  blade.hub_radius = prm.get_double("Hub radius");
+  blade.length = prm.get_double("Length");
+  blade.width = prm.get_double("Width");
+  blade.thickness = prm.get_double("Thickness");
+  blade.element_size = prm.get_double("Element size");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Pintle belt");
+  belt.span = prm.get_double("Span");
+  belt.width = prm.get_double("Width");
+  belt.thickness = prm.get_double("Thickness");
+  belt.strap_width = prm.get_double("Strap width");
+  belt.rod_pitch = prm.get_double("Rod pitch");
+  belt.rod_width = prm.get_double("Rod width");
+  belt.element_size = prm.get_double("Element size");
+  prm.leave_subsection();
+  prm.leave_subsection();
+
+  // Sizes must be positive (the patterns only guarantee >= 0).
+  const auto positive = [](const double v, const std::string& key) {
+    require(v > 0.0, "Geometry/" + key, v, "> 0 m");
+  };
+  if (part == PartType::cantilever)
+  {
+    positive(cantilever.length, "Cantilever/Length");
+    positive(cantilever.width, "Cantilever/Width");
+    positive(cantilever.height, "Cantilever/Height");
+  }
+  if (part == PartType::blade)
+  {
+    positive(blade.length, "Blade/Length");
+    positive(blade.width, "Blade/Width");
+    positive(blade.thickness, "Blade/Thickness");
+    positive(blade.element_size, "Blade/Element size");
+  }
+  if (part == PartType::pintle_belt)
+  {
+    positive(belt.span, "Pintle belt/Span");
+    positive(belt.thickness, "Pintle belt/Thickness");
+    positive(belt.strap_width, "Pintle belt/Strap width");
+    positive(belt.rod_width, "Pintle belt/Rod width");
+    positive(belt.element_size, "Pintle belt/Element size");
+    require(belt.rod_width < belt.rod_pitch, "Geometry/Pintle belt/Rod width", belt.rod_width,
+            "< Rod pitch = " + std::to_string(belt.rod_pitch) + " m");
+    require(belt.width > 2 * belt.strap_width, "Geometry/Pintle belt/Width", belt.width,
+            "> 2 * Strap width = " + std::to_string(2 * belt.strap_width) + " m");
+  }
+  if (part == PartType::gmsh)
+  {
+    std::ifstream probe(mesh_file);
+    require(!mesh_file.empty() && probe.good(), "Geometry/Mesh file", "'" + mesh_file + "'",
+            "an existing, readable gmsh .msh file");
+  }
+}
+
+void create_part_mesh(const GeometryParameters& parameters,
+                      dealii::parallel::distributed::Triangulation<3>& triangulation)
+{
+  switch (parameters.part)
+  {
+  case PartType::cantilever:
+    make_cantilever(parameters.cantilever, triangulation);
+    break;
+  case PartType::blade:
+    make_blade(parameters.blade, triangulation);
+    break;
+  case PartType::pintle_belt:
+    make_pintle_belt(parameters.belt, triangulation);
+    break;
+  case PartType::gmsh:
+    read_gmsh(parameters.mesh_file, triangulation);
+    break;
+  }
+  triangulation.refine_global(parameters.global_refinements);
+}
+} // namespace tuberflow::fem

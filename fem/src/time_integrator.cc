@@ -1,0 +1,167 @@
+#include "fem/time_integrator.h"
+
+#include "fem/input_error.h"
+
+namespace tuberflow::fem
+{
+using dealii::ParameterHandler;
+
+void TimeParameters::declare_parameters(ParameterHandler& prm)
+{
+  using namespace dealii::Patterns;
+  prm.enter_subsection("Time");
+  prm.declare_entry("Scheme", "static", Selection("static|newmark|generalized alpha"),
+                    "static solve, Newmark average acceleration, or Chung-Hulbert "
+                    "generalised-alpha");
+  prm.declare_entry("Time step", "1e-3", Double(0.0), "Time step dt [s], > 0");
+  prm.declare_entry("End time", "0.1", Double(0.0), "End of the simulated interval [s]");
+  prm.declare_entry("Spectral radius at infinity", "0.8", Double(0.0, 1.0),
+                    "rho_inf of generalised-alpha [-]: 1 = no numerical damping, 0 = maximal");
+  prm.declare_entry("Rayleigh mass coefficient", "0", Double(0.0),
+                    "alpha_R in C = alpha_R M + beta_R K [1/s]");
+  prm.declare_entry("Rayleigh stiffness coefficient", "0", Double(0.0),
+                    "beta_R in C = alpha_R M + beta_R K [s]");
+  prm.declare_entry("Start from static solution", "false", Bool(),
+                    "Initial displacement = static solution under the loads at t = 0");
+  prm.declare_entry("Release loads", "false", Bool(),
+                    "Remove all loads for t > 0 (free vibration after release)");
+  prm.leave_subsection();
+}
+
+void TimeParameters::parse_parameters(ParameterHandler& prm)
+{
+  prm.enter_subsection("Time");
+  const std::string s = prm.get("Scheme");
+  scheme = s == "static"    ? TimeScheme::static_solve
+           : s == "newmark" ? TimeScheme::newmark
+                            : TimeScheme::generalized_alpha;
+  time_step = prm.get_double("Time step");
+  end_time = prm.get_double("End time");
+  rho_infinity = prm.get_double("Spectral radius at infinity");
+  rayleigh_alpha = prm.get_double("Rayleigh mass coefficient");
+  rayleigh_beta = prm.get_double("Rayleigh stiffness coefficient");
+  start_from_static = prm.get_bool("Start from static solution");
+  release_loads = prm.get_bool("Release loads");
+  prm.leave_subsection();
+  if (scheme != TimeScheme::static_solve)
+    require(time_step > 0.0, "Time/Time step", time_step, "> 0 s");
+}
+
+std::string TimeParameters::scheme_name() const
+{
+  switch (scheme)
+  {
+  case TimeScheme::static_solve:
+    return "static";
+  case TimeScheme::newmark:
+    return "newmark";
+  case TimeScheme::generalized_alpha:
+    return "generalized alpha";
+  }
+  return "";
+}
+
+GeneralizedAlphaCoefficients GeneralizedAlphaCoefficients::newmark_average_acceleration()
+{
+  return GeneralizedAlphaCoefficients{0.0, 0.0, 1.0 / 4.0, 1.0 / 2.0};
+}
+
+GeneralizedAlphaCoefficients GeneralizedAlphaCoefficients::chung_hulbert(const double rho_inf)
+{
+  GeneralizedAlphaCoefficients c;
+  c.alpha_m = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0);
+  c.alpha_f = rho_inf / (rho_inf + 1.0);
+  c.gamma = 1.0 / 2.0 - c.alpha_m + c.alpha_f;
+  const double s = 1.0 - c.alpha_m + c.alpha_f;
+  c.beta = 1.0 / 4.0 * s * s;
+  return c;
+}
+
+TimeIntegrator::TimeIntegrator(ElasticSolver& solver,
+                               const GeneralizedAlphaCoefficients& coefficients,
+                               const double rayleigh_alpha, const double rayleigh_beta,
+                               const double time_step)
+  : solver_(solver), c_(coefficients), alpha_R_(rayleigh_alpha), beta_R_(rayleigh_beta),
+    dt_(time_step)
+{
+}
+
+SolveStatistics TimeIntegrator::initialize(DynamicState& state, const VectorType& f_0)
+{
+  // b = f_0 - K u_0 - C v_0, C = alpha_R M + beta_R K
+  VectorType b = solver_.make_vector(), tmp = solver_.make_vector();
+  b = f_0;
+  solver_.stiffness_matrix().vmult(tmp, state.u);
+  b.add(-1.0, tmp);
+  if (alpha_R_ != 0.0)
+  {
+    solver_.mass_matrix().vmult(tmp, state.v);
+    b.add(-alpha_R_, tmp);
+  }
+  if (beta_R_ != 0.0)
+  {
+    solver_.stiffness_matrix().vmult(tmp, state.v);
+    b.add(-beta_R_, tmp);
+  }
+  state.a = 0.0;
+  return solver_.solve(1.0, 0.0, b, {}, state.a);
+}
+
+SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f_n,
+                                        const VectorType& f_np1, const DirichletValues& dirichlet)
+{
+  const double am = c_.alpha_m, af = c_.alpha_f, beta = c_.beta, gamma = c_.gamma;
+  const double c0 = 1.0 / (beta * dt_ * dt_);
+  const double c1 = 1.0 / (beta * dt_);
+  const double c2 = 1.0 / (2.0 * beta) - 1.0;
+  const double cv = gamma / (beta * dt_); // d v_{n+1} / d u_{n+1}
+
+  // Parts of a_{n+1}, v_{n+1} independent of u_{n+1}:
+  //   a* = -c0 u_n - c1 v_n - c2 a_n,  v* = v_n + dt (1 - gamma) a_n + dt gamma a*.
+  VectorType a_star = solver_.make_vector(), v_star = solver_.make_vector();
+  a_star.equ(-c0, state.u);
+  a_star.add(-c1, state.v, -c2, state.a);
+  v_star = state.v;
+  v_star.add(dt_ * (1.0 - gamma), state.a, dt_ * gamma, a_star);
+
+  // rhs = f_{n+1-af} - M [ (1-am) a* + am a_n + alpha_R v~ ] - K [ af u_n + beta_R v~ ],
+  // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af}.
+  VectorType v_tilde = solver_.make_vector();
+  v_tilde.equ(1.0 - af, v_star);
+  v_tilde.add(af, state.v);
+
+  VectorType m_arg = solver_.make_vector(), k_arg = solver_.make_vector();
+  m_arg.equ(1.0 - am, a_star);
+  m_arg.add(am, state.a, alpha_R_, v_tilde);
+  k_arg.equ(af, state.u);
+  k_arg.add(beta_R_, v_tilde);
+
+  VectorType rhs = solver_.make_vector(), tmp = solver_.make_vector();
+  rhs.equ(1.0 - af, f_np1);
+  rhs.add(af, f_n);
+  solver_.mass_matrix().vmult(tmp, m_arg);
+  rhs.add(-1.0, tmp);
+  solver_.stiffness_matrix().vmult(tmp, k_arg);
+  rhs.add(-1.0, tmp);
+
+  // Initial guess of the solver: u_n + dt v_n + dt^2 / 2 a_n.
+  state.u.add(dt_, state.v, dt_ * dt_ / 2.0, state.a);
+
+  const double c_M = (1.0 - am) * c0 + (1.0 - af) * cv * alpha_R_;
+  const double c_K = (1.0 - af) + (1.0 - af) * cv * beta_R_;
+  const SolveStatistics stats = solver_.solve(c_M, c_K, rhs, dirichlet, state.u);
+
+  // a_{n+1} = a* + c0 u_{n+1},  v_{n+1} = v* + dt gamma c0 u_{n+1}
+  state.a = a_star;
+  state.a.add(c0, state.u);
+  state.v = v_star;
+  state.v.add(dt_ * gamma * c0, state.u);
+  state.time += dt_;
+  return stats;
+}
+
+double TimeIntegrator::energy(const DynamicState& state) const
+{
+  return solver_.kinetic_energy(state.v) + solver_.strain_energy(state.u);
+}
+} // namespace tuberflow::fem

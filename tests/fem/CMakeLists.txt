@@ -1,0 +1,44 @@
+# FEM verification tests (label `fem`; multi-rank ones also `mpi`). Each checks a theory value
+# with a stated tolerance; see the comments in the sources and /work/shared/VERIFICATION.md.
+find_package(GTest REQUIRED)
+
+add_library(tuberflow_fem_test_main STATIC test_main.cc)
+target_link_libraries(tuberflow_fem_test_main GTest::gtest)
+DEAL_II_SETUP_TARGET(tuberflow_fem_test_main)
+
+# Executables are named fem_<source> to stay clear of the other suites' target names.
+function(tuberflow_fem_test source)
+  set(name fem_${source})
+  add_executable(${name} ${source}.cc)
+  target_link_libraries(${name} tuberflow_fem_app tuberflow_fem tuberflow_fem_test_main GTest::gtest)
+  DEAL_II_SETUP_TARGET(${name})
+  target_compile_options(${name} PRIVATE ${TUBERFLOW_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    TUBERFLOW_FEM_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/fem"
+    TUBERFLOW_FEM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+endfunction()
+
+foreach(t test_cantilever_static test_cantilever_dynamics test_surface_interface test_parameters
+          test_parallel)
+  tuberflow_fem_test(${t})
+endforeach()
+
+set(_fem_mpirun ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2)
+
+add_test(NAME fem.cantilever_static COMMAND fem_test_cantilever_static)
+add_test(NAME fem.cantilever_dynamics COMMAND fem_test_cantilever_dynamics)
+add_test(NAME fem.surface_interface COMMAND fem_test_surface_interface)
+add_test(NAME fem.parameters COMMAND fem_test_parameters)
+add_test(NAME fem.surface_interface_2ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_surface_interface>)
+add_test(NAME fem.parallel_1_vs_2_ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_parallel>)
+
+set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
+                     fem.parameters PROPERTIES LABELS "fem" TIMEOUT 120)
+set_tests_properties(fem.surface_interface_2ranks fem.parallel_1_vs_2_ranks
+                     PROPERTIES LABELS "fem;mpi" TIMEOUT 120 PROCESSORS 2)
+
+# Driver for the benchmark script (not a test).
+add_executable(tuberflow_fem_run fem_run.cc)
+target_link_libraries(tuberflow_fem_run tuberflow_fem_app tuberflow_fem)
+DEAL_II_SETUP_TARGET(tuberflow_fem_run)
+target_compile_options(tuberflow_fem_run PRIVATE ${TUBERFLOW_WARNINGS})
