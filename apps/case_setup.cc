@@ -745,10 +745,12 @@ dem::ParticleStore make_particles(const CaseSetup& c)
       throw InputError("Insertion/" + ins.name + ": " + e.what());
     }
     for (std::size_t k = 0; k < batch.size(); ++k)
-    {
-      all.push_back_from(batch, k);
       next_id = std::max(next_id, batch.gid[k] + 1);
-    }
+    if (all.size() == 0)
+      all = std::move(batch); // no copy of a large bed
+    else
+      for (std::size_t k = 0; k < batch.size(); ++k)
+        all.push_back_from(batch, k);
   }
   all.n_owned = all.size();
   // Ids must be unique (data files may collide with earlier batches).
@@ -831,7 +833,7 @@ double choose_time_step(const CaseSetup& c, const dem::ParticleStore& p)
 {
   if (c.solver.time_step > 0)
     return c.solver.time_step;
-  double t_min = std::numeric_limits<double>::infinity();
+  double t_min = std::numeric_limits<double>::infinity(); // an empty store does not constrain dt
   for (std::size_t i = 0; i < p.size(); ++i)
     t_min = std::min(t_min, dem::rayleigh_time(p.radius[i], c.materials[p.material[i]]));
   return c.rayleigh_fraction * t_min;

@@ -89,7 +89,8 @@ dem::ParticleStore make_particles(const CaseSetup& c);
 /// spheres, with ids after those of `spheres`.
 std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, const dem::ParticleStore& spheres);
 
-/// Time step: the given one, or rayleigh_fraction x the smallest Rayleigh time of the particles.
+/// Time step: the given one, or rayleigh_fraction x the smallest Rayleigh time of the particles
+/// (infinity for an empty store).
 double choose_time_step(const CaseSetup& c, const dem::ParticleStore& particles);
 
 /// Material table and walls (walls' meshes read here).

@@ -142,12 +142,7 @@ int run_command(const Args& args, MPI_Comm comm)
   dem::ParticleStore particles = make_particles(c);
   auto [clumps, members] = make_clumps(c, particles);
   dem::SolverParameters sp = c.solver;
-  {
-    dem::ParticleStore all = particles;
-    for (std::size_t i = 0; i < members.size(); ++i)
-      all.push_back_from(members, i);
-    sp.time_step = choose_time_step(c, all);
-  }
+  sp.time_step = std::min(choose_time_step(c, particles), choose_time_step(c, members));
   std::vector<dem::Wall> walls = make_walls(c);
   dem::MaterialTable table = make_material_table(c);
   if (!opt.restart.empty() && !std::ifstream(opt.restart).good())
