@@ -359,7 +359,7 @@ double DemSolver::ghost_cutoff()
   return 2.0 * g[0] + params_.skin + g[1];
 }
 
-void DemSolver::migrate_clumps(std::vector<int>& member_dest)
+std::int64_t DemSolver::migrate_clumps(std::vector<int>& member_dest)
 {
   // Each clump goes to the rank owning its (wrapped) centre of mass, its members with it; a clump
   // whose centre left a non-periodic side is removed with its members.
@@ -394,6 +394,7 @@ void DemSolver::migrate_clumps(std::vector<int>& member_dest)
     keep.unpack(in.data() + o);
   keep.sort_by_id();
   bodies_ = std::move(keep);
+  return static_cast<std::int64_t>(std::count(body_dest.begin(), body_dest.end(), -1));
 }
 
 void DemSolver::setup()
@@ -449,10 +450,14 @@ void DemSolver::rebuild(bool force_balance)
   }
 
   std::vector<int> member_dest;
-  migrate_clumps(member_dest);
+  const std::int64_t clumps_dropped = migrate_clumps(member_dest);
+  std::int64_t members_dropped = 0;
+  for (std::size_t i = 0; i < member_dest.size(); ++i)
+    members_dropped += p_.clump[i] != 0 && member_dest[i] < 0;
   const std::size_t dropped = halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_, member_dest);
   link_members();
-  std::int64_t d = static_cast<std::int64_t>(dropped), dg = 0;
+  // Removed bodies: free spheres, and whole clumps (a clump counts once, not per member sphere).
+  std::int64_t d = static_cast<std::int64_t>(dropped) - members_dropped + clumps_dropped, dg = 0;
   MPI_Allreduce(&d, &dg, 1, MPI_INT64_T, MPI_SUM, comm_);
   dropped_ += dg;
 

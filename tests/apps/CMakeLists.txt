@@ -21,6 +21,10 @@ set_tests_properties(mpi_moving_pile_migration_balance PROPERTIES LABELS "mpi" P
 add_test(NAME mpi_bitwise_tubers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/tubers)
 set_tests_properties(mpi_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+# Tubers blown out of a non-periodic side are removed and counted once per tuber.
+add_test(NAME regression_tubers_removed_count_once
+         COMMAND bash -c "rm -rf ${WORK}/tubers_out && ${MPI_CMD} -np 2 ${EXE} run ${DATA}/tubers.prm --output ${WORK}/tubers_out --set 'Domain/periodic=false, true, false' --set 'Simulation/gravity=60, 0, -9.81' && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/tubers_out/summary.json 'particles + particles_removed == 60' 'particles_removed > 0'")
+set_tests_properties(regression_tubers_removed_count_once PROPERTIES LABELS "regression" PROCESSORS 2)
 add_test(NAME restart_bitwise_tubers
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/restart_tubers 0.05 1000)
 set_tests_properties(restart_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)

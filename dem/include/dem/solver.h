@@ -41,7 +41,7 @@ struct SolverParameters
 /// Global diagnostics (collective to compute).
 struct SolverStats
 {
-  std::int64_t particles = 0;
+  std::int64_t particles = 0;      ///< free spheres + clumps (a clump counts once)
   std::int64_t contacts = 0;      ///< particle–particle contacts
   std::int64_t wall_contacts = 0;
   double kinetic_translational = 0; ///< [J]
@@ -84,7 +84,7 @@ public:
   /// Collective. Wall forces are summed over ranks into each wall's force/torque.
   SolverStats stats();
   std::int64_t rebuilds() const { return rebuilds_; }
-  std::int64_t dropped() const { return dropped_; }
+  std::int64_t dropped() const { return dropped_; } ///< removed free spheres + clumps
   std::int64_t rebalances() const { return rebalances_; }
 
   // Checkpoint support (see output.h): the complete state that a continuation needs.
@@ -94,7 +94,8 @@ public:
 
 private:
   void rebuild(bool force_balance);
-  void migrate_clumps(std::vector<int>& member_dest);
+  /// Moves clumps to their owners; returns how many left the domain (removed).
+  std::int64_t migrate_clumps(std::vector<int>& member_dest);
   void link_members();
   void place_members(bool positions);
   void build_mesh_candidates(Wall& w);
