@@ -31,10 +31,12 @@ add_test(NAME fem.surface_interface COMMAND fem_test_surface_interface)
 add_test(NAME fem.parameters COMMAND fem_test_parameters)
 add_test(NAME fem.surface_interface_2ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_surface_interface>)
 add_test(NAME fem.parallel_1_vs_2_ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_parallel>)
+add_test(NAME fem.parallel_1_vs_3_ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 3 $<TARGET_FILE:fem_test_parallel>)
 
 set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
                      fem.parameters PROPERTIES LABELS "fem" TIMEOUT 120)
-set_tests_properties(fem.surface_interface_2ranks fem.parallel_1_vs_2_ranks
+set_tests_properties(fem.surface_interface_2ranks fem.parallel_1_vs_2_ranks fem.parallel_1_vs_3_ranks
                      PROPERTIES LABELS "fem;mpi" TIMEOUT 120 PROCESSORS 2)
 
 # Driver for the benchmark script (not a test).
