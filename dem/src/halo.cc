@@ -58,8 +58,6 @@ std::vector<double> exchange_buffers(const std::vector<std::vector<double>>& out
 
 namespace
 {
-constexpr int particle_slots = 25;
-
 void pack_particle(const ParticleStore& p, std::size_t i, std::vector<double>& buf)
 {
   buf.push_back(bits(p.gid[i])), buf.push_back(p.material[i]), buf.push_back(p.radius[i]);
@@ -168,7 +166,6 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
       }
     }
   }
-  (void)particle_slots;
 
   // Owned particles sorted by global id.
   keep.n_owned = keep.size();

@@ -100,17 +100,22 @@ Pose Kinematics::at(double t) const
       double remaining = tau;
       if (cyclic && std::isfinite(period) && period > 0)
       {
-        // Whole cycles compose to a fixed pose increment; apply them one by one would drift,
-        // so cycles are evaluated exactly by repeating the composition n times.
+        // Whole cycles compose to a fixed rigid map x -> R_c x + c_c; n of them are applied by
+        // binary powering (O(log n) compositions per call, however long the run).
         const double n = std::floor(remaining / period);
         remaining -= n * period;
         Pose cycle;
         for (const auto& s : segments)
           cycle = advance(cycle, s, s.duration);
-        for (long k = 0; k < static_cast<long>(n); ++k)
+        for (auto k = static_cast<unsigned long long>(n); k > 0; k >>= 1)
         {
-          p.R = cycle.R * p.R;
-          p.c = cycle.R * p.c + cycle.c;
+          if (k & 1ULL) // p <- cycle o p
+          {
+            p.R = cycle.R * p.R;
+            p.c = cycle.R * p.c + cycle.c;
+          }
+          cycle.c = cycle.R * cycle.c + cycle.c; // cycle <- cycle o cycle
+          cycle.R = cycle.R * cycle.R;
         }
       }
       for (std::size_t k = 0; k < segments.size(); ++k)

@@ -230,7 +230,7 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
           }
         }
       },
-      const_cast<WallGeometry&>(wall.geometry()));
+      wall.geometry());
   std::swap(old, next);
 }
 } // namespace

@@ -14,8 +14,8 @@ namespace
 {
 double clamp(double v, double lo, double hi) { return std::max(lo, std::min(v, hi)); }
 
-/// Fills the hit from the closest point q of a solid touched from outside (q != p), or from the
-/// nearest surface point q with outward normal when p is inside the solid (distance negative).
+/// Fills the hit from the closest point q of a solid touched from outside (q != p); the callers
+/// handle a centre inside the solid themselves.
 bool finish(const Vec3& p, const Vec3& q, double reach, WallHit& h)
 {
   const Vec3 d = p - q;

@@ -348,3 +348,28 @@ TEST(UnitDomain, WrapAndDecomposition)
   EXPECT_NEAR(volume, 6.0, 1e-12) << "boxes tile the domain";
   EXPECT_EQ(dec.owner({0.5, 1.99, 2.999}), dec.owner({0.5, 1.99, 2.999}));
 }
+
+TEST(UnitKinematics, CyclicSequenceAfterManyCyclesEqualsRepeatedComposition)
+{
+  // Rotate a quarter turn about z through (1, 0, 0), then translate: the pose after n cycles
+  // (binary powering) equals applying the cycle n times by hand.
+  Kinematics k;
+  k.type = Kinematics::Type::sequence;
+  k.cyclic = true;
+  MotionSegment a, b;
+  a.type = MotionSegment::Type::rotate, a.duration = 0.5, a.axis_point = {1, 0, 0};
+  a.axis = {0, 0, 1}, a.angular_speed = pi;
+  b.type = MotionSegment::Type::translate, b.duration = 0.25, b.velocity = {0.4, 0.2, -0.1};
+  k.segments = {a, b};
+  const Pose one = k.at(0.75);
+  Pose manual;
+  const int n = 37;
+  for (int c = 0; c < n; ++c)
+  {
+    manual.R = one.R * manual.R;
+    manual.c = one.R * manual.c + one.c;
+  }
+  const Pose p = k.at(n * 0.75 + 1e-12); // just past the n-th cycle (parts move ~5 m/s)
+  const Vec3 x{0.3, -0.7, 0.2};
+  EXPECT_NEAR(norm(p.to_world(x) - manual.to_world(x)), 0.0, 1e-9);
+}

@@ -105,6 +105,7 @@ public:
   const std::string& name() const { return name_; }
   int material() const { return material_; }
   const WallGeometry& geometry() const { return geometry_; }
+  WallGeometry& geometry() { return geometry_; } ///< the force loop writes mesh vertex forces
   const Kinematics& motion() const { return motion_; }
   bool is_mesh() const { return std::holds_alternative<MeshGeometry>(geometry_); }
   MeshGeometry& mesh() { return std::get<MeshGeometry>(geometry_); }
