@@ -6,10 +6,19 @@ set(WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(MPI_CMD "${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe")
 file(MAKE_DIRECTORY ${WORK})
 
+# CASE at 1, 2 and 3 ranks: bitwise-identical final states.
+function(ranks_bitwise_test name case)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${case} ${WORK}/${name})
+  set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+endfunction()
+# CASE on 2 ranks with a checkpoint at step 1,000 (t = 0.05 s), continued on 3 ranks: bitwise.
+function(restart_bitwise_test name case)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${case} ${WORK}/${name} 0.05 1000)
+  set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+endfunction()
+
 # Dense colliding system, periodic in x and y, rotating paddle, EPSD history: 2,000 steps.
-add_test(NAME mpi_bitwise_dense_collide
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/dense_collide.prm ${WORK}/bitwise)
-set_tests_properties(mpi_bitwise_dense_collide PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+ranks_bitwise_test(mpi_bitwise_dense_collide ${DATA}/dense_collide.prm)
 
 # A pile pushed across the ranks: migration and rebalancing; bitwise equal at 1, 2, 3 ranks,
 # and particles are conserved (in the box or counted as removed).
@@ -18,20 +27,13 @@ add_test(NAME mpi_moving_pile_migration_balance
 set_tests_properties(mpi_moving_pile_migration_balance PROPERTIES LABELS "mpi" PROCESSORS 2)
 
 # Rigid clumps (Paper 1 tubers, adaptive contact model): migrate and ghost whole, bitwise at 1/2/3 ranks.
-add_test(NAME mpi_bitwise_tubers
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/tubers)
-set_tests_properties(mpi_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+ranks_bitwise_test(mpi_bitwise_tubers ${DATA}/tubers.prm)
 # Tubers blown out of a non-periodic side are removed and counted once per tuber.
 add_test(NAME regression_tubers_removed_count_once
          COMMAND bash -c "rm -rf ${WORK}/tubers_out && ${MPI_CMD} -np 2 ${EXE} run ${DATA}/tubers.prm --output ${WORK}/tubers_out --set 'Domain/periodic=false, true, false' --set 'Simulation/gravity=60, 0, -9.81' && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/tubers_out/summary.json 'particles + particles_removed == 60' 'particles_removed > 0'")
 set_tests_properties(regression_tubers_removed_count_once PROPERTIES LABELS "regression" PROCESSORS 2)
-add_test(NAME restart_bitwise_tubers
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/tubers.prm ${WORK}/restart_tubers 0.05 1000)
-set_tests_properties(restart_bitwise_tubers PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
-
-add_test(NAME restart_bitwise
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh ${MPI_CMD} ${EXE} ${DATA}/dense_collide.prm ${WORK}/restart 0.05 1000)
-set_tests_properties(restart_bitwise PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+restart_bitwise_test(restart_bitwise_tubers ${DATA}/tubers.prm)
+restart_bitwise_test(restart_bitwise ${DATA}/dense_collide.prm)
 
 # Bad input: exit 2, the message names the key, no output written.
 set(BASE ${DATA}/bad/base.prm)
