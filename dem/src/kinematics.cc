@@ -74,6 +74,45 @@ void ChainPath::at(double s, Vec3& point, Vec3& tangent) const
   }
 }
 
+Vec3 ChainPath::angular_velocity(double s) const
+{
+  const double L = norm(c2 - c1);
+  const double total = length();
+  s = std::fmod(s, total);
+  if (s < 0)
+    s += total;
+  const bool on_arc = (s >= L && s < L + pi * radius) || s >= 2 * L + pi * radius;
+  return on_arc ? (-speed / radius) * plane_normal : Vec3{};
+}
+
+void ChainPath::project(const Vec3& x, double& s, double& distance) const
+{
+  // In-plane coordinates: a along c1 -> c2, b "up" (m), origin c1.
+  const double L = norm(c2 - c1);
+  const Vec3 u = (1.0 / L) * (c2 - c1);
+  const Vec3 m = normalized(cross(plane_normal, u));
+  const Vec3 r = x - c1;
+  const double a = dot(r, u), b = dot(r, m);
+  const double arc = pi * radius;
+  if (a >= 0 && a <= L)
+  {
+    s = b >= 0 ? a : L + arc + (L - a); // upper strand runs c1 -> c2, lower c2 -> c1
+    distance = std::abs(b) - radius;
+  }
+  else if (a > L) // around c2: point = c2 + R (cos(phi) m + sin(phi) u), phi in [0, pi]
+  {
+    const double phi = std::atan2(a - L, b);
+    s = L + radius * phi;
+    distance = std::hypot(a - L, b) - radius;
+  }
+  else // around c1: point = c1 + R (-cos(phi) m - sin(phi) u), phi in [0, pi]
+  {
+    const double phi = std::atan2(-a, -b);
+    s = 2 * L + arc + radius * phi;
+    distance = std::hypot(a, b) - radius;
+  }
+}
+
 Pose Kinematics::at(double t) const
 {
   Pose p;

@@ -157,6 +157,7 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   WallHistory& next = wall.history_next;
   next.clear();
   next.width = old.width = Law::history_size;
+  wall.touched.clear();
   std::size_t cursor = 0;
   const Vec3 omega = wall.pose().omega;
   WallHit hits[max_wall_hits];
@@ -193,10 +194,14 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
           }
           else if constexpr (std::is_same_v<G, BoxGeometry>)
             n_hits = g.closest_all(wall.pose().to_body(xi), r, hits);
+          else if constexpr (std::is_same_v<G, RodBeltGeometry>)
+            n_hits = g.closest_all(xi, r, hits, max_wall_hits);
           else
             n_hits = g.closest(wall.pose().to_body(xi), r, hits[0]) ? 1 : 0;
           if (n_hits == 0)
             continue;
+          if (wall.record_touches)
+            wall.touched.push_back(static_cast<std::uint32_t>(i));
           const PairProperties& pp = mt(p.material[i], wall_material);
           for (int k = 0; k < n_hits; ++k)
           {
@@ -209,6 +214,8 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
                        hit.bary[1] * g.vertex_velocities[tri[1]] +
                        hit.bary[2] * g.vertex_velocities[tri[2]] + wall.motion().surface_velocity;
             }
+            else if constexpr (std::is_same_v<G, RodBeltGeometry>)
+              v_wall = hit.velocity; // world coordinates already
             else
             {
               // primitives work in body coordinates: back to world
@@ -225,6 +232,8 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
               if (g.externally_driven) // a deforming surface has no single angular velocity
                 om = Vec3{};
             }
+            if constexpr (std::is_same_v<G, RodBeltGeometry>)
+              om = hit.omega;
             wall_contact(law, p, wall, pp, i, hit, v_wall, om, h, mesh);
             ++wall_contacts;
           }

@@ -275,6 +275,52 @@ MeshGeometry read_stl(const std::string& filename, double scale)
   return m;
 }
 
+void RodBeltGeometry::rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const
+{
+  const double s = path.phase + offset + k * pitch();
+  Vec3 tangent;
+  path.at(s, centre, tangent);
+  velocity = moving ? path.speed * tangent : Vec3{};
+  omega = moving ? path.angular_velocity(s) : Vec3{};
+}
+
+int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const
+{
+  // A rod can touch the sphere only if its centre is within D = reach + rod_radius of p. Points
+  // outside the (convex) stadium: the nearest-point projection onto it is non-expansive, so such a
+  // rod lies within D of p's projection, i.e. within pi/2 D of its arc length. Inside the
+  // stadium (a particle pushed through the belt) every rod is checked.
+  const double D = reach + rod_radius;
+  double s = 0, dist = 0;
+  path.project(p, s, dist);
+  if (dist > D || dist < -D)
+    return 0;
+  const double h = pitch();
+  const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : path.length();
+  const double base = path.phase + offset;
+  long long k_lo = static_cast<long long>(std::ceil((s - half_window - base) / h));
+  long long k_hi = static_cast<long long>(std::floor((s + half_window - base) / h));
+  if (k_hi - k_lo + 1 > n_rods)
+    k_lo = 0, k_hi = n_rods - 1;
+  int n = 0;
+  for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
+  {
+    const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
+    Vec3 c, v, w;
+    rod_state(k, c, v, w);
+    CylinderGeometry rod{c, path.plane_normal, rod_radius, half_width};
+    WallHit& hit = hits[n];
+    if (rod.closest(p, reach, hit))
+    {
+      hit.element = k;
+      hit.velocity = v + cross(w, hit.point - c);
+      hit.omega = w;
+      ++n;
+    }
+  }
+  return n;
+}
+
 // ------------------------------------------------------------------------------------------------
 Wall::Wall(std::string name, WallGeometry geometry, int material, Kinematics motion)
     : name_(std::move(name)), geometry_(std::move(geometry)), material_(material),
@@ -295,6 +341,11 @@ Wall::Wall(std::string name, WallGeometry geometry, int material, Kinematics mot
 void Wall::move_to(double t)
 {
   pose_ = motion_.at(t);
+  if (auto* belt = std::get_if<RodBeltGeometry>(&geometry_))
+  {
+    belt->offset = belt->path.speed * std::max(t - belt->start_time, 0.0);
+    belt->moving = t >= belt->start_time;
+  }
   if (is_mesh() && !mesh().externally_driven)
   {
     auto& m = mesh();

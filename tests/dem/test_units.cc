@@ -7,6 +7,8 @@
 #include "dem/restitution.h"
 
 #include <cmath>
+#include <random>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -279,6 +281,62 @@ TEST(UnitKinematics, ChainPathIsClosedAndContinuous)
     EXPECT_NEAR(norm(x - prev), L / n, 1e-9) << "continuous, unit speed, at s = " << L * k / n;
     prev = x;
   }
+}
+
+TEST(UnitKinematics, ChainPathProjectionInvertsThePath)
+{
+  ChainPath c;
+  c.c1 = {0.2, 0.1, 0.3}, c.c2 = {1.4, 0.1, 0.8}, c.plane_normal = {0, -1, 0}, c.radius = 0.05;
+  const double L = c.length();
+  for (int k = 0; k < 997; ++k)
+  {
+    const double s = L * (k + 0.5) / 997;
+    Vec3 x, t;
+    c.at(s, x, t);
+    const Vec3 out = normalized(cross(c.plane_normal, t)); // outward normal of the stadium
+    for (double d : {0.0, 0.03, -0.02})
+    {
+      double s2 = 0, d2 = 0;
+      c.project(x + d * out + 0.7 * c.plane_normal, s2, d2);
+      EXPECT_NEAR(s2, s, 1e-9) << "arc length at s = " << s << ", d = " << d;
+      EXPECT_NEAR(d2, d, 1e-9) << "signed distance at s = " << s;
+    }
+  }
+}
+
+TEST(UnitWalls, RodBeltWindowedSearchEqualsCheckingEveryRod)
+{
+  // Invariant: the O(1) arc-length window finds exactly the rods a brute-force loop finds.
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {1.5, 0, 0.55}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.05, b.path.speed = 1.0, b.path.phase = 0.013;
+  b.rod_radius = 0.0055, b.half_width = 0.3, b.n_rods = 120, b.offset = 0.37, b.moving = true;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ux(-0.2, 1.8), uy(-0.4, 0.4), uz(-0.2, 0.8);
+  const double reach = 0.03;
+  int total = 0;
+  for (int k = 0; k < 20000; ++k)
+  {
+    const Vec3 p{ux(rng), uy(rng), uz(rng)};
+    WallHit hits[32];
+    const int n = b.closest_all(p, reach, hits, 32);
+    std::vector<int> brute;
+    for (int r = 0; r < b.n_rods; ++r)
+    {
+      Vec3 c, v, w;
+      b.rod_state(r, c, v, w);
+      WallHit h;
+      if (CylinderGeometry{c, b.path.plane_normal, b.rod_radius, b.half_width}.closest(p, reach, h))
+        brute.push_back(r);
+    }
+    std::vector<int> found;
+    for (int i = 0; i < n; ++i)
+      found.push_back(hits[i].element);
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, brute) << "at " << p.x << ", " << p.y << ", " << p.z;
+    total += n;
+  }
+  EXPECT_GT(total, 1000) << "the sample must exercise rods";
 }
 
 TEST(UnitStl, ReadsAsciiAndBinaryAndMergesVertices)

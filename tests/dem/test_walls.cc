@@ -137,3 +137,36 @@ TEST(Walls, ConveyorSurfaceVelocityBringsSphereToRollingAtTwoSevenths)
     solver->step();
   EXPECT_NEAR(solver->particles().v[0].x / (2.0 / 7.0), 1.0, 0.02) << "v = 2/7 u (2 %)";
 }
+
+TEST(Walls, RodBeltCarriesASphereUpAnInclineAtTheBeltSpeed)
+{
+  // A sphere between two rods of a belt inclined at 15 deg (below the angle at which it would roll
+  // over the lower rod, asin(pitch / 2 / (R + r)) = 35 deg here) moves with the rods: its velocity
+  // equals the belt speed along the incline.
+  const double a = 15.0 * 3.14159265358979323846 / 180.0, u = 0.5;
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {std::cos(a), 0, std::sin(a)}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.02, b.path.speed = u;
+  b.rod_radius = 0.003, b.half_width = 0.05;
+  b.n_rods = static_cast<int>(b.path.length() / 0.015);
+  System s = ball_and_wall(b, 0.3, 0.5);
+  s.domain = {{-1, -1, -1}, {3, 1, 2}, {false, false, false}};
+  // Rod k sits at arc length k * pitch; put the ball into the gap between rods 10 and 11, at its
+  // rest height sqrt((R + r)^2 - (pitch / 2)^2) above the pitch line (+0.1 mm), moving with the
+  // belt. (Dropped at rest onto an inclined belt, a ball can instead keep hopping over the rods:
+  // the trailing rod kicks it forward and up, gravity slows it down, the next rod kicks it again.)
+  const double h = b.path.length() / b.n_rods;
+  const Vec3 t{std::cos(a), 0, std::sin(a)}, up{-std::sin(a), 0, std::cos(a)};
+  const double rest = std::sqrt(std::pow(R + b.rod_radius, 2) - 0.25 * h * h);
+  const Vec3 x0 = (10.5 * h) * t + (b.path.radius + rest + 1e-4) * up;
+  s.sphere(1, 0, R, x0, u * t);
+  auto solver = s.build();
+  for (int k = 0; k < 60000; ++k)
+    solver->step();
+  EXPECT_EQ(solver->stats().wall_contacts, 2) << "nested between two rods";
+  const Vec3 v = solver->particles().v[0];
+  EXPECT_NEAR(dot(v, t) / u, 1.0, 0.01) << "carried at the belt speed (1 %)";
+  EXPECT_NEAR(dot(v, up), 0.0, 0.01 * u);
+  const Vec3 moved = solver->particles().x[0] - x0;
+  EXPECT_NEAR(dot(moved, t) / (u * solver->time()), 1.0, 0.05) << "travelled with the belt (5 %)";
+}

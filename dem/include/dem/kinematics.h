@@ -52,6 +52,12 @@ struct ChainPath
   double length() const;
   /// Point and unit tangent at arc length s (any real s; the path is periodic).
   void at(double s, Vec3& point, Vec3& tangent) const;
+  /// Angular velocity of a part carried rigidly around a sprocket at arc length s (zero on the
+  /// strands): -(speed / radius) plane_normal on both arcs.
+  Vec3 angular_velocity(double s) const;
+  /// Arc length of the path point nearest to x and the signed distance of x from the path in its
+  /// plane (> 0 outside the stadium, < 0 inside); the component along plane_normal is ignored.
+  void project(const Vec3& x, double& s, double& distance) const;
 };
 
 struct Kinematics

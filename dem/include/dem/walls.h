@@ -26,6 +26,8 @@ struct WallHit
   std::int32_t element = 0; ///< triangle index for meshes, face index for boxes, 0 otherwise
   Vec3 bary;          ///< meshes: barycentric coordinates of `point` on the triangle
   bool face = true;   ///< meshes: closest point in the triangle interior (not edge/vertex)
+  Vec3 velocity;      ///< rod belts: velocity of the wall material at `point` [m/s]
+  Vec3 omega;         ///< rod belts: angular velocity of the touched rod [rad/s]
 };
 
 /// Half-space bounded by the plane through `point` with unit `normal` (particles on the normal side).
@@ -63,6 +65,30 @@ struct BoxGeometry
   int closest_all(const Vec3& p, double reach, WallHit* hits) const;
 };
 
+/// Rod conveyor belt (the rod chain of a harvester's sieve or picking belt): `n_rods` solid
+/// cylinders of radius `rod_radius` and half-length `half_width`, axes along path.plane_normal,
+/// centres equally spaced (pitch = path length / n_rods) on the closed chain path and carried along
+/// it at path.speed from `start_time` on. On the strands a rod translates; on a sprocket arc it
+/// turns with the sprocket, omega = -(speed / R) plane_normal. Works in world coordinates (its
+/// wall's kinematics must be static). The rods near a point are found from the point's arc-length
+/// position on the path, so a query costs O(1), independent of the number of rods.
+struct RodBeltGeometry
+{
+  ChainPath path;           ///< path of the rod centres (pitch line); path.phase = position of rod 0
+  double rod_radius = 0;    ///< [m]
+  double half_width = 0;    ///< half the rod length, about the path plane [m]
+  int n_rods = 0;
+  double start_time = 0;    ///< the belt moves from this time on [s]
+  double offset = 0;        ///< arc length travelled since start_time (set by Wall::move_to) [m]
+  bool moving = false;      ///< t >= start_time (set by Wall::move_to)
+
+  double pitch() const { return path.length() / n_rods; }
+  /// Centre, velocity and angular velocity of rod k at the current offset.
+  void rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const;
+  /// Fills up to `max_hits` hits (element = rod index) for rods closer than `reach`.
+  int closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const;
+};
+
 /// Triangle mesh with per-vertex positions and velocities in world coordinates.
 struct MeshGeometry
 {
@@ -81,8 +107,8 @@ struct MeshGeometry
 /// std::invalid_argument naming the file on failure.
 MeshGeometry read_stl(const std::string& filename, double scale = 1.0);
 
-using WallGeometry =
-    std::variant<PlaneGeometry, PlateGeometry, CylinderGeometry, BoxGeometry, MeshGeometry>;
+using WallGeometry = std::variant<PlaneGeometry, PlateGeometry, CylinderGeometry, BoxGeometry,
+                                  MeshGeometry, RodBeltGeometry>;
 
 /// Contact history of one wall: entries sorted by (owner local index, element), rebuilt every
 /// step from the previous one (so only touching particles cost memory).
@@ -131,6 +157,11 @@ public:
   // the last force evaluation, and their sums over all ranks (set by DemSolver::stats()).
   Vec3 force, torque;
   Vec3 total_force, total_torque;
+
+  /// Sensors: when set, `touched` lists the owned particles (local indices, ascending) that
+  /// touched this wall in the last force evaluation (e.g. tubers hitting an impact plate).
+  bool record_touches = false;
+  std::vector<std::uint32_t> touched;
 
   WallHistory history, history_next;
   /// Meshes: candidate triangles per owned particle (CSR), rebuilt when needed.
