@@ -249,8 +249,27 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
                          "> does not match the given pattern <" + it->second.pattern->description() + ">.");
       it->second.value = value;
     }
+    else if (word == "include" || word == "INCLUDE")
+    {
+      // As deal.II's ParameterHandler: the named file is read here, in the current subsection.
+      // A relative name is taken relative to the including file (deal.II: the working directory).
+      if (skipping > 0)
+        continue;
+      std::string name = trim(l.substr(7));
+      if (name.empty())
+        throw InputError(where(first_line) + "include needs a file name");
+      if (name[0] != '/')
+      {
+        const auto slash = filename.find_last_of('/');
+        if (slash != std::string::npos)
+          name = filename.substr(0, slash + 1) + name;
+      }
+      if (!std::ifstream(name).good())
+        throw InputError(where(first_line) + "cannot open included file '" + name + "'");
+      parse_input(name, "", skip_undefined);
+    }
     else
-      throw InputError(where(first_line) + "Invalid line (expected subsection, set or end): " + l);
+      throw InputError(where(first_line) + "Invalid line (expected subsection, set, end or include): " + l);
   }
   if (path_.size() != saved.size() || skipping != 0)
     throw InputError("file <" + filename + ">: a subsection is not closed with 'end'");

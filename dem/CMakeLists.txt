@@ -14,6 +14,7 @@ add_library(tuberflow_dem
   src/output.cc
   src/particles.cc
   src/restitution.cc
+  src/sensors.cc
   src/rigid_body.cc
   src/solver.cc
   src/tuber.cc

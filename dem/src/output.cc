@@ -237,6 +237,7 @@ void write_checkpoint(const DemSolver& s, const std::string& filename)
     out.write("body_angular_momentum", flat(b.L), nb, 3, H5T_NATIVE_DOUBLE);
     out.write("body_force", flat(b.F), nb, 3, H5T_NATIVE_DOUBLE);
     out.write("body_torque", flat(b.T), nb, 3, H5T_NATIVE_DOUBLE);
+    out.write("body_flags", b.flags.data(), nb, 1, H5T_NATIVE_UINT32);
     const int W = std::max(1, pairs.width);
     out.write("pair_owner", pairs.owner.data(), pairs.size(), 1, H5T_NATIVE_INT64);
     out.write("pair_key", pairs.key.data(), pairs.size(), 1, H5T_NATIVE_INT64);
@@ -279,6 +280,7 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
   const auto b_L = in.read<double>("body_angular_momentum", H5T_NATIVE_DOUBLE, c);
   const auto b_F = in.read<double>("body_force", H5T_NATIVE_DOUBLE, c);
   const auto b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
+  const auto b_flags = in.read<std::uint32_t>("body_flags", H5T_NATIVE_UINT32, c);
   const long long width = in.attribute_ll("history_width");
   const double dt = in.attribute_double("time_step");
   if (dt != s.parameters().time_step)
@@ -298,6 +300,7 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
     bodies.push_back(b_id[k], b_mass[k], v3(b_I, k), X, v3(b_V, k),
                      {b_q[4 * k], b_q[4 * k + 1], b_q[4 * k + 2], b_q[4 * k + 3]}, v3(b_L, k));
     bodies.F.back() = v3(b_F, k), bodies.T.back() = v3(b_T, k);
+    bodies.flags.back() = b_flags[k];
   }
   bodies.sort_by_id();
   ParticleStore p;

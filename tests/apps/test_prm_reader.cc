@@ -98,3 +98,31 @@ TEST(UnitPrmReader, SetValidatesAndPrintDocumentsEveryKey)
   EXPECT_NE(out.str().find("# a number [m]"), std::string::npos);
   EXPECT_NE(out.str().find("set count = 12"), std::string::npos);
 }
+
+TEST(UnitPrmReader, IncludeReadsAFileRelativeToTheIncludingOneInTheCurrentSubsection)
+{
+  ParameterHandler p;
+  declare(p);
+  std::ofstream("/tmp/tuberflow_prm_test_inc_part.prm") << "set count = 11\nsubsection inner\nset text = from include\nend\n";
+  // The including file sets `a value` after the include, so later lines win as in deal.II.
+  p.parse_input(write("inc_main", "subsection Outer section\n  set a value = 4\n  include tuberflow_prm_test_inc_part.prm\n"
+                                  "  set flag = true\nend\n"));
+  p.enter_subsection("Outer section");
+  EXPECT_EQ(p.get_integer("count"), 11);
+  EXPECT_EQ(p.get_double("a value"), 4);
+  EXPECT_TRUE(p.get_bool("flag"));
+  p.enter_subsection("inner");
+  EXPECT_EQ(p.get("text"), "from include");
+  ParameterHandler q;
+  declare(q);
+  try
+  {
+    q.parse_input(write("inc_missing", "include no_such_file.prm\n"));
+    FAIL() << "a missing include must be an error";
+  }
+  catch (const InputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("Line <1>"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no_such_file.prm"), std::string::npos) << e.what();
+  }
+}

@@ -21,6 +21,9 @@ struct BodyStore
   std::vector<Quaternion> q;     ///< principal frame -> world
   std::vector<Vec3> L;           ///< angular momentum in the principal frame [kg m^2/s]
   std::vector<Vec3> F, T;        ///< force [N] and torque about X [N m], world
+  /// Sensor state bits (dem/sensors.h: e.g. "retained", "first plate impact seen"); they travel
+  /// with the body when it migrates, so a sensor never counts a body twice.
+  std::vector<std::uint32_t> flags;
 
   std::size_t size() const { return gid.size(); }
   Vec3 omega(std::size_t k) const
@@ -34,7 +37,7 @@ struct BodyStore
   std::int64_t find(GlobalId id) const;
   void sort_by_id();
 
-  static constexpr int slots = 24;
+  static constexpr int slots = 25;
   void pack(std::size_t k, std::vector<double>& buf) const;
   void unpack(const double* q);
 };

@@ -78,6 +78,8 @@ public:
   ParticleStore& particles() { return p_; }
   const ParticleStore& particles() const { return p_; }
   const BodyStore& bodies() const { return bodies_; }
+  /// For sensors, which keep their per-body state in BodyStore::flags; nothing else may change.
+  BodyStore& bodies() { return bodies_; }
   std::vector<Wall>& walls() { return walls_; }
   const std::vector<Wall>& walls() const { return walls_; }
 

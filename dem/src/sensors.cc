@@ -1,0 +1,71 @@
+#include "dem/sensors.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace tuberflow::dem
+{
+std::vector<BodyEvent> gather_events(const std::vector<BodyEvent>& local, MPI_Comm comm)
+{
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  std::vector<double> buf;
+  for (const auto& e : local)
+    buf.insert(buf.end(), {static_cast<double>(e.body), e.time, e.value}); // ids < 2^53
+  int n = static_cast<int>(buf.size());
+  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 1; r < n_ranks; ++r)
+    offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<double> all(static_cast<std::size_t>(offsets.back() + counts.back()));
+  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm);
+  std::vector<BodyEvent> out;
+  for (std::size_t k = 0; k + 2 < all.size(); k += 3)
+    out.push_back({static_cast<GlobalId>(all[k]), all[k + 1], all[k + 2]});
+  std::sort(out.begin(), out.end(), [](const BodyEvent& a, const BodyEvent& b) { return a.body < b.body; });
+  return out;
+}
+
+void RetentionSensor::update(DemSolver& s)
+{
+  BodyStore& b = s.bodies();
+  for (std::size_t k = 0; k < b.size(); ++k)
+    if (!(b.flags[k] & body_flag::retained) && region_.contains(b.X[k]))
+    {
+      b.flags[k] |= body_flag::retained;
+      events_.push_back({b.gid[k], s.time(), b.mass[k]});
+    }
+}
+
+ImpactSpinSensor::ImpactSpinSensor(DemSolver& s, int wall, const Vec3& axis)
+    : wall_(wall), axis_(normalized(axis))
+{
+  if (wall < 0 || wall >= static_cast<int>(s.walls().size()))
+    throw std::invalid_argument("ImpactSpinSensor: no wall with index " + std::to_string(wall));
+  s.walls()[wall].record_touches = true;
+}
+
+void ImpactSpinSensor::update(DemSolver& s)
+{
+  BodyStore& b = s.bodies();
+  const ParticleStore& p = s.particles();
+  touching_.assign(b.size(), 0);
+  for (const std::uint32_t i : s.walls()[wall_].touched)
+    if (p.clump[i] != 0)
+      if (const std::int64_t k = b.find(p.clump[i]); k >= 0)
+        touching_[static_cast<std::size_t>(k)] = 1;
+  for (std::size_t k = 0; k < b.size(); ++k)
+  {
+    std::uint32_t& f = b.flags[k];
+    if (f & body_flag::impact_recorded)
+      continue;
+    if (touching_[k])
+      f |= body_flag::impact_started;
+    else if (f & body_flag::impact_started)
+    {
+      f |= body_flag::impact_recorded;
+      events_.push_back({b.gid[k], s.time(), dot(b.omega(k), axis_)});
+    }
+  }
+}
+} // namespace tuberflow::dem
