@@ -93,6 +93,7 @@ void declare_motion(ParameterHandler& prm, const std::vector<std::string>& segme
 
 void declare_all(ParameterHandler& prm, const Names& names)
 {
+  declare_rig(prm);
   prm.enter_subsection("Simulation");
   prm.declare_entry("end time", "1", Patterns::Double(0), "Simulated time [s] (> 0).");
   prm.declare_entry("time step", "0", Patterns::Double(0),
@@ -547,8 +548,6 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     s.leave();
   }
   s.leave();
-  if (c.insertions.empty())
-    throw InputError("Insertion/names is empty: the case has no particles");
 
   s.enter("Walls");
   for (const auto& w : prm::split_string_list(s.text("names")))
@@ -668,6 +667,30 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     s.leave();
   }
   s.leave();
+
+  c.rig = read_rig(s);
+  if (c.insertions.empty() && !c.rig.enabled)
+    throw InputError("Insertion/names is empty: the case has no particles");
+  if (c.rig.enabled)
+  {
+    const std::pair<const char*, const std::string*> used[] = {{"tuber material", &c.rig.tuber_material},
+                                                               {"belt material", &c.rig.belt_material},
+                                                               {"plate material", &c.rig.plate_material},
+                                                               {"box material", &c.rig.box_material}};
+    std::string all;
+    for (const auto& m : material_names)
+      all += (all.empty() ? "" : ", ") + m;
+    for (const auto& [key, name] : used)
+      if (std::find(material_names.begin(), material_names.end(), *name) == material_names.end())
+        throw InputError(std::string("Paper1 rig/") + key + " = '" + *name +
+                         "' is not one of Materials/names (" + all + ")");
+    particle_mats.insert(c.rig.tuber_material);
+    wall_mats.insert({c.rig.belt_material, c.rig.plate_material, c.rig.box_material});
+    const RigLayout g = rig_layout(c.rig);
+    c.domain.lower = g.domain.lo;
+    c.domain.upper = g.domain.hi;
+    c.domain.periodic = {false, false, false};
+  }
 
   // Interaction properties of every pair of materials that can meet.
   const int n = static_cast<int>(c.materials.size());
@@ -825,6 +848,15 @@ std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, co
       }
     }
   }
+  if (c.rig.enabled)
+  {
+    const int mat = material_index(c, c.rig.tuber_material);
+    auto [rb, rm] = rig_tubers(c.rig, mat, c.materials[mat].density, next_clump, next_sphere);
+    for (std::size_t k = 0; k < rb.size(); ++k)
+      bodies.append(rb, k);
+    for (std::size_t i = 0; i < rm.size(); ++i)
+      members.push_back_from(rm, i);
+  }
   members.n_owned = members.size();
   return {bodies, members};
 }
@@ -868,6 +900,29 @@ std::vector<dem::Wall> make_walls(const CaseSetup& c)
     }
     walls.emplace_back(w.name, std::move(g), mat, w.motion);
   }
+  if (c.rig.enabled)
+  {
+    RigWalls rw = rig_walls(c.rig, material_index(c, c.rig.belt_material), material_index(c, c.rig.plate_material),
+                            material_index(c, c.rig.box_material));
+    for (auto& w : rw.walls)
+      walls.push_back(std::move(w));
+  }
   return walls;
+}
+
+int rig_plate_wall(const CaseSetup& c)
+{
+  if (!c.rig.enabled)
+    return -1;
+  return static_cast<int>(c.walls.size()) +
+         rig_walls(c.rig, 0, 0, 0).plate_wall; // the rig's walls follow the case's own
+}
+
+int material_index(const CaseSetup& c, const std::string& name)
+{
+  for (std::size_t m = 0; m < c.materials.size(); ++m)
+    if (c.materials[m].name == name)
+      return static_cast<int>(m);
+  throw InputError("no material named '" + name + "'");
 }
 } // namespace tuberflow::apps

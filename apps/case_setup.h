@@ -11,6 +11,7 @@
 #include "dem/solver.h"
 #include "dem/tuber.h"
 #include "dem/walls.h"
+#include "paper1_rig.h"
 
 #include <string>
 #include <vector>
@@ -70,6 +71,7 @@ struct CaseSetup
   std::vector<char> pairs_meet; ///< n x n: 1 where the two materials can touch (particle involved)
   std::vector<WallSpec> walls;
   std::vector<InsertionSpec> insertions;
+  Paper1RigSpec rig; ///< the Paper 1 validation rig, when enabled (adds walls, tubers, sensors)
   OutputSpec output;
 };
 
@@ -96,4 +98,8 @@ double choose_time_step(const CaseSetup& c, const dem::ParticleStore& particles)
 /// Material table and walls (walls' meshes read here).
 dem::MaterialTable make_material_table(const CaseSetup& c);
 std::vector<dem::Wall> make_walls(const CaseSetup& c);
+/// Index of the rig's impact plate in make_walls()'s list (-1 without the rig).
+int rig_plate_wall(const CaseSetup& c);
+/// Index of a material by name (InputError if there is none).
+int material_index(const CaseSetup& c, const std::string& name);
 } // namespace tuberflow::apps

@@ -11,6 +11,7 @@ struct HelpRequested : std::runtime_error
 };
 
 int run_command(const Args& args, MPI_Comm comm);     ///< run a DEM case
+int sweep_command(const Args& args, MPI_Comm comm);   ///< run Paper 1 rig settings -> sweep.csv
 int compare_command(const Args& args, MPI_Comm comm); ///< compare two checkpoints
 int restitution_command(const Args& args, MPI_Comm comm); ///< e <-> beta maps for Hertz
 /// FEM part (fem/, apps/fem_command.cc); reached through the plugin fem_plugin.cc.

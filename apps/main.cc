@@ -46,6 +46,7 @@ const std::map<std::string, Entry>& commands()
   using namespace tuberflow::apps;
   static const std::map<std::string, Entry> c = {
       {"run", {run_command, "run a DEM case from a .prm file (tuberflow run --help)"}},
+      {"sweep", {sweep_command, "run Paper 1 rig settings over MPI groups -> DIR/sweep.csv"}},
       {"compare", {compare_command, "compare two checkpoints particle by particle"}},
       {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},
 #ifdef TUBERFLOW_HAVE_FEM

@@ -3,12 +3,16 @@
 #include "cli.h"
 #include "commands.h"
 #include "json_writer.h"
+#include "run_case.h"
 
 #include "dem/output.h"
 #include "dem/restitution.h"
+#include "dem/sensors.h"
 #include "dem/solver.h"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,13 +31,6 @@ const char* run_usage =
     "Runs a DEM case. Writes DIR/summary.json (headline results), DIR/timeseries.csv,\n"
     "DIR/particles.xdmf + DIR/snapshots/*.h5 (ParaView), DIR/checkpoint.h5 (restart).\n"
     "DIR defaults to output/<case name>. --restart continues from a checkpoint.\n";
-
-struct RunOptions
-{
-  std::string case_file, output_dir, restart;
-  std::vector<std::string> overrides;
-  bool print_parameters = false;
-};
 
 RunOptions parse_args(const Args& args)
 {
@@ -122,13 +119,73 @@ long long steps_for(double interval, double dt)
 {
   return interval > 0 ? std::max(1LL, std::llround(interval / dt)) : 0;
 }
+
+/// The Paper 1 rig's sensors and its stop criterion ("until the belt is empty").
+class RigMonitor
+{
+public:
+  RigMonitor(dem::DemSolver& s, const CaseSetup& c, double initial_mass, long long tubers)
+      : retention_(rig_layout(c.rig).retention),
+        spin_(s, rig_plate_wall(c), rig_layout(c.rig).spin_axis), initial_mass_(initial_mass),
+        tubers_(tubers), check_every_(std::max(1LL, std::llround(c.rig.check_interval / s.parameters().time_step)))
+  {
+  }
+  /// After every step; returns true (on all ranks) once every tuber is retained or removed.
+  bool update(dem::DemSolver& s)
+  {
+    retention_.update(s);
+    spin_.update(s);
+    if (s.step_count() % check_every_ != 0)
+      return false;
+    return settled(s);
+  }
+  bool settled(dem::DemSolver& s)
+  {
+    long long local[2] = {static_cast<long long>(retention_.local_events().size()),
+                          static_cast<long long>(spin_.local_events().size())}, global[2];
+    MPI_Allreduce(local, global, 2, MPI_LONG_LONG, MPI_SUM, s.comm());
+    retained_ = global[0], spins_ = global[1];
+    return retained_ + s.dropped() >= tubers_;
+  }
+  long long retained() const { return retained_; }
+  long long spins() const { return spins_; }
+  const dem::RetentionSensor& retention() const { return retention_; }
+  const dem::ImpactSpinSensor& spin() const { return spin_; }
+  double initial_mass() const { return initial_mass_; }
+  long long tubers() const { return tubers_; }
+
+private:
+  dem::RetentionSensor retention_;
+  dem::ImpactSpinSensor spin_;
+  double initial_mass_;
+  long long tubers_, check_every_;
+  long long retained_ = 0, spins_ = 0;
+};
+
+double mean_of(const std::vector<double>& v)
+{
+  double m = 0;
+  for (double x : v)
+    m += x;
+  return v.empty() ? 0.0 : m / double(v.size());
+}
+
+double std_of(const std::vector<double>& v) ///< sample standard deviation (n - 1)
+{
+  if (v.size() < 2)
+    return 0.0;
+  const double m = mean_of(v);
+  double s = 0;
+  for (double x : v)
+    s += (x - m) * (x - m);
+  return std::sqrt(s / double(v.size() - 1));
+}
 } // namespace
 
 int run_command(const Args& args, MPI_Comm comm)
 {
-  int rank = 0, n_ranks = 1;
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &n_ranks);
   const RunOptions opt = parse_args(args);
   if (opt.print_parameters)
   {
@@ -136,6 +193,16 @@ int run_command(const Args& args, MPI_Comm comm)
       print_parameters(opt.case_file, std::cout);
     return 0;
   }
+  run_case(opt, comm);
+  return 0;
+}
+
+RunResult run_case(const RunOptions& opt, MPI_Comm comm)
+{
+  int rank = 0, n_ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &n_ranks);
+  const bool talk = rank == 0 && !opt.quiet;
 
   // 1. Everything that can fail on bad input happens before any output exists.
   const CaseSetup c = read_case(opt.case_file, opt.overrides);
@@ -147,6 +214,13 @@ int run_command(const Args& args, MPI_Comm comm)
   dem::MaterialTable table = make_material_table(c);
   if (!opt.restart.empty() && !std::ifstream(opt.restart).good())
     throw InputError("--restart " + opt.restart + ": checkpoint file not found");
+  if (!opt.restart.empty() && c.rig.enabled)
+    throw InputError("--restart: cases with Paper1 rig/enable = true cannot be restarted (the sensors' "
+                     "recorded events are not part of a checkpoint); rerun the case from the start");
+  double initial_mass = 0;
+  for (std::size_t k = 0; k < clumps.size(); ++k)
+    initial_mass += clumps.mass[k];
+  const long long n_tubers = static_cast<long long>(clumps.size());
 
   const std::string dir = opt.output_dir.empty() ? "output/" + c.name : opt.output_dir;
   namespace fs = std::filesystem;
@@ -187,7 +261,10 @@ int run_command(const Args& args, MPI_Comm comm)
   const long long snap_every = steps_for(c.output.snapshot_interval, dt);
   const long long ckpt_every = steps_for(c.output.checkpoint_interval, dt);
 
-  if (rank == 0)
+  std::unique_ptr<RigMonitor> rig;
+  if (c.rig.enabled)
+    rig = std::make_unique<RigMonitor>(solver, c, initial_mass, n_tubers);
+  if (talk)
   {
     std::cout << "tuberflow run " << opt.case_file << " on " << n_ranks << " rank(s): dt = " << dt
               << " s, " << n_steps << " steps to t = " << c.end_time << " s, output in " << dir
@@ -231,7 +308,8 @@ int run_command(const Args& args, MPI_Comm comm)
   double t_timed_start = MPI_Wtime();
   long long particles_at_timing = st.particles;
   auto last_progress = std::chrono::steady_clock::now();
-  while (solver.step_count() < n_steps)
+  bool belt_empty = false;
+  while (solver.step_count() < n_steps && !belt_empty)
   {
     if (solver.step_count() == timed_from)
     {
@@ -240,23 +318,28 @@ int run_command(const Args& args, MPI_Comm comm)
       particles_at_timing = st.particles;
     }
     solver.step();
+    if (rig)
+      belt_empty = rig->update(solver);
     const long long s = solver.step_count();
-    const bool ts = s % ts_every == 0 || s == n_steps;
+    const bool ts = s % ts_every == 0 || s == n_steps || belt_empty;
     if (ts)
     {
       st = solver.stats();
       csv.row(solver, st);
       const auto now = std::chrono::steady_clock::now();
-      if (rank == 0 && std::chrono::duration<double>(now - last_progress).count() >= c.output.progress_interval)
+      if (talk && std::chrono::duration<double>(now - last_progress).count() >= c.output.progress_interval)
       {
         last_progress = now;
         const double elapsed = std::chrono::duration<double>(now - wall_start).count();
         const double frac = double(s - first_step) / double(std::max(1LL, n_steps - first_step));
         std::cout << "  step " << s << "/" << n_steps << " (" << fmt(100 * frac, 3) << " %)  t = "
                   << fmt(solver.time(), 4) << " s  particles " << st.particles << "  contacts "
-                  << st.contacts << "  KE " << fmt(st.kinetic_translational + st.kinetic_rotational)
-                  << " J  elapsed " << fmt(elapsed, 3) << " s  ETA "
-                  << fmt(frac > 0 ? elapsed * (1 - frac) / frac : 0.0, 3) << " s" << std::endl;
+                  << st.contacts << "  KE " << fmt(st.kinetic_translational + st.kinetic_rotational) << " J"
+                  << (rig ? "  retained " + std::to_string(rig->retained()) + "/" + std::to_string(rig->tubers()) +
+                                "  fallen " + std::to_string(solver.dropped()) + "  spins " + std::to_string(rig->spins())
+                          : std::string())
+                  << "  elapsed " << fmt(elapsed, 3) << " s  ETA "
+                  << fmt(frac > 0 ? elapsed * (1 - frac) / frac : 0.0, 3) << " s (at most)" << std::endl;
       }
     }
     if (snap_every > 0 && s % snap_every == 0)
@@ -278,6 +361,77 @@ int run_command(const Args& args, MPI_Comm comm)
   csv.commit();
 
   const double pps = timed > 0 && timed_steps > 0 ? double(particles_at_timing) * double(timed_steps) / timed : 0.0;
+
+  RunResult result;
+  result.case_name = c.name;
+  result.output_dir = dir;
+  result.wall_time = wall;
+  result.steps = solver.step_count();
+  JsonObject rig_json, spin_json;
+  std::vector<dem::BodyEvent> spins;
+  if (rig)
+  {
+    rig->settled(solver);
+    const auto retained = dem::gather_events(rig->retention().local_events(), comm);
+    spins = dem::gather_events(rig->spin().local_events(), comm);
+    double m_ret = 0;
+    for (const auto& e : retained)
+      m_ret += e.value;
+    std::vector<double> w;
+    for (const auto& e : spins)
+      w.push_back(e.value);
+    result.rig = true;
+    result.rig_spec = c.rig;
+    result.belt_empty = belt_empty;
+    result.relative_throughput = 100.0 * m_ret / rig->initial_mass(); // Eq. 2
+    result.relative_throughput_count = 100.0 * double(retained.size()) / double(rig->tubers());
+    result.omega_samples = static_cast<long long>(w.size());
+    result.omega_mean = mean_of(w);
+    result.omega_std = std_of(w);
+    // Histogram with 2 rad/s bins on whole multiples of the width.
+    const double width = 2.0;
+    std::vector<double> edges, counts;
+    if (!w.empty())
+    {
+      const double lo = width * std::floor(*std::min_element(w.begin(), w.end()) / width);
+      const double hi = width * (std::floor(*std::max_element(w.begin(), w.end()) / width) + 1);
+      for (double e = lo; e <= hi + 1e-9; e += width)
+        edges.push_back(e);
+      counts.assign(edges.size() - 1, 0.0);
+      for (double x : w)
+        counts[std::min(counts.size() - 1, static_cast<std::size_t>((x - lo) / width))] += 1;
+    }
+    spin_json.add("mean", result.omega_mean)
+        .add("std", result.omega_std)
+        .add("count", result.omega_samples)
+        .add("axis", std::vector<double>{0, 1, 0})
+        .add("samples", w)
+        .add("histogram", JsonObject().add("bin_edges", edges).add("counts", counts));
+    rig_json.add("belt_speed_m_per_min", 60.0 * c.rig.belt_speed)
+        .add("head_angle_deg", c.rig.head_angle_deg)
+        .add("base_height_mm", 1000.0 * c.rig.base_height)
+        .add("potato_set", c.rig.potato_set)
+        .add("tuber_shape", c.rig.shape == Paper1RigSpec::Shape::clump ? "clump" : "sphere")
+        .add("tubers", rig->tubers())
+        .add("initial_mass_kg", rig->initial_mass())
+        .add("retained_tubers", static_cast<long long>(retained.size()))
+        .add("retained_mass_kg", m_ret)
+        .add("fallen_tubers", static_cast<long long>(solver.dropped()))
+        .add("belt_empty", belt_empty);
+    if (rank == 0)
+    {
+      std::ofstream out(dir + "/omega_samples.csv.part");
+      out << "body_id,time_s,omega_rad_per_s\n" << std::setprecision(10);
+      for (const auto& e : spins)
+        out << e.body << "," << e.time << "," << e.value << "\n";
+      out.close();
+      dem::commit_file(dir + "/omega_samples.csv");
+    }
+    if (talk && !belt_empty)
+      std::cout << "warning: Simulation/end time = " << c.end_time << " s reached with "
+                << rig->tubers() - static_cast<long long>(retained.size()) - solver.dropped()
+                << " tuber(s) still on the rig (summary.json: rig.belt_empty = false)" << std::endl;
+  }
   if (rank == 0)
   {
     JsonObject walls_json;
@@ -305,15 +459,26 @@ int run_command(const Args& args, MPI_Comm comm)
         .add("timed_loop_s", timed)
         .add("particle_steps_per_s", pps)
         .add("walls", walls_json);
+    if (rig)
+      j.add("rig", rig_json)
+          .add("relative_throughput", result.relative_throughput)
+          .add("relative_throughput_count", result.relative_throughput_count)
+          .add("omega_after_impact", spin_json);
     {
       std::ofstream out(dir + "/summary.json.part");
       out << j.str() << "\n";
     }
     dem::commit_file(dir + "/summary.json");
-    std::cout << "done: " << solver.step_count() << " steps, " << st.particles << " particles, "
+    if (talk && rig)
+      std::cout << "rig: T_rel = " << fmt(result.relative_throughput, 4) << " % by mass ("
+                << fmt(result.relative_throughput_count, 4) << " % by count), omega after impact "
+                << fmt(result.omega_mean, 3) << " +- " << fmt(result.omega_std, 3) << " rad/s ("
+                << result.omega_samples << " tubers)" << std::endl;
+    if (talk)
+      std::cout << "done: " << solver.step_count() << " steps, " << st.particles << " particles, "
               << fmt(wall, 4) << " s wall, " << fmt(pps, 4) << " particle-steps/s -> " << dir
               << "/summary.json" << std::endl;
   }
-  return 0;
+  return result;
 }
 } // namespace tuberflow::apps

@@ -84,3 +84,29 @@ if(TUBERFLOW_WITH_FEM)
            COMMAND bash -c "${EXE} fem ${DATA}/bad/no_such_case.prm --output ${WORK}/bad_fem; test $? -eq 2 && test ! -e ${WORK}/bad_fem")
   set_tests_properties(bad_input_fem_missing_case PROPERTIES LABELS "regression;fem")
 endif()
+
+# Paper 1 rig (reduced: 20 tubers on a 0.7 m belt). At 1, 2 and 3 ranks: bitwise-identical tubers
+# and identical sensor records (every angular-velocity sample, in body order); the summary's
+# invariants: T_rel (Eq. 2) is the retained mass over the initial mass, the counts add up.
+add_test(NAME mpi_bitwise_rig
+         COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh '${MPI_CMD}' ${EXE} ${DATA}/rig_small.prm ${WORK}/rig && cmp ${WORK}/rig/np1/omega_samples.csv ${WORK}/rig/np2/omega_samples.csv && cmp ${WORK}/rig/np1/omega_samples.csv ${WORK}/rig/np3/omega_samples.csv && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/rig/np3/summary.json @${CMAKE_CURRENT_SOURCE_DIR}/rig_invariants.txt")
+set_tests_properties(mpi_bitwise_rig PROPERTIES LABELS "mpi;regression;rig" PROCESSORS 2)
+# A horizontal belt cannot lose tubers off its tail: at least 90 % of them end in the box, every
+# retained one was spun by the plate first, and the run ends because the belt is empty.
+add_test(NAME regression_rig_flat_belt_delivers_everything
+         COMMAND bash -c "rm -rf ${WORK}/rig_flat && ${EXE} run ${DATA}/rig_flat.prm --output ${WORK}/rig_flat && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/rig_flat/summary.json 'rig[\"belt_empty\"]' 'relative_throughput_count >= 90' 'omega_after_impact[\"count\"] >= rig[\"retained_tubers\"]' 'end_time_s < 8'")
+set_tests_properties(regression_rig_flat_belt_delivers_everything PROPERTIES LABELS "regression;rig")
+# `tuberflow sweep` on 2 ranks (2 groups): one CSV row per file, in order, equal to the runs' own
+# summaries.
+add_test(NAME regression_rig_sweep
+         COMMAND bash -c "rm -rf ${WORK}/sweep && ${MPI_CMD} -np 2 ${EXE} sweep ${DATA}/rig_small.prm ${DATA}/rig_flat.prm --output ${WORK}/sweep --set 'Simulation/end time=1.5' && python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py ${WORK}/sweep rig_small rig_flat")
+set_tests_properties(regression_rig_sweep PROPERTIES LABELS "regression;rig" PROCESSORS 2)
+bad_input(rig_unknown_material "Paper1 rig/tuber material = 'clay' is not one of Materials/names (potato, steel)"
+          ${DATA}/rig_small.prm --set "Paper1 rig/tuber material=clay")
+bad_input(rig_head_angle "Paper1 rig/head angle=50: The string <50> does not match the given pattern <[Double 0...45 (inclusive)]>"
+          ${DATA}/rig_small.prm --set "Paper1 rig/head angle=50")
+bad_input(rig_restart "cannot be restarted" ${DATA}/rig_small.prm --restart ${DATA}/rig_small.prm)
+bad_input(rig_overfull "layers on the fill region" ${DATA}/rig_small.prm --set "Paper1 rig/tuber count=500")
+add_test(NAME bad_input_sweep_needs_rig
+         COMMAND bash -c "rm -rf ${WORK}/bad_sweep; ${EXE} sweep ${DATA}/rig_small.prm ${BASE} --output ${WORK}/bad_sweep 2>&1 | grep -F 'sweep runs Paper 1 rig cases' && test \${PIPESTATUS[0]} -eq 2 && test ! -e ${WORK}/bad_sweep")
+set_tests_properties(bad_input_sweep_needs_rig PROPERTIES LABELS "regression;rig")
