@@ -2,6 +2,7 @@
 // MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/.
 #include "cli.h"
 #include "commands.h"
+#include "rsm_command.h"
 
 #include <mpi.h>
 
@@ -47,6 +48,7 @@ const std::map<std::string, Entry>& commands()
   static const std::map<std::string, Entry> c = {
       {"run", {run_command, "run a DEM case from a .prm file (tuberflow run --help)"}},
       {"sweep", {sweep_command, "run Paper 1 rig settings over MPI groups -> DIR/sweep.csv"}},
+      {"rsm", {rsm_command, "response-surface fits, ANOVA and desirability optimum of a designed study (CSV)"}},
       {"compare", {compare_command, "compare two checkpoints particle by particle"}},
       {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},
 #ifdef TUBERFLOW_HAVE_FEM

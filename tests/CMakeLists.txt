@@ -5,6 +5,7 @@ set(TUBERFLOW_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
 
 add_subdirectory(dem)
 add_subdirectory(apps)
+add_subdirectory(rsm)
 if(TUBERFLOW_WITH_FEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem/CMakeLists.txt)
   add_subdirectory(fem)
 endif()
