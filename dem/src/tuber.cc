@@ -1,5 +1,6 @@
 #include "dem/tuber.h"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -16,6 +17,38 @@ std::vector<Vec3> centres(const TuberModel& m)
     c.push_back({-half + 2.0 * half * k / 5.0, 0, 0});
   return c;
 }
+/// Exact volume of the union of spheres centred on one line (x positions c, radii r): the cross
+/// section at x is the disc of radius^2 = max_i (r_i^2 - (x - c_i)^2), a single parabola between
+/// consecutive breakpoints (sphere ends and pairwise parabola crossings), integrated in closed form.
+double collinear_union_volume(const std::vector<double>& c, const std::vector<double>& r)
+{
+  constexpr double pi = 3.14159265358979323846;
+  std::vector<double> x;
+  for (std::size_t i = 0; i < c.size(); ++i)
+  {
+    x.push_back(c[i] - r[i]), x.push_back(c[i] + r[i]);
+    for (std::size_t j = i + 1; j < c.size(); ++j)
+      if (c[j] != c[i]) // r_i^2 - (x - c_i)^2 = r_j^2 - (x - c_j)^2
+        x.push_back((r[i] * r[i] - r[j] * r[j] + c[j] * c[j] - c[i] * c[i]) / (2 * (c[j] - c[i])));
+  }
+  std::sort(x.begin(), x.end());
+  double v = 0;
+  for (std::size_t k = 0; k + 1 < x.size(); ++k)
+  {
+    const double a = x[k], b = x[k + 1], mid = 0.5 * (a + b);
+    int best = -1;
+    double best_r2 = 0;
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (const double r2 = r[i] * r[i] - (mid - c[i]) * (mid - c[i]); r2 > best_r2)
+        best_r2 = r2, best = static_cast<int>(i);
+    if (best < 0)
+      continue;
+    // pi * integral_a^b (r^2 - (x - c)^2) dx
+    const double ci = c[best], ri = r[best];
+    v += pi * (ri * ri * (b - a) - (std::pow(b - ci, 3) - std::pow(a - ci, 3)) / 3.0);
+  }
+  return v;
+}
 } // namespace
 
 ClumpShape mean_tuber(const TuberModel& m)
@@ -27,14 +60,22 @@ ClumpShape mean_tuber(const TuberModel& m)
     return clump_mass_properties(c, {m.tip_radius, r_inner, r_inner, r_inner, r_inner, m.tip_radius},
                                  m.density, 1e-6);
   };
+  // The inner radius solves mass(r_inner) = mean_mass, by bisection on the exact union volume of
+  // the collinear spheres (cheap); the mass properties then come from the converged integration.
+  std::vector<double> cx;
+  for (const auto& p : c)
+    cx.push_back(p.x);
+  auto mass_for = [&](double r_inner) {
+    return m.density * collinear_union_volume(cx, {m.tip_radius, r_inner, r_inner, r_inner, r_inner, m.tip_radius});
+  };
   // The inner radius must keep the tips as the ends: r_inner + |x| <= length / 2.
   double lo = 0.5 * m.tip_radius, hi = 0.5 * m.length - std::abs(c[1].x);
-  if (shape_for(hi).mass < m.mean_mass || shape_for(lo).mass > m.mean_mass)
+  if (mass_for(hi) < m.mean_mass || mass_for(lo) > m.mean_mass)
     throw std::invalid_argument("no six-sphere tuber of this length and tip radius has the requested mass");
-  for (int it = 0; it < 40; ++it)
+  for (int it = 0; it < 60; ++it)
   {
     const double mid = 0.5 * (lo + hi);
-    (shape_for(mid).mass < m.mean_mass ? lo : hi) = mid;
+    (mass_for(mid) < m.mean_mass ? lo : hi) = mid;
   }
   return shape_for(0.5 * (lo + hi));
 }
