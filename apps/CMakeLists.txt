@@ -7,9 +7,10 @@ target_link_libraries(tuberflow_cases PUBLIC tuberflow_dem)
 target_compile_options(tuberflow_cases PRIVATE ${TUBERFLOW_WARNINGS})
 
 add_subdirectory(rsm)
+add_subdirectory(validate)
 
-add_executable(tuberflow main.cc run_command.cc sweep_command.cc compare_command.cc restitution_command.cc)
-target_link_libraries(tuberflow PRIVATE tuberflow_cases tuberflow_dem tuberflow_rsm ${CMAKE_DL_LIBS})
+add_executable(tuberflow main.cc run_command.cc sweep_command.cc rig_model.cc compare_command.cc restitution_command.cc)
+target_link_libraries(tuberflow PRIVATE tuberflow_cases tuberflow_dem tuberflow_rsm tuberflow_validate ${CMAKE_DL_LIBS})
 target_compile_options(tuberflow PRIVATE ${TUBERFLOW_WARNINGS})
 
 if(TARGET tuberflow_fem_app)

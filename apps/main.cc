@@ -2,7 +2,9 @@
 // MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/.
 #include "cli.h"
 #include "commands.h"
+#include "rig_model.h"
 #include "rsm_command.h"
+#include "validate_command.h"
 
 #include <mpi.h>
 
@@ -36,6 +38,12 @@ int fem_via_plugin(const tuberflow::apps::Args& args, MPI_Comm comm)
 }
 #endif
 
+/// `tuberflow validate`: the validation workflow with the Paper 1 rig as the model.
+int validate_rig(const tuberflow::apps::Args& args, MPI_Comm comm)
+{
+  return tuberflow::validate::validate_main(args, comm, tuberflow::apps::rig_model);
+}
+
 struct Entry
 {
   tuberflow::apps::Command command;
@@ -48,6 +56,7 @@ const std::map<std::string, Entry>& commands()
   static const std::map<std::string, Entry> c = {
       {"run", {run_command, "run a DEM case from a .prm file (tuberflow run --help)"}},
       {"sweep", {sweep_command, "run Paper 1 rig settings over MPI groups -> DIR/sweep.csv"}},
+      {"validate", {validate_rig, "hold the rig model against measurements: compare|diagnose|calibrate|synth|loop"}},
       {"rsm", {rsm_command, "response-surface fits, ANOVA and desirability optimum of a designed study (CSV)"}},
       {"compare", {compare_command, "compare two checkpoints particle by particle"}},
       {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},

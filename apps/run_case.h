@@ -15,6 +15,7 @@ struct RunOptions
   std::vector<std::string> overrides;
   bool print_parameters = false;
   bool quiet = false; ///< no start-up and progress lines (sweeps)
+  bool keep_output = true; ///< false: remove DIR after the run (model evaluations)
 };
 
 /// Headline results (on every rank of the communicator).
@@ -29,6 +30,8 @@ struct RunResult
   double relative_throughput = 0;   ///< T_rel by mass (Eq. 2) [%]
   double relative_throughput_count = 0; ///< ... by count [%]
   long long omega_samples = 0;
+  std::vector<double> omega_values;     ///< every sample, in tuber id order [rad/s]
+  long long retained_tubers = 0;
   double omega_mean = 0, omega_std = 0; ///< [rad/s] (0 without samples)
 };
 

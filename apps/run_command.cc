@@ -386,6 +386,8 @@ RunResult run_case(const RunOptions& opt, MPI_Comm comm)
     result.relative_throughput = 100.0 * m_ret / rig->initial_mass(); // Eq. 2
     result.relative_throughput_count = 100.0 * double(retained.size()) / double(rig->tubers());
     result.omega_samples = static_cast<long long>(w.size());
+    result.omega_values = w;
+    result.retained_tubers = static_cast<long long>(retained.size());
     result.omega_mean = mean_of(w);
     result.omega_std = std_of(w);
     // Histogram with 2 rad/s bins on whole multiples of the width.
@@ -478,6 +480,12 @@ RunResult run_case(const RunOptions& opt, MPI_Comm comm)
       std::cout << "done: " << solver.step_count() << " steps, " << st.particles << " particles, "
               << fmt(wall, 4) << " s wall, " << fmt(pps, 4) << " particle-steps/s -> " << dir
               << "/summary.json" << std::endl;
+  }
+  if (!opt.keep_output)
+  {
+    MPI_Barrier(comm);
+    if (rank == 0)
+      fs::remove_all(dir);
   }
   return result;
 }

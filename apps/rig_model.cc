@@ -1,0 +1,128 @@
+#include "rig_model.h"
+
+#include "case_setup.h"
+#include "cli.h"
+#include "run_case.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+namespace tuberflow::apps
+{
+namespace
+{
+/// Setting variable -> .prm key and the factor from the column's unit to SI.
+struct VariableKey
+{
+  const char* variable;
+  const char* key;
+  double to_si;
+};
+constexpr VariableKey variable_keys[] = {
+    {"belt_speed_m_per_min", "Paper1 rig/belt speed", 1.0 / 60.0},
+    {"head_angle_deg", "Paper1 rig/head angle", 1.0},
+    {"base_height_mm", "Paper1 rig/base height", 1e-3},
+    {"tuber_count", "Paper1 rig/tuber count", 1.0},
+    {"mean_tuber_mass_g", "Paper1 rig/tuber mean mass", 1e-3},
+};
+
+std::string assignment(const std::string& key, double v)
+{
+  std::ostringstream o;
+  o.precision(17);
+  o << key << "=" << v;
+  return o.str();
+}
+
+int material_of(const CaseSetup& c, const std::string& name)
+{
+  return material_index(c, name);
+}
+} // namespace
+
+validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
+{
+  const CaseSetup c = read_case(base_prm, {});
+  if (!c.rig.enabled)
+    throw InputError(base_prm + ": the validation model is the Paper 1 rig; set Paper1 rig/enable = true");
+  const int n = static_cast<int>(c.materials.size());
+  const int tuber = material_of(c, c.rig.tuber_material), plate = material_of(c, c.rig.plate_material);
+  const auto& ts = c.interactions[tuber * n + plate];
+  const std::string pair = "Interactions/" + c.materials[std::min(tuber, plate)].name + "-" +
+                           c.materials[std::max(tuber, plate)].name + "/";
+
+  validate::Model m;
+  // The catalogue: baselines are the base file's values; bounds span what is physical for
+  // potatoes on steel; probe steps are large against the rig's run-to-run noise.
+  m.catalogue.push_back({"rolling_resistance",
+                         "coefficient of rolling resistance tuber-steel (Table 1: 0.055)",
+                         {{pair + "rolling friction", ts.rolling_friction, 0.0, 0.3, 0.03}}});
+  m.catalogue.push_back({"tuber_steel_friction", "static friction tuber-steel (Table 1: 0.38-0.475)",
+                         {{pair + "friction", ts.friction, 0.1, 1.0, 0.1}}});
+  m.catalogue.push_back({"mass_spread", "spread of the tuber masses sigma_m, Eq. 1 (Table 1: 30 g)",
+                         {{"Paper1 rig/tuber mass std", c.rig.tuber.mass_std, 0.0, 0.06, 0.015}}});
+  m.catalogue.push_back({"tuber_elongation",
+                         "tuber shape: length of the reference tuber (Table 1: 74.8 mm; shorter is rounder)",
+                         {{"Paper1 rig/tuber length", c.rig.tuber.length, 0.062, 0.09, 0.006}}});
+  const dem::Material& pm = c.materials[tuber];
+  if (pm.impact.type == dem::ImpactLaw::Type::power)
+    m.catalogue.push_back({"velocity_dependent_restitution",
+                           "restitution falling with the impact (power law exponent of e in h_eff)",
+                           {{"Materials/" + pm.name + "/impact restitution exponent", pm.impact.restitution_exponent, -0.2,
+                             0.2, 0.03}}});
+
+  // Scratch directory for the runs, the same on every rank of comm.
+  long long pid = static_cast<long long>(getpid());
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
+  const std::string scratch =
+      (std::filesystem::temp_directory_path() / ("tuberflow_validate_" + std::to_string(pid))).string();
+  auto counter = std::make_shared<long long>(0);
+
+  m.evaluate = [base_prm, comm, scratch, counter](const std::vector<validate::Setting>& settings,
+                                                  const validate::Overrides& overrides) {
+    std::vector<validate::ModelOutput> out;
+    for (const auto& s : settings)
+    {
+      RunOptions o;
+      o.case_file = base_prm;
+      o.quiet = true;
+      o.keep_output = false;
+      o.output_dir = scratch + "/run_" + std::to_string((*counter)++);
+      o.overrides = {"Output/final checkpoint=false", "Output/snapshot interval=0"};
+      for (const auto& [name, value] : s.variables)
+      {
+        if (name == "repetitions") // tests per potato set: the measurement's noise, not the model's
+          continue;
+        bool known = false;
+        for (const auto& vk : variable_keys)
+          if (name == vk.variable)
+          {
+            o.overrides.push_back(assignment(vk.key, value * vk.to_si));
+            known = true;
+          }
+        if (!known)
+          throw InputError("the rig model has no setting variable '" + name +
+                           "' (known: belt_speed_m_per_min, head_angle_deg, base_height_mm, tuber_count, "
+                           "mean_tuber_mass_g)");
+      }
+      for (const auto& [key, value] : overrides)
+        o.overrides.push_back(assignment(key, value));
+      const RunResult r = run_case(o, comm);
+      // Binomial standard error of the simulated throughput, from the retained count k of N
+      // tubers with p = (k + 1/2) / (N + 1) so that 0 % and 100 % keep a non-zero error.
+      const double N = r.rig_spec.tuber_count;
+      const double p = (double(r.retained_tubers) + 0.5) / (N + 1.0);
+      validate::ModelOutput mo;
+      mo.scalars["relative_throughput"] = {r.relative_throughput, 100.0 * std::sqrt(p * (1 - p) / N)};
+      mo.samples["omega_after_impact"] = r.omega_values;
+      out.push_back(std::move(mo));
+    }
+    return out;
+  };
+  return m;
+}
+} // namespace tuberflow::apps

@@ -1,0 +1,140 @@
+#pragma once
+// The data types of the validation workflow (DESIGN.md section 5): settings, model outputs, the
+// model callback, the catalogue of candidate effects, measurement sets and the model factory
+// through which a concrete model (the Paper 1 rig, the analytic stand-in) is plugged in.
+//
+// The workflow never looks inside the model: it calls
+//
+//   std::vector<ModelOutput> model(const std::vector<Setting>& settings, const Overrides&
+//   overrides)
+//
+// once per parameter vector it wants to try, with every setting of the data set, and reads scalar
+// observables (value +- the model's own standard error) and lists of samples back. Overrides are
+// .prm key paths ("Interactions/potato-steel/rolling friction") with a value, the same syntax as
+// `tuberflow run --set`. See apps/validate/README.md.
+#include <mpi.h>
+
+#include <cstddef>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tuberflow::validate
+{
+/// One experimental setting: the values of the setting variables (belt speed, head angle, base
+/// height, tuber count, mean tuber mass, ...), by column name of the measurement file.
+struct Setting
+{
+  std::map<std::string, double> variables;
+
+  /// The value of a variable; throws tuberflow::InputError naming it when the setting lacks it.
+  double get(const std::string& name) const;
+  bool has(const std::string& name) const { return variables.count(name) > 0; }
+  /// "belt_speed_m_per_min=20, head_angle_deg=20, ..." (variables in name order).
+  std::string label() const;
+};
+
+/// A .prm key path ("Section/Subsection/key") and the value to set it to.
+using Override = std::pair<std::string, double>;
+using Overrides = std::vector<Override>;
+
+/// A scalar observable from the model with the model's own sampling uncertainty (standard error;
+/// 0 for a deterministic model), e.g. the relative throughput from a run with 140 tubers.
+struct ScalarOutput
+{
+  double value = 0;
+  double standard_error = 0;
+};
+
+/// What the model gives at one setting: scalar observables and lists of samples (e.g. the
+/// angular velocity after impact of every simulated tuber that hit the plate).
+struct ModelOutput
+{
+  std::map<std::string, ScalarOutput> scalars;
+  std::map<std::string, std::vector<double>> samples;
+};
+
+/// Runs the model at every setting with the given overrides; returns one output per setting, in
+/// order. Must be deterministic for given arguments (fix the model's random seeds): finite-
+/// difference Jacobians subtract runs. Collective over the communicator the model was built on.
+using ModelCallback = std::function<std::vector<ModelOutput>(const std::vector<Setting>&,
+                                                             const Overrides& overrides)>;
+
+/// One parameter of a candidate effect.
+struct EffectParameter
+{
+  std::string key;     ///< .prm key path, e.g. "Interactions/potato-steel/rolling friction"
+  double baseline = 0; ///< the value with the effect switched off (the baseline model)
+  double lower = 0;    ///< bounds of the physically admissible range
+  double upper = 0;
+  double probe_step = 0; ///< finite-difference step: large against the model's noise, small
+                         ///< against the range over which the response bends
+};
+
+/// A switchable model feature that might be missing from the baseline model.
+struct Effect
+{
+  std::string name;        ///< short identifier ("rolling_resistance")
+  std::string description; ///< one line for the report
+  std::vector<EffectParameter> parameters;
+};
+
+using EffectCatalogue = std::vector<Effect>;
+
+/// Checks bounds, steps and unique names; throws tuberflow::InputError naming the effect.
+void check_catalogue(const EffectCatalogue& catalogue);
+/// The effect of that name; throws InputError listing the catalogue when there is none.
+const Effect& find_effect(const EffectCatalogue& catalogue, const std::string& name);
+
+/// How an observable is measured: `mean` = value +- standard error per setting (e.g. relative
+/// throughput averaged over repetitions); `sample` = one raw sample per row (e.g. each measured
+/// angular velocity), compared as distributions.
+enum class Kind
+{
+  mean,
+  sample
+};
+const char* to_string(Kind k);
+
+struct MeanMeasurement
+{
+  double value = 0;
+  double uncertainty = 0; ///< standard error of value
+  int n = 1;              ///< number of measurements averaged
+  int line = 0;           ///< line in the data file
+};
+
+/// All measured data of one setting.
+struct MeasuredSetting
+{
+  Setting setting;
+  std::map<std::string, MeanMeasurement> means;
+  std::map<std::string, std::vector<double>> samples;
+  int line = 0; ///< first line of the setting in the data file
+};
+
+/// A measurement data set (see measurement_csv.h for the file format).
+struct MeasurementSet
+{
+  std::string source;                      ///< file name
+  std::vector<std::string> variables;      ///< setting variable names, in file order
+  std::map<std::string, Kind> observables; ///< every observable and its kind
+  std::vector<MeasuredSetting> settings;   ///< in order of first appearance
+
+  std::vector<Setting> setting_list() const;
+};
+
+/// A model ready for validation: the callback and the candidate effects it can switch on.
+struct Model
+{
+  ModelCallback evaluate;
+  EffectCatalogue catalogue;
+};
+
+/// Builds a model from a base .prm file for the given communicator. The validation driver may
+/// split its communicator (MPI_Comm_split) and call the factory once per sub-communicator; the
+/// returned callback then runs on that communicator only. Throws InputError for a bad .prm.
+using ModelFactory = std::function<Model(const std::string& base_prm, MPI_Comm comm)>;
+} // namespace tuberflow::validate

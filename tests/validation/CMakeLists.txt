@@ -1,0 +1,62 @@
+# Tests of apps/validate (apps/validate/README.md), GoogleTest. Labels: unit (statistics, data format,
+# comparison, fits, synthesis, report, driver) and validation (the workflow on synthetic data with
+# hidden, absent and out-of-catalogue effects, using the analytic stand-in for the Paper 1 rig).
+include(GoogleTest)
+find_package(GTest REQUIRED)
+set(VALIDATION_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${VALIDATION_WORK})
+
+function(validation_suite name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE tuberflow_validate GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${TUBERFLOW_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    TUBERFLOW_VALIDATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    TUBERFLOW_VALIDATION_WORK="${VALIDATION_WORK}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+validation_suite(validate_unit_tests unit
+  test_statistics.cc test_measurement_csv.cc test_compare.cc test_calibrate.cc test_synthesize.cc
+  test_prm_fragment.cc test_driver.cc test_main_mpi.cc)
+validation_suite(validate_validation_tests validation test_hidden_effects.cc test_main_mpi.cc)
+
+# The driver with the analytic model, for command-line tests (exit codes, files, MPI groups).
+add_executable(validate_analytic validate_analytic_main.cc)
+target_link_libraries(validate_analytic PRIVATE tuberflow_validate)
+target_compile_options(validate_analytic PRIVATE ${TUBERFLOW_WARNINGS})
+
+# Command line: bad input exits with 2, names file and line, and writes nothing.
+set(VALIDATE_EXE $<TARGET_FILE:validate_analytic>)
+set(VALIDATE_DATA ${CMAKE_CURRENT_SOURCE_DIR}/data)
+file(WRITE ${VALIDATION_WORK}/negative_uncertainty.csv
+     "belt_speed_m_per_min,observable,value,uncertainty,n,kind\n20,relative_throughput,50,1,5,mean\n20,omega,1,,1,sample\n20,omega,2,,1,sample\n60,relative_throughput,70,-2,5,mean\n")
+file(WRITE ${VALIDATION_WORK}/small.csv
+     "belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count,mean_tuber_mass_g,observable,value,uncertainty,n,kind\n20,20,1050,136,147,relative_throughput,65,1.8,5,mean\n")
+file(WRITE ${VALIDATION_WORK}/speed_only.csv
+     "belt_speed_m_per_min,observable,value,uncertainty,n,kind\n20,relative_throughput,65,1.8,5,mean\n")
+function(validate_bad_input name expected)
+  add_test(NAME validate_bad_input_${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${VALIDATE_EXE}
+                   ${VALIDATION_WORK}/bad_${name} "${expected}" ${ARGN})
+  set_tests_properties(validate_bad_input_${name} PROPERTIES LABELS "unit")
+endfunction()
+validate_bad_input(negative_uncertainty "negative_uncertainty.csv:5: column 'uncertainty': -2 is negative"
+                   compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/negative_uncertainty.csv)
+validate_bad_input(unknown_effect "no effect 'rolling' in the catalogue"
+                   calibrate ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --effect rolling)
+validate_bad_input(missing_setting_variable "has no variable 'head_angle_deg', which the model needs"
+                   compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/speed_only.csv --set "Analytic model/seed=2")
+validate_bad_input(unknown_override "not a parameter of the analytic model"
+                   synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --hidden "No/such=1")
+
+# The settings spread over MPI sub-communicators give the numbers of one rank (needs the MPI
+# launcher of the parent project, TUBERFLOW_MPIEXEC, or finds mpiexec itself).
+if(NOT TUBERFLOW_MPIEXEC)
+  set(TUBERFLOW_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
+endif()
+string(REPLACE ";" " " VALIDATE_MPI "${TUBERFLOW_MPIEXEC}")
+add_test(NAME validate_mpi_groups_match_one_rank
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_groups.sh "${VALIDATE_MPI}" ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/mpi_groups)
+set_tests_properties(validate_mpi_groups_match_one_rank PROPERTIES LABELS "validation;mpi" PROCESSORS 2)

@@ -1,0 +1,166 @@
+// Synthetic data: deterministic for a seed, in the measurement format, with the noise of the spec
+// (binomial throughput over tubers x repetitions, 10 filmed tubers per test).
+#include "analytic_model.h"
+#include "cli.h"
+#include "distributed_model.h"
+#include "random.h"
+#include "test_helpers.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+using namespace tuberflow::validate;
+using namespace tuberflow::validate::test;
+
+namespace
+{
+std::string slurp(const std::string& path)
+{
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+} // namespace
+
+TEST(UnitSynthesize, DeterministicForASeedAndReadable)
+{
+  const Overrides hidden = {{analytic::rolling_key, 0.05}};
+  const auto a = synthetic_data(hidden, 7), b = synthetic_data(hidden, 7),
+             c = synthetic_data(hidden, 8);
+  write_measurements(work_dir + "/synth_a.csv", a, {"a"});
+  write_measurements(work_dir + "/synth_b.csv", b, {"a"});
+  write_measurements(work_dir + "/synth_c.csv", c, {"a"});
+  EXPECT_EQ(slurp(work_dir + "/synth_a.csv"), slurp(work_dir + "/synth_b.csv"));
+  EXPECT_NE(slurp(work_dir + "/synth_a.csv"), slurp(work_dir + "/synth_c.csv"));
+
+  const MeasurementSet m = read_measurements(work_dir + "/synth_a.csv");
+  ASSERT_EQ(m.settings.size(), 23u);
+  // the repetitions column became n
+  EXPECT_EQ(std::count(m.variables.begin(), m.variables.end(), "repetitions"), 0);
+  EXPECT_EQ(m.variables.size(), 5u);
+  const auto settings = paper1_settings();
+  for (std::size_t i = 0; i < m.settings.size(); ++i)
+  {
+    const int R = static_cast<int>(settings[i].get("repetitions"));
+    const double N = settings[i].get("tuber_count");
+    const auto& t = m.settings[i].means.at("relative_throughput");
+    EXPECT_EQ(t.n, R);
+    // a whole number of retained tubers out of N R
+    const double k = t.value / 100 * N * R;
+    EXPECT_NEAR(k, std::round(k), 1e-6);
+    EXPECT_GT(t.uncertainty, 0);
+    // 10 filmed tubers per test where the model gives omega samples (head angle <= 22.5 deg)
+    const bool filmed = settings[i].get("head_angle_deg") <= analytic::omega_max_head_angle;
+    EXPECT_EQ(m.settings[i].samples.count("omega_after_impact"), filmed ? 1u : 0u);
+    if (filmed)
+    {
+      EXPECT_EQ(m.settings[i].samples.at("omega_after_impact").size(),
+                static_cast<std::size_t>(10 * R));
+    }
+  }
+}
+
+TEST(UnitSynthesize, BinomialNoiseHasTheBinomialSpread)
+{
+  // one setting, many seeds: the spread of T over seeds is the binomial 100 sqrt(p(1-p)/(N R))
+  Setting s;
+  s.variables = {{"tuber_count", 100}, {"repetitions", 4}};
+  const ModelCallback model = [](const std::vector<Setting>& st, const Overrides&)
+  {
+    std::vector<ModelOutput> o(st.size());
+    for (auto& x : o)
+      x.scalars["relative_throughput"] = {30.0, 0.0};
+    return o;
+  };
+  double sum = 0, sum2 = 0;
+  const int seeds = 2000;
+  for (int seed = 0; seed < seeds; ++seed)
+  {
+    NoiseSpec n;
+    n.seed = static_cast<std::uint64_t>(seed);
+    const auto m = synthesize(model, {}, {s}, {"tuber_count", "repetitions"}, n);
+    const double t = m.settings[0].means.at("relative_throughput").value;
+    sum += t;
+    sum2 += t * t;
+  }
+  const double mean = sum / seeds, sd = std::sqrt(sum2 / seeds - mean * mean);
+  const double expected = 100 * std::sqrt(0.3 * 0.7 / 400);
+  EXPECT_NEAR(mean, 30.0, 4 * expected / std::sqrt(seeds));
+  EXPECT_NEAR(sd, expected, 0.05 * expected);
+}
+
+TEST(UnitSynthesize, RandomIsPortable)
+{
+  // the generator's first numbers are fixed (mt19937_64 is specified by the standard)
+  Random r(42);
+  const double u = r.uniform();
+  EXPECT_GE(u, 0.0);
+  EXPECT_LT(u, 1.0);
+  Random r2(42);
+  EXPECT_EQ(r2.uniform(), u);
+  double s = 0;
+  Random g(3);
+  for (int i = 0; i < 20000; ++i)
+    s += g.normal();
+  EXPECT_NEAR(s / 20000, 0.0, 4 / std::sqrt(20000.0));
+}
+
+TEST(UnitDistributedModel, SerialisationRoundTrip)
+{
+  ModelOutput o;
+  o.scalars["relative_throughput"] = {61.5, 1.25};
+  o.scalars["x"] = {-1e300, 0};
+  o.samples["omega_after_impact"] = {1.5, 2.5, 1e-12};
+  o.samples["empty"] = {};
+  const ModelOutput r = deserialize(serialize(o));
+  EXPECT_EQ(r.scalars.at("relative_throughput").value, 61.5);
+  EXPECT_EQ(r.scalars.at("relative_throughput").standard_error, 1.25);
+  EXPECT_EQ(r.scalars.at("x").value, -1e300);
+  EXPECT_EQ(r.samples.at("omega_after_impact"), o.samples.at("omega_after_impact"));
+  EXPECT_TRUE(r.samples.at("empty").empty());
+  EXPECT_THROW(deserialize(serialize(o).substr(0, 20)), std::runtime_error);
+}
+
+TEST(UnitDistributedModel, OneRankGivesTheModelsOutputs)
+{
+  ensure_mpi();
+  const std::string prm = data_dir + "/analytic.prm";
+  DistributedModel dm(analytic::factory(), prm, MPI_COMM_WORLD, 1);
+  const auto settings = paper1_settings();
+  const auto direct = analytic::make_model(prm).evaluate(settings, {{analytic::spread_key, 0.1}});
+  const auto via = dm.callback()(settings, {{analytic::spread_key, 0.1}});
+  ASSERT_EQ(via.size(), direct.size());
+  for (std::size_t i = 0; i < via.size(); ++i)
+  {
+    EXPECT_EQ(via[i].scalars.at("relative_throughput").value,
+              direct[i].scalars.at("relative_throughput").value);
+    EXPECT_EQ(via[i].samples, direct[i].samples);
+  }
+  EXPECT_EQ(dm.runs(), 1);
+  EXPECT_THROW(DistributedModel(analytic::factory(), prm, MPI_COMM_WORLD, 2),
+               tuberflow::InputError);
+  // model errors keep their kind
+  EXPECT_THROW(dm.callback()(settings, {{"No/such key", 1}}), tuberflow::InputError);
+}
+
+TEST(UnitAnalyticModel, ParameterFileAndCatalogue)
+{
+  EXPECT_NO_THROW(check_catalogue(analytic::catalogue()));
+  const auto p = analytic::read_parameters(data_dir + "/analytic.prm");
+  EXPECT_EQ(p.at(analytic::runs_key), 40);
+  const std::string bad =
+      write_file("bad_analytic.prm", "subsection Analytic model\n  set sed = 3\nend\n");
+  EXPECT_THROW(analytic::read_parameters(bad), tuberflow::InputError);
+  const std::string neg =
+      write_file("neg_analytic.prm",
+                 "subsection Materials\n subsection potato\n  set mass spread = -1\n end\nend\n");
+  EXPECT_THROW(analytic::read_parameters(neg), tuberflow::InputError);
+  // a setting without a variable the model needs
+  Setting s;
+  s.variables = {{"belt_speed_m_per_min", 20}};
+  EXPECT_THROW(analytic::evaluate(p, {s}, {}), tuberflow::InputError);
+}
