@@ -262,6 +262,48 @@ void declare_all(ParameterHandler& prm, const Names& names)
   }
   prm.leave_subsection();
 
+  prm.enter_subsection("Bonds");
+  prm.declare_entry("enable", "false", Patterns::Bool(),
+                    "Parallel bonds (Potyondy & Cundall 2004; EDEM Hertz-Mindlin with bonding): elastic "
+                    "beams glued between close particles at `formation time`, acting in addition to "
+                    "the contact force and breaking for good when -F_n/A + 2|M_t| R_B/J > normal "
+                    "critical stress or |F_t|/A + |M_n| R_B/J > shear critical stress (Paper 2, soil "
+                    "agglomerates).");
+  prm.declare_entry("soil materials", "", Patterns::List(Patterns::Anything()),
+                    "Materials bonded as soil: soil-soil bonds between any two of them.");
+  prm.declare_entry("potato materials", "", Patterns::List(Patterns::Anything()),
+                    "Materials bonded as potato: potato-soil bonds with the soil materials (tuber "
+                    "clumps bond through their member spheres); potatoes never bond to each other.");
+  prm.declare_entry("formation time", "0", Patterns::Double(),
+                    "Time the bonds form, once [s] (>= 0; e.g. after the agglomerate has been "
+                    "compressed; after the end time: no bonds form, with a warning).");
+  prm.declare_entry("formation gap", "0.0005", Patterns::Double(),
+                    "A pair bonds when its centre distance is below contact radius ratio x (R_a + "
+                    "R_b) + formation gap [m] (>= 0; Paper 2: 0.5 mm threshold).");
+  prm.declare_entry("contact radius ratio", "1", Patterns::Double(),
+                    "Contact radius / physical radius [-] (>= 1; Paper 2: 5.5 mm / 5 mm = 1.1 with "
+                    "formation gap 0 bonds the spheres whose contact radii overlap).");
+  for (const std::string cls : {"soil-soil", "potato-soil"})
+  {
+    // Paper 2 gives one set (Table 3, between soil particles); potato-soil defaults to it too.
+    const std::string src = cls == "soil-soil" ? "; default Paper 2, Table 3)"
+                                               : "; default Paper 2, Table 3's soil value: the "
+                                                 "paper gives none for potato-soil)";
+    prm.enter_subsection(cls);
+    prm.declare_entry("normal stiffness per unit area", "1.7e8", Patterns::Double(),
+                      "S_n [N/m^3] (> 0" + src);
+    prm.declare_entry("shear stiffness per unit area", "9e7", Patterns::Double(),
+                      "S_t [N/m^3] (> 0" + src);
+    prm.declare_entry("normal critical stress", "45000", Patterns::Double(),
+                      "sigma_c, tensile strength [Pa] (> 0" + src);
+    prm.declare_entry("shear critical stress", "6000", Patterns::Double(),
+                      "tau_c, shear strength [Pa] (> 0" + src);
+    prm.declare_entry("bond radius multiplier", "1", Patterns::Double(),
+                      "lambda: bond radius R_B = lambda x min(R_a, R_b) [-] (> 0)");
+    prm.leave_subsection();
+  }
+  prm.leave_subsection();
+
   prm.enter_subsection("Output");
   prm.declare_entry("snapshot interval", "0", Patterns::Double(0),
                     "Simulated time between HDF5/XDMF particle snapshots [s]; 0: none.");
@@ -398,6 +440,72 @@ dem::ImpactLaw read_impact_law(Section& s)
   l.restitution_ref = s.in_range("impact reference restitution", 0, 1, true, false);
   l.restitution_exponent = s.real("impact restitution exponent");
   return l;
+}
+/// The Bonds section. Ranges are checked whether or not bonds are enabled; the material lists
+/// only when they are.
+BondSpec read_bonds(Section& s, const std::vector<std::string>& material_names, dem::BondParameters& bp)
+{
+  BondSpec b;
+  s.enter("Bonds");
+  b.enabled = s.boolean("enable");
+  b.formation_time = s.in_range("formation time", 0, inf, false, true);
+  const double gap = s.in_range("formation gap", 0, inf, false, true);
+  const double ratio = s.in_range("contact radius ratio", 1, inf, false, true);
+  std::vector<dem::BondClass> classes;
+  for (const char* cls : {"soil-soil", "potato-soil"})
+  {
+    s.enter(cls);
+    dem::BondClass k;
+    k.name = std::string(cls) == "soil-soil" ? "soil_soil" : "potato_soil";
+    k.normal_stiffness = s.positive("normal stiffness per unit area");
+    k.shear_stiffness = s.positive("shear stiffness per unit area");
+    k.normal_strength = s.positive("normal critical stress");
+    k.shear_strength = s.positive("shear critical stress");
+    k.radius_multiplier = s.positive("bond radius multiplier");
+    classes.push_back(k);
+    s.leave();
+  }
+  auto indices = [&](const char* key, std::vector<std::string>& names) {
+    names = prm::split_string_list(s.text(key));
+    std::vector<int> idx;
+    std::string all;
+    for (const auto& m : material_names)
+      all += (all.empty() ? "" : ", ") + m;
+    for (const auto& n : names)
+    {
+      const auto it = std::find(material_names.begin(), material_names.end(), n);
+      if (it == material_names.end())
+        throw InputError(s.path(key) + " = '" + s.text(key) + "': '" + n +
+                         "' is not one of Materials/names (" + all + ")");
+      idx.push_back(static_cast<int>(it - material_names.begin()));
+    }
+    return idx;
+  };
+  if (b.enabled)
+  {
+    const std::vector<int> soil = indices("soil materials", b.soil_materials);
+    const std::vector<int> potato = indices("potato materials", b.potato_materials);
+    if (soil.empty())
+      throw InputError(s.path("soil materials") + " is empty: bonds need at least one soil material");
+    for (int p : potato)
+      if (std::find(soil.begin(), soil.end(), p) != soil.end())
+        throw InputError(s.path("potato materials") + ": '" + material_names[p] +
+                         "' is also a soil material; a material bonds either as soil or as potato");
+    bp = dem::BondParameters{};
+    bp.classes = classes;
+    bp.formation_gap = gap;
+    bp.contact_radius_ratio = ratio;
+    bp.set_materials(static_cast<int>(material_names.size()));
+    for (int i : soil)
+    {
+      for (int j : soil)
+        bp.set_class(i, j, BondSpec::soil_soil);
+      for (int p : potato)
+        bp.set_class(p, i, BondSpec::potato_soil);
+    }
+  }
+  s.leave();
+  return b;
 }
 } // namespace
 
@@ -718,6 +826,8 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
     }
   s.leave();
 
+  c.bonds = read_bonds(s, material_names, c.solver.bonds);
+
   s.enter("Output");
   c.output.snapshot_interval = s.real("snapshot interval");
   c.output.time_series_interval = s.real("time series interval");
@@ -868,6 +978,17 @@ double choose_time_step(const CaseSetup& c, const dem::ParticleStore& p)
   double t_min = std::numeric_limits<double>::infinity(); // an empty store does not constrain dt
   for (std::size_t i = 0; i < p.size(); ++i)
     t_min = std::min(t_min, dem::rayleigh_time(p.radius[i], c.materials[p.material[i]]));
+  // Bonds are stiffer than the soft contacts of soil: their stability estimate, with the same
+  // safety fraction (2 / omega_max -> fraction of it).
+  if (c.bonds.enabled)
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t k = 0; k < c.solver.bonds.classes.size(); ++k)
+        for (int mj = 0; mj < c.solver.bonds.n_materials; ++mj)
+          if (c.solver.bonds.pair_class(p.material[i], mj) == static_cast<int>(k))
+          {
+            t_min = std::min(t_min, dem::bond_stable_time_step(c.solver.bonds.classes[k], p.radius[i], p.mass[i]));
+            break;
+          }
   return c.rayleigh_fraction * t_min;
 }
 

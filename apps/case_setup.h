@@ -57,6 +57,17 @@ struct OutputSpec
   double progress_interval = 2;    ///< wall-clock seconds between progress lines
 };
 
+/// Parallel bonds (Paper 2 soil agglomerates; dem/bonds.h), the `Bonds` section: formed once, at
+/// `formation_time`, between the soil materials (class soil_soil) and between potato and soil
+/// materials (class potato_soil); the constants are in CaseSetup::solver.bonds.
+struct BondSpec
+{
+  bool enabled = false;
+  double formation_time = 0; ///< [s]
+  std::vector<std::string> soil_materials, potato_materials;
+  static constexpr int soil_soil = 0, potato_soil = 1; ///< class indices
+};
+
 struct CaseSetup
 {
   std::string name;     ///< case file stem
@@ -72,6 +83,7 @@ struct CaseSetup
   std::vector<WallSpec> walls;
   std::vector<InsertionSpec> insertions;
   Paper1RigSpec rig; ///< the Paper 1 validation rig, when enabled (adds walls, tubers, sensors)
+  BondSpec bonds;    ///< with bonds.enabled, solver.bonds holds the classes
   OutputSpec output;
 };
 
@@ -92,7 +104,8 @@ dem::ParticleStore make_particles(const CaseSetup& c);
 std::pair<dem::BodyStore, dem::ParticleStore> make_clumps(const CaseSetup& c, const dem::ParticleStore& spheres);
 
 /// Time step: the given one, or rayleigh_fraction x the smallest Rayleigh time of the particles
-/// (infinity for an empty store).
+/// (infinity for an empty store); with bonds also at most rayleigh_fraction x the bonds' stability
+/// estimate (dem::bond_stable_time_step) for the particles of bonded materials.
 double choose_time_step(const CaseSetup& c, const dem::ParticleStore& particles);
 
 /// Material table and walls (walls' meshes read here).

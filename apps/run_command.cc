@@ -80,7 +80,7 @@ public:
     if (active_)
       out_.open(file_ + ".part");
   }
-  void header(const std::vector<dem::Wall>& walls)
+  void header(const std::vector<dem::Wall>& walls, const std::vector<std::string>& bond_classes = {})
   {
     if (!active_)
       return;
@@ -88,6 +88,8 @@ public:
             "kinetic_rotational_J,max_overlap_ratio";
     for (const auto& w : walls)
       out_ << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
+    for (const auto& b : bond_classes)
+      out_ << ",bonds_" << b << "_intact,bonds_" << b << "_broken";
     out_ << "\n";
   }
   void row(const dem::DemSolver& s, const dem::SolverStats& st)
@@ -99,6 +101,8 @@ public:
          << st.kinetic_translational << "," << st.kinetic_rotational << "," << st.max_overlap_ratio;
     for (const auto& w : s.walls())
       out_ << "," << w.total_force.x << "," << w.total_force.y << "," << w.total_force.z;
+    for (std::size_t k = 0; k < st.bonds.intact.size(); ++k)
+      out_ << "," << st.bonds.intact[k] << "," << st.bonds.broken[k];
     out_ << "\n";
   }
   void commit()
@@ -283,8 +287,36 @@ RunResult run_case(const RunOptions& opt, MPI_Comm comm)
       }
   }
 
+  // Bonds form once, at the step nearest to Bonds/formation time (a restart past it has them).
+  const long long bond_step = c.bonds.enabled ? std::llround(c.bonds.formation_time / dt) : -1;
+  auto form_bonds_now = [&] {
+    if (solver.step_count() != bond_step)
+      return;
+    const std::vector<std::int64_t> formed = solver.form_bonds();
+    if (talk)
+    {
+      std::cout << "  bonds formed at t = " << solver.time() << " s:";
+      for (std::size_t k = 0; k < formed.size(); ++k)
+        std::cout << " " << solver.parameters().bonds.classes[k].name << " " << formed[k];
+      std::cout << std::endl;
+    }
+  };
+  if (talk && c.bonds.enabled)
+    for (const auto& b : solver.parameters().bonds.classes)
+      std::cout << "  bonds " << b.name << ": S_n = " << b.normal_stiffness << " N/m^3, S_t = " << b.shear_stiffness
+                << " N/m^3, sigma_c = " << b.normal_strength << " Pa, tau_c = " << b.shear_strength
+                << " Pa, R_B = " << b.radius_multiplier << " min(R_a, R_b)\n";
+  if (talk && c.bonds.enabled && bond_step > n_steps)
+    std::cout << "warning: Bonds/formation time = " << c.bonds.formation_time << " s is after Simulation/end time = "
+              << c.end_time << " s: no bonds will form" << std::endl;
+  if (opt.restart.empty())
+    form_bonds_now();
+
   CsvSeries csv(dir + "/timeseries.csv", rank == 0);
-  csv.header(solver.walls());
+  std::vector<std::string> bond_classes;
+  for (const auto& b : solver.parameters().bonds.classes)
+    bond_classes.push_back(b.name);
+  csv.header(solver.walls(), bond_classes);
   dem::XdmfIndex xdmf(dir + "/particles.xdmf");
   int snap_index = 0;
   auto snapshot = [&](long long n_particles) {
@@ -318,6 +350,7 @@ RunResult run_case(const RunOptions& opt, MPI_Comm comm)
       particles_at_timing = st.particles;
     }
     solver.step();
+    form_bonds_now();
     if (rig)
       belt_empty = rig->update(solver);
     const long long s = solver.step_count();
@@ -461,6 +494,17 @@ RunResult run_case(const RunOptions& opt, MPI_Comm comm)
         .add("timed_loop_s", timed)
         .add("particle_steps_per_s", pps)
         .add("walls", walls_json);
+    if (c.bonds.enabled)
+    {
+      JsonObject bonds_json;
+      const dem::BondCounts& b = st.bonds;
+      for (std::size_t k = 0; k < b.names.size(); ++k)
+        bonds_json.add(b.names[k], JsonObject()
+                                       .add("formed", static_cast<long long>(b.formed[k]))
+                                       .add("intact", static_cast<long long>(b.intact[k]))
+                                       .add("broken", static_cast<long long>(b.broken[k])));
+      j.add("bond_formation_time_s", static_cast<double>(bond_step) * dt).add("bonds", bonds_json);
+    }
     if (rig)
       j.add("rig", rig_json)
           .add("relative_throughput", result.relative_throughput)

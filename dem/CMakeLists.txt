@@ -2,6 +2,7 @@
 # the hot loop compiles in seconds and is optimised on its own terms.
 add_library(tuberflow_dem
   src/bodies.cc
+  src/bonds.cc
   src/contact_law.cc
   src/impact_law.cc
   src/domain.cc

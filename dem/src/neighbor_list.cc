@@ -13,7 +13,19 @@ std::int64_t find_owned(const ParticleStore& p, GlobalId g)
   return it != end && *it == g ? it - p.gid.begin() : -1;
 }
 
-void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
+namespace
+{
+/// Index of the record (owner, partner) in sorted records, or rec.size().
+std::size_t find_record(const HistoryRecords& rec, GlobalId owner, GlobalId partner)
+{
+  for (std::size_t r = rec.find_owner(owner); r < rec.size() && rec.owner[r] == owner; ++r)
+    if (rec.key[r] == partner)
+      return r;
+  return rec.size();
+}
+} // namespace
+
+void NeighborList::build(const ParticleStore& p, double skin, const Box& region, const BondReach& bonds)
 {
   const std::size_t n = p.size();
   a.clear(), b.clear(), periodic.clear();
@@ -25,7 +37,19 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
   double r_max = 0;
   for (std::size_t i = 0; i < n; ++i)
     r_max = std::max(r_max, p.radius[i]);
-  const double cutoff = 2.0 * r_max + skin;
+  const double cutoff = 2.0 * r_max + skin + bonds.reach;
+  // A pair beyond contact reach is listed if it may carry an intact bond.
+  auto bonded = [&](std::uint32_t i, std::uint32_t j) {
+    if (bonds.all)
+      return true;
+    if (!bonds.records || bonds.records->size() == 0)
+      return false;
+    const bool i_owned = p.is_owned(i);
+    const GlobalId owner = i_owned ? p.gid[i] : p.gid[j], partner = i_owned ? p.gid[j] : p.gid[i];
+    const std::size_t r = find_record(*bonds.records, owner, partner);
+    return r < bonds.records->size() &&
+           bonds.records->data[r * bonds.records->width + bonds.state_slot] == 1.0;
+  };
 
   // Cell grid over the region, cells at least `cutoff` wide, at most ~4M cells.
   int dims[3];
@@ -113,7 +137,10 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region)
                 (p.clump[i] != 0 && p.clump[i] == p.clump[j])) // spheres of one rigid clump
               continue;
             const double reach = p.radius[i] + p.radius[j] + skin;
-            if (norm2(p.position(j) - xi) < reach * reach)
+            const double r2 = norm2(p.position(j) - xi);
+            if (r2 < reach * reach)
+              scratch_.push_back(j);
+            else if (bonds.reach > 0 && r2 < (reach + bonds.reach) * (reach + bonds.reach) && bonded(i, j))
               scratch_.push_back(j);
           }
         }
@@ -150,9 +177,12 @@ void NeighborList::save_history(const ParticleStore& p, HistoryRecords& rec) con
   }
 }
 
-void NeighborList::restore_history(const ParticleStore& p, const HistoryRecords& rec)
+void NeighborList::restore_history(const ParticleStore& p, const HistoryRecords& rec,
+                                   std::vector<char>* used)
 {
   const int W = history_width;
+  if (used)
+    used->assign(rec.size(), 0);
   if (rec.size() == 0 || W == 0)
     return;
   for (std::size_t k = 0; k < a.size(); ++k)
@@ -160,12 +190,16 @@ void NeighborList::restore_history(const ParticleStore& p, const HistoryRecords&
     const bool a_owned = p.is_owned(a[k]);
     const GlobalId owner = a_owned ? p.gid[a[k]] : p.gid[b[k]];
     const GlobalId partner = a_owned ? p.gid[b[k]] : p.gid[a[k]];
-    for (std::size_t r = rec.find_owner(owner); r < rec.size() && rec.owner[r] == owner; ++r)
-      if (rec.key[r] == partner)
-      {
-        std::copy_n(rec.data.data() + r * W, W, history.data() + k * W);
-        break;
-      }
+    const std::size_t r = find_record(rec, owner, partner);
+    if (r < rec.size())
+    {
+      std::copy_n(rec.data.data() + r * W, W, history.data() + k * W);
+      if (used)
+        (*used)[r] = 1;
+    }
+    if (used && a_owned && p.is_owned(b[k])) // both owned: b's copy of the state is consumed too
+      if (const std::size_t rb = find_record(rec, partner, owner); rb < rec.size())
+        (*used)[rb] = 1;
   }
 }
 } // namespace tuberflow::dem

@@ -120,6 +120,7 @@ public:
     H5Aclose(a);
     return v;
   }
+  bool has(const char* name) const { return H5Lexists(file_, name, H5P_DEFAULT) > 0; }
   long long attribute_ll(const char* name)
   {
     long long v = 0;
@@ -208,6 +209,13 @@ void write_checkpoint(const DemSolver& s, const std::string& filename)
   const std::size_t n = p.n_owned;
   HistoryRecords pairs, walls;
   s.collect_history(pairs, walls);
+  // Global bond counters per class (formed, broken), one row per class, written by rank 0.
+  const BondCounts bonds = s.bond_counts();
+  int rank = 0;
+  MPI_Comm_rank(s.comm(), &rank);
+  std::vector<long long> bond_counters;
+  for (std::size_t c = 0; c < bonds.formed.size(); ++c)
+    bond_counters.push_back(bonds.formed[c]), bond_counters.push_back(bonds.broken[c]);
   {
     H5Out out(filename + ".part", s.comm());
     out.write("id", p.gid.data(), n, 1, H5T_NATIVE_INT64);
@@ -244,11 +252,12 @@ void write_checkpoint(const DemSolver& s, const std::string& filename)
     out.write("pair_data", pairs.data.data(), pairs.size(), W, H5T_NATIVE_DOUBLE);
     out.write("wall_owner", walls.owner.data(), walls.size(), 1, H5T_NATIVE_INT64);
     out.write("wall_key", walls.key.data(), walls.size(), 1, H5T_NATIVE_INT64);
-    out.write("wall_data", walls.data.data(), walls.size(), W, H5T_NATIVE_DOUBLE);
+    out.write("wall_data", walls.data.data(), walls.size(), std::max(1, walls.width), H5T_NATIVE_DOUBLE);
     out.attribute("step", static_cast<long long>(s.step_count()));
     out.attribute("time", s.time());
     out.attribute("time_step", s.parameters().time_step);
     out.attribute("dropped", static_cast<long long>(s.dropped()));
+    out.write("bond_counters", bond_counters.data(), rank == 0 ? bonds.formed.size() : 0, 2, H5T_NATIVE_LLONG);
     out.attribute("history_width", static_cast<long long>(pairs.width));
   }
   barrier_and_commit(filename, s.comm());
@@ -282,6 +291,11 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
   const auto b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
   const auto b_flags = in.read<std::uint32_t>("body_flags", H5T_NATIVE_UINT32, c);
   const long long width = in.attribute_ll("history_width");
+  if (width != s.history_width())
+    throw std::invalid_argument("checkpoint '" + filename + "' holds " + std::to_string(width) +
+                                " history values per contact, the input's contact model and bonds need " +
+                                std::to_string(s.history_width()) +
+                                " (Contact model or Bonds/enable differ from the run that wrote it)");
   const double dt = in.attribute_double("time_step");
   if (dt != s.parameters().time_step)
     throw std::invalid_argument("checkpoint '" + filename + "' was written with time step " +
@@ -321,9 +335,9 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
     kept.push_back(id[i]);
   }
   std::sort(kept.begin(), kept.end());
-  auto records = [&](const char* owner, const char* key, const char* data) {
+  auto records = [&](const char* owner, const char* key, const char* data, int record_width) {
     HistoryRecords r;
-    r.width = static_cast<int>(width);
+    r.width = record_width;
     int cc = 0, cw = 0;
     const auto o = in.read<long long>(owner, H5T_NATIVE_LLONG, cc);
     const auto k = in.read<long long>(key, H5T_NATIVE_LLONG, cc);
@@ -333,10 +347,21 @@ void read_checkpoint(DemSolver& s, const std::string& filename)
         r.push_back(o[i], k[i], d.data() + i * cw);
     return r;
   };
-  HistoryRecords pairs = records("pair_owner", "pair_key", "pair_data");
-  HistoryRecords walls = records("wall_owner", "wall_key", "wall_data");
+  HistoryRecords pairs = records("pair_owner", "pair_key", "pair_data", static_cast<int>(width));
+  HistoryRecords walls = records("wall_owner", "wall_key", "wall_data", s.wall_history_width());
   s.restore(in.attribute_ll("step"), in.attribute_ll("dropped"), std::move(p), std::move(bodies),
             std::move(pairs), std::move(walls));
+  if (s.parameters().bonds.enabled())
+  {
+    std::vector<std::int64_t> formed, broken;
+    if (in.has("bond_counters"))
+    {
+      const auto bc = in.read<long long>("bond_counters", H5T_NATIVE_LLONG, c);
+      for (std::size_t k = 0; k + 1 < bc.size(); k += 2)
+        formed.push_back(bc[k]), broken.push_back(bc[k + 1]);
+    }
+    s.restore_bond_counters(formed, broken);
+  }
 }
 
 StateTable read_state(const std::string& filename)

@@ -11,13 +11,18 @@ namespace
 {
 constexpr int max_wall_hits = 32;
 
-/// Sphere–sphere kinematics for the canonical pair (a, b) (input contract of the contact laws).
-template <class Law>
+/// Sphere–sphere kinematics for the canonical pair (a, b) (input contract of the contact laws),
+/// and with `Bonded` the parallel bond of the pair (dem/bonds.h), whose state follows the contact
+/// law's history in the pair's history. The bond acts whether or not the spheres touch, in
+/// addition to the contact force; its loads are summed after the contact's, in the same pair order.
+template <class Law, bool Bonded>
 inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
                         const MaterialTable& mt, std::int64_t& contacts, double& max_ratio,
-                        std::vector<std::uint16_t>* contacts_of)
+                        std::vector<std::uint16_t>* contacts_of, const BondParameters& bp,
+                        double dt, std::int64_t* broken)
 {
   constexpr int W = Law::history_size;
+  constexpr int stride = W + (Bonded ? bond_slot::count : 0);
   const std::size_t n_pairs = nl.size();
   const std::uint32_t* A = nl.a.data();
   const std::uint32_t* B = nl.b.data();
@@ -44,7 +49,7 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
       __builtin_prefetch(&x[jn]), __builtin_prefetch(&v[jn]), __builtin_prefetch(&w[jn]);
     }
     const std::uint32_t i = A[k], j = B[k];
-    double* h = hist + k * W;
+    double* h = hist + k * stride;
     // (x_b - x_a) + (s_b - s_a): the shifts are added only for pairs across a periodic boundary;
     // for all others they are zero and the sum would be the same bits.
     Vec3 d = x[j] - x[i];
@@ -52,7 +57,11 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
       d += sh[j] - sh[i];
     const double r2 = norm2(d);
     const double rs = R[i] + R[j];
-    if (r2 >= rs * rs)
+    const bool touching = r2 < rs * rs;
+    bool bonded = false;
+    if constexpr (Bonded)
+      bonded = h[W + bond_slot::state] == bond_intact;
+    if (!touching)
     {
       bool stale = false; // contact ended: its history is discarded (written only if set)
       for (int c = 0; c < W; ++c)
@@ -60,40 +69,79 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
       if (stale)
         for (int c = 0; c < W; ++c)
           h[c] = 0.0;
-      continue;
+      if (!bonded)
+        continue;
     }
     const double dist = std::sqrt(r2);
-    ContactKinematics ck;
-    ck.n = (1.0 / dist) * d;
-    ck.overlap = rs - dist;
-    const double la = R[i] - 0.5 * ck.overlap, lb = R[j] - 0.5 * ck.overlap;
-    ck.v_rel = (v[j] - lb * cross(w[j], ck.n)) - (v[i] + la * cross(w[i], ck.n));
-    ck.w_rel = w[i] - w[j];
-    ck.R_eff = R[i] * R[j] / rs;
-    ck.m_eff = 1.0 / (inv_m[i] + inv_m[j]);
-    if constexpr (W > 3)
+    const Vec3 n = (1.0 / dist) * d;
+    const double overlap = rs - dist;
+    // Lever arms to the contact point (the middle of the overlap, or of the gap of a bond).
+    const double la = R[i] - 0.5 * overlap, lb = R[j] - 0.5 * overlap;
+    const Vec3 v_rel = (v[j] - lb * cross(w[j], n)) - (v[i] + la * cross(w[i], n));
+    if (touching)
     {
-      const double Ia = 1.4 * m[i] * R[i] * R[i], Ib = 1.4 * m[j] * R[j] * R[j]; // I + m R^2
-      ck.I_roll_eff = Ia * Ib / (Ia + Ib);
-    }
-    const ContactResult res = law(ck, mt(mat[i], mat[j]), h);
-    const Vec3 nxF = cross(ck.n, res.force_on_a);
-    f[i] += res.force_on_a;
-    t[i] += la * nxF + res.rolling_torque_on_a;
-    f[j] -= res.force_on_a;
-    t[j] += lb * nxF - res.rolling_torque_on_a;
-    if (i < n_owned)
-    {
-      ++contacts;
-      max_ratio = std::max(max_ratio, ck.overlap / std::min(R[i], R[j]));
-    }
-    if (contacts_of)
-    {
+      ContactKinematics ck;
+      ck.n = n;
+      ck.overlap = overlap;
+      ck.v_rel = v_rel;
+      ck.w_rel = w[i] - w[j];
+      ck.R_eff = R[i] * R[j] / rs;
+      ck.m_eff = 1.0 / (inv_m[i] + inv_m[j]);
+      if constexpr (W > 3)
+      {
+        const double Ia = 1.4 * m[i] * R[i] * R[i], Ib = 1.4 * m[j] * R[j] * R[j]; // I + m R^2
+        ck.I_roll_eff = Ia * Ib / (Ia + Ib);
+      }
+      const ContactResult res = law(ck, mt(mat[i], mat[j]), h);
+      const Vec3 nxF = cross(ck.n, res.force_on_a);
+      f[i] += res.force_on_a;
+      t[i] += la * nxF + res.rolling_torque_on_a;
+      f[j] -= res.force_on_a;
+      t[j] += lb * nxF - res.rolling_torque_on_a;
       if (i < n_owned)
-        ++(*contacts_of)[i];
-      if (j < n_owned)
-        ++(*contacts_of)[j];
+      {
+        ++contacts;
+        max_ratio = std::max(max_ratio, ck.overlap / std::min(R[i], R[j]));
+      }
+      if (contacts_of)
+      {
+        if (i < n_owned)
+          ++(*contacts_of)[i];
+        if (j < n_owned)
+          ++(*contacts_of)[j];
+      }
     }
+    if constexpr (Bonded)
+      if (bonded)
+      {
+        const int cls = bp.pair_class(mat[i], mat[j]);
+        BondKinematics bk;
+        bk.n = n;
+        bk.gap = -overlap;
+        bk.v_rel = v_rel;
+        bk.w_rel = w[j] - w[i];
+        bk.w_mean = 0.5 * (w[i] + w[j]);
+        bk.R_a = R[i], bk.R_b = R[j];
+        const BondResult res = advance_bond(bp, cls, bk, dt, h + W);
+        if (contacts_of) // a bond costs the force loop about as much as a contact
+        {
+          if (i < n_owned)
+            ++(*contacts_of)[i];
+          if (j < n_owned)
+            ++(*contacts_of)[j];
+        }
+        if (res.outcome != BondResult::Outcome::intact)
+        {
+          if (i < n_owned) // counted once: by the rank that owns a
+            ++broken[cls];
+          continue;
+        }
+        const Vec3 nxF = cross(n, res.force_on_a);
+        f[i] += res.force_on_a;
+        t[i] += la * nxF + res.moment_on_a;
+        f[j] -= res.force_on_a;
+        t[j] += lb * nxF - res.moment_on_a;
+      }
   }
 }
 
@@ -266,9 +314,23 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
         materials_.restitution_mapping(), params_.contact.limit_normal_force);
   model_ = make_contact_model(params_.normal_model, params_.rolling_model, adaptive, params_.contact);
   nlist_.history_width = history_size(model_);
+  contact_width_ = nlist_.history_width; // wall contacts: the contact law's history only
+  if (params_.bonds.enabled())
+  {
+    params_.bonds.validate();
+    if (params_.bonds.n_materials != materials_.size())
+      throw std::invalid_argument("DemSolver: the bond class table must cover all " +
+                                  std::to_string(materials_.size()) + " materials");
+    bond_slot0_ = nlist_.history_width; // bond state after the contact law's history
+    nlist_.history_width += bond_slot::count;
+    bonds_formed_.assign(params_.bonds.classes.size(), 0);
+    bonds_broken_.assign(params_.bonds.classes.size(), 0);
+    dormant_.width = nlist_.history_width;
+  }
   for (auto& w : walls_)
-    w.history.width = w.history_next.width = nlist_.history_width;
-  pending_pairs_.width = pending_walls_.width = nlist_.history_width;
+    w.history.width = w.history_next.width = contact_width_;
+  pending_pairs_.width = nlist_.history_width;
+  pending_walls_.width = contact_width_;
 }
 
 void DemSolver::add_particles(const ParticleStore& fresh)
@@ -355,7 +417,9 @@ void DemSolver::place_members(bool positions)
 double DemSolver::ghost_cutoff()
 {
   // Members may sit up to their offset outside their rank's box (the clump's centre decides the
-  // owner), so the ghost range grows by the largest member offset.
+  // owner), so the ghost range grows by the largest member offset. With bonds it grows by the bond
+  // reach too: an intact bond's gap never exceeds BondParameters::reach (a bond found beyond its
+  // max_intact_gap breaks), so both members of every bond are present wherever one is owned.
   double local[2] = {0, 0};
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
@@ -365,7 +429,9 @@ double DemSolver::ghost_cutoff()
   }
   double g[2] = {0, 0};
   MPI_Allreduce(local, g, 2, MPI_DOUBLE, MPI_MAX, comm_);
-  return 2.0 * g[0] + params_.skin + g[1];
+  // Bonded pairs interact up to the bond reach beyond contact (BondParameters::reach).
+  bond_reach_ = params_.bonds.enabled() ? params_.bonds.reach(g[0]) : 0.0;
+  return 2.0 * g[0] + params_.skin + g[1] + bond_reach_;
 }
 
 std::int64_t DemSolver::migrate_clumps(std::vector<int>& member_dest)
@@ -421,12 +487,13 @@ void DemSolver::setup()
   set_up_ = true;
 }
 
-void DemSolver::rebuild(bool force_balance)
+void DemSolver::rebuild(bool force_balance, bool bond_formation)
 {
   HistoryRecords pairs, wrec;
   if (set_up_ || !restarted_)
   {
-    pairs.width = wrec.width = nlist_.history_width;
+    pairs.width = nlist_.history_width;
+    wrec.width = contact_width_;
     collect_history(pairs, wrec);
   }
   else
@@ -479,14 +546,33 @@ void DemSolver::rebuild(bool force_balance)
     region.hi[k] += cutoff;
   }
   // Owned particles may sit on the global box's upper face: extend non-periodic outer faces.
-  nlist_.build(p_, params_.skin, region);
-  nlist_.restore_history(p_, pairs);
+  if (bond_slot0_ < 0)
+  {
+    nlist_.build(p_, params_.skin, region);
+    nlist_.restore_history(p_, pairs);
+  }
+  else
+  {
+    nlist_.build(p_, params_.skin, region,
+                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state});
+    std::vector<char> used;
+    nlist_.restore_history(p_, pairs, &used);
+    // Records of bonds whose pair is not listed (broken and drifted apart, or the partner left
+    // the domain) stay as dormant broken bonds, so that the pair is never bonded again unless asked.
+    dormant_.clear();
+    dormant_.width = pairs.width;
+    std::vector<double> h(static_cast<std::size_t>(pairs.width), 0.0); // contact state: none
+    break_bond(h.data() + bond_slot0_);
+    for (std::size_t r = 0; r < pairs.size(); ++r)
+      if (!used[r] && pairs.data[r * pairs.width + bond_slot0_ + bond_slot::state] != 0.0)
+        dormant_.push_back(pairs.owner[r], pairs.key[r], h.data());
+  }
 
   for (std::size_t w = 0; w < walls_.size(); ++w)
   {
     WallHistory& h = walls_[w].history;
     h.clear();
-    h.width = nlist_.history_width;
+    h.width = contact_width_;
     for (std::size_t r = 0; r < wrec.size(); ++r)
       if ((wrec.key[r] >> 32) == static_cast<std::int64_t>(w))
       {
@@ -508,8 +594,11 @@ void DemSolver::rebuild(bool force_balance)
 
 void DemSolver::collect_history(HistoryRecords& pairs, HistoryRecords& wrec) const
 {
-  pairs.width = wrec.width = nlist_.history_width;
+  pairs.width = nlist_.history_width;
+  wrec.width = contact_width_;
   nlist_.save_history(p_, pairs);
+  for (std::size_t r = 0; r < dormant_.size(); ++r)
+    pairs.push_back(dormant_.owner[r], dormant_.key[r], dormant_.data.data() + r * dormant_.width);
   for (std::size_t w = 0; w < walls_.size(); ++w)
   {
     const WallHistory& h = walls_[w].history;
@@ -619,8 +708,14 @@ void DemSolver::compute_forces()
   }
   std::visit(
       [&](const auto& law) {
-        pair_forces(law, p_, nlist_, materials_, local_contacts_, local_max_overlap_ratio_,
-                    count ? &contacts_of_ : nullptr);
+        if (bond_slot0_ < 0)
+          pair_forces<std::decay_t<decltype(law)>, false>(
+              law, p_, nlist_, materials_, local_contacts_, local_max_overlap_ratio_,
+              count ? &contacts_of_ : nullptr, params_.bonds, params_.time_step, nullptr);
+        else
+          pair_forces<std::decay_t<decltype(law)>, true>(
+              law, p_, nlist_, materials_, local_contacts_, local_max_overlap_ratio_,
+              count ? &contacts_of_ : nullptr, params_.bonds, params_.time_step, bonds_broken_.data());
         for (auto& w : walls_)
           wall_forces(law, p_, w, w.material(), materials_, local_wall_contacts_);
       },
@@ -752,6 +847,109 @@ SolverStats DemSolver::stats()
   s.particles = cg[0], s.contacts = cg[1], s.wall_contacts = cg[2];
   s.kinetic_translational = eg[0], s.kinetic_rotational = eg[1];
   s.max_overlap_ratio = mo;
+  if (params_.bonds.enabled())
+    s.bonds = bond_counts();
   return s;
+}
+
+std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken)
+{
+  if (!params_.bonds.enabled())
+    throw std::logic_error("DemSolver::form_bonds without bond parameters");
+  if (!set_up_)
+    throw std::logic_error("DemSolver::form_bonds before setup()");
+  // List every pair within the bond reach: a pair may bond at a gap beyond the contact skin.
+  rebuild(false, true);
+  const BondParameters& bp = params_.bonds;
+  const int stride = nlist_.history_width;
+  std::vector<std::int64_t> local(bp.classes.size(), 0), formed(bp.classes.size(), 0);
+  for (std::size_t k = 0; k < nlist_.size(); ++k)
+  {
+    const std::uint32_t i = nlist_.a[k], j = nlist_.b[k];
+    const int cls = bp.pair_class(p_.material[i], p_.material[j]);
+    if (cls < 0)
+      continue;
+    double* s = nlist_.history.data() + k * stride + bond_slot0_;
+    if (s[bond_slot::state] == bond_intact || (s[bond_slot::state] == bond_broken && !reform_broken))
+      continue;
+    // The separation exactly as the force loop computes it (bitwise the same on every rank).
+    Vec3 d = p_.x[j] - p_.x[i];
+    if (nlist_.periodic[k])
+      d += p_.shift[j] - p_.shift[i];
+    const double dist = std::sqrt(norm2(d));
+    if (dist < bp.formation_distance(p_.radius[i], p_.radius[j]))
+    {
+      form_bond(s, (1.0 / dist) * d);
+      if (p_.is_owned(i)) // counted once: by the rank that owns a
+        ++local[cls];
+    }
+  }
+  MPI_Allreduce(local.data(), formed.data(), static_cast<int>(local.size()), MPI_INT64_T, MPI_SUM, comm_);
+  for (std::size_t c = 0; c < formed.size(); ++c)
+    bonds_formed_[c] += formed[c];
+  return formed;
+}
+
+BondCounts DemSolver::bond_counts() const
+{
+  BondCounts out;
+  const std::size_t nc = params_.bonds.classes.size();
+  for (const auto& c : params_.bonds.classes)
+    out.names.push_back(c.name);
+  out.formed = bonds_formed_;
+  out.intact.assign(nc, 0);
+  out.broken.assign(nc, 0);
+  if (nc == 0)
+    return out;
+  std::vector<std::int64_t> local(2 * nc, 0), global(2 * nc, 0);
+  const int stride = nlist_.history_width;
+  for (std::size_t k = 0; k < nlist_.size(); ++k)
+    if (p_.is_owned(nlist_.a[k]) &&
+        nlist_.history[k * stride + bond_slot0_ + bond_slot::state] == bond_intact)
+      ++local[static_cast<std::size_t>(params_.bonds.pair_class(p_.material[nlist_.a[k]], p_.material[nlist_.b[k]]))];
+  for (std::size_t c = 0; c < nc; ++c)
+    local[nc + c] = bonds_broken_[c];
+  MPI_Allreduce(local.data(), global.data(), static_cast<int>(2 * nc), MPI_INT64_T, MPI_SUM, comm_);
+  for (std::size_t c = 0; c < nc; ++c)
+    out.intact[c] = global[c], out.broken[c] = global[nc + c];
+  return out;
+}
+
+std::vector<BondView> DemSolver::local_bonds() const
+{
+  std::vector<BondView> out;
+  if (bond_slot0_ < 0)
+    return out;
+  const int stride = nlist_.history_width;
+  for (std::size_t k = 0; k < nlist_.size(); ++k)
+  {
+    const std::uint32_t i = nlist_.a[k], j = nlist_.b[k];
+    const double* s = nlist_.history.data() + k * stride + bond_slot0_;
+    if (!p_.is_owned(i) || s[bond_slot::state] == 0.0)
+      continue;
+    BondView b;
+    b.a = p_.gid[i], b.b = p_.gid[j];
+    b.bond_class = params_.bonds.pair_class(p_.material[i], p_.material[j]);
+    b.state = s[bond_slot::state];
+    b.F_n = s[bond_slot::F_n], b.M_n = s[bond_slot::M_n];
+    b.F_t = {s[bond_slot::F_t], s[bond_slot::F_t + 1], s[bond_slot::F_t + 2]};
+    b.M_t = {s[bond_slot::M_t], s[bond_slot::M_t + 1], s[bond_slot::M_t + 2]};
+    b.normal = {s[bond_slot::normal], s[bond_slot::normal + 1], s[bond_slot::normal + 2]};
+    out.push_back(b);
+  }
+  return out;
+}
+
+void DemSolver::restore_bond_counters(const std::vector<std::int64_t>& formed,
+                                      const std::vector<std::int64_t>& broken)
+{
+  const std::size_t nc = params_.bonds.classes.size();
+  if (formed.size() != nc || broken.size() != nc)
+    throw std::invalid_argument("the checkpoint has bond counters for " + std::to_string(formed.size()) +
+                                " bond classes, the input defines " + std::to_string(nc));
+  bonds_formed_ = formed; // global totals on every rank
+  bonds_broken_.assign(nc, 0);
+  if (rank_ == 0) // break events are summed over ranks: the restored total counts once
+    bonds_broken_ = broken;
 }
 } // namespace tuberflow::dem

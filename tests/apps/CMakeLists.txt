@@ -110,3 +110,25 @@ bad_input(rig_overfull "layers on the fill region" ${DATA}/rig_small.prm --set "
 add_test(NAME bad_input_sweep_needs_rig
          COMMAND bash -c "rm -rf ${WORK}/bad_sweep; ${EXE} sweep ${DATA}/rig_small.prm ${BASE} --output ${WORK}/bad_sweep 2>&1 | grep -F 'sweep runs Paper 1 rig cases' && test \${PIPESTATUS[0]} -eq 2 && test ! -e ${WORK}/bad_sweep")
 set_tests_properties(bad_input_sweep_needs_rig PROPERTIES LABELS "regression;rig")
+
+# Parallel bonds (Paper 2 agglomerate, tests/data/bond_agglomerate.prm: 294 soil spheres and a tuber
+# clump bonded at t = 0.03 s, then crushed by a press). At 1, 2 and 3 ranks (with migration and
+# rebalancing): bitwise-identical states and identical bond counts (formed, intact, broken per
+# class) in every summary; bonds of both classes formed, some broken, none lost.
+add_test(NAME mpi_bitwise_bonds
+         COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh '${MPI_CMD}' ${EXE} ${DATA}/bond_agglomerate.prm ${WORK}/bonds && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/bonds/np3/summary.json 'ranks == 3' 'rebalances > 0' 'particles_removed == 0' 'bonds[\"soil_soil\"][\"formed\"] > 500' 'bonds[\"potato_soil\"][\"formed\"] > 0' 'bonds[\"soil_soil\"][\"broken\"] > 0' 'all(b[\"intact\"] + b[\"broken\"] == b[\"formed\"] for b in bonds.values())' 'bonds == __import__(\"json\").load(open(\"${WORK}/bonds/np1/summary.json\"))[\"bonds\"]' 'bonds == __import__(\"json\").load(open(\"${WORK}/bonds/np2/summary.json\"))[\"bonds\"]'")
+set_tests_properties(mpi_bitwise_bonds PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+# Checkpoint at step 1,000 (after the bonds formed) on 2 ranks, continued on 3: bitwise-identical
+# final state, and the bond counters continue from the checkpoint.
+add_test(NAME restart_bitwise_bonds
+         COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_bitwise.sh '${MPI_CMD}' ${EXE} ${DATA}/bond_agglomerate.prm ${WORK}/bonds_restart 0.05 1000 && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/bonds_restart/restarted/summary.json 'bonds[\"soil_soil\"][\"formed\"] > 0' 'bonds == __import__(\"json\").load(open(\"${WORK}/bonds_restart/full/summary.json\"))[\"bonds\"]'")
+set_tests_properties(restart_bitwise_bonds PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+# The bond state lives with the pair through every neighbour-list rebuild: a different Verlet skin
+# (other rebuild times, other list contents) gives the bitwise-same run.
+add_test(NAME regression_bonds_skin_independent
+         COMMAND bash -c "rm -rf ${WORK}/bonds_skin && ${EXE} run ${DATA}/bond_agglomerate.prm --output ${WORK}/bonds_skin/a > /dev/null && ${EXE} run ${DATA}/bond_agglomerate.prm --output ${WORK}/bonds_skin/b --set 'Neighbour search/skin=0.0013' > /dev/null && ${EXE} compare ${WORK}/bonds_skin/a/checkpoint.h5 ${WORK}/bonds_skin/b/checkpoint.h5")
+set_tests_properties(regression_bonds_skin_independent PROPERTIES LABELS "regression")
+bad_input(bond_negative_strength "Bonds/soil-soil/normal critical stress = -45000 is outside the allowed range (0, inf)"
+          ${DATA}/bond_agglomerate.prm --set "Bonds/soil-soil/normal critical stress=-45000")
+bad_input(bond_unknown_material "Bonds/soil materials = 'clay': 'clay' is not one of Materials/names (soil, potato, steel)"
+          ${DATA}/bond_agglomerate.prm --set "Bonds/soil materials=clay")

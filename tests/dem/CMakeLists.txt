@@ -10,3 +10,10 @@ target_sources(dem_unit_tests PRIVATE test_units.cc)
 target_sources(dem_verification_tests PRIVATE test_chung_ooi.cc test_rolling.cc test_walls.cc test_rigid_body.cc test_adaptive.cc test_tuber.cc test_clump_drop.cc)
 gtest_discover_tests(dem_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(dem_verification_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+
+# Parallel bonds: kernel unit tests (BondUnit.*) and solver verification (BondVerification.*).
+add_executable(dem_bond_tests test_main.cc test_bonds.cc)
+target_link_libraries(dem_bond_tests PRIVATE tuberflow_dem GTest::gtest)
+target_compile_options(dem_bond_tests PRIVATE ${TUBERFLOW_WARNINGS})
+gtest_discover_tests(dem_bond_tests TEST_FILTER "BondUnit.*" PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(dem_bond_tests TEST_FILTER "BondVerification.*" PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)

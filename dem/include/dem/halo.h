@@ -1,6 +1,6 @@
 #pragma once
 // Ghost exchange and migration over MPI. Migration moves owned particles (with their contact
-// history records) to the rank whose box contains them; ghost construction copies every owned
+// history and bond records) to the rank whose box contains them; ghost construction copies every owned
 // particle within `cutoff` of another rank's box, or of this rank's box through a periodic
 // boundary, as a ghost there; ghost updates refresh x, v, omega every step in the same order.
 #include "dem/domain.h"

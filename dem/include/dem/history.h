@@ -3,7 +3,8 @@
 // pair list or in a wall's history list); at a rebuild every owned particle takes its contacts'
 // states along as records keyed by (owner global id, partner key) so they survive reordering,
 // migration to another rank and checkpoints. The key is the partner's global id for particle
-// pairs and (wall index << 32 | element) for walls.
+// pairs and (wall index << 32 | element) for walls. A pair's state includes its parallel bond
+// (dem/bonds.h) when bonds are enabled; wall contacts carry only the contact law's history.
 #include "dem/particles.h"
 
 #include <cstdint>

@@ -3,6 +3,11 @@
 // of them owned, and |x_b - x_a| < r_a + r_b + skin. Pairs are stored sorted by (gid_a, gid_b):
 // the force loop adds pair forces in that order, so every owned particle sums its contacts in
 // ascending partner id on any number of ranks (the basis of bitwise reproducibility).
+//
+// Bonded pairs (dem/bonds.h) are kept beyond contact range: a pair whose record says its bond is
+// intact is listed while |x_b - x_a| < r_a + r_b + skin + reach, with `reach` the largest gap an
+// intact bond can have (BondParameters::reach). Between rebuilds no particle moves more than
+// skin/2, so a bond that is intact at any time until the next rebuild is always in the list.
 #include "dem/domain.h"
 #include "dem/history.h"
 #include "dem/particles.h"
@@ -12,16 +17,27 @@
 
 namespace tuberflow::dem
 {
+/// How far bonded pairs reach (see above). Default: no bonds.
+struct BondReach
+{
+  double reach = 0;                       ///< extra gap for bonded pairs [m]
+  bool all = false;                       ///< list every pair within the extra reach (formation)
+  const HistoryRecords* records = nullptr; ///< pair records (sorted): which pairs are bonded
+  int state_slot = -1;                    ///< record slot holding the bond state (1: intact)
+};
+
 class NeighborList
 {
 public:
   /// Rebuilds the list over owned particles and ghosts; `region` must contain all of them.
-  void build(const ParticleStore& p, double skin, const Box& region);
+  void build(const ParticleStore& p, double skin, const Box& region, const BondReach& bonds = {});
 
   /// Saves the state of every touching pair as records of its owned member(s).
   void save_history(const ParticleStore& p, HistoryRecords& rec) const;
-  /// Restores pair states from records (sorted) after a rebuild.
-  void restore_history(const ParticleStore& p, const HistoryRecords& rec);
+  /// Restores pair states from records (sorted) after a rebuild. With `used`, marks every record
+  /// that belongs to a listed pair (rec.size() flags).
+  void restore_history(const ParticleStore& p, const HistoryRecords& rec,
+                       std::vector<char>* used = nullptr);
 
   std::size_t size() const { return a.size(); }
 

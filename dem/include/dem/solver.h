@@ -3,8 +3,18 @@
 // ghost exchange and load balancing, contact forces between particles and with walls.
 //
 //   step():  half kick + drift -> move walls -> (rebuild if the skin is exceeded | update ghosts)
-//            -> pair forces -> wall forces -> gravity -> half kick
+//            -> pair forces (contacts + bonds) -> wall forces -> gravity -> half kick
+//
+// Bonds (dem/bonds.h): with SolverParameters::bonds set, every pair's history carries
+// bond_slot::count more doubles after the contact law's; form_bonds() bonds the pairs that are
+// close enough at that moment. The bond state then lives with the pair exactly like contact
+// history: saved as records keyed by (owner gid, partner gid) at every rebuild, migrated with its
+// owner, restored into the new list, written to checkpoints. Bonded pairs stay listed up to the
+// bond reach beyond contact (neighbor_list.h), and the ghost layer is widened by the same reach.
+// Broken bonds whose pair has left the list are kept as "dormant" records (migrating with their
+// owner, checkpointed), so that a broken bond is never re-formed unless asked.
 #include "dem/bodies.h"
+#include "dem/bonds.h"
 #include "dem/contact_law.h"
 #include "dem/domain.h"
 #include "dem/halo.h"
@@ -36,6 +46,7 @@ struct SolverParameters
     particles, ///< every particle costs 1
     contacts   ///< a particle costs 1 + its number of contacts (measured cost of the force loop)
   } balance_weight = BalanceWeight::particles;
+  BondParameters bonds; ///< parallel bonds (none unless classes are given)
 };
 
 /// Global diagnostics (collective to compute).
@@ -47,6 +58,7 @@ struct SolverStats
   double kinetic_translational = 0; ///< [J]
   double kinetic_rotational = 0;    ///< [J]
   double max_overlap_ratio = 0;     ///< max delta / R_min of any contact [-]
+  BondCounts bonds;                 ///< per bond class (empty without bonds)
 };
 
 class DemSolver
@@ -89,13 +101,32 @@ public:
   std::int64_t dropped() const { return dropped_; } ///< removed free spheres + clumps
   std::int64_t rebalances() const { return rebalances_; }
 
+  /// Collective (after setup()): bonds every pair of bondable materials (BondParameters::
+  /// class_of) whose centre distance is below BondParameters::formation_distance, skipping pairs
+  /// already bonded and, unless `reform_broken`, pairs whose bond broke. Each pair decides from
+  /// its own (bitwise rank-independent) geometry, so the same bonds form at any rank count.
+  /// New bonds are stress free. Returns the number formed now per class (global).
+  std::vector<std::int64_t> form_bonds(bool reform_broken = false);
+  /// Collective: formed, intact and broken bonds per class.
+  BondCounts bond_counts() const;
+  /// The bonds (intact and broken-in-range) whose lower-gid member this rank owns.
+  std::vector<BondView> local_bonds() const;
+  /// Doubles of state per pair (contact law + bond slots).
+  int history_width() const { return nlist_.history_width; }
+  /// Doubles of state per wall contact (the contact law's history).
+  int wall_history_width() const { return contact_width_; }
+
   // Checkpoint support (see output.h): the complete state that a continuation needs.
   void collect_history(HistoryRecords& pairs, HistoryRecords& walls) const;
   void restore(std::int64_t step, std::int64_t dropped, ParticleStore owned, BodyStore bodies,
                HistoryRecords pairs, HistoryRecords walls);
+  /// Global bond counters of a checkpoint (formed, broken per class).
+  void restore_bond_counters(const std::vector<std::int64_t>& formed,
+                             const std::vector<std::int64_t>& broken);
 
 private:
-  void rebuild(bool force_balance);
+  /// `bond_formation`: list every pair within the bond reach (form_bonds()).
+  void rebuild(bool force_balance, bool bond_formation = false);
   /// Moves clumps to their owners; returns how many left the domain (removed).
   std::int64_t migrate_clumps(std::vector<int>& member_dest);
   void link_members();
@@ -126,5 +157,12 @@ private:
   // local tallies of the last force evaluation
   std::int64_t local_contacts_ = 0, local_wall_contacts_ = 0;
   double local_max_overlap_ratio_ = 0;
+  // bonds
+  int contact_width_ = 0;   ///< contact law's history doubles (a wall contact's state)
+  int bond_slot0_ = -1;     ///< first bond slot in a pair's history (-1: no bonds)
+  double bond_reach_ = 0;   ///< extra list/ghost reach of bonded pairs [m] (set by ghost_cutoff)
+  std::vector<std::int64_t> bonds_formed_; ///< global totals per class
+  std::vector<std::int64_t> bonds_broken_; ///< break events counted on this rank (+ restored totals on rank 0)
+  HistoryRecords dormant_;  ///< broken bonds of owned particles whose pair is not listed
 };
 } // namespace tuberflow::dem
