@@ -2,10 +2,13 @@
 add_library(tuberflow_fem STATIC
   src/boundary_conditions.cc
   src/elastic_solver.cc
+  src/elastic_solver_newton.cc
   src/fem_case.cc
   src/frequency_estimate.cc
   src/linear_solver.cc
   src/material.cc
+  src/neo_hookean.cc
+  src/newton_solver.cc
   src/output_writer.cc
   src/part_geometry.cc
   src/point_loads.cc

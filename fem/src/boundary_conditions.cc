@@ -65,6 +65,24 @@ double HubRotation::angle(const double t) const
   return omega_ * (t - ramp_time_ / 2.0);
 }
 
+dealii::Tensor<2, 3> HubRotation::rotation(const double time) const
+{
+  // Rodrigues: R = cos(theta) I + sin(theta) [a]_x + (1 - cos(theta)) a (x) a.
+  const double theta = angle(time);
+  dealii::Tensor<2, 3> R;
+  for (unsigned int i = 0; i < 3; ++i)
+  {
+    dealii::Tensor<1, 3> e;
+    e[i] = 1.0;
+    const dealii::Tensor<1, 3> Re = e * std::cos(theta) +
+                                    dealii::cross_product_3d(a_, e) * std::sin(theta) +
+                                    a_ * (a_ * e) * (1.0 - std::cos(theta));
+    for (unsigned int j = 0; j < 3; ++j)
+      R[j][i] = Re[j];
+  }
+  return R;
+}
+
 void HubRotation::vector_value(const dealii::Point<3>& X, dealii::Vector<double>& values) const
 {
   const double theta = angle(get_time());
@@ -159,15 +177,23 @@ DirichletBoundary::DirichletBoundary(const BoundaryParameters& parameters) : par
 {
 }
 
+HubRotation DirichletBoundary::hub(const double load_factor) const
+{
+  // theta is proportional to omega: scaling omega scales the angle at every time.
+  return HubRotation(parameters_.hub_axis_point, parameters_.hub_axis_direction,
+                     load_factor * parameters_.hub_angular_velocity, parameters_.ramp_time);
+}
+
 std::map<dealii::types::global_dof_index, double>
-DirichletBoundary::values(const dealii::DoFHandler<3>& dof_handler, const double time) const
+DirichletBoundary::values(const dealii::DoFHandler<3>& dof_handler, const double time,
+                          const double load_factor) const
 {
   std::map<dealii::types::global_dof_index, double> values;
   const dealii::Functions::ZeroFunction<3> zero(3);
   for (const auto id : parameters_.clamped_ids)
     dealii::VectorTools::interpolate_boundary_values(dof_handler, id, zero, values);
 
-  const dealii::Tensor<1, 3> u = ramp_factor(time, parameters_.ramp_time) *
+  const dealii::Tensor<1, 3> u = load_factor * ramp_factor(time, parameters_.ramp_time) *
                                  parameters_.prescribed_displacement;
   const dealii::Functions::ConstantFunction<3> prescribed(
     std::vector<double>{u[0], u[1], u[2]});
@@ -176,8 +202,7 @@ DirichletBoundary::values(const dealii::DoFHandler<3>& dof_handler, const double
 
   if (!parameters_.hub_ids.empty())
   {
-    HubRotation hub(parameters_.hub_axis_point, parameters_.hub_axis_direction,
-                    parameters_.hub_angular_velocity, parameters_.ramp_time);
+    HubRotation hub = this->hub(load_factor);
     hub.set_time(time);
     for (const auto id : parameters_.hub_ids)
       dealii::VectorTools::interpolate_boundary_values(dof_handler, id, hub, values);

@@ -48,9 +48,11 @@ public:
 ElasticSolver::ElasticSolver(const parallel::distributed::Triangulation<3>& triangulation,
                              const MaterialTable& materials, const unsigned int degree,
                              const LinearSolverParameters& solver_parameters,
-                             const std::set<types::boundary_id>& dirichlet_ids)
+                             const std::set<types::boundary_id>& dirichlet_ids,
+                             const MaterialModel model, const NewtonParameters& newton)
   : triangulation_(triangulation), materials_(materials), solver_parameters_(solver_parameters),
-    dirichlet_ids_(dirichlet_ids), fe_(FE_Q<3>(degree), 3), dof_handler_(triangulation),
+    dirichlet_ids_(dirichlet_ids), model_(model), newton_(newton), fe_(FE_Q<3>(degree), 3),
+    dof_handler_(triangulation),
     pcout_(std::cout, Utilities::MPI::this_mpi_process(triangulation.get_communicator()) == 0),
     timer_(triangulation.get_communicator(), pcout_, TimerOutput::never, TimerOutput::wall_times)
 {
@@ -84,6 +86,8 @@ void ElasticSolver::setup()
   mass_.reinit(locally_owned_, locally_owned_, dsp, communicator());
   stiffness_.reinit(locally_owned_, locally_owned_, dsp, communicator());
   operator_.reinit(locally_owned_, locally_owned_, dsp, communicator());
+  if (model_ != MaterialModel::linear)
+    tangent_.reinit(locally_owned_, locally_owned_, dsp, communicator());
   operator_c_M_ = operator_c_K_ = -1.0;
   amg_.reset();
   set_up_nodal_amg();
@@ -116,23 +120,33 @@ void ElasticSolver::set_up_nodal_amg()
 
   std::map<types::global_dof_index, Point<dim>> support_points;
   DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support_points);
-  Vec coordinates;
-  VecCreateMPI(communicator(), static_cast<PetscInt>(locally_owned_.n_elements()), PETSC_DETERMINE,
-               &coordinates);
-  VecSetBlockSize(coordinates, dim);
-  PetscScalar* x;
-  VecGetArray(coordinates, &x);
-  std::size_t k = 0;
+  support_coordinates_ = make_vector();
   for (const auto i : locally_owned_)
-    x[k++] = support_points.at(i)[i % dim];
-  VecRestoreArray(coordinates, &x);
+    support_coordinates_[i] = support_points.at(i)[i % dim];
+  support_coordinates_.compress(VectorOperation::insert);
+  MatSetBlockSize(operator_, dim);
+  attach_rigid_body_modes(operator_, nullptr);
+  if (model_ != MaterialModel::linear)
+    MatSetBlockSize(tangent_, dim);
+}
+
+void ElasticSolver::attach_rigid_body_modes(MatrixType& A, const VectorType* u) const
+{
+  if (!nodal_amg_)
+    return;
+  constexpr unsigned int dim = 3;
+  // Translations and rotations about the current configuration x = X + u: for the tangent of a
+  // rotated body the rotations about the reference configuration are no longer near-null.
+  VectorType x = support_coordinates_;
+  if (u != nullptr)
+    x += *u;
+  Vec coordinates;
+  VecDuplicate(static_cast<const Vec&>(x), &coordinates);
+  VecCopy(static_cast<const Vec&>(x), coordinates);
+  VecSetBlockSize(coordinates, dim);
   MatNullSpace rigid_body_modes;
   MatNullSpaceCreateRigidBody(coordinates, &rigid_body_modes);
-  for (MatrixType* m : {&operator_})
-  {
-    MatSetBlockSize(*m, dim);
-    MatSetNearNullSpace(*m, rigid_body_modes);
-  }
+  MatSetNearNullSpace(A, rigid_body_modes);
   MatNullSpaceDestroy(&rigid_body_modes);
   VecDestroy(&coordinates);
 }
@@ -222,12 +236,14 @@ void ElasticSolver::assemble_operator(const double c_M, const double c_K)
   operator_.compress(VectorOperation::add);
   operator_c_M_ = c_M;
   operator_c_K_ = c_K;
+  amg_ = make_preconditioner(operator_);
+}
 
+std::unique_ptr<PETScWrappers::PreconditionBase>
+ElasticSolver::make_preconditioner(const MatrixType& A) const
+{
   if (solver_parameters_.preconditioner == PreconditionerType::gamg)
-  {
-    amg_ = std::make_unique<PreconditionGAMG>(operator_, solver_parameters_.gamg_threshold);
-    return;
-  }
+    return std::make_unique<PreconditionGAMG>(A, solver_parameters_.gamg_threshold);
   PETScWrappers::PreconditionBoomerAMG::AdditionalData amg_data;
   amg_data.symmetric_operator = true;
   amg_data.strong_threshold = solver_parameters_.amg_strong_threshold;
@@ -248,10 +264,30 @@ void ElasticSolver::assemble_operator(const double c_M, const double c_K)
   for (const auto& [key, value] : options)
     PetscOptionsSetValue(nullptr, key, value);
   auto boomer_amg = std::make_unique<PETScWrappers::PreconditionBoomerAMG>();
-  boomer_amg->initialize(operator_, amg_data);
-  amg_ = std::move(boomer_amg);
+  boomer_amg->initialize(A, amg_data);
   for (const auto& [key, value] : options)
     PetscOptionsClearValue(nullptr, key);
+  return boomer_amg;
+}
+
+SolveStatistics ElasticSolver::solve_linear(const MatrixType& A,
+                                            const PETScWrappers::PreconditionBase& preconditioner,
+                                            const VectorType& r, VectorType& w) const
+{
+  SolveStatistics stats;
+  const double r_norm = r.l2_norm();
+  if (r_norm == 0.0)
+  {
+    w = 0.0;
+    return stats;
+  }
+  SolverControl control(solver_parameters_.max_iterations,
+                        solver_parameters_.relative_tolerance * r_norm);
+  SolverCG<VectorType> cg(control);
+  cg.solve(A, w, r, preconditioner);
+  stats.iterations = control.last_step();
+  stats.residual = control.last_value();
+  return stats;
 }
 
 void ElasticSolver::assemble_load(const Tensor<1, 3>& gravity,
@@ -333,28 +369,35 @@ SolveStatistics ElasticSolver::solve(const double c_M, const double c_K, const V
   VectorType w = make_vector();
   w = u;
   constraints_.set_zero(w);
-  SolveStatistics stats;
-  const double r_norm = r.l2_norm();
-  if (r_norm == 0.0)
-    w = 0.0;
-  else
-  {
-    SolverControl control(solver_parameters_.max_iterations,
-                          solver_parameters_.relative_tolerance * r_norm);
-    SolverCG<VectorType> cg(control);
-    cg.solve(operator_, w, r, *amg_);
-    stats.iterations = control.last_step();
-    stats.residual = control.last_value();
-  }
+  const SolveStatistics stats = solve_linear(operator_, *amg_, r, w);
   constraints_.distribute(w);
   u = w;
   u += u_D;
   return stats;
 }
 
+void ElasticSolver::internal_force(const VectorType& u, VectorType& f) const
+{
+  if (model_ == MaterialModel::linear)
+  {
+    stiffness_.vmult(f, u);
+    return;
+  }
+  VectorType u_ghosted = make_ghosted_vector();
+  u_ghosted = u;
+  f = 0.0;
+  const AffineConstraints<double> no_constraints; // all dofs, like K u
+  if (!assemble_hyperelastic(0.0, 0.0, 1.0, u_ghosted, no_constraints, f))
+    throw NewtonError("fem: internal force requested for an inverted element (det F <= 0)");
+}
+
 double ElasticSolver::strain_energy(const VectorType& u) const
 {
-  return 0.5 * stiffness_.matrix_scalar_product(u, u);
+  if (model_ == MaterialModel::linear)
+    return 0.5 * stiffness_.matrix_scalar_product(u, u);
+  VectorType u_ghosted = make_ghosted_vector();
+  u_ghosted = u;
+  return hyperelastic_energy(u_ghosted);
 }
 
 double ElasticSolver::kinetic_energy(const VectorType& v) const

@@ -11,6 +11,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
+#include <deal.II/fe/fe_values.h>
 
 #include <cmath>
 #include <fstream>
@@ -32,6 +33,47 @@ std::string one_line(const std::string& text)
   while (in >> word)
     out += (out.empty() ? "" : " ") + word;
   return out;
+}
+
+/// The subsection path ("A/B") open at line `line` (1-based) of a .prm text.
+std::string subsection_path_at(const std::string& text, const unsigned int line)
+{
+  std::istringstream in(text);
+  std::vector<std::string> path;
+  std::string content;
+  for (unsigned int n = 1; n < line && std::getline(in, content); ++n)
+  {
+    content = content.substr(0, content.find('#'));
+    std::istringstream words(content);
+    std::string first;
+    words >> first;
+    if (first == "subsection")
+    {
+      std::string name;
+      std::getline(words >> std::ws, name);
+      path.push_back(one_line(name));
+    }
+    else if (first == "end" && !path.empty())
+      path.pop_back();
+  }
+  std::string joined;
+  for (const auto& p : path)
+    joined += p + "/";
+  return joined;
+}
+
+/// Prefixes the entry name in deal.II's "Line <n>: ... for the entry named KEY does not match"
+/// with its subsection path, so that the message names e.g. "Material model/Model".
+std::string with_subsection_path(std::string message, const std::string& text)
+{
+  const std::string line_tag = "Line <", entry_tag = "for the entry named ";
+  const auto line_pos = message.find(line_tag);
+  const auto entry_pos = message.find(entry_tag);
+  if (line_pos == std::string::npos || entry_pos == std::string::npos)
+    return message;
+  const unsigned int line = std::stoul(message.substr(line_pos + line_tag.size()));
+  message.insert(entry_pos + entry_tag.size(), subsection_path_at(text, line));
+  return message;
 }
 
 Point<3> parse_point(const std::string& text)
@@ -70,6 +112,79 @@ private:
   bool release_;
 };
 
+/// u -> the displacement of the configuration X + u turned by R about c: every node x of the
+/// Lagrange field goes to R (x - c) + c (exact for the interpolated field: the map is affine).
+void rotate_configuration(const ElasticSolver& solver, const Tensor<2, 3>& R, const Point<3>& c,
+                          VectorType& u)
+{
+  VectorType ghosted = solver.make_ghosted_vector();
+  ghosted = u;
+  const FiniteElement<3>& fe = solver.dof_handler().get_fe();
+  const Quadrature<3> nodes(fe.base_element(0).get_unit_support_points());
+  FEValues<3> fe_values(solver.mapping(), fe, nodes, update_quadrature_points);
+  std::vector<types::global_dof_index> dofs(fe.n_dofs_per_cell());
+  const IndexSet& owned = solver.dof_handler().locally_owned_dofs();
+  for (const auto& cell : solver.dof_handler().active_cell_iterators())
+    if (cell->is_locally_owned())
+    {
+      fe_values.reinit(cell);
+      cell->get_dof_indices(dofs);
+      for (unsigned int q = 0; q < nodes.size(); ++q)
+      {
+        const Point<3>& X = fe_values.quadrature_point(q);
+        Tensor<1, 3> x = X - c;
+        for (unsigned int d = 0; d < 3; ++d)
+          x[d] += ghosted(dofs[fe.component_to_system_index(d, q)]);
+        const Tensor<1, 3> x_new = R * x + c;
+        for (unsigned int d = 0; d < 3; ++d)
+          if (const auto i = dofs[fe.component_to_system_index(d, q)]; owned.is_element(i))
+            u[i] = x_new[d] - X[d];
+      }
+    }
+  u.compress(VectorOperation::insert);
+}
+} // namespace
+
+SolveStatistics solve_static(ElasticSolver& solver, const DirichletBoundary& dirichlet,
+                             const VectorType& f, const double time, VectorType& u,
+                             NewtonStatistics* last_newton)
+{
+  if (solver.model() == MaterialModel::linear)
+    return solver.solve(0.0, 1.0, f, dirichlet.values(solver.dof_handler(), time), u);
+  SolveStatistics total;
+  const unsigned int n_load = solver.newton_parameters().load_steps;
+  VectorType f_k = solver.make_vector();
+  for (unsigned int k = 1; k <= n_load; ++k)
+  {
+    const double s = double(k) / n_load, s_previous = double(k - 1) / n_load;
+    if (dirichlet.hub_only())
+    {
+      const HubRotation hub_k = dirichlet.hub(s), hub_previous = dirichlet.hub(s_previous);
+      rotate_configuration(solver, hub_k.rotation(time) * transpose(hub_previous.rotation(time)),
+                           hub_k.axis_point(), u);
+    }
+    f_k.equ(s, f);
+    NewtonStatistics newton;
+    try
+    {
+      newton = solver.solve_nonlinear(0.0, 0.0, 1.0, f_k,
+                                      dirichlet.values(solver.dof_handler(), time, s), u);
+    }
+    catch (const NewtonError& e)
+    {
+      throw NewtonError(std::string(e.what()) + " (static load step " + std::to_string(k) + " of " +
+                        std::to_string(n_load) + ")");
+    }
+    total.iterations += newton.linear_iterations;
+    total.newton_iterations += newton.iterations;
+    if (last_newton != nullptr)
+      *last_newton = newton;
+  }
+  return total;
+}
+
+namespace
+{
 /// Records the displacement at the monitor point after every step.
 class Monitor
 {
@@ -134,6 +249,7 @@ void CaseParameters::declare_parameters(ParameterHandler& prm)
   BoundaryParameters::declare_parameters(prm);
   TimeParameters::declare_parameters(prm);
   LinearSolverParameters::declare_parameters(prm);
+  NewtonParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
 }
 
@@ -147,7 +263,9 @@ void CaseParameters::parse_parameters(ParameterHandler& prm)
   boundary.parse_parameters(prm);
   time.parse_parameters(prm);
   solver.parse_parameters(prm);
+  newton.parse_parameters(prm);
   output.parse_parameters(prm);
+  newton.verbose = output.verbose;
 }
 
 CaseParameters CaseParameters::read(const std::string& file)
@@ -172,7 +290,7 @@ CaseParameters CaseParameters::parse(const std::string& text, const std::string&
     // print_info() holds the user-facing part (line, key, value, pattern).
     std::ostringstream info;
     e.print_info(info);
-    std::string message = one_line(info.str());
+    std::string message = with_subsection_path(one_line(info.str()), text);
     const std::string generic_source = " of file <input string>";
     if (const auto pos = message.find(generic_source); pos != std::string::npos)
       message.erase(pos, generic_source.size());
@@ -192,6 +310,7 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   CaseSummary summary;
   summary.n_ranks = Utilities::MPI::n_mpi_processes(comm);
   summary.scheme = parameters.time.scheme_name();
+  summary.material_model = material_model_name(parameters.materials.model);
 
   parallel::distributed::Triangulation<3> triangulation(comm);
   create_part_mesh(parameters.geometry, triangulation);
@@ -199,12 +318,14 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   const DirichletBoundary dirichlet(parameters.boundary);
 
   ElasticSolver solver(triangulation, parameters.materials.materials, parameters.degree,
-                       parameters.solver, dirichlet.ids());
+                       parameters.solver, dirichlet.ids(), parameters.materials.model,
+                       parameters.newton);
   solver.setup();
   summary.n_dofs = solver.dof_handler().n_dofs();
   summary.n_cells = triangulation.n_global_active_cells();
   pcout << "fem: " << summary.n_cells << " cells, " << summary.n_dofs << " dofs on "
-        << summary.n_ranks << " rank(s), scheme " << summary.scheme << std::endl;
+        << summary.n_ranks << " rank(s), scheme " << summary.scheme << ", material model "
+        << summary.material_model << std::endl;
 
   const TimeParameters& tp = parameters.time;
   const LoadHistory loads(solver, parameters.boundary, tp.release_loads);
@@ -223,6 +344,9 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   const auto count = [&](const SolveStatistics& stats) {
     summary.iterations_total += stats.iterations;
     summary.iterations_max = std::max(summary.iterations_max, stats.iterations);
+    summary.newton_iterations_total += stats.newton_iterations;
+    summary.newton_iterations_max =
+      std::max(summary.newton_iterations_max, stats.newton_iterations);
   };
 
   DynamicState state{solver.make_vector(), solver.make_vector(), solver.make_vector(), 0.0};
@@ -231,9 +355,11 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   if (tp.scheme == TimeScheme::static_solve)
   {
     state.time = tp.end_time;
-    loads.at(state.time, f_n, true);
     Timer step_timer(comm, true);
-    count(solver.solve(0.0, 1.0, f_n, dirichlet.values(solver.dof_handler(), state.time), state.u));
+    loads.at(state.time, f_n, true);
+    NewtonStatistics newton;
+    count(solve_static(solver, dirichlet, f_n, state.time, state.u, &newton));
+    summary.last_newton_residuals = newton.residual_norms;
     summary.time_per_step = step_timer.wall_time();
     summary.iterations_per_step = summary.iterations_total;
     summary.n_steps = 1;
@@ -246,7 +372,9 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
     if (tp.start_from_static)
     {
       loads.at(0.0, f_n, true);
-      count(solver.solve(0.0, 1.0, f_n, dirichlet.values(solver.dof_handler(), 0.0), state.u));
+      NewtonStatistics newton;
+      count(solve_static(solver, dirichlet, f_n, 0.0, state.u, &newton));
+      summary.last_newton_residuals = newton.residual_norms;
     }
     const GeneralizedAlphaCoefficients coefficients =
       tp.scheme == TimeScheme::newmark ? GeneralizedAlphaCoefficients::newmark_average_acceleration()
@@ -271,6 +399,8 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
       const SolveStatistics stats =
         integrator.advance(state, f_n, f_np1, dirichlet.values(solver.dof_handler(), t_np1));
       count(stats);
+      if (stats.newton_iterations > 0)
+        summary.last_newton_residuals = integrator.last_newton().residual_norms;
       step_iterations += stats.iterations;
       f_n = f_np1;
       monitor.record(state.u, state.time, summary);
@@ -287,7 +417,8 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   }
   summary.wall_time = wall_timer.wall_time();
   pcout << "fem: " << summary.n_steps << " step(s), " << summary.iterations_total
-        << " CG iterations, " << summary.time_per_step << " s/step" << std::endl;
+        << " CG iterations, " << summary.newton_iterations_total << " Newton iterations, "
+        << summary.time_per_step << " s/step" << std::endl;
   if (parameters.output.verbose)
     solver.timer().print_summary();
   return summary;

@@ -50,8 +50,19 @@ Material Material::parse_parameters(dealii::ParameterHandler& prm, const std::st
   return m;
 }
 
+std::string material_model_name(const MaterialModel model)
+{
+  return model == MaterialModel::neo_hookean ? "neo-Hookean" : "linear";
+}
+
 void MaterialParameters::declare_parameters(dealii::ParameterHandler& prm)
 {
+  prm.enter_subsection("Material model");
+  prm.declare_entry("Model", "linear", dealii::Patterns::Selection("linear|neo-Hookean"),
+                    "Constitutive model of all material ids: linear = small-strain Hooke law "
+                    "(one linear solve per step); neo-Hookean = compressible neo-Hookean, total "
+                    "Lagrangian, Newton-Raphson (finite rotations and strains; nu in [0, 0.5))");
+  prm.leave_subsection();
   for (unsigned int id = 0; id < n_material_ids; ++id)
   {
     prm.enter_subsection("Material " + std::to_string(id));
@@ -62,6 +73,9 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler& prm)
 
 void MaterialParameters::parse_parameters(dealii::ParameterHandler& prm)
 {
+  prm.enter_subsection("Material model");
+  model = prm.get("Model") == "neo-Hookean" ? MaterialModel::neo_hookean : MaterialModel::linear;
+  prm.leave_subsection();
   materials.clear();
   for (unsigned int id = 0; id < n_material_ids; ++id)
   {
@@ -69,6 +83,10 @@ void MaterialParameters::parse_parameters(dealii::ParameterHandler& prm)
     prm.enter_subsection(name);
     materials[id] = Material::parse_parameters(prm, name);
     prm.leave_subsection();
+    if (model == MaterialModel::neo_hookean)
+      require(materials[id].poisson_ratio >= 0.0, name + "/Poisson's ratio",
+              materials[id].poisson_ratio,
+              "[0, 0.5) with Material model/Model = neo-Hookean (lambda >= 0)");
   }
 }
 } // namespace tuberflow::fem

@@ -1,5 +1,7 @@
 #include "fem/output_writer.h"
 
+#include "fem/neo_hookean.h"
+
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/numerics/data_out.h>
@@ -25,8 +27,9 @@ void rename_or_throw(const std::string& from, const std::string& to)
 class VonMisesPostprocessor : public DataPostprocessorScalar<3>
 {
 public:
-  explicit VonMisesPostprocessor(const MaterialTable& materials)
-    : DataPostprocessorScalar<3>("von_mises_stress", update_gradients), materials_(materials)
+  VonMisesPostprocessor(const MaterialTable& materials, const MaterialModel model)
+    : DataPostprocessorScalar<3>("von_mises_stress", update_gradients), materials_(materials),
+      model_(model)
   {
   }
 
@@ -40,12 +43,16 @@ public:
       Tensor<2, 3> grad;
       for (unsigned int c = 0; c < 3; ++c)
         grad[c] = inputs.solution_gradients[q][c];
-      computed[q](0) = von_mises_stress(symmetrize(grad), m);
+      computed[q](0) =
+        model_ == MaterialModel::linear
+          ? von_mises_stress(symmetrize(grad), m)
+          : von_mises_of_stress(NeoHookean(m).cauchy_stress(grad));
     }
   }
 
 private:
   const MaterialTable& materials_;
+  MaterialModel model_;
 };
 } // namespace
 
@@ -53,6 +60,11 @@ double von_mises_stress(const SymmetricTensor<2, 3>& strain, const Material& mat
 {
   const SymmetricTensor<2, 3> sigma = material.lambda() * trace(strain) * unit_symmetric_tensor<3>() +
                                       2.0 * material.mu() * strain;
+  return von_mises_of_stress(sigma);
+}
+
+double von_mises_of_stress(const SymmetricTensor<2, 3>& sigma)
+{
   const SymmetricTensor<2, 3> s = deviator(sigma);
   return std::sqrt(3.0 / 2.0 * (s * s));
 }
@@ -73,7 +85,7 @@ std::string OutputWriter::write(const VectorType& u, const VectorType& v, const 
 
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_field(
     3, DataComponentInterpretation::component_is_part_of_vector);
-  const VonMisesPostprocessor von_mises(solver_.materials());
+  const VonMisesPostprocessor von_mises(solver_.materials(), solver_.model());
   DataOut<3> data_out;
   data_out.attach_dof_handler(solver_.dof_handler());
   data_out.add_data_vector(u, std::vector<std::string>(3, "displacement"),

@@ -88,10 +88,10 @@ TimeIntegrator::TimeIntegrator(ElasticSolver& solver,
 
 SolveStatistics TimeIntegrator::initialize(DynamicState& state, const VectorType& f_0)
 {
-  // b = f_0 - K u_0 - C v_0, C = alpha_R M + beta_R K
+  // b = f_0 - f_int(u_0) - C v_0, C = alpha_R M + beta_R K_0 (f_int(u) = K u if linear)
   VectorType b = solver_.make_vector(), tmp = solver_.make_vector();
   b = f_0;
-  solver_.stiffness_matrix().vmult(tmp, state.u);
+  solver_.internal_force(state.u, tmp);
   b.add(-1.0, tmp);
   if (alpha_R_ != 0.0)
   {
@@ -125,7 +125,8 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   v_star.add(dt_ * (1.0 - gamma), state.a, dt_ * gamma, a_star);
 
   // rhs = f_{n+1-af} - M [ (1-am) a* + am a_n + alpha_R v~ ] - K [ af u_n + beta_R v~ ],
-  // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af}.
+  // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af};
+  // neo-Hookean: K af u_n -> af f_int(u_n), K beta_R v~ -> K_0 beta_R v~.
   VectorType v_tilde = solver_.make_vector();
   v_tilde.equ(1.0 - af, v_star);
   v_tilde.add(af, state.v);
@@ -133,8 +134,14 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   VectorType m_arg = solver_.make_vector(), k_arg = solver_.make_vector();
   m_arg.equ(1.0 - am, a_star);
   m_arg.add(am, state.a, alpha_R_, v_tilde);
-  k_arg.equ(af, state.u);
-  k_arg.add(beta_R_, v_tilde);
+  const bool linear = solver_.model() == MaterialModel::linear;
+  if (linear)
+  {
+    k_arg.equ(af, state.u);
+    k_arg.add(beta_R_, v_tilde);
+  }
+  else
+    k_arg.equ(beta_R_, v_tilde);
 
   VectorType rhs = solver_.make_vector(), tmp = solver_.make_vector();
   rhs.equ(1.0 - af, f_np1);
@@ -143,13 +150,39 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   rhs.add(-1.0, tmp);
   solver_.stiffness_matrix().vmult(tmp, k_arg);
   rhs.add(-1.0, tmp);
+  if (!linear && af != 0.0)
+  {
+    solver_.internal_force(state.u, tmp);
+    rhs.add(-af, tmp);
+  }
 
-  // Initial guess of the solver: u_n + dt v_n + dt^2 / 2 a_n.
-  state.u.add(dt_, state.v, dt_ * dt_ / 2.0, state.a);
+  // Initial guess of the solver: u_n + dt v_n + dt^2 / 2 a_n (linear: CG start only). Newton
+  // linearises about its guess and needs a physical one: u_n itself (v_n, a_n carry the rough
+  // high-frequency content of large steps, e.g. after a load release, and extrapolating them
+  // can invert elements or leave Newton's basin).
+  if (linear)
+    state.u.add(dt_, state.v, dt_ * dt_ / 2.0, state.a);
 
   const double c_M = (1.0 - am) * c0 + (1.0 - af) * cv * alpha_R_;
-  const double c_K = (1.0 - af) + (1.0 - af) * cv * beta_R_;
-  const SolveStatistics stats = solver_.solve(c_M, c_K, rhs, dirichlet, state.u);
+  const double c_D = (1.0 - af) * cv * beta_R_; // Rayleigh part of the K coefficient
+  SolveStatistics stats;
+  if (linear)
+    stats = solver_.solve(c_M, (1.0 - af) + c_D, rhs, dirichlet, state.u);
+  else
+  {
+    // c_M M u + c_D K_0 u + (1 - af) f_int(u) = rhs, by Newton from the predictor.
+    try
+    {
+      last_newton_ = solver_.solve_nonlinear(c_M, c_D, 1.0 - af, rhs, dirichlet, state.u);
+    }
+    catch (const NewtonError& e)
+    {
+      throw NewtonError(std::string(e.what()) + " (time step to t = " +
+                        std::to_string(state.time + dt_) + " s)");
+    }
+    stats.iterations = last_newton_.linear_iterations;
+    stats.newton_iterations = last_newton_.iterations;
+  }
 
   // a_{n+1} = a* + c0 u_{n+1},  v_{n+1} = v* + dt gamma c0 u_{n+1}
   state.a = a_star;
@@ -162,6 +195,7 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
 
 double TimeIntegrator::energy(const DynamicState& state) const
 {
+  // Linear: 1/2 u.K u; neo-Hookean: int W(F) dV (solver_.strain_energy dispatches).
   return solver_.kinetic_energy(state.v) + solver_.strain_energy(state.u);
 }
 } // namespace tuberflow::fem

@@ -19,7 +19,7 @@ function(tuberflow_fem_test source)
 endfunction()
 
 foreach(t test_cantilever_static test_cantilever_dynamics test_surface_interface test_parameters
-          test_parallel)
+          test_parallel test_hyperelastic)
   tuberflow_fem_test(${t})
 endforeach()
 
@@ -29,13 +29,21 @@ add_test(NAME fem.cantilever_static COMMAND fem_test_cantilever_static)
 add_test(NAME fem.cantilever_dynamics COMMAND fem_test_cantilever_dynamics)
 add_test(NAME fem.surface_interface COMMAND fem_test_surface_interface)
 add_test(NAME fem.parameters COMMAND fem_test_parameters)
+add_test(NAME fem.hyperelastic COMMAND fem_test_hyperelastic)
 add_test(NAME fem.surface_interface_2ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_surface_interface>)
 add_test(NAME fem.parallel_1_vs_2_ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_parallel>)
 add_test(NAME fem.parallel_1_vs_3_ranks
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 3 $<TARGET_FILE:fem_test_parallel>)
 
 set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
-                     fem.parameters PROPERTIES LABELS "fem" TIMEOUT 120)
+                     fem.parameters fem.hyperelastic PROPERTIES LABELS "fem" TIMEOUT 120)
+
+# Bad value of Material model/Model through the driver: exit code 2, the message names the key
+# (with its subsection) and the allowed values, and nothing is written.
+set(_fem_bad_dir ${CMAKE_CURRENT_BINARY_DIR}/bad_material_model_output)
+add_test(NAME fem.bad_material_model_exits_2
+         COMMAND bash -c "rm -rf ${_fem_bad_dir}; out=$($<TARGET_FILE:tuberflow_fem_run> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_material_model.prm --output ${_fem_bad_dir} 2>&1); rc=$?; echo \"$out\"; test $rc -eq 2 && echo \"$out\" | grep -qF 'Material model/Model' && echo \"$out\" | grep -qF 'neo-hooke' && echo \"$out\" | grep -qF 'linear|neo-Hookean' && test ! -e ${_fem_bad_dir}")
+set_tests_properties(fem.bad_material_model_exits_2 PROPERTIES LABELS "fem" TIMEOUT 60)
 set_tests_properties(fem.surface_interface_2ranks fem.parallel_1_vs_2_ranks fem.parallel_1_vs_3_ranks
                      PROPERTIES LABELS "fem;mpi" TIMEOUT 120 PROCESSORS 2)
 

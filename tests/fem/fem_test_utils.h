@@ -82,13 +82,14 @@ struct Model
     create_part_mesh(parameters.geometry, triangulation);
     parameters.boundary.validate(triangulation);
     solver = std::make_unique<ElasticSolver>(triangulation, parameters.materials.materials,
-                                             parameters.degree, parameters.solver, dirichlet.ids());
+                                             parameters.degree, parameters.solver, dirichlet.ids(),
+                                             parameters.materials.model, parameters.newton);
     solver->setup();
   }
 
-  DirichletValues dirichlet_values(const double t) const
+  DirichletValues dirichlet_values(const double t, const double load_factor = 1.0) const
   {
-    return dirichlet.values(solver->dof_handler(), t);
+    return dirichlet.values(solver->dof_handler(), t, load_factor);
   }
 
   CaseParameters parameters;

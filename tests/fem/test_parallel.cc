@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 namespace tuberflow::fem::testing
 {
 namespace
@@ -38,6 +40,39 @@ TEST(Parallel, DynamicCantileverSameOnOneAndAllRanks)
   const CaseSummary serial = run_case(p, MPI_COMM_SELF, "");
   const CaseSummary parallel = run_case(p, MPI_COMM_WORLD, "");
   EXPECT_EQ(parallel.n_ranks, dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD));
+  expect_same(serial, parallel);
+}
+
+TEST(Parallel, NeoHookeanCantileverSameOnOneAndAllRanks)
+{
+  // Neo-Hookean rubber cantilever: static Newton solve under a tip load with
+  // alpha = P L^2 / (E I) = 0.3 (deflection ~ 0.1 L), then released: 3 steps of generalised-alpha
+  // (dt ~ T1 / 12), each solved by Newton; CG + GAMG. Newton tolerances 1e-10, so that the Newton
+  // error stays below the 1e-8 comparison tolerance.
+  CantileverSpec spec;
+  spec.cells_along = 8;
+  spec.poisson_ratio = 0.47;
+  const double EI = spec.youngs_modulus * spec.width * std::pow(spec.height, 3) / 12.0;
+  spec.tip_force = -0.3 * EI / (spec.length * spec.length);
+  const std::string prm = cantilever_prm(
+    spec, "subsection Material model\n set Model = neo-Hookean\nend\n"
+          "subsection Nonlinear solver\n set Residual tolerance = 1e-10\n"
+          " set Increment tolerance = 1e-10\nend\n"
+          "subsection Linear solver\n set Preconditioner = gamg\nend\n"
+          "subsection Time\n set Scheme = generalized alpha\n set Time step = 0.05\n"
+          " set End time = 0.15\n set Start from static solution = true\n"
+          " set Release loads = true\nend\n");
+  const CaseParameters p = CaseParameters::parse(prm);
+  const CaseSummary serial = run_case(p, MPI_COMM_SELF, "");
+  const CaseSummary parallel = run_case(p, MPI_COMM_WORLD, "");
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::cout << "neo-Hookean 1 vs " << parallel.n_ranks << " ranks: |du_tip| / |u_tip| = "
+              << (serial.monitor_displacement - parallel.monitor_displacement).norm() /
+                   serial.monitor_displacement.norm()
+              << ", energy ratio - 1 = " << parallel.energy_final / serial.energy_final - 1.0
+              << ", Newton iterations " << serial.newton_iterations_total << " / "
+              << parallel.newton_iterations_total << std::endl;
+  EXPECT_GT(serial.newton_iterations_total, 2 * (serial.n_steps + 1)); // really nonlinear
   expect_same(serial, parallel);
 }
 

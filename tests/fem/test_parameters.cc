@@ -67,6 +67,37 @@ TEST(InputErrors, InvalidMaterial)
                      {"Material 0/Density", "0", "> 0 kg/m^3"});
 }
 
+TEST(InputErrors, InvalidMaterialModelAndNewtonParameters)
+{
+  const std::string base = cantilever_prm(CantileverSpec{});
+  const auto with = [&](const std::string& section, const std::string& key_value) {
+    return base + "subsection " + section + "\n  set " + key_value + "\nend\n";
+  };
+  // Selection pattern: the message names the key with its subsection, the value and the choices.
+  expect_input_error([&] { CaseParameters::parse(with("Material model", "Model = neo-hooke")); },
+                     {"Material model/Model", "neo-hooke", "linear|neo-Hookean"});
+  expect_input_error(
+    [&] { CaseParameters::parse(with("Nonlinear solver", "Max iterations = 0")); },
+    {"Nonlinear solver/Max iterations", "0"});
+  expect_input_error([&] { CaseParameters::parse(with("Nonlinear solver", "Load steps = 0")); },
+                     {"Nonlinear solver/Load steps", "0"});
+  expect_input_error(
+    [&] { CaseParameters::parse(with("Nonlinear solver", "Residual tolerance = 0")); },
+    {"Nonlinear solver/Residual tolerance", "0"});
+  // lambda < 0 (nu < 0) is allowed for the linear model only.
+  const std::string auxetic = with("Material 0", "Poisson's ratio = -0.2");
+  EXPECT_NO_THROW(CaseParameters::parse(auxetic));
+  expect_input_error(
+    [&] {
+      CaseParameters::parse(auxetic +
+                            "subsection Material model\n  set Model = neo-Hookean\nend\n");
+    },
+    {"Material 0/Poisson's ratio", "-0.2", "[0, 0.5)", "neo-Hookean"});
+  EXPECT_EQ(CaseParameters::parse(with("Material model", "Model = neo-Hookean")).materials.model,
+            MaterialModel::neo_hookean);
+  EXPECT_EQ(CaseParameters::parse(base).materials.model, MaterialModel::linear);
+}
+
 TEST(InputErrors, MissingMeshFile)
 {
   expect_input_error(
@@ -106,6 +137,20 @@ TEST(InputErrors, SubcommandArguments)
                      {"--bogus"});
   expect_input_error([] { apps::fem_command({"/no/such/case.prm"}, MPI_COMM_WORLD); },
                      {"/no/such/case.prm"});
+  // A bad Material model/Model is reported before anything is written (the driver maps this
+  // to exit code 2: ctest fem.bad_material_model_exits_2).
+  const std::string dir =
+    (std::filesystem::temp_directory_path() / "tuberflow_fem_bad_model").string();
+  if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
+    std::filesystem::remove_all(dir);
+  MPI_Barrier(MPI_COMM_WORLD);
+  expect_input_error(
+    [&] {
+      apps::fem_command({TUBERFLOW_FEM_TEST_DATA "/bad_material_model.prm", "--output", dir},
+                        MPI_COMM_WORLD);
+    },
+    {"Material model/Model", "neo-hooke", "linear|neo-Hookean"});
+  EXPECT_FALSE(std::filesystem::exists(dir));
 }
 
 TEST(PartGeometry, PintleBeltHasStrapsRodsAndVoids)

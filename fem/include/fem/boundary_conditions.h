@@ -25,13 +25,17 @@ double ramp_factor(double time, double ramp_time);
 /// The hub spins up with constant angular acceleration over T_ramp to omega:
 /// theta(t) = omega t^2 / (2 T_ramp) for t < T_ramp, omega (t - T_ramp / 2) after.
 /// Note: with small-strain elasticity a rigid rotation is strain-free only for small angles
-/// (linearised strain of (R - I) X is (cos(theta) - 1) I); use it for small hub swings.
+/// (linearised strain of (R - I) X is (cos(theta) - 1) I); use it for small hub swings, or the
+/// neo-Hookean model (Material model/Model), in which rotations of any angle are strain-free.
 class HubRotation : public dealii::Function<3>
 {
 public:
   HubRotation(const dealii::Point<3>& axis_point, const dealii::Tensor<1, 3>& axis_direction,
               double angular_velocity, double ramp_time);
   double angle(double time) const;
+  /// R(theta(time)) [-].
+  dealii::Tensor<2, 3> rotation(double time) const;
+  const dealii::Point<3>& axis_point() const { return c_; }
   double value(const dealii::Point<3>& X, unsigned int component) const override;
   void vector_value(const dealii::Point<3>& X, dealii::Vector<double>& values) const override;
 
@@ -67,14 +71,25 @@ struct BoundaryParameters
 };
 
 /// The Dirichlet values of all constrained boundaries at a time t, as {dof index: value} for the
-/// locally relevant dofs.
+/// locally relevant dofs. `load_factor` s in [0, 1] scales the prescribed displacement and the
+/// hub angle (u_hub = (R(s theta) - I)(X - c), a rotation at every s): the load steps of a
+/// nonlinear static solve.
 class DirichletBoundary
 {
 public:
   explicit DirichletBoundary(const BoundaryParameters& parameters);
   std::set<dealii::types::boundary_id> ids() const { return parameters_.dirichlet_ids(); }
+  const BoundaryParameters& parameters() const { return parameters_; }
+  /// True if the hub is the only Dirichlet condition (a free blade on a hub).
+  bool hub_only() const
+  {
+    return !parameters_.hub_ids.empty() && parameters_.clamped_ids.empty() &&
+           parameters_.prescribed_ids.empty();
+  }
+  /// The hub rotation with the angle scaled by `load_factor` (see values()).
+  HubRotation hub(double load_factor = 1.0) const;
   std::map<dealii::types::global_dof_index, double>
-  values(const dealii::DoFHandler<3>& dof_handler, double time) const;
+  values(const dealii::DoFHandler<3>& dof_handler, double time, double load_factor = 1.0) const;
 
 private:
   BoundaryParameters parameters_;

@@ -28,10 +28,11 @@ struct LinearSolverParameters
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
-/// Outcome of one linear solve.
+/// Outcome of one linear solve, or of a Newton solve (then summed over its corrections).
 struct SolveStatistics
 {
-  unsigned int iterations = 0;
-  double residual = 0.0;
+  unsigned int iterations = 0;        ///< CG iterations [-]
+  double residual = 0.0;              ///< last CG residual [N]
+  unsigned int newton_iterations = 0; ///< Newton corrections, 0 for a linear solve [-]
 };
 } // namespace tuberflow::fem

@@ -1,5 +1,6 @@
 #pragma once
-// Isotropic linear elastic material (small strain) and its parameters.
+// Isotropic elastic materials and their parameters: the elastic constants per material id, and
+// the constitutive model of the whole part (small-strain Hooke or finite-strain neo-Hookean).
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/types.h>
 
@@ -36,13 +37,30 @@ struct Material
 /// Material per deal.II material id of the mesh cells.
 using MaterialTable = std::map<dealii::types::material_id, Material>;
 
+/// Constitutive model of all cells of a part (E, nu, rho from the table in both cases).
+enum class MaterialModel
+{
+  /// Small-strain Hooke law, sigma = lambda tr(eps) I + 2 mu eps: one linear solve per step.
+  linear,
+  /// Compressible neo-Hookean solid in total-Lagrangian form (see neo_hookean.h), solved with
+  /// Newton-Raphson: finite rotations and strains of rubber. Reduces to `linear` as u -> 0.
+  neo_hookean
+};
+
+/// "linear" | "neo-Hookean" (the spelling of the input key).
+std::string material_model_name(MaterialModel model);
+
 /// Parameters of the material table: subsections "Material 0" (rubber by default) and
-/// "Material 1" (steel by default), matching cell material ids 0 and 1.
+/// "Material 1" (steel by default), matching cell material ids 0 and 1, and the subsection
+/// "Material model" (key "Model" = linear | neo-Hookean, default linear).
 struct MaterialParameters
 {
   MaterialTable materials;
+  MaterialModel model = MaterialModel::linear;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
+  /// Also throws InputError for nu < 0 with the neo-Hookean model (lambda < 0 would make the
+  /// volumetric energy lambda/2 (ln J)^2 concave).
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 } // namespace tuberflow::fem

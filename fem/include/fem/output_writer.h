@@ -1,5 +1,7 @@
 #pragma once
 // VTU/PVTU time series (ParaView) of displacement, velocity, von Mises stress and material id.
+// The fields live on the reference mesh (warp by `displacement` to see the deformed part); the
+// stress is the Hooke stress (linear model) or the Cauchy stress (neo-Hookean model).
 // Files are written under temporary names and renamed when complete, so a reader never sees a
 // half-written file; a .pvd record lists all time steps.
 #include "fem/elastic_solver.h"
@@ -13,6 +15,8 @@ namespace tuberflow::fem
 /// von Mises equivalent stress sqrt(3/2 s : s), s = sigma - tr(sigma)/3 I, of the Hooke stress
 /// sigma = lambda tr(eps) I + 2 mu eps [Pa].
 double von_mises_stress(const dealii::SymmetricTensor<2, 3>& strain, const Material& material);
+/// sqrt(3/2 s : s) of a given stress sigma [Pa].
+double von_mises_of_stress(const dealii::SymmetricTensor<2, 3>& sigma);
 
 class OutputWriter
 {

@@ -19,6 +19,22 @@
 // c0 = 1/(beta dt^2), c1 = 1/(beta dt), c2 = 1/(2 beta) - 1 gives
 //   [ (1 - alpha_m) c0 M + (1 - alpha_f) (gamma / (beta dt)) C + (1 - alpha_f) K ] u_{n+1} = rhs,
 // so Dirichlet conditions u_{n+1} = g(t_{n+1}) apply directly.
+//
+// Neo-Hookean model: K u is replaced by the internal force f_int(u), evaluated as the average
+// (1 - alpha_f) f_int(u_{n+1}) + alpha_f f_int(u_n) of the end-point forces (generalised-alpha
+// for nonlinear structural dynamics as in Kuhl & Crisfield 1999, Int. J. Numer. Meth. Eng.
+// 45:569; its accuracy for nonlinear problems is analysed by Erlicher, Bonaventura & Bursi
+// 2002, Comput. Mech. 28:83). For linear f_int it is the linear scheme above. Each step then solves by Newton (newton_solver.h), from the predictor
+// u_n (extrapolating with v_n, a_n - the linear step's CG guess u_n + dt v_n + dt^2/2 a_n - can
+// invert elements or leave Newton's basin when they carry the rough high-frequency content of a
+// large step, e.g. after a load release: measured on a released cantilever at dt = T1/12),
+//   (1 - alpha_m) c0 M u + (1 - alpha_f) (gamma / (beta dt)) beta_R K_0 u + (1 - alpha_f) f_int(u)
+//     = rhs,
+// with the consistent tangent of the left side. Rayleigh damping uses the constant K_0 (the
+// stiffness at u = 0): it is linear in v, but not frame-indifferent - beta_R K_0 damps a rigid
+// rotation of a body that is already rotated by a finite angle. For bodies on a spinning hub use
+// alpha_R, beta_R = 0 and numerical damping (rho_inf < 1) instead.
+// Energy: 1/2 v.M v + int W(F) dV; Newmark's rule conserves it exactly only in the linear case.
 #include "fem/elastic_solver.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -84,9 +100,11 @@ public:
   SolveStatistics advance(DynamicState& state, const VectorType& f_n, const VectorType& f_np1,
                           const DirichletValues& dirichlet);
 
-  /// Total mechanical energy 1/2 v.M v + 1/2 u.K u [J].
+  /// Total mechanical energy 1/2 v.M v + 1/2 u.K u [J] (neo-Hookean: + int W(F) dV instead).
   double energy(const DynamicState& state) const;
   double time_step() const { return dt_; }
+  /// Newton history of the last advance() of a neo-Hookean solver (empty if linear).
+  const NewtonStatistics& last_newton() const { return last_newton_; }
 
 private:
   ElasticSolver& solver_;
@@ -94,5 +112,6 @@ private:
   double alpha_R_;
   double beta_R_;
   double dt_;
+  NewtonStatistics last_newton_;
 };
 } // namespace tuberflow::fem
