@@ -57,14 +57,25 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
 
   validate::Model m;
   // The catalogue: baselines are the base file's values; bounds span what is physical for
-  // potatoes on steel; probe steps are large against the rig's run-to-run noise.
+  // potatoes on steel. Probe steps (= finite-difference steps) must be large against the rig's
+  // run-to-run noise: the DEM is chaotic, so any parameter change reshuffles which tubers roll
+  // back, and a difference of two runs carries about sqrt(2) times the seed-to-seed spread.
+  // Measured on the reduced rig of inputs/validation/base.prm (40 tubers, 60 m/min, 20 deg):
+  // T_rel over seeds 1-4 = 8.2, 6.3, 7.5, 5.2 % (sd 1.3 %, difference noise
+  // 1.9 %). Response of T_rel (seed 1) to a step of
+  //   rolling friction +0.04: +5.3 %, +0.06: +12.2 %, +0.08: +13.7 % (seed 2: +18.3 %)
+  //     -> probe 0.05 (about +10 %, 5x the difference noise; the response saturates above 0.06)
+  //   friction +0.1: -0.5 % (noise)                  -> probe 0.2 (0.1 was below the noise)
+  //   tuber mass std +0.015 kg: -1.8 % (noise)       -> probe 0.03 (0.015 was below the noise)
+  //   tuber length +6 mm: +5.9 % (3x the noise)      -> probe 6 mm kept
+  // See apps/validate/README.md section 7.
   m.catalogue.push_back({"rolling_resistance",
                          "coefficient of rolling resistance tuber-steel (Table 1: 0.055)",
-                         {{pair + "rolling friction", ts.rolling_friction, 0.0, 0.3, 0.03}}});
+                         {{pair + "rolling friction", ts.rolling_friction, 0.0, 0.3, 0.05}}});
   m.catalogue.push_back({"tuber_steel_friction", "static friction tuber-steel (Table 1: 0.38-0.475)",
-                         {{pair + "friction", ts.friction, 0.1, 1.0, 0.1}}});
+                         {{pair + "friction", ts.friction, 0.1, 1.0, 0.2}}});
   m.catalogue.push_back({"mass_spread", "spread of the tuber masses sigma_m, Eq. 1 (Table 1: 30 g)",
-                         {{"Paper1 rig/tuber mass std", c.rig.tuber.mass_std, 0.0, 0.06, 0.015}}});
+                         {{"Paper1 rig/tuber mass std", c.rig.tuber.mass_std, 0.0, 0.06, 0.03}}});
   m.catalogue.push_back({"tuber_elongation",
                          "tuber shape: length of the reference tuber (Table 1: 74.8 mm; shorter is rounder)",
                          {{"Paper1 rig/tuber length", c.rig.tuber.length, 0.062, 0.09, 0.006}}});

@@ -130,11 +130,13 @@ void levenberg_marquardt(EffectProblem& P, Calibration& cal, std::vector<double>
         continue;
       }
       Comparison ct = P.evaluate(trial, k);
-      if (ct.chi2 < c.chi2)
+      // over the terms both runs have: a run that lost a sample term must not win by it
+      const double change = chi2_change(c, ct);
+      if (change < 0)
       {
         for (std::size_t j = 0; j < k; ++j)
           step[j] = trial[j] - theta[j];
-        const double decrease = c.chi2 - ct.chi2;
+        const double decrease = -change;
         theta = trial;
         c = std::move(ct);
         lambda = std::max(lambda / o.lambda_factor, o.min_lambda);
@@ -175,6 +177,7 @@ struct Vertex
 {
   std::vector<double> x;
   Comparison c;
+  double f = 0; ///< chi^2 scaled to the term count of the start (see nelder_mead)
 };
 
 void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
@@ -182,20 +185,31 @@ void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
 {
   const std::size_t k = P.size();
   const auto hi = P.upper();
+  // The simplex compares every vertex with every other, so a pairwise chi^2 over common terms
+  // (chi2_change) would not give an ordering; a vertex whose run lost sample terms is scored by
+  // its chi^2 per term times the start's term count instead.
+  const double n0 = static_cast<double>(cal.initial.terms);
+  auto vertex = [&](std::vector<double> x, Comparison c)
+  {
+    const double f = c.terms == cal.initial.terms || c.terms == 0
+                         ? c.chi2
+                         : c.chi2 * n0 / static_cast<double>(c.terms);
+    return Vertex{std::move(x), std::move(c), f};
+  };
   std::vector<Vertex> s;
-  s.push_back({theta, cal.initial});
+  s.push_back(vertex(theta, cal.initial));
   for (std::size_t j = 0; j < k; ++j)
   {
     std::vector<double> x = theta;
     const double h = P.effect().parameters[j].probe_step;
     x[j] = x[j] + h <= hi[j] ? x[j] + h : x[j] - h;
     x = P.clamp(x);
-    s.push_back({x, P.evaluate(x, k)});
+    s.push_back(vertex(x, P.evaluate(x, k)));
   }
   auto order = [&]
   {
     std::stable_sort(s.begin(), s.end(),
-                     [](const Vertex& a, const Vertex& b) { return a.c.chi2 < b.c.chi2; });
+                     [](const Vertex& a, const Vertex& b) { return a.f < b.f; });
   };
   auto point = [&](const std::vector<double>& c, const std::vector<double>& toward, double t)
   {
@@ -203,7 +217,7 @@ void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
     for (std::size_t j = 0; j < k; ++j)
       x[j] = c[j] + t * (toward[j] - c[j]);
     x = P.clamp(x);
-    return Vertex{x, P.evaluate(x, k)};
+    return vertex(x, P.evaluate(x, k));
   };
   int iteration = 0;
   while (true)
@@ -215,8 +229,7 @@ void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
       for (std::size_t j = 0; j < k; ++j)
         size =
             std::max(size, std::abs(v.x[j] - s.front().x[j]) / P.effect().parameters[j].probe_step);
-    if (s.back().c.chi2 - s.front().c.chi2 <= o.simplex_chi2_tolerance &&
-        size <= o.simplex_size_tolerance)
+    if (s.back().f - s.front().f <= o.simplex_chi2_tolerance && size <= o.simplex_size_tolerance)
     {
       cal.converged = true;
       cal.stop_reason = "simplex collapsed within the tolerances";
@@ -233,19 +246,19 @@ void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
         centroid[j] += s[v].x[j] / static_cast<double>(k);
     const Vertex& worst = s.back();
     Vertex r = point(centroid, worst.x, -nm_reflect);
-    if (r.c.chi2 < s.front().c.chi2)
+    if (r.f < s.front().f)
     {
       Vertex e = point(centroid, worst.x, -nm_reflect * nm_expand);
-      s.back() = e.c.chi2 < r.c.chi2 ? std::move(e) : std::move(r);
+      s.back() = e.f < r.f ? std::move(e) : std::move(r);
     }
-    else if (r.c.chi2 < s[k - 1].c.chi2)
+    else if (r.f < s[k - 1].f)
       s.back() = std::move(r);
     else
     {
-      const bool outside = r.c.chi2 < worst.c.chi2;
+      const bool outside = r.f < worst.f;
       Vertex ct =
           outside ? point(centroid, r.x, nm_contract) : point(centroid, worst.x, nm_contract);
-      if (ct.c.chi2 < std::min(r.c.chi2, worst.c.chi2))
+      if (ct.f < std::min(r.f, worst.f))
         s.back() = std::move(ct);
       else
         for (std::size_t v = 1; v < s.size(); ++v)

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 namespace tuberflow::validate
 {
@@ -110,6 +111,13 @@ Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& o
                          "' at setting (" + ms.setting.label() +
                          "); it gives: " + known_keys(out, true));
       const std::vector<double>& sim = it->second;
+      if (meas.size() < minimum_samples_per_setting)
+      {
+        flag(i, obs,
+             "the data have " + std::to_string(meas.size()) + " samples (needs >= " +
+                 std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
+        continue;
+      }
       if (sim.size() < minimum_samples_per_setting)
       {
         flag(i, obs,
@@ -233,6 +241,42 @@ std::vector<ResidualTrend> residual_trends(const Comparison& c, const Measuremen
                    [](const ResidualTrend& a, const ResidualTrend& b)
                    { return std::abs(a.correlation) > std::abs(b.correlation); });
   return trends;
+}
+
+bool same_term(const Residual& a, const Residual& b)
+{
+  return a.setting == b.setting && a.statistic == b.statistic && a.observable == b.observable;
+}
+
+double chi2_change(const Comparison& from, const Comparison& to, std::size_t* common)
+{
+  bool identical = from.residuals.size() == to.residuals.size();
+  for (std::size_t i = 0; identical && i < from.residuals.size(); ++i)
+    identical = same_term(from.residuals[i], to.residuals[i]);
+  if (identical)
+  {
+    if (common)
+      *common = from.residuals.size();
+    return to.chi2 - from.chi2;
+  }
+  // both lists are in term order (setting, then observable): match them by key
+  std::map<std::tuple<std::size_t, std::string, Statistic>, double> r_from;
+  for (const auto& r : from.residuals)
+    r_from[{r.setting, r.observable, r.statistic}] = r.r;
+  double a = 0, b = 0;
+  std::size_t n = 0;
+  for (const auto& r : to.residuals)
+  {
+    const auto it = r_from.find({r.setting, r.observable, r.statistic});
+    if (it == r_from.end())
+      continue;
+    a += it->second * it->second;
+    b += r.r * r.r;
+    ++n;
+  }
+  if (common)
+    *common = n;
+  return b - a;
 }
 
 std::vector<double> residual_vector(const Comparison& c)

@@ -106,8 +106,11 @@ struct Comparison
 };
 
 /// Compares; outputs[i] belongs to data.settings[i]. A measured observable the model does not
-/// give at a setting is an InputError; an empty sample list from the model is flagged and left
-/// out of chi^2. fitted_parameters reduces the degrees of freedom.
+/// give at a setting is an InputError. The sample terms (mean, std) of a sampled observable at a
+/// setting enter only where both the data and the model have at least
+/// minimum_samples_per_setting (2) samples; otherwise the setting is flagged and the terms are
+/// left out (a DEM rig setting where no tuber reaches the plate gives an empty list: physics, not
+/// an error). The degrees of freedom follow the terms used: dof = terms - fitted_parameters.
 Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& outputs,
                    const CompareOptions& options, std::size_t fitted_parameters = 0);
 
@@ -126,6 +129,15 @@ struct ResidualTrend
 /// variable (at least 3 points, spread in both), strongest |correlation| first.
 std::vector<ResidualTrend> residual_trends(const Comparison& c, const MeasurementSet& data);
 
-/// The normalised residuals r in term order (stable for a given data set).
+/// The normalised residuals r in term order (stable for a given data set and term set).
 std::vector<double> residual_vector(const Comparison& c);
+
+/// Identifies a residual term across comparisons: (setting, observable, statistic).
+bool same_term(const Residual& a, const Residual& b);
+
+/// chi^2(to) - chi^2(from) over the terms both comparisons have. Two runs of a model can differ in
+/// their terms (a sample list that is empty at one parameter value and not at another); comparing
+/// their total chi^2 would then reward a parameter that removes terms. With identical term sets
+/// this is exactly to.chi2 - from.chi2. *common (optional) receives the number of shared terms.
+double chi2_change(const Comparison& from, const Comparison& to, std::size_t* common = nullptr);
 } // namespace tuberflow::validate

@@ -84,18 +84,21 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   std::vector<double> best_x = res.linear_values;
   Comparison best = P.evaluate(best_x, res.k);
   double t = 1;
-  for (int b = 0; b < o.backtracking_steps && best.chi2 > c0.chi2; ++b)
+  // chi^2 differences are taken over the terms both runs have (chi2_change): a run whose sample
+  // list fell below the minimum at some setting must not look better for the terms it lost
+  for (int b = 0; b < o.backtracking_steps && chi2_change(c0, best) > 0; ++b)
   {
     t /= 2;
     std::vector<double> x = add(theta0, d, t);
     Comparison c = P.evaluate(x, res.k);
-    if (c.chi2 < best.chi2)
+    if (chi2_change(best, c) < 0)
       best = std::move(c), best_x = x;
   }
   // the linear prediction at the point kept; refine while the rerun disagrees with it
   double predicted = (r0 + J0 * to_eigen(minus(best_x, theta0))).squaredNorm();
-  for (int s = 0;
-       s < o.refinement_steps && std::abs(best.chi2 - predicted) > o.linearisation_tolerance; ++s)
+  for (int s = 0; s < o.refinement_steps &&
+                  std::abs(c0.chi2 + chi2_change(c0, best) - predicted) > o.linearisation_tolerance;
+       ++s)
   {
     const Eigen::MatrixXd J = P.jacobian(best_x, best, false);
     const Eigen::VectorXd r = to_eigen(residual_vector(best));
@@ -106,19 +109,21 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
     if (x == best_x)
       break;
     Comparison c = P.evaluate(x, res.k);
-    if (!(c.chi2 < best.chi2))
+    if (!(chi2_change(best, c) < 0))
       break;
+    // the new prediction is relative to best's terms; carry it over to c0's
+    predicted = next_prediction + (c0.chi2 + chi2_change(c0, best) - best.chi2);
     best = std::move(c);
     best_x = x;
-    predicted = next_prediction;
   }
   res.confirm_runs = P.runs() - runs_before;
   res.confirmed_values = best_x;
   res.confirmed_chi2 = best.chi2;
   res.confirmed_p_value = best.p_value;
-  res.explained_share = share(c0.chi2, best.chi2);
-  res.delta_aic = best.chi2 - c0.chi2 + 2 * k;
-  res.delta_bic = best.chi2 - c0.chi2 + k * std::log(N);
+  const double change = chi2_change(c0, best);
+  res.explained_share = share(c0.chi2, c0.chi2 + change);
+  res.delta_aic = change + 2 * k;
+  res.delta_bic = change + k * std::log(N);
   res.confirmed = std::move(best);
   res.model_runs = P.runs();
   return res;

@@ -15,19 +15,29 @@ namespace
 /// Feasibility slack of the bounded solver, relative to the width of the box.
 constexpr double feasibility_slack = 1e-12;
 
-void check_same_terms(const Comparison& a, const Comparison& b, const Override& changed)
+/// The simulated statistic of every term of `at` in comparison c, matched by term; NaN where c
+/// lacks the term (a sample list that has too few samples in that run).
+Eigen::VectorXd simulated_on_terms(const Comparison& at, const Comparison& c)
 {
-  bool same = a.residuals.size() == b.residuals.size();
-  for (std::size_t i = 0; same && i < a.residuals.size(); ++i)
-    same = a.residuals[i].setting == b.residuals[i].setting &&
-           a.residuals[i].statistic == b.residuals[i].statistic &&
-           a.residuals[i].observable == b.residuals[i].observable;
-  if (!same)
-    throw std::runtime_error(
-        "the model's outputs changed shape between runs (a sample list became empty or "
-        "appeared) when " +
-        changed.first + " was set to " + format_number(changed.second) +
-        "; choose a smaller probe step or tighter bounds");
+  Eigen::VectorXd s(static_cast<Eigen::Index>(at.residuals.size()));
+  std::size_t j = 0; // both lists are in the same term order; c may lack or add terms
+  for (std::size_t i = 0; i < at.residuals.size(); ++i)
+  {
+    const Residual& t = at.residuals[i];
+    double v = std::numeric_limits<double>::quiet_NaN();
+    if (j < c.residuals.size() && same_term(c.residuals[j], t))
+      v = c.residuals[j++].simulated;
+    else
+      for (std::size_t q = 0; q < c.residuals.size(); ++q)
+        if (same_term(c.residuals[q], t))
+        {
+          v = c.residuals[q].simulated;
+          j = q + 1;
+          break;
+        }
+    s[static_cast<Eigen::Index>(i)] = v;
+  }
+  return s;
 }
 } // namespace
 
@@ -95,17 +105,10 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
   Eigen::MatrixXd J(n, k);
   if (response)
     response->resize(n, k);
-  auto sims = [](const Comparison& c)
-  {
-    Eigen::VectorXd s(static_cast<Eigen::Index>(c.residuals.size()));
-    for (std::size_t i = 0; i < c.residuals.size(); ++i)
-      s[static_cast<Eigen::Index>(i)] = c.residuals[i].simulated;
-    return s;
-  };
   Eigen::VectorXd sigma(n);
   for (Eigen::Index i = 0; i < n; ++i)
     sigma[i] = at.residuals[static_cast<std::size_t>(i)].sigma;
-  const Eigen::VectorXd s0 = sims(at);
+  const Eigen::VectorXd s0 = simulated_on_terms(at, at);
 
   for (Eigen::Index j = 0; j < k; ++j)
   {
@@ -126,9 +129,7 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
     {
       std::vector<double> th = theta;
       th[static_cast<std::size_t>(j)] = v;
-      const Comparison c = evaluate(th, 0);
-      check_same_terms(at, c, {p.key, v});
-      return sims(c);
+      return simulated_on_terms(at, evaluate(th, 0));
     };
     const Eigen::VectorXd s_hi = hi == t ? s0 : run_at(hi);
     const Eigen::VectorXd s_lo = lo == t ? s0 : run_at(lo);
@@ -137,6 +138,18 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
     if (response)
       response->col(j) = d;
   }
+  // A term that some run of this Jacobian lacks (its sample list fell below the minimum) is
+  // dropped from the whole Jacobian: its row is zero in every column, so it adds only the
+  // constant r_i^2 to |r + J d|^2 and steers no step, and it carries no information into J^T J.
+  dropped_terms_ = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!J.row(i).allFinite())
+    {
+      J.row(i).setZero();
+      if (response)
+        response->row(i).setZero();
+      ++dropped_terms_;
+    }
   return J;
 }
 

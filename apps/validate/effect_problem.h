@@ -37,10 +37,16 @@ public:
   ///   forward: (sim(theta + h e_j) - sim(theta)) / (h sigma_i)            (1 run per column)
   /// falling back to one-sided differences at a bound. response (optional) receives the
   /// derivatives of the simulated statistics in physical units, d sim_i / d theta_j.
+  /// The rows are the terms of `at`, matched by (setting, observable, statistic) in every probe
+  /// run. A term that any run of this Jacobian lacks (a sample list with fewer than
+  /// minimum_samples_per_setting samples there) is dropped from the Jacobian: its row is zero in
+  /// every column (see dropped_terms()); terms a probe run has beyond `at` are ignored.
   Eigen::MatrixXd jacobian(const std::vector<double>& theta, const Comparison& at, bool central,
                            Eigen::MatrixXd* response = nullptr);
 
   int runs() const { return runs_; }
+  /// Terms dropped from the last Jacobian because a probe run lacked them.
+  std::size_t dropped_terms() const { return dropped_terms_; }
 
 private:
   const MeasurementSet& data_;
@@ -50,6 +56,7 @@ private:
   Overrides fixed_;
   std::vector<Setting> settings_;
   int runs_ = 0;
+  std::size_t dropped_terms_ = 0;
 };
 
 /// Solves min |r + J d|^2 subject to lo <= d <= hi exactly, by enumerating which parameters sit

@@ -537,15 +537,17 @@ int loop_cmd(Session& s)
 
   // the verdict on the calibrated (best confirmed) chi^2 of the best candidate
   CandidateResult& b = d.candidates.front();
-  if (cal.final.chi2 < b.confirmed_chi2)
+  // (chi^2 differences over the terms both runs have: see chi2_change)
+  if (chi2_change(b.confirmed, cal.final) < 0)
   {
     const double N = static_cast<double>(c0.terms), k = static_cast<double>(b.k);
+    const double change = chi2_change(c0, cal.final);
     b.confirmed_values = cal.values();
     b.confirmed_chi2 = cal.final.chi2;
     b.confirmed_p_value = cal.final.p_value;
-    b.explained_share = (c0.chi2 - cal.final.chi2) / c0.chi2;
-    b.delta_aic = cal.final.chi2 - c0.chi2 + 2 * k;
-    b.delta_bic = cal.final.chi2 - c0.chi2 + k * std::log(N);
+    b.explained_share = -change / c0.chi2;
+    b.delta_aic = change + 2 * k;
+    b.delta_bic = change + k * std::log(N);
     b.confirmed = cal.final;
   }
   decide(d, s.o.diagnose);

@@ -18,7 +18,7 @@ endfunction()
 
 validation_suite(validate_unit_tests unit
   test_statistics.cc test_measurement_csv.cc test_compare.cc test_calibrate.cc test_synthesize.cc
-  test_prm_fragment.cc test_driver.cc test_main_mpi.cc)
+  test_prm_fragment.cc test_driver.cc test_sparse_samples.cc test_main_mpi.cc)
 validation_suite(validate_validation_tests validation test_hidden_effects.cc test_main_mpi.cc)
 
 # The driver with the analytic model, for command-line tests (exit codes, files, MPI groups).
@@ -60,3 +60,16 @@ add_test(NAME validate_mpi_groups_match_one_rank
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_groups.sh "${VALIDATE_MPI}" ${VALIDATE_EXE}
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/mpi_groups)
 set_tests_properties(validate_mpi_groups_match_one_rank PROPERTIES LABELS "validation;mpi" PROCESSORS 2)
+
+# The workflow on the DEM rig itself (the reduced rig of inputs/validation/base.prm): synthetic
+# data with a hidden rolling resistance on 4 settings, then `validate loop`; the hidden effect must
+# rank first and be recovered (tests/validation/rig_rolling_resistance.sh). About 2-3 minutes on 2
+# cores (measured 130 s; about 130 DEM runs of 2-3 s).
+if(TARGET tuberflow)
+  add_test(NAME validation_rig_rolling_resistance
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rig_rolling_resistance.sh "${VALIDATE_MPI}"
+                   $<TARGET_FILE:tuberflow> ${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/validation
+                   ${VALIDATION_WORK}/rig_rolling_resistance)
+  set_tests_properties(validation_rig_rolling_resistance PROPERTIES LABELS "validation;mpi"
+                       PROCESSORS 2 TIMEOUT 900)
+endif()
