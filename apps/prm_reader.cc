@@ -1,4 +1,5 @@
 #include "prm_reader.h"
+#include "text_util.h"
 
 #include "cli.h"
 
@@ -12,14 +13,7 @@ namespace tuberflow::prm
 {
 namespace
 {
-std::string trim(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using text::trim;
 
 /// Trims and collapses runs of white space (deal.II compares names this way).
 std::string normalise(const std::string& s)

@@ -1,4 +1,5 @@
 #include "csv_table.h"
+#include "text_util.h"
 
 #include "cli.h"
 
@@ -13,14 +14,7 @@ namespace tuberflow::apps::rsm
 {
 namespace
 {
-std::string trim(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos)
-    return "";
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
+using text::trim;
 
 std::vector<std::string> split_cells(const std::string& line)
 {

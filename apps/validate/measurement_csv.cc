@@ -1,4 +1,5 @@
 #include "measurement_csv.h"
+#include "text_util.h"
 
 #include "cli.h"
 
@@ -17,13 +18,7 @@ namespace
 {
 const char* const required_columns[] = {"observable", "value", "uncertainty", "n", "kind"};
 
-std::string trim(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos)
-    return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
+using text::trim;
 
 /// One non-comment, non-blank line of a CSV file, split at commas and trimmed.
 struct Row

@@ -1,4 +1,5 @@
 #include "prm_fragment.h"
+#include "text_util.h"
 
 #include "cli.h"
 #include "measurement_csv.h"
@@ -13,13 +14,7 @@ namespace tuberflow::validate
 {
 namespace
 {
-std::string trim(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos)
-    return "";
-  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
-}
+using text::trim;
 
 std::vector<std::string> split_path(const std::string& key)
 {
