@@ -100,27 +100,8 @@ int main(int argc, char** argv)
   else
   {
     const tuberflow::apps::Args args(argv + 2, argv + argc);
-    try
-    {
-      code = it->second.command(args, MPI_COMM_WORLD);
-    }
-    catch (const tuberflow::apps::HelpRequested& h)
-    {
-      if (rank == 0)
-        std::cout << h.what();
-      code = 0;
-    }
-    catch (const std::invalid_argument& e)
-    {
-      if (rank == 0)
-        std::cerr << "input error: " << e.what() << std::endl;
-      code = 2;
-    }
-    catch (const std::exception& e)
-    {
-      std::cerr << "error (rank " << rank << "): " << e.what() << std::endl;
-      MPI_Abort(MPI_COMM_WORLD, 1);
-    }
+    code = tuberflow::apps::run_with_exit_codes([&] { return it->second.command(args, MPI_COMM_WORLD); },
+                                                MPI_COMM_WORLD);
   }
   MPI_Finalize();
   return code;
