@@ -2,6 +2,7 @@
 
 #include "cli.h"
 
+#include <functional>
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -121,6 +122,39 @@ ModelOutput deserialize(const std::string& bytes)
   return o;
 }
 
+/// Collective: runs `work` on every rank; if it threw anywhere, every rank calls `cleanup` and
+/// throws the error of the lowest failing rank (InputError for bad input, else runtime_error), so
+/// no rank is left waiting in a collective the others never reach.
+static void collective_try(MPI_Comm comm, int rank, int size, const std::function<void()>& work,
+                           const std::function<void()>& cleanup = {})
+{
+  int code = ok;
+  std::string message;
+  try
+  {
+    work();
+  }
+  catch (const std::invalid_argument& e)
+  {
+    code = input_failure, message = e.what();
+  }
+  catch (const std::exception& e)
+  {
+    code = runtime_failure, message = e.what();
+  }
+  int failing = code != ok ? rank : size, first = size;
+  MPI_Allreduce(&failing, &first, 1, MPI_INT, MPI_MIN, comm);
+  if (first == size)
+    return;
+  MPI_Bcast(&code, 1, MPI_INT, first, comm);
+  bcast_string(message, first, comm);
+  if (cleanup)
+    cleanup();
+  if (code == input_failure)
+    throw InputError(message);
+  throw std::runtime_error(message);
+}
+
 DistributedModel::DistributedModel(const ModelFactory& factory, const std::string& base_prm,
                                    MPI_Comm comm, int groups)
 {
@@ -134,32 +168,12 @@ DistributedModel::DistributedModel(const ModelFactory& factory, const std::strin
   group_ = rank_ % groups_;
   MPI_Comm_split(comm_, group_, rank_, &group_comm_);
   // every rank must learn whether any group's factory failed (e.g. a bad .prm)
-  int code = ok;
-  std::string message;
-  try
-  {
-    model_ = factory(base_prm, group_comm_);
-  }
-  catch (const std::invalid_argument& e)
-  {
-    code = input_failure, message = e.what();
-  }
-  catch (const std::exception& e)
-  {
-    code = runtime_failure, message = e.what();
-  }
-  int failing = code != ok ? rank_ : size_, first = size_;
-  MPI_Allreduce(&failing, &first, 1, MPI_INT, MPI_MIN, comm_);
-  if (first < size_)
-  {
-    MPI_Bcast(&code, 1, MPI_INT, first, comm_);
-    bcast_string(message, first, comm_);
-    MPI_Comm_free(&group_comm_);
-    MPI_Comm_free(&comm_);
-    if (code == input_failure)
-      throw InputError(message);
-    throw std::runtime_error(message);
-  }
+  collective_try(
+      comm_, rank_, size_, [&] { model_ = factory(base_prm, group_comm_); },
+      [&] {
+        MPI_Comm_free(&group_comm_);
+        MPI_Comm_free(&comm_);
+      });
 }
 
 DistributedModel::~DistributedModel()
@@ -188,34 +202,13 @@ std::vector<ModelOutput> DistributedModel::run(const std::vector<Setting>& setti
        i += static_cast<std::size_t>(groups_))
     mine.push_back(settings[i]);
   std::vector<ModelOutput> local;
-  int code = ok;
-  std::string message;
-  try
-  {
+  collective_try(comm_, rank_, size_, [&] {
     if (!mine.empty())
       local = model_.evaluate(mine, overrides);
     if (local.size() != mine.size())
       throw std::runtime_error("the model returned " + std::to_string(local.size()) +
                                " outputs for " + std::to_string(mine.size()) + " settings");
-  }
-  catch (const std::invalid_argument& e)
-  {
-    code = input_failure, message = e.what();
-  }
-  catch (const std::exception& e)
-  {
-    code = runtime_failure, message = e.what();
-  }
-  int failing = code != ok ? rank_ : size_, first = size_;
-  MPI_Allreduce(&failing, &first, 1, MPI_INT, MPI_MIN, comm_);
-  if (first < size_)
-  {
-    MPI_Bcast(&code, 1, MPI_INT, first, comm_);
-    bcast_string(message, first, comm_);
-    if (code == input_failure)
-      throw InputError(message);
-    throw std::runtime_error(message);
-  }
+  });
 
   std::vector<ModelOutput> all(settings.size());
   if (groups_ == 1 && size_ == 1)
