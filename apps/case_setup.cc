@@ -1035,8 +1035,7 @@ int rig_plate_wall(const CaseSetup& c)
 {
   if (!c.rig.enabled)
     return -1;
-  return static_cast<int>(c.walls.size()) +
-         rig_walls(c.rig, 0, 0, 0).plate_wall; // the rig's walls follow the case's own
+  return static_cast<int>(c.walls.size()) + RigWalls::plate_wall; // the rig's walls follow the case's own
 }
 
 int material_index(const CaseSetup& c, const std::string& name)

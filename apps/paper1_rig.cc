@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace tuberflow::apps
 {
@@ -222,7 +223,8 @@ RigWalls rig_walls(const Paper1RigSpec& r, int belt_material, int plate_material
   plate.u_axis = g.plate_down;
   plate.half_u = 0.5 * r.plate_length;
   plate.half_v = 0.5 * r.plate_width;
-  out.plate_wall = static_cast<int>(out.walls.size());
+  if (out.walls.size() != static_cast<std::size_t>(RigWalls::plate_wall))
+    throw std::logic_error("rig_walls: the impact plate must be wall RigWalls::plate_wall");
   out.walls.emplace_back("impact_plate", plate, plate_material, dem::Kinematics{});
 
   const dem::Box& b = g.retention;

@@ -88,7 +88,7 @@ RigLayout rig_layout(const Paper1RigSpec& r);
 struct RigWalls
 {
   std::vector<dem::Wall> walls;
-  int plate_wall = -1;
+  static constexpr int plate_wall = 3; ///< after the belt and its two side walls
 };
 RigWalls rig_walls(const Paper1RigSpec& r, int belt_material, int plate_material, int box_material);
 

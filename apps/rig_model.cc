@@ -37,11 +37,6 @@ std::string assignment(const std::string& key, double v)
   o << key << "=" << v;
   return o.str();
 }
-
-int material_of(const CaseSetup& c, const std::string& name)
-{
-  return material_index(c, name);
-}
 } // namespace
 
 validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
@@ -50,7 +45,7 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
   if (!c.rig.enabled)
     throw InputError(base_prm + ": the validation model is the Paper 1 rig; set Paper1 rig/enable = true");
   const int n = static_cast<int>(c.materials.size());
-  const int tuber = material_of(c, c.rig.tuber_material), plate = material_of(c, c.rig.plate_material);
+  const int tuber = material_index(c, c.rig.tuber_material), plate = material_index(c, c.rig.plate_material);
   const auto& ts = c.interactions[tuber * n + plate];
   const std::string pair = "Interactions/" + c.materials[std::min(tuber, plate)].name + "-" +
                            c.materials[std::max(tuber, plate)].name + "/";
