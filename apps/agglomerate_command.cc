@@ -21,7 +21,8 @@
 #include "json_writer.h"
 #include "case_args.h"
 #include "paper2_agglomerate.h"
-#include "text_util.h"
+#include "util/process.h"
+#include "util/text.h"
 
 #include "dem/bonds.h"
 #include "dem/material.h"
@@ -85,7 +86,7 @@ Options parse_args(const Args& args)
   return o;
 }
 
-std::string fmt(double v, int prec = 4) { return text::significant(v, prec); }
+std::string fmt(double v, int prec = 4) { return util::significant(v, prec); }
 
 
 const char* plot_script = R"PY(# Plots the stages of `tuberflow agglomerate` from DIR/timeseries.csv -> DIR/stages.png
@@ -528,7 +529,7 @@ int agglomerate_command(const Args& args, MPI_Comm comm)
     {
       const std::string script = dir + "/plot_agglomerate.py";
       std::ofstream(script) << plot_script;
-      const int status = text::run_process({opt.python, script, dir});
+      const int status = util::run_process({opt.python, script, dir});
       if (status != 0)
         std::cout << "warning: plotting failed (" << opt.python << " " << script << " exited with " << status
                   << "); it needs matplotlib; stages.png not written" << std::endl;

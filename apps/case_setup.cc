@@ -2,7 +2,7 @@
 
 #include "cli.h"
 #include "dem/material.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 #include "prm_util.h"
 
 

@@ -4,6 +4,8 @@
 // Exit codes: 0 success, 1 runtime failure (solver diverged, I/O error, failed comparison),
 // 2 bad input (unknown key, value out of range, missing file, malformed data). Subcommands signal
 // bad input by throwing tuberflow::InputError (or any std::invalid_argument); main() maps it to 2.
+#include "util/input_error.h"
+
 #include <mpi.h>
 
 #include <stdexcept>
@@ -12,13 +14,6 @@
 
 namespace tuberflow
 {
-/// A user error in the input: the message names the key (or file and line), the value given and
-/// what is allowed. Thrown before any output is written.
-struct InputError : std::invalid_argument
-{
-  using std::invalid_argument::invalid_argument;
-};
-
 namespace apps
 {
 /// Arguments after the subcommand name, e.g. for `tuberflow run a.prm --output d` -> {a.prm, --output, d}.

@@ -15,7 +15,7 @@
 #include "dem/particles.h"
 #include "dem/tuber.h"
 #include "dem/walls.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 
 #include <cstdint>
 #include <string>

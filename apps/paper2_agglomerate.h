@@ -16,7 +16,7 @@
 #include "dem/domain.h"
 #include "dem/particles.h"
 #include "dem/walls.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 
 #include <cstdint>
 #include <string>

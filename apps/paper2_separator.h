@@ -18,7 +18,7 @@
 // declare_separator; inputs/paper2/separator.prm states each assumption).
 #include "dem/domain.h"
 #include "dem/walls.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 
 #include <array>
 #include <string>

@@ -3,7 +3,7 @@
 // the value and the allowed range, and --set overrides.
 #include "cli.h"
 #include "dem/vec3.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 
 #include <limits>
 #include <string>

@@ -5,7 +5,7 @@
 #include "json_writer.h"
 #include "run_case.h"
 #include "case_args.h"
-#include "text_util.h"
+#include "util/text.h"
 
 #include "dem/output.h"
 #include "dem/restitution.h"
@@ -55,7 +55,7 @@ RunOptions parse_args(const Args& args)
   return o;
 }
 
-std::string fmt(double v, int prec = 3) { return text::significant(v, prec); }
+std::string fmt(double v, int prec = 3) { return util::significant(v, prec); }
 
 class CsvSeries
 {

@@ -21,7 +21,7 @@
 #include "commands.h"
 #include "case_args.h"
 #include "json_writer.h"
-#include "text_util.h"
+#include "util/text.h"
 
 #include "dem/output.h"
 #include "dem/solver.h"
@@ -53,7 +53,7 @@ using Options = CaseArgs;
 
 Options parse_args(const Args& args) { return parse_case_args(args, separator_usage); }
 
-std::string fmt(double v, int prec = 4) { return text::significant(v, prec); }
+std::string fmt(double v, int prec = 4) { return util::significant(v, prec); }
 
 /// Where the soil and the potatoes are (global counts, see the file comment).
 struct Census

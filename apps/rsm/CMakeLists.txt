@@ -16,7 +16,7 @@ add_library(tuberflow_rsm STATIC
   rsm_report.cc)
 # apps/rsm for our headers, apps/ for cli.h, commands.h and json_writer.h.
 target_include_directories(tuberflow_rsm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(tuberflow_rsm PUBLIC Eigen3::Eigen MPI::MPI_CXX)
+target_link_libraries(tuberflow_rsm PUBLIC tuberflow_util Eigen3::Eigen MPI::MPI_CXX)
 target_compile_options(tuberflow_rsm PRIVATE ${TUBERFLOW_WARNINGS})
 target_compile_features(tuberflow_rsm PUBLIC cxx_std_17)
 # The plot script is run from the source tree.

@@ -1,5 +1,5 @@
 #include "csv_table.h"
-#include "text_util.h"
+#include "util/text.h"
 
 #include "cli.h"
 
@@ -14,7 +14,7 @@ namespace tuberflow::apps::rsm
 {
 namespace
 {
-using text::trim;
+using util::trim;
 
 std::vector<std::string> split_cells(const std::string& line)
 {

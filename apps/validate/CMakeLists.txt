@@ -28,6 +28,6 @@ add_library(tuberflow_validate STATIC
 target_include_directories(tuberflow_validate
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(tuberflow_validate PUBLIC MPI::MPI_CXX Eigen3::Eigen)
+target_link_libraries(tuberflow_validate PUBLIC tuberflow_util MPI::MPI_CXX Eigen3::Eigen)
 target_compile_features(tuberflow_validate PUBLIC cxx_std_17)
 target_compile_options(tuberflow_validate PRIVATE ${TUBERFLOW_WARNINGS})

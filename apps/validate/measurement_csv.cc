@@ -1,5 +1,5 @@
 #include "measurement_csv.h"
-#include "text_util.h"
+#include "util/text.h"
 
 #include "cli.h"
 
@@ -18,7 +18,7 @@ namespace
 {
 const char* const required_columns[] = {"observable", "value", "uncertainty", "n", "kind"};
 
-using text::trim;
+using util::trim;
 
 /// One non-comment, non-blank line of a CSV file, split at commas and trimmed.
 struct Row

@@ -1,5 +1,5 @@
 #include "prm_fragment.h"
-#include "text_util.h"
+#include "util/text.h"
 
 #include "cli.h"
 #include "measurement_csv.h"
@@ -14,7 +14,7 @@ namespace tuberflow::validate
 {
 namespace
 {
-using text::trim;
+using util::trim;
 
 std::vector<std::string> split_path(const std::string& key)
 {

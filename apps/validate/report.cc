@@ -2,7 +2,8 @@
 
 #include "plot_script.h" // generated from plot_report.py by CMake
 #include "statistics.h"
-#include "text_util.h"
+#include "util/process.h"
+#include "util/text.h"
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -316,7 +317,7 @@ void write_report(const std::string& dir, const Json& report, const ReportFiles&
         script = (staging / "plot_report.py").string();
         write_file(script, builtin_plot_script());
       }
-      const int status = text::run_process({files.python, script, (staging / "report.json").string()});
+      const int status = util::run_process({files.python, script, (staging / "report.json").string()});
       if (status != 0)
         throw std::runtime_error("plotting failed (" + files.python + " " + script +
                                  " exited with " + std::to_string(status) +

@@ -1,7 +1,7 @@
 // The .prm reader: deal.II syntax (subsections, continuation lines, comments), patterns with
 // deal.II's descriptions, unknown keys and pattern mismatches reported with file and line.
 #include "cli.h"
-#include "prm_reader.h"
+#include "util/prm_reader.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-#include "prm_reader.h"
-#include "text_util.h"
+#include "util/prm_reader.h"
 
-#include "cli.h"
+#include "util/input_error.h"
+#include "util/text.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,7 +13,7 @@ namespace tuberflow::prm
 {
 namespace
 {
-using text::trim;
+using util::trim;
 
 /// Trims and collapses runs of white space (deal.II compares names this way).
 std::string normalise(const std::string& s)
