@@ -1,10 +1,10 @@
 // tuberflow: coupled DEM–FEM simulation of potato harvesting machines. main() only initialises
 // MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/.
-#include "cli.h"
+#include "util/input_error.h"
 #include "commands.h"
 #include "rig_model.h"
-#include "rsm_command.h"
-#include "validate_command.h"
+#include "rsm/rsm_command.h"
+#include "validate/validate_command.h"
 
 #include <mpi.h>
 

@@ -1,7 +1,7 @@
 #include "rig_model.h"
 
 #include "case_setup.h"
-#include "cli.h"
+#include "util/input_error.h"
 #include "run_case.h"
 
 #include <unistd.h>

@@ -5,7 +5,7 @@
 // relative_throughput [%] (with its binomial standard error) and the samples omega_after_impact
 // [rad/s]. The catalogue lists the physical effects a user may switch on, each a .prm key with
 // its value in the base file as the baseline.
-#include "validation.h"
+#include "validate/validation.h"
 
 #include <string>
 

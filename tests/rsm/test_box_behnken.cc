@@ -1,7 +1,7 @@
 // Box-Behnken designs and the coding of factors.
-#include "box_behnken.h"
-#include "factor_coding.h"
-#include "quadratic_model.h"
+#include "rsm/box_behnken.h"
+#include "rsm/factor_coding.h"
+#include "rsm/quadratic_model.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Derringer-Suich desirability and its maximisation over the coded cube.
-#include "desirability.h"
-#include "nelder_mead.h"
-#include "quadratic_model.h"
+#include "rsm/desirability.h"
+#include "rsm/nelder_mead.h"
+#include "rsm/quadratic_model.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The regularised incomplete beta function and the F distribution against closed forms and
 // tabulated values (critical values of F tables; reference digits from scipy.special.betainc
 // and scipy.stats.f.sf, which use the Cephes routines).
-#include "f_distribution.h"
+#include "rsm/f_distribution.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // Least-squares fit of the full quadratic and its ANOVA: against an independent normal-equations
 // solve, an exact fit, leave-one-out refits (PRESS), reduced-model refits (partial sums of
 // squares) and the ANOVA identities.
-#include "anova.h"
-#include "box_behnken.h"
-#include "f_distribution.h"
-#include "quadratic_model.h"
+#include "rsm/anova.h"
+#include "rsm/box_behnken.h"
+#include "rsm/f_distribution.h"
+#include "rsm/quadratic_model.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // `tuberflow rsm` through its C++ entry point: bad data is an InputError (exit code 2 in main())
 // whose message names the file, the line and the problem, and nothing is written; --help; the
 // plot step is skipped, not failed, without a usable python.
-#include "commands.h"
-#include "csv_table.h"
-#include "rsm_command.h"
+#include "util/command.h"
+#include "rsm/csv_table.h"
+#include "rsm/rsm_command.h"
 
 #include <gtest/gtest.h>
 

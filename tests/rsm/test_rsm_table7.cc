@@ -2,8 +2,8 @@
 // Box-Behnken design with 5 centre runs). The fits must be sane, the lack-of-fit test must use
 // the 4 pure-error degrees of freedom of the centre runs, and the desirability optimum must lie
 // in the factor ranges of Table 5, with debris removal (importance 5) near its best.
-#include "rsm_analysis.h"
-#include "rsm_command.h"
+#include "rsm/rsm_analysis.h"
+#include "rsm/rsm_command.h"
 
 #include <gtest/gtest.h>
 

@@ -2,13 +2,19 @@
 # comparison, fits, synthesis, report, driver) and validation (the workflow on synthetic data with
 # hidden, absent and out-of-catalogue effects, using the analytic stand-in for the Paper 1 rig).
 include(GoogleTest)
+# The analytic stand-in of the Paper 1 rig (analytic_model.h): a cheap model with switchable
+# effects that only the tests use.
+add_library(tuberflow_validate_analytic STATIC analytic_model.cc)
+target_include_directories(tuberflow_validate_analytic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tuberflow_validate_analytic PUBLIC tuberflow_validate)
+target_compile_options(tuberflow_validate_analytic PRIVATE ${TUBERFLOW_WARNINGS})
 find_package(GTest REQUIRED)
 set(VALIDATION_WORK ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${VALIDATION_WORK})
 
 function(validation_suite name label)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE tuberflow_validate GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tuberflow_validate_analytic GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${TUBERFLOW_WARNINGS})
   target_compile_definitions(${name} PRIVATE
     TUBERFLOW_VALIDATION_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
@@ -23,7 +29,7 @@ validation_suite(validate_validation_tests validation test_hidden_effects.cc tes
 
 # The driver with the analytic model, for command-line tests (exit codes, files, MPI groups).
 add_executable(validate_analytic validate_analytic_main.cc)
-target_link_libraries(validate_analytic PRIVATE tuberflow_validate)
+target_link_libraries(validate_analytic PRIVATE tuberflow_validate_analytic)
 target_compile_options(validate_analytic PRIVATE ${TUBERFLOW_WARNINGS})
 
 # Command line: bad input exits with 2, names file and line, and writes nothing.

@@ -1,8 +1,8 @@
 // Calibration and the bounded linear solver on a model that is linear in its parameters, where
 // the weighted least-squares solution and its covariance are known in closed form.
-#include "calibrate.h"
-#include "cli.h"
-#include "effect_problem.h"
+#include "validate/calibrate.h"
+#include "util/input_error.h"
+#include "validate/effect_problem.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

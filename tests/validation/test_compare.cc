@@ -1,8 +1,8 @@
 // Compare on a hand-built case: residuals, combined sigmas, chi^2 per observable and overall,
 // degrees of freedom, KS/W1 of the sampled observable, flags, and input errors.
-#include "cli.h"
-#include "compare.h"
-#include "statistics.h"
+#include "util/input_error.h"
+#include "validate/compare.h"
+#include "validate/statistics.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

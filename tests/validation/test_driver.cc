@@ -2,10 +2,10 @@
 // (JSON, HTML, PNGs, calibrated .prm fragment) and the one-line verdict; bad input is an
 // InputError before anything is written; a failed report leaves nothing behind.
 #include "analytic_model.h"
-#include "cli.h"
-#include "commands.h"
+#include "util/input_error.h"
+#include "util/command.h"
 #include "test_helpers.h"
-#include "validate_command.h"
+#include "validate/validate_command.h"
 
 #include <gtest/gtest.h>
 

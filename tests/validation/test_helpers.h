@@ -2,8 +2,8 @@
 // Shared fixtures of the validation tests: MPI for the tests that build a DistributedModel or run
 // the driver, the Paper 1 settings, synthetic data from the analytic model.
 #include "analytic_model.h"
-#include "measurement_csv.h"
-#include "synthesize.h"
+#include "validate/measurement_csv.h"
+#include "validate/synthesize.h"
 
 #include <gtest/gtest.h>
 #include <mpi.h>

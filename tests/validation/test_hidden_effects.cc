@@ -2,9 +2,9 @@
 // effect the baseline fails, the diagnosis ranks the hidden effect first, the calibration brings
 // chi^2/dof to the noise level and recovers the hidden parameter within its uncertainty; without
 // one nothing is reported missing; with an effect the catalogue lacks, no candidate is named.
-#include "calibrate.h"
-#include "compare.h"
-#include "diagnose.h"
+#include "validate/calibrate.h"
+#include "validate/compare.h"
+#include "validate/diagnose.h"
 #include "test_helpers.h"
 
 #include <cmath>

@@ -1,7 +1,7 @@
 // The measurement file format: a valid file with several observables and settings, a round trip,
 // and every kind of malformed file rejected with FILE:LINE and the reason.
-#include "cli.h"
-#include "measurement_csv.h"
+#include "util/input_error.h"
+#include "validate/measurement_csv.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

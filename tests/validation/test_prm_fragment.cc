@@ -1,6 +1,6 @@
 // .prm fragments of calibrated overrides and the minimal .prm value reader.
-#include "cli.h"
-#include "prm_fragment.h"
+#include "util/input_error.h"
+#include "validate/prm_fragment.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

@@ -4,11 +4,11 @@
 // least minimum_samples_per_setting (2) samples; the degrees of freedom follow the terms used; a
 // term that any run of one finite-difference Jacobian lacks is dropped from that Jacobian (zero
 // row); chi^2 differences between runs are taken over their common terms.
-#include "calibrate.h"
-#include "cli.h"
-#include "compare.h"
-#include "diagnose.h"
-#include "effect_problem.h"
+#include "validate/calibrate.h"
+#include "util/input_error.h"
+#include "validate/compare.h"
+#include "validate/diagnose.h"
+#include "validate/effect_problem.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

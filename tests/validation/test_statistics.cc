@@ -1,7 +1,7 @@
 // Statistics against hand-computed and tabulated values: chi^2 tail probabilities (tables of the
 // chi^2 distribution, e.g. Abramowitz & Stegun 26.2), Kolmogorov's distribution, the two-sample
 // KS statistic and the 1-Wasserstein distance on small samples worked out by hand.
-#include "statistics.h"
+#include "validate/statistics.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // Synthetic data: deterministic for a seed, in the measurement format, with the noise of the spec
 // (binomial throughput over tubers x repetitions, 10 filmed tubers per test).
 #include "analytic_model.h"
-#include "cli.h"
-#include "distributed_model.h"
-#include "random.h"
+#include "util/input_error.h"
+#include "validate/distributed_model.h"
+#include "validate/random.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>

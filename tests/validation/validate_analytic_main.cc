@@ -1,8 +1,8 @@
 // `validate_analytic SUBCOMMAND ...`: the `tuberflow validate` driver with the analytic stand-in
 // model, with main()'s exit-code conventions (apps/main.cc), for the command-line tests.
 #include "analytic_model.h"
-#include "commands.h"
-#include "validate_command.h"
+#include "util/command.h"
+#include "validate/validate_command.h"
 
 #include <mpi.h>
 

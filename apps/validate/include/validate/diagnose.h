@@ -1,0 +1,108 @@
+#pragma once
+// Diagnose: which effect of the catalogue is missing from the baseline model (DESIGN.md 5.3)?
+//
+// For each candidate effect with k parameters theta (baseline theta_0 = effect off):
+//  1. signature: the finite-difference response of every residual term to each parameter,
+//     J_0 = d r / d theta at theta_0 (one model run per parameter, forward step = probe step);
+//  2. linearised fit: d = argmin |r_0 + J_0 d|^2 within the bounds (weighted least squares, the
+//     weights 1/sigma^2 being inside r), predicted chi^2_lin, explained share
+//     (chi^2_0 - chi^2_lin) / chi^2_0;
+//  3. confirm: rerun the model at theta_0 + d (halving d while that is worse than the baseline),
+//     then up to refinement_steps Gauss-Newton re-linearisations (k + 1 runs each) while the
+//     confirmed chi^2 differs from the linear prediction at that point by more than
+//     linearisation_tolerance (a response that bends, e.g. a spread entering as sqrt(a + b s^2));
+//  4. information criteria relative to the baseline, with Gaussian likelihood
+//     -2 ln L = chi^2 + const and N residual terms:
+//       dAIC = chi^2_c - chi^2_0 + 2 k          (Akaike 1974)
+//       dBIC = chi^2_c - chi^2_0 + k ln N       (Schwarz 1978)
+//     on the confirmed chi^2_c (and, for information, the linear prediction).
+// Candidates are ranked by the confirmed criterion. Verdicts:
+//   nothing_missing  the baseline passes: p(chi^2_0, N) >= pass_p_value;
+//   effect_found     the best candidate lowers BIC by >= significant_delta_bic AND its confirmed
+//                    chi^2 is acceptable, p(chi^2_c, N - k) >= fail_p_value;
+//   ambiguous        as effect_found, but the runner-up also qualifies and its criterion is within
+//                    ambiguity_delta_bic of the best: the data cannot tell them apart;
+//   no_candidate     otherwise: "no candidate explains the residual" (never a guess).
+#include "validate/compare.h"
+#include "validate/validation.h"
+
+#include <string>
+#include <vector>
+
+namespace tuberflow::validate
+{
+enum class Criterion
+{
+  bic,
+  aic
+};
+
+struct DiagnoseOptions
+{
+  CompareOptions compare;
+  /// Minimum BIC decrease for "explains": 10 is "very strong" evidence on Jeffreys' scale as
+  /// adapted by Kass & Raftery (1995, J. Am. Stat. Assoc. 90:773, section 3.2).
+  double significant_delta_bic = 10.0;
+  /// Candidates closer than this in the criterion are indistinguishable (Kass & Raftery: a BIC
+  /// difference below 2 is "not worth more than a bare mention").
+  double ambiguity_delta_bic = 2.0;
+  /// Halvings of the linear step while the confirmed chi^2 is worse than the baseline's.
+  int backtracking_steps = 3;
+  /// Gauss-Newton re-linearisations (k + 1 runs each) after the first confirmation.
+  int refinement_steps = 3;
+  /// Refine while |chi^2_confirmed - chi^2_predicted| exceeds this (1 = one unit of chi^2, the
+  /// 1-sigma scale of a one-parameter fit).
+  double linearisation_tolerance = 1.0;
+  Criterion ranking = Criterion::bic;
+};
+
+struct CandidateResult
+{
+  Effect effect;
+  std::size_t k = 0;
+  /// Jacobian columns at the baseline: normalised (d r_i / d theta_j) and physical
+  /// (d sim_i / d theta_j, the unit of the observable per unit of the parameter), [j][i].
+  std::vector<std::vector<double>> signature, response;
+  std::vector<double> linear_values;
+  double linear_chi2 = 0, linear_explained_share = 0, linear_delta_aic = 0, linear_delta_bic = 0;
+  std::vector<double> confirmed_values;
+  double confirmed_chi2 = 0, confirmed_p_value = 0, explained_share = 0, delta_aic = 0,
+         delta_bic = 0;
+  Comparison confirmed;
+  int confirm_runs = 0; ///< reruns after the linear fit (1 + backtracking + refinements)
+  int model_runs = 0;
+  bool explains = false; ///< meets the effect_found thresholds by itself
+
+  double criterion(Criterion c) const { return c == Criterion::bic ? delta_bic : delta_aic; }
+  Overrides overrides(const std::vector<double>& values) const;
+};
+
+enum class Verdict
+{
+  nothing_missing,
+  effect_found,
+  ambiguous,
+  no_candidate
+};
+const char* to_string(Verdict v);
+
+struct Diagnosis
+{
+  Comparison baseline;
+  std::vector<CandidateResult> candidates; ///< ranked, best first
+  Verdict verdict = Verdict::no_candidate;
+  std::string message;
+  int model_runs = 0;
+  Criterion ranking = Criterion::bic;
+};
+
+/// baseline: the comparison of the baseline model (effect parameters at their baseline values,
+/// which must be those of the base .prm; fixed overrides applied).
+Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
+                   const EffectCatalogue& catalogue, const Comparison& baseline,
+                   const DiagnoseOptions& options, const Overrides& fixed = {});
+
+/// The verdict rules above, applied to ranked candidates (also used by `loop` after calibration
+/// with the calibrated chi^2 of the best candidate).
+void decide(Diagnosis& d, const DiagnoseOptions& options);
+} // namespace tuberflow::validate

@@ -1,0 +1,37 @@
+#pragma once
+// .prm fragments: calibrated overrides written as deal.II parameter-file text,
+//
+//   subsection Interactions
+//     subsection potato-steel
+//       set rolling friction = 0.0551
+//     end
+//   end
+//
+// from key paths "Interactions/potato-steel/rolling friction"; and a minimal reader of the
+// (subsection / set / end) structure into key paths, for models that only need values (the
+// analytic stand-in). Full .prm parsing with patterns is apps/prm_reader.h.
+#include "validate/validation.h"
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tuberflow::validate
+{
+/// The fragment text; overrides with the same subsection path share one block, in order of
+/// first appearance. Comment lines (without '#') go on top. Throws InputError for a key path
+/// with an empty component, or a key containing '=' or '#'.
+std::string prm_fragment(const Overrides& overrides, const std::vector<std::string>& comments = {});
+
+/// Writes prm_fragment() to path (via path.tmp and a rename).
+void write_prm_fragment(const std::string& path, const Overrides& overrides,
+                        const std::vector<std::string>& comments = {});
+
+/// Reads `subsection` / `set key = value` / `end` lines into "Section/Sub/key" -> "value".
+/// '#' starts a comment, a trailing '\' continues a line. Throws InputError "FILE:LINE: ..."
+/// for unbalanced subsections or malformed lines.
+std::map<std::string, std::string> read_prm_values(const std::string& path);
+
+/// "--set"-style text "Section/key=value" -> override; throws InputError naming the text.
+Override parse_override(const std::string& text);
+} // namespace tuberflow::validate

@@ -1,0 +1,343 @@
+#include "validate/calibrate.h"
+
+#include "util/input_error.h"
+#include "validate/effect_problem.h"
+#include "validate/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tuberflow::validate
+{
+namespace
+{
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+/// A parameter within this fraction of its range from a bound counts as at the bound.
+constexpr double bound_tolerance = 1e-9;
+/// Damping floor for a parameter whose Jacobian column vanishes (no response).
+constexpr double min_curvature = 1e-12;
+// Nelder-Mead coefficients: reflection, expansion, contraction, shrink (Lagarias et al. 1998).
+constexpr double nm_reflect = 1.0, nm_expand = 2.0, nm_contract = 0.5, nm_shrink = 0.5;
+
+bool at_bound(double v, double lo, double hi)
+{
+  const double tol = bound_tolerance * (hi - lo);
+  return v <= lo + tol || v >= hi - tol;
+}
+
+/// Fills standard errors and covariance from the Jacobian at the optimum.
+void uncertainties(EffectProblem& P, Calibration& cal, const CalibrateOptions& o)
+{
+  const std::vector<double> theta = cal.values();
+  const Eigen::MatrixXd J = P.jacobian(theta, cal.final, o.central_differences);
+  const Eigen::MatrixXd A = J.transpose() * J;
+  const double dof = cal.final.dof();
+  cal.error_scale = o.scale_errors_by_chi2 && dof > 0 ? std::max(1.0, cal.final.chi2 / dof) : 1.0;
+  const auto k = A.rows();
+  cal.covariance.assign(static_cast<std::size_t>(k),
+                        std::vector<double>(static_cast<std::size_t>(k), nan));
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+  if (lu.isInvertible())
+  {
+    const Eigen::MatrixXd C = lu.inverse() * cal.error_scale;
+    for (Eigen::Index i = 0; i < k; ++i)
+      for (Eigen::Index j = 0; j < k; ++j)
+        cal.covariance[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = C(i, j);
+  }
+  for (std::size_t j = 0; j < cal.parameters.size(); ++j)
+  {
+    const double var = cal.covariance[j][j];
+    cal.parameters[j].standard_error = var >= 0 ? std::sqrt(var) : nan;
+  }
+}
+
+void levenberg_marquardt(EffectProblem& P, Calibration& cal, std::vector<double> theta,
+                         const CalibrateOptions& o)
+{
+  const std::size_t k = P.size();
+  const auto lo = P.lower(), hi = P.upper();
+  Comparison c = cal.initial;
+  double lambda = o.initial_lambda;
+  for (int it = 1; it <= o.max_iterations; ++it)
+  {
+    const Eigen::MatrixXd J = P.jacobian(theta, c, o.central_differences);
+    const Eigen::VectorXd r = to_eigen(residual_vector(c));
+    const Eigen::VectorXd g = J.transpose() * r;
+    const Eigen::MatrixXd A = J.transpose() * J;
+    // active set: a parameter at a bound whose descent direction -g points outside stays put
+    std::vector<Eigen::Index> free;
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      const auto jj = static_cast<Eigen::Index>(j);
+      const bool pinned = (theta[j] <= lo[j] && g[jj] > 0) || (theta[j] >= hi[j] && g[jj] < 0);
+      if (!pinned)
+        free.push_back(jj);
+    }
+    if (free.empty())
+    {
+      cal.converged = true;
+      cal.stop_reason = "every parameter at a bound with chi^2 decreasing outwards";
+      return;
+    }
+    const auto nf = static_cast<Eigen::Index>(free.size());
+    Eigen::MatrixXd Af(nf, nf);
+    Eigen::VectorXd gf(nf);
+    for (Eigen::Index a = 0; a < nf; ++a)
+    {
+      gf[a] = g[free[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < nf; ++b)
+        Af(a, b) = A(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
+    }
+    const double max_diag = std::max(Af.diagonal().maxCoeff(), min_curvature);
+    // damped normal equations (A_f + lambda D) d = -g_f, D = diag(A_f) floored; the trial point
+    // is theta + d projected onto the bounds
+    auto trial_point = [&](double damping)
+    {
+      Eigen::MatrixXd M = Af;
+      for (Eigen::Index a = 0; a < nf; ++a)
+        M(a, a) += damping * std::max(Af(a, a), min_curvature * max_diag);
+      const Eigen::VectorXd d = M.ldlt().solve(-gf);
+      std::vector<double> trial = theta;
+      for (Eigen::Index a = 0; a < nf; ++a)
+        trial[static_cast<std::size_t>(free[static_cast<std::size_t>(a)])] += d[a];
+      return P.clamp(trial);
+    };
+    // converged when even the (projected) Gauss-Newton step promises almost nothing: with
+    // chi^2(theta + d) ~ |r + J d|^2 the predicted decrease is -(2 g.d + d.A d); no model run
+    {
+      const std::vector<double> gn = trial_point(o.min_lambda);
+      Eigen::VectorXd d(static_cast<Eigen::Index>(k));
+      for (std::size_t j = 0; j < k; ++j)
+        d[static_cast<Eigen::Index>(j)] = gn[j] - theta[j];
+      const double predicted = -(2 * g.dot(d) + d.dot(A * d));
+      if (predicted < std::max(o.chi2_relative_tolerance * c.chi2, o.chi2_absolute_tolerance))
+      {
+        cal.converged = true;
+        cal.stop_reason = "predicted chi^2 decrease below the tolerance";
+        cal.final = c;
+        return;
+      }
+    }
+    bool accepted = false;
+    std::vector<double> step(k, 0.0);
+    for (int rejected = 0; rejected <= o.max_rejected_steps && lambda <= o.max_lambda; ++rejected)
+    {
+      const std::vector<double> trial = trial_point(lambda);
+      if (trial == theta)
+      {
+        lambda *= o.lambda_factor;
+        continue;
+      }
+      Comparison ct = P.evaluate(trial, k);
+      // over the terms both runs have: a run that lost a sample term must not win by it
+      const double change = chi2_change(c, ct);
+      if (change < 0)
+      {
+        for (std::size_t j = 0; j < k; ++j)
+          step[j] = trial[j] - theta[j];
+        const double decrease = -change;
+        theta = trial;
+        c = std::move(ct);
+        lambda = std::max(lambda / o.lambda_factor, o.min_lambda);
+        accepted = true;
+        cal.history.push_back({it, c.chi2, lambda, theta, P.runs()});
+        bool small_step = true;
+        for (std::size_t j = 0; j < k; ++j)
+          small_step = small_step &&
+                       std::abs(step[j]) < o.step_tolerance * P.effect().parameters[j].probe_step;
+        if (decrease < std::max(o.chi2_relative_tolerance * c.chi2, o.chi2_absolute_tolerance) ||
+            small_step)
+        {
+          cal.converged = true;
+          cal.stop_reason = small_step ? "step below step_tolerance of the probe steps"
+                                       : "chi^2 decrease below the tolerance";
+          cal.final = c;
+          return;
+        }
+        break;
+      }
+      lambda *= o.lambda_factor;
+    }
+    cal.final = c;
+    if (!accepted)
+    {
+      cal.converged = true;
+      cal.stop_reason =
+          "no step lowers chi^2 (max_rejected_steps or max_lambda reached): at the minimum";
+      return;
+    }
+  }
+  cal.final = c;
+  cal.converged = false;
+  cal.stop_reason = "max_iterations reached";
+}
+
+struct Vertex
+{
+  std::vector<double> x;
+  Comparison c;
+  double f = 0; ///< chi^2 scaled to the term count of the start (see nelder_mead)
+};
+
+void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
+                 const CalibrateOptions& o)
+{
+  const std::size_t k = P.size();
+  const auto hi = P.upper();
+  // The simplex compares every vertex with every other, so a pairwise chi^2 over common terms
+  // (chi2_change) would not give an ordering; a vertex whose run lost sample terms is scored by
+  // its chi^2 per term times the start's term count instead.
+  const double n0 = static_cast<double>(cal.initial.terms);
+  auto vertex = [&](std::vector<double> x, Comparison c)
+  {
+    const double f = c.terms == cal.initial.terms || c.terms == 0
+                         ? c.chi2
+                         : c.chi2 * n0 / static_cast<double>(c.terms);
+    return Vertex{std::move(x), std::move(c), f};
+  };
+  std::vector<Vertex> s;
+  s.push_back(vertex(theta, cal.initial));
+  for (std::size_t j = 0; j < k; ++j)
+  {
+    std::vector<double> x = theta;
+    const double h = P.effect().parameters[j].probe_step;
+    x[j] = x[j] + h <= hi[j] ? x[j] + h : x[j] - h;
+    x = P.clamp(x);
+    s.push_back(vertex(x, P.evaluate(x, k)));
+  }
+  auto order = [&]
+  {
+    std::stable_sort(s.begin(), s.end(),
+                     [](const Vertex& a, const Vertex& b) { return a.f < b.f; });
+  };
+  auto point = [&](const std::vector<double>& c, const std::vector<double>& toward, double t)
+  {
+    std::vector<double> x(k);
+    for (std::size_t j = 0; j < k; ++j)
+      x[j] = c[j] + t * (toward[j] - c[j]);
+    x = P.clamp(x);
+    return vertex(x, P.evaluate(x, k));
+  };
+  int iteration = 0;
+  while (true)
+  {
+    order();
+    cal.history.push_back({iteration++, s.front().c.chi2, 0.0, s.front().x, P.runs()});
+    double size = 0;
+    for (const auto& v : s)
+      for (std::size_t j = 0; j < k; ++j)
+        size =
+            std::max(size, std::abs(v.x[j] - s.front().x[j]) / P.effect().parameters[j].probe_step);
+    if (s.back().f - s.front().f <= o.simplex_chi2_tolerance && size <= o.simplex_size_tolerance)
+    {
+      cal.converged = true;
+      cal.stop_reason = "simplex collapsed within the tolerances";
+      break;
+    }
+    if (P.runs() >= o.max_evaluations)
+    {
+      cal.stop_reason = "max_evaluations reached";
+      break;
+    }
+    std::vector<double> centroid(k, 0.0);
+    for (std::size_t v = 0; v < k; ++v)
+      for (std::size_t j = 0; j < k; ++j)
+        centroid[j] += s[v].x[j] / static_cast<double>(k);
+    const Vertex& worst = s.back();
+    Vertex r = point(centroid, worst.x, -nm_reflect);
+    if (r.f < s.front().f)
+    {
+      Vertex e = point(centroid, worst.x, -nm_reflect * nm_expand);
+      s.back() = e.f < r.f ? std::move(e) : std::move(r);
+    }
+    else if (r.f < s[k - 1].f)
+      s.back() = std::move(r);
+    else
+    {
+      const bool outside = r.f < worst.f;
+      Vertex ct =
+          outside ? point(centroid, r.x, nm_contract) : point(centroid, worst.x, nm_contract);
+      if (ct.f < std::min(r.f, worst.f))
+        s.back() = std::move(ct);
+      else
+        for (std::size_t v = 1; v < s.size(); ++v)
+          s[v] = point(s.front().x, s[v].x, nm_shrink);
+    }
+  }
+  cal.final = s.front().c;
+  for (std::size_t j = 0; j < k; ++j)
+    cal.parameters[j].value = s.front().x[j];
+}
+} // namespace
+
+const char* to_string(CalibrationMethod m)
+{
+  return m == CalibrationMethod::levenberg_marquardt ? "levenberg-marquardt" : "nelder-mead";
+}
+
+CalibrationMethod parse_calibration_method(const std::string& s)
+{
+  if (s == "lm" || s == "levenberg-marquardt")
+    return CalibrationMethod::levenberg_marquardt;
+  if (s == "nm" || s == "nelder-mead")
+    return CalibrationMethod::nelder_mead;
+  throw InputError("calibration method '" + s + "': use lm (Levenberg-Marquardt) or nelder-mead");
+}
+
+Overrides Calibration::overrides() const
+{
+  Overrides o;
+  for (const auto& p : parameters)
+    o.emplace_back(p.key, p.value);
+  return o;
+}
+
+std::vector<double> Calibration::values() const
+{
+  std::vector<double> v;
+  for (const auto& p : parameters)
+    v.push_back(p.value);
+  return v;
+}
+
+Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, const Effect& effect,
+                      const std::vector<double>& initial, const CalibrateOptions& options,
+                      const Overrides& fixed)
+{
+  if (initial.size() != effect.parameters.size())
+    throw InputError("calibrate '" + effect.name + "': " + std::to_string(initial.size()) +
+                     " initial values for " + std::to_string(effect.parameters.size()) +
+                     " parameters");
+  EffectProblem P(data, model, effect, options.compare, fixed);
+  Calibration cal;
+  cal.effect = effect.name;
+  cal.method = options.method;
+  const std::vector<double> theta = P.clamp(initial);
+  for (std::size_t j = 0; j < theta.size(); ++j)
+  {
+    const auto& p = effect.parameters[j];
+    cal.parameters.push_back({p.key, theta[j], theta[j], nan, p.lower, p.upper, false});
+  }
+  cal.initial = P.evaluate(theta, P.size());
+  cal.final = cal.initial;
+  cal.history.push_back({0, cal.initial.chi2, options.initial_lambda, theta, P.runs()});
+  if (options.method == CalibrationMethod::levenberg_marquardt)
+  {
+    levenberg_marquardt(P, cal, theta, options);
+    const auto& last = cal.history.back().values;
+    for (std::size_t j = 0; j < theta.size(); ++j)
+      cal.parameters[j].value = last[j];
+  }
+  else
+  {
+    cal.history.clear();
+    nelder_mead(P, cal, theta, options);
+  }
+  for (auto& p : cal.parameters)
+    p.at_bound = at_bound(p.value, p.lower, p.upper);
+  uncertainties(P, cal, options);
+  cal.model_runs = P.runs();
+  return cal;
+}
+} // namespace tuberflow::validate

@@ -1,0 +1,290 @@
+#include "validate/compare.h"
+
+#include "util/input_error.h"
+#include "validate/measurement_csv.h"
+#include "validate/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+namespace tuberflow::validate
+{
+namespace
+{
+std::string known_keys(const ModelOutput& o, bool samples)
+{
+  std::string s;
+  if (samples)
+    for (const auto& [k, v] : o.samples)
+      s += (s.empty() ? "" : ", ") + k;
+  else
+    for (const auto& [k, v] : o.scalars)
+      s += (s.empty() ? "" : ", ") + k;
+  return s.empty() ? "none" : s;
+}
+
+std::string fmt(double v)
+{
+  std::ostringstream o;
+  o.precision(3);
+  o << v;
+  return o.str();
+}
+} // namespace
+
+const char* to_string(Statistic s)
+{
+  switch (s)
+  {
+  case Statistic::value:
+    return "value";
+  case Statistic::mean:
+    return "mean";
+  case Statistic::std:
+    return "std";
+  }
+  return "?";
+}
+
+Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& outputs,
+                   const CompareOptions& options, std::size_t fitted_parameters)
+{
+  if (outputs.size() != data.settings.size())
+    throw std::runtime_error("the model returned " + std::to_string(outputs.size()) +
+                             " outputs for " + std::to_string(data.settings.size()) + " settings");
+  Comparison c;
+  c.fitted_parameters = fitted_parameters;
+  // reasons per (setting, observable), in insertion order
+  std::map<std::pair<std::size_t, std::string>, std::string> reasons;
+  auto flag = [&](std::size_t s, const std::string& obs, const std::string& why)
+  {
+    std::string& r = reasons[{s, obs}];
+    r += (r.empty() ? "" : "; ") + why;
+  };
+  auto add = [&](Residual r)
+  {
+    r.sigma = std::hypot(r.measured_sigma, r.simulated_sigma);
+    if (!(r.sigma > 0) || !std::isfinite(r.sigma))
+    {
+      flag(r.setting, r.observable,
+           std::string("zero combined uncertainty of the ") + to_string(r.statistic) +
+               ": term left out of chi^2");
+      return;
+    }
+    r.r = (r.simulated - r.measured) / r.sigma;
+    if (std::abs(r.r) > options.residual_threshold)
+      flag(r.setting, r.observable,
+           "|r| = " + fmt(std::abs(r.r)) + " > " + fmt(options.residual_threshold) + " (" +
+               to_string(r.statistic) + ")");
+    c.residuals.push_back(std::move(r));
+  };
+
+  for (std::size_t i = 0; i < data.settings.size(); ++i)
+  {
+    const MeasuredSetting& ms = data.settings[i];
+    const ModelOutput& out = outputs[i];
+    for (const auto& [obs, m] : ms.means)
+    {
+      const auto it = out.scalars.find(obs);
+      if (it == out.scalars.end())
+        throw InputError(data.source + ":" + std::to_string(m.line) +
+                         ": the model gives no scalar observable '" + obs + "' at setting (" +
+                         ms.setting.label() + "); it gives: " + known_keys(out, false));
+      Residual r;
+      r.setting = i;
+      r.observable = obs;
+      r.statistic = Statistic::value;
+      r.measured = m.value;
+      r.measured_sigma = m.uncertainty;
+      r.simulated = it->second.value;
+      r.simulated_sigma = it->second.standard_error;
+      add(r);
+    }
+    for (const auto& [obs, meas] : ms.samples)
+    {
+      const auto it = out.samples.find(obs);
+      if (it == out.samples.end())
+        throw InputError(data.source + ": the model gives no sample list '" + obs +
+                         "' at setting (" + ms.setting.label() +
+                         "); it gives: " + known_keys(out, true));
+      const std::vector<double>& sim = it->second;
+      if (meas.size() < minimum_samples_per_setting)
+      {
+        flag(i, obs,
+             "the data have " + std::to_string(meas.size()) + " samples (needs >= " +
+                 std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
+        continue;
+      }
+      if (sim.size() < minimum_samples_per_setting)
+      {
+        flag(i, obs,
+             "the model produced " + std::to_string(sim.size()) + " samples (needs >= " +
+                 std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
+        continue;
+      }
+      DistributionComparison d;
+      d.setting = i;
+      d.observable = obs;
+      d.n_measured = meas.size();
+      d.n_simulated = sim.size();
+      d.mean_measured = stats::mean(meas);
+      d.std_measured = stats::sample_std(meas);
+      d.mean_simulated = stats::mean(sim);
+      d.std_simulated = stats::sample_std(sim);
+      const auto ks = stats::ks_two_sample(meas, sim);
+      d.ks_d = ks.d;
+      d.ks_p = ks.p;
+      d.w1 = stats::wasserstein1(meas, sim);
+      d.measured = meas;
+      d.simulated = sim;
+      const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
+
+      Residual rm;
+      rm.setting = i;
+      rm.observable = obs;
+      rm.statistic = Statistic::mean;
+      rm.measured = d.mean_measured;
+      rm.measured_sigma = d.std_measured / std::sqrt(nm);
+      rm.simulated = d.mean_simulated;
+      rm.simulated_sigma = d.std_simulated / std::sqrt(ns);
+      add(rm);
+
+      if (options.compare_sample_std)
+      {
+        // widen the simulated spread by the known measurement error of each sample
+        double mean_sq = 0;
+        for (double x : sim)
+          mean_sq += x * x / ns;
+        const double eps = options.sample_relative_error;
+        const double s_eff = std::sqrt(d.std_simulated * d.std_simulated + eps * eps * mean_sq);
+        const double kappa = stats::pooled_kurtosis(meas, sim);
+        // Both standard errors from the pooled spread (the best estimate of the common sigma if
+        // the distributions agree), not each sample's own: weights 1/SE^2 that depend on the
+        // measured s itself favour the settings where s came out low and bias a fit of the
+        // spread downwards (Neyman's versus Pearson's chi^2).
+        const double s_pool =
+            std::sqrt(((nm - 1) * d.std_measured * d.std_measured + (ns - 1) * s_eff * s_eff) /
+                      (nm + ns - 2));
+        Residual rs;
+        rs.setting = i;
+        rs.observable = obs;
+        rs.statistic = Statistic::std;
+        rs.measured = d.std_measured;
+        rs.measured_sigma = stats::std_error_of_std(s_pool, meas.size(), kappa);
+        rs.simulated = s_eff;
+        // delta method: d s_eff / d s_sim = s_sim / s_eff
+        rs.simulated_sigma = stats::std_error_of_std(s_pool, sim.size(), kappa) *
+                             (s_eff > 0 ? d.std_simulated / s_eff : 1.0);
+        add(rs);
+      }
+      if (d.ks_p < options.ks_p_threshold)
+        flag(i, obs,
+             "KS p = " + fmt(d.ks_p) + " < " + fmt(options.ks_p_threshold) +
+                 " (D = " + fmt(d.ks_d) + ")");
+      c.distributions.push_back(std::move(d));
+    }
+  }
+
+  std::map<std::string, ObservableChi2> per;
+  for (const auto& r : c.residuals)
+  {
+    auto& o = per[r.observable];
+    o.observable = r.observable;
+    o.kind = data.observables.at(r.observable);
+    o.chi2 += r.r * r.r;
+    o.terms += 1;
+    c.chi2 += r.r * r.r;
+  }
+  for (auto& [name, o] : per)
+  {
+    o.p_value = stats::chi2_p_value(o.chi2, static_cast<double>(o.terms));
+    c.observables.push_back(o);
+  }
+  c.terms = c.residuals.size();
+  c.p_value = c.dof() > 0 ? stats::chi2_p_value(c.chi2, c.dof()) : std::nan("");
+  c.passes = c.p_value >= options.pass_p_value;
+  for (const auto& [key, why] : reasons)
+    c.flags.push_back({key.first, key.second, why});
+  return c;
+}
+
+std::vector<ResidualTrend> residual_trends(const Comparison& c, const MeasurementSet& data)
+{
+  constexpr std::size_t min_points = 3;
+  std::map<std::pair<std::string, Statistic>, std::vector<const Residual*>> groups;
+  for (const auto& r : c.residuals)
+    groups[{r.observable, r.statistic}].push_back(&r);
+  std::vector<ResidualTrend> trends;
+  for (const auto& [key, rs] : groups)
+    for (const auto& var : data.variables)
+    {
+      if (rs.size() < min_points)
+        continue;
+      const double n = static_cast<double>(rs.size());
+      double mx = 0, my = 0;
+      for (const Residual* r : rs)
+        mx += data.settings[r->setting].setting.get(var) / n, my += r->r / n;
+      double sxx = 0, syy = 0, sxy = 0;
+      for (const Residual* r : rs)
+      {
+        const double dx = data.settings[r->setting].setting.get(var) - mx, dy = r->r - my;
+        sxx += dx * dx, syy += dy * dy, sxy += dx * dy;
+      }
+      if (!(sxx > 0 && syy > 0))
+        continue;
+      trends.push_back({key.first, key.second, var, sxy / std::sqrt(sxx * syy), rs.size()});
+    }
+  std::stable_sort(trends.begin(), trends.end(),
+                   [](const ResidualTrend& a, const ResidualTrend& b)
+                   { return std::abs(a.correlation) > std::abs(b.correlation); });
+  return trends;
+}
+
+bool same_term(const Residual& a, const Residual& b)
+{
+  return a.setting == b.setting && a.statistic == b.statistic && a.observable == b.observable;
+}
+
+double chi2_change(const Comparison& from, const Comparison& to, std::size_t* common)
+{
+  bool identical = from.residuals.size() == to.residuals.size();
+  for (std::size_t i = 0; identical && i < from.residuals.size(); ++i)
+    identical = same_term(from.residuals[i], to.residuals[i]);
+  if (identical)
+  {
+    if (common)
+      *common = from.residuals.size();
+    return to.chi2 - from.chi2;
+  }
+  // both lists are in term order (setting, then observable): match them by key
+  std::map<std::tuple<std::size_t, std::string, Statistic>, double> r_from;
+  for (const auto& r : from.residuals)
+    r_from[{r.setting, r.observable, r.statistic}] = r.r;
+  double a = 0, b = 0;
+  std::size_t n = 0;
+  for (const auto& r : to.residuals)
+  {
+    const auto it = r_from.find({r.setting, r.observable, r.statistic});
+    if (it == r_from.end())
+      continue;
+    a += it->second * it->second;
+    b += r.r * r.r;
+    ++n;
+  }
+  if (common)
+    *common = n;
+  return b - a;
+}
+
+std::vector<double> residual_vector(const Comparison& c)
+{
+  std::vector<double> r;
+  r.reserve(c.residuals.size());
+  for (const auto& x : c.residuals)
+    r.push_back(x.r);
+  return r;
+}
+} // namespace tuberflow::validate

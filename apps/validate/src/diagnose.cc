@@ -1,0 +1,230 @@
+#include "validate/diagnose.h"
+
+#include "validate/effect_problem.h"
+#include "validate/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tuberflow::validate
+{
+namespace
+{
+std::string fmt(double v, int prec = 3)
+{
+  std::ostringstream o;
+  o.precision(prec);
+  o << v;
+  return o.str();
+}
+
+std::vector<double> add(const std::vector<double>& a, const std::vector<double>& d, double t)
+{
+  std::vector<double> x = a;
+  for (std::size_t j = 0; j < x.size(); ++j)
+    x[j] += t * d[j];
+  return x;
+}
+
+std::vector<double> minus(const std::vector<double>& a, const std::vector<double>& b)
+{
+  std::vector<double> x = a;
+  for (std::size_t j = 0; j < x.size(); ++j)
+    x[j] -= b[j];
+  return x;
+}
+
+/// (chi2_0 - chi2) / chi2_0, with round-off around 0 shown as 0.
+double share(double chi2_0, double chi2)
+{
+  constexpr double round_off = 1e-12;
+  const double s = chi2_0 > 0 ? (chi2_0 - chi2) / chi2_0 : 0;
+  return std::abs(s) < round_off ? 0 : s;
+}
+
+std::vector<std::vector<double>> columns(const Eigen::MatrixXd& M)
+{
+  std::vector<std::vector<double>> c(static_cast<std::size_t>(M.cols()));
+  for (Eigen::Index j = 0; j < M.cols(); ++j)
+    c[static_cast<std::size_t>(j)].assign(M.col(j).data(), M.col(j).data() + M.rows());
+  return c;
+}
+
+CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallback& model,
+                                   const Effect& effect, const Comparison& c0,
+                                   const DiagnoseOptions& o, const Overrides& fixed)
+{
+  EffectProblem P(data, model, effect, o.compare, fixed);
+  CandidateResult res;
+  res.effect = effect;
+  res.k = P.size();
+  const double N = static_cast<double>(c0.terms), k = static_cast<double>(res.k);
+  const auto lo = P.lower(), hi = P.upper();
+  const std::vector<double> theta0 = P.baseline();
+
+  // 1. signature
+  Eigen::MatrixXd response;
+  const Eigen::MatrixXd J0 = P.jacobian(theta0, c0, false, &response);
+  res.signature = columns(J0);
+  res.response = columns(response);
+
+  // 2. linearised bounded weighted least squares
+  const Eigen::VectorXd r0 = to_eigen(residual_vector(c0));
+  double chi2_lin = 0;
+  const auto d = bounded_least_squares(J0, r0, minus(lo, theta0), minus(hi, theta0), &chi2_lin);
+  res.linear_values = add(theta0, d, 1);
+  res.linear_chi2 = chi2_lin;
+  res.linear_explained_share = share(c0.chi2, chi2_lin);
+  res.linear_delta_aic = chi2_lin - c0.chi2 + 2 * k;
+  res.linear_delta_bic = chi2_lin - c0.chi2 + k * std::log(N);
+
+  // 3. confirm by rerunning; backtrack while worse than the baseline
+  const int runs_before = P.runs();
+  std::vector<double> best_x = res.linear_values;
+  Comparison best = P.evaluate(best_x, res.k);
+  double t = 1;
+  // chi^2 differences are taken over the terms both runs have (chi2_change): a run whose sample
+  // list fell below the minimum at some setting must not look better for the terms it lost
+  for (int b = 0; b < o.backtracking_steps && chi2_change(c0, best) > 0; ++b)
+  {
+    t /= 2;
+    std::vector<double> x = add(theta0, d, t);
+    Comparison c = P.evaluate(x, res.k);
+    if (chi2_change(best, c) < 0)
+      best = std::move(c), best_x = x;
+  }
+  // the linear prediction at the point kept; refine while the rerun disagrees with it
+  double predicted = (r0 + J0 * to_eigen(minus(best_x, theta0))).squaredNorm();
+  for (int s = 0; s < o.refinement_steps &&
+                  std::abs(c0.chi2 + chi2_change(c0, best) - predicted) > o.linearisation_tolerance;
+       ++s)
+  {
+    const Eigen::MatrixXd J = P.jacobian(best_x, best, false);
+    const Eigen::VectorXd r = to_eigen(residual_vector(best));
+    double next_prediction = 0;
+    const auto ds =
+        bounded_least_squares(J, r, minus(lo, best_x), minus(hi, best_x), &next_prediction);
+    const std::vector<double> x = add(best_x, ds, 1);
+    if (x == best_x)
+      break;
+    Comparison c = P.evaluate(x, res.k);
+    if (!(chi2_change(best, c) < 0))
+      break;
+    // the new prediction is relative to best's terms; carry it over to c0's
+    predicted = next_prediction + (c0.chi2 + chi2_change(c0, best) - best.chi2);
+    best = std::move(c);
+    best_x = x;
+  }
+  res.confirm_runs = P.runs() - runs_before;
+  res.confirmed_values = best_x;
+  res.confirmed_chi2 = best.chi2;
+  res.confirmed_p_value = best.p_value;
+  const double change = chi2_change(c0, best);
+  res.explained_share = share(c0.chi2, c0.chi2 + change);
+  res.delta_aic = change + 2 * k;
+  res.delta_bic = change + k * std::log(N);
+  res.confirmed = std::move(best);
+  res.model_runs = P.runs();
+  return res;
+}
+} // namespace
+
+const char* to_string(Verdict v)
+{
+  switch (v)
+  {
+  case Verdict::nothing_missing:
+    return "nothing_missing";
+  case Verdict::effect_found:
+    return "effect_found";
+  case Verdict::ambiguous:
+    return "ambiguous";
+  case Verdict::no_candidate:
+    return "no_candidate";
+  }
+  return "?";
+}
+
+Overrides CandidateResult::overrides(const std::vector<double>& values) const
+{
+  Overrides o;
+  for (std::size_t j = 0; j < effect.parameters.size(); ++j)
+    o.emplace_back(effect.parameters[j].key, values[j]);
+  return o;
+}
+
+void decide(Diagnosis& d, const DiagnoseOptions& o)
+{
+  const Comparison& c0 = d.baseline;
+  const std::string base = "chi2/dof " + fmt(c0.chi2_per_dof()) + " (p = " + fmt(c0.p_value) + ")";
+  for (auto& c : d.candidates)
+    c.explains =
+        c.delta_bic <= -o.significant_delta_bic && c.confirmed_p_value >= o.compare.fail_p_value;
+  if (c0.p_value >= o.compare.pass_p_value)
+  {
+    d.verdict = Verdict::nothing_missing;
+    d.message =
+        "nothing is missing: the baseline passes, " + base + " >= " + fmt(o.compare.pass_p_value);
+    return;
+  }
+  if (d.candidates.empty())
+  {
+    d.verdict = Verdict::no_candidate;
+    d.message = "no candidate explains the residual: the catalogue is empty; baseline " + base;
+    return;
+  }
+  const CandidateResult& best = d.candidates.front();
+  const std::string best_text =
+      best.effect.name + " (chi2/dof " + fmt(best.confirmed.chi2_per_dof()) +
+      ", p = " + fmt(best.confirmed_p_value) + ", dBIC = " + fmt(best.delta_bic) + ")";
+  if (!best.explains)
+  {
+    d.verdict = Verdict::no_candidate;
+    if (best.delta_bic > -o.significant_delta_bic)
+      d.message = "no candidate explains the residual: none lowers BIC by " +
+                  fmt(o.significant_delta_bic) + " or more; best " + best_text + "; baseline " +
+                  base;
+    else
+      d.message = "no candidate explains the residual: the best, " + best_text +
+                  ", still fails (p < " + fmt(o.compare.fail_p_value) + "); baseline " + base;
+    return;
+  }
+  if (d.candidates.size() > 1)
+  {
+    const CandidateResult& second = d.candidates[1];
+    if (second.explains &&
+        second.criterion(d.ranking) - best.criterion(d.ranking) < o.ambiguity_delta_bic)
+    {
+      d.verdict = Verdict::ambiguous;
+      d.message = "ambiguous: " + best.effect.name + " and " + second.effect.name +
+                  " explain the residual equally well (criterion within " +
+                  fmt(o.ambiguity_delta_bic) +
+                  "); more or other settings are needed to tell them apart; baseline " + base;
+      return;
+    }
+  }
+  d.verdict = Verdict::effect_found;
+  d.message = "effect found: " + best_text + "; baseline " + base;
+}
+
+Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
+                   const EffectCatalogue& catalogue, const Comparison& baseline,
+                   const DiagnoseOptions& options, const Overrides& fixed)
+{
+  check_catalogue(catalogue);
+  Diagnosis d;
+  d.baseline = baseline;
+  d.ranking = options.ranking;
+  for (const Effect& e : catalogue)
+  {
+    d.candidates.push_back(evaluate_candidate(data, model, e, baseline, options, fixed));
+    d.model_runs += d.candidates.back().model_runs;
+  }
+  std::stable_sort(d.candidates.begin(), d.candidates.end(),
+                   [&](const CandidateResult& a, const CandidateResult& b)
+                   { return a.criterion(options.ranking) < b.criterion(options.ranking); });
+  decide(d, options);
+  return d;
+}
+} // namespace tuberflow::validate

@@ -1,0 +1,216 @@
+#include "validate/effect_problem.h"
+
+#include "util/input_error.h"
+#include "validate/measurement_csv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace tuberflow::validate
+{
+namespace
+{
+/// Feasibility slack of the bounded solver, relative to the width of the box.
+constexpr double feasibility_slack = 1e-12;
+
+/// The simulated statistic of every term of `at` in comparison c, matched by term; NaN where c
+/// lacks the term (a sample list that has too few samples in that run).
+Eigen::VectorXd simulated_on_terms(const Comparison& at, const Comparison& c)
+{
+  Eigen::VectorXd s(static_cast<Eigen::Index>(at.residuals.size()));
+  std::size_t j = 0; // both lists are in the same term order; c may lack or add terms
+  for (std::size_t i = 0; i < at.residuals.size(); ++i)
+  {
+    const Residual& t = at.residuals[i];
+    double v = std::numeric_limits<double>::quiet_NaN();
+    if (j < c.residuals.size() && same_term(c.residuals[j], t))
+      v = c.residuals[j++].simulated;
+    else
+      for (std::size_t q = 0; q < c.residuals.size(); ++q)
+        if (same_term(c.residuals[q], t))
+        {
+          v = c.residuals[q].simulated;
+          j = q + 1;
+          break;
+        }
+    s[static_cast<Eigen::Index>(i)] = v;
+  }
+  return s;
+}
+} // namespace
+
+Eigen::VectorXd to_eigen(const std::vector<double>& v)
+{
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+EffectProblem::EffectProblem(const MeasurementSet& data, const ModelCallback& model,
+                             const Effect& effect, const CompareOptions& options, Overrides fixed)
+    : data_(data), model_(model), effect_(effect), options_(options), fixed_(std::move(fixed)),
+      settings_(data.setting_list())
+{
+}
+
+std::vector<double> EffectProblem::baseline() const
+{
+  std::vector<double> v;
+  for (const auto& p : effect_.parameters)
+    v.push_back(p.baseline);
+  return v;
+}
+std::vector<double> EffectProblem::lower() const
+{
+  std::vector<double> v;
+  for (const auto& p : effect_.parameters)
+    v.push_back(p.lower);
+  return v;
+}
+std::vector<double> EffectProblem::upper() const
+{
+  std::vector<double> v;
+  for (const auto& p : effect_.parameters)
+    v.push_back(p.upper);
+  return v;
+}
+std::vector<double> EffectProblem::clamp(std::vector<double> theta) const
+{
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    theta[j] = std::clamp(theta[j], effect_.parameters[j].lower, effect_.parameters[j].upper);
+  return theta;
+}
+
+Overrides EffectProblem::overrides(const std::vector<double>& theta) const
+{
+  if (theta.size() != size())
+    throw std::logic_error("EffectProblem: parameter vector of the wrong size");
+  Overrides o = fixed_;
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    o.emplace_back(effect_.parameters[j].key, theta[j]);
+  return o;
+}
+
+Comparison EffectProblem::evaluate(const std::vector<double>& theta, std::size_t fitted)
+{
+  ++runs_;
+  return compare(data_, model_(settings_, overrides(theta)), options_, fitted);
+}
+
+Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const Comparison& at,
+                                        bool central, Eigen::MatrixXd* response)
+{
+  const auto n = static_cast<Eigen::Index>(at.residuals.size());
+  const auto k = static_cast<Eigen::Index>(size());
+  Eigen::MatrixXd J(n, k);
+  if (response)
+    response->resize(n, k);
+  Eigen::VectorXd sigma(n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    sigma[i] = at.residuals[static_cast<std::size_t>(i)].sigma;
+  const Eigen::VectorXd s0 = simulated_on_terms(at, at);
+
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    const EffectParameter& p = effect_.parameters[static_cast<std::size_t>(j)];
+    const double t = theta[static_cast<std::size_t>(j)], h = p.probe_step;
+    double lo = t, hi = t;
+    if (central && t - h >= p.lower && t + h <= p.upper)
+      lo = t - h, hi = t + h;
+    else if (t + h <= p.upper)
+      hi = t + h;
+    else if (t - h >= p.lower)
+      lo = t - h;
+    else if (p.upper - t >= t - p.lower)
+      hi = p.upper;
+    else
+      lo = p.lower;
+    auto run_at = [&](double v)
+    {
+      std::vector<double> th = theta;
+      th[static_cast<std::size_t>(j)] = v;
+      return simulated_on_terms(at, evaluate(th, 0));
+    };
+    const Eigen::VectorXd s_hi = hi == t ? s0 : run_at(hi);
+    const Eigen::VectorXd s_lo = lo == t ? s0 : run_at(lo);
+    const Eigen::VectorXd d = (s_hi - s_lo) / (hi - lo);
+    J.col(j) = d.cwiseQuotient(sigma);
+    if (response)
+      response->col(j) = d;
+  }
+  // A term that some run of this Jacobian lacks (its sample list fell below the minimum) is
+  // dropped from the whole Jacobian: its row is zero in every column, so it adds only the
+  // constant r_i^2 to |r + J d|^2 and steers no step, and it carries no information into J^T J.
+  dropped_terms_ = 0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (!J.row(i).allFinite())
+    {
+      J.row(i).setZero();
+      if (response)
+        response->row(i).setZero();
+      ++dropped_terms_;
+    }
+  return J;
+}
+
+std::vector<double> bounded_least_squares(const Eigen::MatrixXd& J, const Eigen::VectorXd& r,
+                                          const std::vector<double>& lo,
+                                          const std::vector<double>& hi, double* chi2)
+{
+  const std::size_t k = static_cast<std::size_t>(J.cols());
+  if (k > max_bounded_lsq_parameters)
+    throw InputError("an effect with " + std::to_string(k) +
+                     " parameters: the bounded fit "
+                     "handles at most " +
+                     std::to_string(max_bounded_lsq_parameters));
+  std::size_t faces = 1;
+  for (std::size_t j = 0; j < k; ++j)
+    faces *= 3;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_d(k, 0.0);
+  std::vector<int> state(k); // 0 free, 1 at lower, 2 at upper
+  for (std::size_t f = 0; f < faces; ++f)
+  {
+    std::size_t code = f;
+    std::vector<Eigen::Index> free;
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(k));
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      state[j] = static_cast<int>(code % 3);
+      code /= 3;
+      if (state[j] == 0)
+        free.push_back(static_cast<Eigen::Index>(j));
+      else
+        d[static_cast<Eigen::Index>(j)] = state[j] == 1 ? lo[j] : hi[j];
+    }
+    const Eigen::VectorXd rf = r + J * d;
+    if (!free.empty())
+    {
+      Eigen::MatrixXd Jf(J.rows(), static_cast<Eigen::Index>(free.size()));
+      for (std::size_t q = 0; q < free.size(); ++q)
+        Jf.col(static_cast<Eigen::Index>(q)) = J.col(free[q]);
+      const Eigen::VectorXd x = Jf.completeOrthogonalDecomposition().solve(-rf);
+      bool feasible = true;
+      for (std::size_t q = 0; q < free.size(); ++q)
+      {
+        const auto j = static_cast<std::size_t>(free[q]);
+        const double slack = feasibility_slack * (hi[j] - lo[j]);
+        feasible = feasible && x[static_cast<Eigen::Index>(q)] >= lo[j] - slack &&
+                   x[static_cast<Eigen::Index>(q)] <= hi[j] + slack;
+        d[free[q]] = std::clamp(x[static_cast<Eigen::Index>(q)], lo[j], hi[j]);
+      }
+      if (!feasible)
+        continue;
+    }
+    const double c = (r + J * d).squaredNorm();
+    if (c < best)
+    {
+      best = c;
+      best_d.assign(d.data(), d.data() + d.size());
+    }
+  }
+  if (chi2)
+    *chi2 = best;
+  return best_d;
+}
+} // namespace tuberflow::validate

@@ -1,0 +1,345 @@
+#include "validate/measurement_csv.h"
+#include "util/text.h"
+
+#include "util/input_error.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace tuberflow::validate
+{
+namespace
+{
+const char* const required_columns[] = {"observable", "value", "uncertainty", "n", "kind"};
+
+using util::trim;
+
+/// One non-comment, non-blank line of a CSV file, split at commas and trimmed.
+struct Row
+{
+  int line = 0;
+  std::vector<std::string> fields;
+};
+
+/// Reads the rows of a plain CSV file (no quoting). Throws InputError for a missing file and
+/// for quotes.
+std::vector<Row> read_rows(const std::string& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw InputError(path + ": cannot open the file (missing or unreadable)");
+  std::vector<Row> rows;
+  std::string text;
+  for (int line = 1; std::getline(in, text); ++line)
+  {
+    const std::string t = trim(text);
+    if (t.empty() || t[0] == '#')
+      continue;
+    if (t.find('"') != std::string::npos)
+      throw InputError(path + ":" + std::to_string(line) +
+                       ": quoted fields are not supported; fields are plain comma-separated "
+                       "numbers and names");
+    Row r;
+    r.line = line;
+    std::string field;
+    std::istringstream s(t);
+    while (std::getline(s, field, ','))
+      r.fields.push_back(trim(field));
+    if (t.back() == ',')
+      r.fields.emplace_back();
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+/// Parses a finite decimal number; false for anything else (including trailing characters).
+bool parse_double(const std::string& s, double& v)
+{
+  if (s.empty())
+    return false;
+  const char* b = s.data();
+  if (*b == '+')
+    ++b;
+  const char* e = s.data() + s.size();
+  const auto [ptr, ec] = std::from_chars(b, e, v);
+  return ec == std::errc() && ptr == e && std::isfinite(v);
+}
+
+class Located
+{
+public:
+  Located(const std::string& path, int line) : where_(path + ":" + std::to_string(line) + ": ") {}
+  [[noreturn]] void fail(const std::string& why) const { throw InputError(where_ + why); }
+
+private:
+  std::string where_;
+};
+
+std::map<std::string, std::size_t> header_columns(const std::string& path, const Row& header)
+{
+  const Located at(path, header.line);
+  std::map<std::string, std::size_t> col;
+  for (std::size_t i = 0; i < header.fields.size(); ++i)
+  {
+    const std::string& name = header.fields[i];
+    if (name.empty())
+      at.fail("column " + std::to_string(i + 1) + " of the header has no name");
+    if (!col.emplace(name, i).second)
+      at.fail("column '" + name + "' appears twice in the header");
+  }
+  return col;
+}
+
+bool valid_name(const std::string& s)
+{
+  return !s.empty() && std::all_of(s.begin(), s.end(),
+                                   [](char c) {
+                                     return std::isalnum(static_cast<unsigned char>(c)) ||
+                                            c == '_' || c == '-' || c == '.';
+                                   });
+}
+
+std::vector<double> key_of(const Setting& s)
+{
+  std::vector<double> k;
+  for (const auto& [name, v] : s.variables)
+    k.push_back(v);
+  return k;
+}
+} // namespace
+
+std::string format_number(double v)
+{
+  if (!std::isfinite(v))
+    return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, ec == std::errc() ? ptr : buf);
+}
+
+MeasurementSet read_measurements(const std::string& path)
+{
+  const std::vector<Row> rows = read_rows(path);
+  if (rows.empty())
+    throw InputError(path + ":1: the file has no header line (empty or only comments); expected "
+                            "setting columns and observable,value,uncertainty,n,kind");
+  const Row& header = rows.front();
+  const auto col = header_columns(path, header);
+  const Located at_header(path, header.line);
+  std::string missing;
+  for (const char* c : required_columns)
+    if (!col.count(c))
+      missing += std::string(missing.empty() ? "" : ", ") + "'" + c + "'";
+  if (!missing.empty())
+    at_header.fail("missing column(s) " + missing +
+                   "; required: observable, value, uncertainty, n, kind (every other column is a "
+                   "numeric setting variable)");
+
+  MeasurementSet data;
+  data.source = path;
+  std::vector<std::size_t> setting_cols;
+  for (std::size_t i = 0; i < header.fields.size(); ++i)
+    if (std::find(std::begin(required_columns), std::end(required_columns), header.fields[i]) ==
+        std::end(required_columns))
+    {
+      data.variables.push_back(header.fields[i]);
+      setting_cols.push_back(i);
+    }
+  if (data.variables.empty())
+    at_header.fail("no setting columns: at least one numeric setting variable (e.g. "
+                   "belt_speed_m_per_min) must identify the settings");
+  if (rows.size() == 1)
+    at_header.fail("no data rows after the header");
+
+  std::map<std::vector<double>, std::size_t> index; // setting values -> data.settings index
+  std::map<std::string, int> kind_line;             // observable -> line that fixed its kind
+  std::map<std::pair<std::size_t, std::string>, int> sample_line; // first sample line
+  for (std::size_t r = 1; r < rows.size(); ++r)
+  {
+    const Row& row = rows[r];
+    const Located at(path, row.line);
+    if (row.fields.size() != header.fields.size())
+      at.fail(std::to_string(row.fields.size()) + " fields, but the header on line " +
+              std::to_string(header.line) + " has " + std::to_string(header.fields.size()));
+    auto field = [&](const char* c) -> const std::string& { return row.fields[col.at(c)]; };
+
+    Setting s;
+    for (std::size_t k = 0; k < setting_cols.size(); ++k)
+    {
+      double v;
+      const std::string& text = row.fields[setting_cols[k]];
+      if (!parse_double(text, v))
+        at.fail("setting column '" + data.variables[k] + "': '" + text +
+                "' is not a finite number (setting variables are numeric)");
+      s.variables[data.variables[k]] = v;
+    }
+    const std::string& observable = field("observable");
+    const std::string& value_text = field("value");
+    if (observable.empty() && value_text.empty())
+      at.fail("setting (" + s.label() +
+              ") has no data: columns 'observable' and 'value' are empty");
+    if (observable.empty())
+      at.fail("column 'observable' is empty");
+    if (!valid_name(observable))
+      at.fail("observable '" + observable + "' is not a name (letters, digits, '_', '-', '.')");
+    if (value_text.empty())
+      at.fail("setting (" + s.label() + ") has no data for '" + observable +
+              "': column 'value' is empty");
+    double value;
+    if (!parse_double(value_text, value))
+      at.fail("column 'value': '" + value_text + "' is not a finite number");
+
+    const std::string& kind_text = field("kind");
+    Kind kind;
+    if (kind_text == "mean")
+      kind = Kind::mean;
+    else if (kind_text == "sample")
+      kind = Kind::sample;
+    else
+      at.fail("column 'kind': '" + kind_text + "' is neither 'mean' nor 'sample'");
+    if (const auto it = data.observables.find(observable); it == data.observables.end())
+    {
+      data.observables[observable] = kind;
+      kind_line[observable] = row.line;
+    }
+    else if (it->second != kind)
+      at.fail("observable '" + observable + "' has kind '" + kind_text + "' here but kind '" +
+              to_string(it->second) + "' on line " + std::to_string(kind_line[observable]) +
+              "; an observable has one kind throughout the file");
+
+    const std::string& u_text = field("uncertainty");
+    const std::string& n_text = field("n");
+    double n_value = 1;
+    if (!n_text.empty() &&
+        (!parse_double(n_text, n_value) || n_value != std::floor(n_value) || n_value < 1))
+      at.fail("column 'n': '" + n_text + "' is not a whole number >= 1");
+
+    auto [it, inserted] = index.emplace(key_of(s), data.settings.size());
+    if (inserted)
+    {
+      MeasuredSetting ms;
+      ms.setting = s;
+      ms.line = row.line;
+      data.settings.push_back(std::move(ms));
+    }
+    MeasuredSetting& ms = data.settings[it->second];
+
+    if (kind == Kind::mean)
+    {
+      double u;
+      if (u_text.empty())
+        at.fail("column 'uncertainty' is empty; a 'mean' row needs its standard error");
+      if (!parse_double(u_text, u))
+        at.fail("column 'uncertainty': '" + u_text + "' is not a finite number");
+      if (u < 0)
+        at.fail("column 'uncertainty': " + u_text + " is negative; a standard error is > 0");
+      if (u == 0)
+        at.fail("column 'uncertainty': 0 is not allowed; residuals are divided by it (give the "
+                "standard error, > 0)");
+      if (n_text.empty())
+        at.fail("column 'n' is empty; a 'mean' row states how many measurements it averages");
+      if (const auto prev = ms.means.find(observable); prev != ms.means.end())
+        at.fail("a second 'mean' row for '" + observable + "' at setting (" + s.label() +
+                "); the first is on line " + std::to_string(prev->second.line));
+      ms.means[observable] = {value, u, static_cast<int>(n_value), row.line};
+    }
+    else
+    {
+      if (!u_text.empty())
+        at.fail("column 'uncertainty' must be empty for a 'sample' row (one raw sample; the "
+                "spread comes from the samples themselves)");
+      if (n_value != 1)
+        at.fail("column 'n' of a 'sample' row must be 1 or empty (one row = one sample)");
+      ms.samples[observable].push_back(value);
+      sample_line.emplace(std::make_pair(it->second, observable), row.line);
+    }
+  }
+  for (const auto& [key, line] : sample_line)
+  {
+    const MeasuredSetting& ms = data.settings[key.first];
+    if (ms.samples.at(key.second).size() < minimum_samples_per_setting)
+      Located(path, line)
+          .fail("observable '" + key.second + "' has only " +
+                std::to_string(ms.samples.at(key.second).size()) + " sample at setting (" +
+                ms.setting.label() + "); a sampled observable needs >= " +
+                std::to_string(minimum_samples_per_setting) + " samples per setting");
+  }
+  return data;
+}
+
+void write_measurements(const std::string& path, const MeasurementSet& data,
+                        const std::vector<std::string>& comments)
+{
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out)
+      throw std::runtime_error("cannot write " + tmp);
+    for (const auto& c : comments)
+      out << "# " << c << "\n";
+    for (const auto& v : data.variables)
+      out << v << ",";
+    out << "observable,value,uncertainty,n,kind\n";
+    for (const auto& ms : data.settings)
+    {
+      std::string prefix;
+      for (const auto& v : data.variables)
+        prefix += format_number(ms.setting.get(v)) + ",";
+      for (const auto& [obs, m] : ms.means)
+        out << prefix << obs << "," << format_number(m.value) << "," << format_number(m.uncertainty)
+            << "," << m.n << ",mean\n";
+      for (const auto& [obs, list] : ms.samples)
+        for (double x : list)
+          out << prefix << obs << "," << format_number(x) << ",,1,sample\n";
+    }
+    if (!out.flush())
+      throw std::runtime_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0)
+  {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+std::vector<Setting> read_settings(const std::string& path, std::vector<std::string>* variables)
+{
+  const std::vector<Row> rows = read_rows(path);
+  if (rows.empty())
+    throw InputError(path + ":1: the file has no header line (empty or only comments)");
+  const Row& header = rows.front();
+  header_columns(path, header); // names present and unique
+  if (rows.size() == 1)
+    Located(path, header.line).fail("no settings after the header");
+  std::vector<Setting> settings;
+  std::set<std::vector<double>> seen;
+  for (std::size_t r = 1; r < rows.size(); ++r)
+  {
+    const Located at(path, rows[r].line);
+    if (rows[r].fields.size() != header.fields.size())
+      at.fail(std::to_string(rows[r].fields.size()) + " fields, but the header on line " +
+              std::to_string(header.line) + " has " + std::to_string(header.fields.size()));
+    Setting s;
+    for (std::size_t i = 0; i < header.fields.size(); ++i)
+    {
+      double v;
+      if (!parse_double(rows[r].fields[i], v))
+        at.fail("column '" + header.fields[i] + "': '" + rows[r].fields[i] +
+                "' is not a finite number (setting variables are numeric)");
+      s.variables[header.fields[i]] = v;
+    }
+    if (!seen.insert(key_of(s)).second)
+      at.fail("setting (" + s.label() + ") appears twice");
+    settings.push_back(std::move(s));
+  }
+  if (variables)
+    *variables = header.fields;
+  return settings;
+}
+} // namespace tuberflow::validate

@@ -1,0 +1,225 @@
+#include "validate/statistics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tuberflow::validate::stats
+{
+namespace
+{
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr double pi = 3.14159265358979323846;
+/// Relative accuracy at which the incomplete-gamma series and fraction stop.
+constexpr double gamma_eps = 1e-15;
+/// Iteration cap of the incomplete-gamma series and fraction (enough for a up to ~1e6).
+constexpr int gamma_max_iterations = 100000;
+/// Lentz's algorithm: replaces exact zeros in denominators (Numerical Recipes 5.2).
+constexpr double lentz_tiny = 1e-300;
+/// Below this lambda the first Kolmogorov series is used; both are accurate around it.
+constexpr double kolmogorov_switch = 1.18;
+/// Terms of the Kolmogorov series (each converges to double precision in far fewer).
+constexpr int kolmogorov_terms = 100;
+/// Stephens' small-sample correction of the KS statistic.
+constexpr double stephens_a = 0.12;
+constexpr double stephens_b = 0.11;
+/// Kurtosis of a normal distribution.
+constexpr double normal_kurtosis = 3.0;
+
+/// P(a, x) by its series, x < a + 1: P = e^{-x} x^a / Gamma(a+1) sum_n x^n / ((a+1)...(a+n)).
+double gamma_p_series(double a, double x)
+{
+  double ap = a, sum = 1.0 / a, del = sum;
+  for (int n = 0; n < gamma_max_iterations; ++n)
+  {
+    ap += 1;
+    del *= x / ap;
+    sum += del;
+    if (std::abs(del) < std::abs(sum) * gamma_eps)
+      break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+}
+
+/// Q(a, x) by its continued fraction, x >= a + 1 (modified Lentz).
+double gamma_q_fraction(double a, double x)
+{
+  double b = x + 1 - a, c = 1 / lentz_tiny, d = 1 / b, h = d;
+  for (int i = 1; i < gamma_max_iterations; ++i)
+  {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::abs(d) < lentz_tiny)
+      d = lentz_tiny;
+    c = b + an / c;
+    if (std::abs(c) < lentz_tiny)
+      c = lentz_tiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::abs(del - 1) < gamma_eps)
+      break;
+  }
+  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
+}
+} // namespace
+
+double mean(const std::vector<double>& x)
+{
+  if (x.empty())
+    return nan;
+  double s = 0;
+  for (double v : x)
+    s += v;
+  return s / static_cast<double>(x.size());
+}
+
+double sample_std(const std::vector<double>& x)
+{
+  if (x.size() < 2)
+    return nan;
+  const double m = mean(x);
+  double s = 0;
+  for (double v : x)
+    s += (v - m) * (v - m);
+  return std::sqrt(s / static_cast<double>(x.size() - 1));
+}
+
+double pooled_kurtosis(const std::vector<double>& a, const std::vector<double>& b)
+{
+  double sum = 0;
+  std::size_t n = 0;
+  for (const auto* x : {&a, &b})
+  {
+    const double m = mean(*x), s = sample_std(*x);
+    if (!(s > 0))
+      continue;
+    for (double v : *x)
+      sum += std::pow((v - m) / s, 4);
+    n += x->size();
+  }
+  return n ? sum / static_cast<double>(n) : normal_kurtosis;
+}
+
+double std_error_of_std(double s, std::size_t n, double kappa)
+{
+  if (n < 2 || !(s >= 0))
+    return nan;
+  const double dn = static_cast<double>(n);
+  const double normal = s / std::sqrt(2 * (dn - 1));
+  const double var_s2_over_s4 = (kappa - (dn - 3) / (dn - 1)) / dn;
+  if (!(var_s2_over_s4 > 0) || !std::isfinite(var_s2_over_s4))
+    return normal;
+  return s * std::sqrt(var_s2_over_s4) / 2;
+}
+
+double gamma_q(double a, double x)
+{
+  if (!(a > 0) || !(x >= 0))
+    return nan;
+  if (x == 0)
+    return 1;
+  if (std::isinf(x))
+    return 0;
+  return x < a + 1 ? 1 - gamma_p_series(a, x) : gamma_q_fraction(a, x);
+}
+
+double chi2_p_value(double chi2, double dof)
+{
+  if (!(dof > 0))
+    return nan;
+  return gamma_q(dof / 2, std::max(chi2, 0.0) / 2);
+}
+
+double chi2_critical(double p, double dof)
+{
+  if (!(p > 0 && p < 1) || !(dof > 0))
+    return nan;
+  // the tail probability falls monotonically in chi2: bracket, then bisect
+  double lo = 0, hi = dof + 10 * std::sqrt(2 * dof) + 10;
+  while (chi2_p_value(hi, dof) > p)
+    hi *= 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i)
+  {
+    const double mid = (lo + hi) / 2;
+    (chi2_p_value(mid, dof) > p ? lo : hi) = mid;
+  }
+  return (lo + hi) / 2;
+}
+
+double kolmogorov_q(double lambda)
+{
+  if (!(lambda > 0))
+    return 1;
+  if (lambda < kolmogorov_switch)
+  {
+    const double y = -pi * pi / (8 * lambda * lambda);
+    double sum = 0;
+    for (int j = 1; j <= kolmogorov_terms; ++j)
+    {
+      const double t = std::exp((2 * j - 1) * (2 * j - 1) * y);
+      sum += t;
+      if (t < 1e-17 * sum)
+        break;
+    }
+    return std::clamp(1 - std::sqrt(2 * pi) / lambda * sum, 0.0, 1.0);
+  }
+  double sum = 0, sign = 1;
+  for (int j = 1; j <= kolmogorov_terms; ++j)
+  {
+    const double t = std::exp(-2.0 * j * j * lambda * lambda);
+    sum += sign * t;
+    sign = -sign;
+    if (t < 1e-17)
+      break;
+  }
+  return std::clamp(2 * sum, 0.0, 1.0);
+}
+
+KsResult ks_two_sample(std::vector<double> a, std::vector<double> b)
+{
+  if (a.empty() || b.empty())
+    return {nan, nan};
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+  std::size_t i = 0, j = 0;
+  double d = 0;
+  while (i < a.size() && j < b.size())
+  {
+    const double x = std::min(a[i], b[j]);
+    while (i < a.size() && a[i] == x)
+      ++i;
+    while (j < b.size() && b[j] == x)
+      ++j;
+    d = std::max(d, std::abs(static_cast<double>(i) / na - static_cast<double>(j) / nb));
+  }
+  // the remaining steps of one CDF only move it towards 1, where the other already is
+  const double ne = na * nb / (na + nb), sq = std::sqrt(ne);
+  return {d, kolmogorov_q((sq + stephens_a + stephens_b / sq) * d)};
+}
+
+double wasserstein1(std::vector<double> a, std::vector<double> b)
+{
+  if (a.empty() || b.empty())
+    return nan;
+  std::sort(a.begin(), a.end());
+  std::sort(b.begin(), b.end());
+  const double na = static_cast<double>(a.size()), nb = static_cast<double>(b.size());
+  std::size_t i = 0, j = 0;
+  double w = 0, x_prev = std::min(a[0], b[0]);
+  // between consecutive breakpoints both CDFs are constant: add |F_a - F_b| * width
+  while (i < a.size() || j < b.size())
+  {
+    const double x = j >= b.size() || (i < a.size() && a[i] <= b[j]) ? a[i] : b[j];
+    w += std::abs(static_cast<double>(i) / na - static_cast<double>(j) / nb) * (x - x_prev);
+    while (i < a.size() && a[i] == x)
+      ++i;
+    while (j < b.size() && b[j] == x)
+      ++j;
+    x_prev = x;
+  }
+  return w;
+}
+} // namespace tuberflow::validate::stats

@@ -1,0 +1,658 @@
+#include "validate/validate_command.h"
+
+#include "validate/calibrate.h"
+#include "util/command.h"
+#include "validate/compare.h"
+#include "validate/diagnose.h"
+#include "validate/distributed_model.h"
+#include "validate/measurement_csv.h"
+#include "validate/prm_fragment.h"
+#include "validate/report.h"
+#include "validate/synthesize.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace tuberflow::validate
+{
+namespace
+{
+const char* usage_text =
+    "usage: tuberflow validate SUBCOMMAND BASE.prm [options]\n"
+    "\n"
+    "  compare   BASE.prm --data M.csv [--output DIR]   residuals, chi^2, KS/W1, flagged settings\n"
+    "  diagnose  BASE.prm --data M.csv [--output DIR]   rank the candidate effects of the "
+    "catalogue\n"
+    "  calibrate BASE.prm --data M.csv --effect NAME [--initial KEY=V ...] [--method "
+    "lm|nelder-mead]\n"
+    "            [--output DIR]                         fit the effect's parameters; "
+    "DIR/calibrated.prm\n"
+    "  synth     BASE.prm --settings S.csv --hidden KEY=V [--hidden ...] --output M.csv [noise]\n"
+    "                                                    synthetic measurements with a hidden "
+    "effect\n"
+    "  loop      BASE.prm --data M.csv [--output DIR]   compare -> diagnose -> calibrate the best "
+    "->\n"
+    "                                                    rerun -> report, with a one-line verdict\n"
+    "\n"
+    "common:\n"
+    "  --set KEY=V             override of the base model in every run (repeatable; KEY = "
+    "a/b/key)\n"
+    "  --groups G              spread the settings over G MPI sub-communicators (default 1)\n"
+    "  --output DIR            report directory (default output/validate_SUBCOMMAND)\n"
+    "  --no-plots              only DIR/report.json (no matplotlib)\n"
+    "  --python PATH           python with matplotlib (default /usr/bin/python3; env "
+    "TUBERFLOW_PYTHON)\n"
+    "  --plot-script PATH      plotting script instead of the built-in copy of plot_report.py\n"
+    "thresholds (apps/validate/README.md):\n"
+    "  --residual-threshold 3  flag a setting when |r| exceeds it\n"
+    "  --ks-p 0.01             flag a setting when the KS p-value of a sampled observable is "
+    "below\n"
+    "  --pass-p 0.05           the model passes when the chi^2 p-value is at least this\n"
+    "  --fail-p 0.01           a fit still fails when its chi^2 p-value is below this\n"
+    "  --delta-bic 10          minimum BIC decrease for an effect to explain the residual\n"
+    "  --ambiguity 2           candidates closer than this in BIC (AIC) are indistinguishable\n"
+    "  --criterion bic|aic     ranking criterion (default bic)\n"
+    "  --sample-error 0        relative error of one measured sample (compare: widens the "
+    "simulated\n"
+    "                          spread; synth: the noise added; default 0.05 for synth)\n"
+    "  --no-std                do not compare the standard deviation of sampled observables\n"
+    "calibrate:\n"
+    "  --max-iterations 25     Levenberg-Marquardt iterations (Nelder-Mead: --max-evaluations "
+    "200)\n"
+    "  --forward-differences   one run per parameter and Jacobian instead of two\n"
+    "synth noise:\n"
+    "  --seed 1  --repetitions 5  --repetitions-column repetitions  --tubers-column tuber_count\n"
+    "  --binomial relative_throughput[,NAME...]  --scalar-error 0.02  --samples-per-test 10\n"
+    "  --realisation KEY=V     override for the synthetic truth only (e.g. a fresh random seed)\n"
+    "  --independent-tests KEY every test is its own model run with KEY = V + r (V from\n"
+    "                          --realisation KEY=V; for a chaotic model such as the DEM rig)\n"
+    "\n"
+    "exit codes: 0 the model passes (compare), nothing missing or an effect found (diagnose, "
+    "loop),\n"
+    "calibrated p >= fail p (calibrate), data written (synth); 1 otherwise; 2 bad input\n";
+
+struct Options
+{
+  std::string sub, prm, data, output, settings, effect, python, plot_script;
+  Overrides fixed, hidden, initial;
+  int groups = 1;
+  bool plots = true;
+  DiagnoseOptions diagnose;
+  CalibrateOptions calibrate;
+  NoiseSpec noise;
+};
+
+double number(const std::string& opt, const std::string& text)
+{
+  double v;
+  const char* b = text.data();
+  if (!text.empty() && *b == '+')
+    ++b;
+  const auto [p, ec] = std::from_chars(b, text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v))
+    throw InputError(opt + " '" + text + "': not a finite number");
+  return v;
+}
+
+double positive(const std::string& opt, const std::string& text)
+{
+  const double v = number(opt, text);
+  if (!(v > 0))
+    throw InputError(opt + " " + text + ": must be > 0");
+  return v;
+}
+
+double probability(const std::string& opt, const std::string& text)
+{
+  const double v = number(opt, text);
+  if (!(v > 0 && v < 1))
+    throw InputError(opt + " " + text + ": must lie in (0, 1)");
+  return v;
+}
+
+int whole(const std::string& opt, const std::string& text, int min)
+{
+  const double v = number(opt, text);
+  if (v != std::floor(v) || v < min || v > 1e9)
+    throw InputError(opt + " " + text + ": must be a whole number >= " + std::to_string(min));
+  return static_cast<int>(v);
+}
+
+Options parse(const apps::Args& args)
+{
+  static const std::set<std::string> subs = {"compare", "diagnose", "calibrate", "synth", "loop"};
+  Options o;
+  if (args.empty())
+    throw InputError(std::string("validate: no subcommand given\n") + usage_text);
+  if (args[0] == "--help" || args[0] == "-h")
+    throw apps::HelpRequested(usage_text);
+  if (!subs.count(args[0]))
+    throw InputError("validate: unknown subcommand '" + args[0] +
+                     "' (compare, diagnose, calibrate, synth, loop)\n" + usage_text);
+  o.sub = args[0];
+  CompareOptions& co = o.diagnose.compare;
+  for (std::size_t i = 1; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    auto value = [&]() -> std::string
+    {
+      if (i + 1 >= args.size())
+        throw InputError("validate " + o.sub + ": " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h")
+      throw apps::HelpRequested(usage_text);
+    else if (a == "--data")
+      o.data = value();
+    else if (a == "--output" || a == "-o")
+      o.output = value();
+    else if (a == "--settings")
+      o.settings = value();
+    else if (a == "--effect")
+      o.effect = value();
+    else if (a == "--set")
+      o.fixed.push_back(parse_override(value()));
+    else if (a == "--hidden")
+      o.hidden.push_back(parse_override(value()));
+    else if (a == "--initial")
+      o.initial.push_back(parse_override(value()));
+    else if (a == "--realisation")
+      o.noise.realisation_overrides.push_back(parse_override(value()));
+    else if (a == "--groups")
+      o.groups = whole(a, value(), 1);
+    else if (a == "--no-plots")
+      o.plots = false;
+    else if (a == "--python")
+      o.python = value();
+    else if (a == "--plot-script")
+      o.plot_script = value();
+    else if (a == "--residual-threshold")
+      co.residual_threshold = positive(a, value());
+    else if (a == "--ks-p")
+      co.ks_p_threshold = probability(a, value());
+    else if (a == "--pass-p")
+      co.pass_p_value = probability(a, value());
+    else if (a == "--fail-p")
+      co.fail_p_value = probability(a, value());
+    else if (a == "--delta-bic")
+      o.diagnose.significant_delta_bic = positive(a, value());
+    else if (a == "--ambiguity")
+      o.diagnose.ambiguity_delta_bic = positive(a, value());
+    else if (a == "--criterion")
+    {
+      const std::string c = value();
+      if (c != "bic" && c != "aic")
+        throw InputError("--criterion '" + c + "': bic or aic");
+      o.diagnose.ranking = c == "bic" ? Criterion::bic : Criterion::aic;
+    }
+    else if (a == "--sample-error")
+    {
+      const double e = number(a, value());
+      if (e < 0)
+        throw InputError("--sample-error: must be >= 0");
+      co.sample_relative_error = o.noise.sample_relative_error = e;
+    }
+    else if (a == "--no-std")
+      co.compare_sample_std = false;
+    else if (a == "--method")
+      o.calibrate.method = parse_calibration_method(value());
+    else if (a == "--max-iterations")
+      o.calibrate.max_iterations = whole(a, value(), 1);
+    else if (a == "--max-evaluations")
+      o.calibrate.max_evaluations = whole(a, value(), 2);
+    else if (a == "--forward-differences")
+      o.calibrate.central_differences = false;
+    else if (a == "--seed")
+      o.noise.seed = static_cast<std::uint64_t>(whole(a, value(), 0));
+    else if (a == "--repetitions")
+      o.noise.repetitions = whole(a, value(), 1);
+    else if (a == "--repetitions-column")
+      o.noise.repetitions_column = value();
+    else if (a == "--tubers-column")
+      o.noise.tubers_column = value();
+    else if (a == "--binomial")
+    {
+      o.noise.binomial_observables.clear();
+      std::istringstream s(value());
+      for (std::string name; std::getline(s, name, ',');)
+        if (!name.empty())
+          o.noise.binomial_observables.push_back(name);
+    }
+    else if (a == "--scalar-error")
+      o.noise.scalar_relative_error = positive(a, value());
+    else if (a == "--independent-tests")
+      o.noise.independent_tests_key = value();
+    else if (a == "--samples-per-test")
+      o.noise.samples_per_test = whole(a, value(), 1);
+    else if (!a.empty() && a[0] == '-')
+      throw InputError("validate " + o.sub + ": unknown option " + a + "\n" + usage_text);
+    else if (o.prm.empty())
+      o.prm = a;
+    else
+      throw InputError("validate " + o.sub + ": more than one base .prm given (" + o.prm + ", " +
+                       a + ")");
+  }
+  if (co.fail_p_value > co.pass_p_value)
+    throw InputError("--fail-p " + format_number(co.fail_p_value) + " must not exceed --pass-p " +
+                     format_number(co.pass_p_value));
+  if (o.prm.empty())
+    throw InputError("validate " + o.sub + ": no base .prm given\n" + usage_text);
+  if (!std::filesystem::exists(o.prm))
+    throw InputError("validate " + o.sub + ": base .prm '" + o.prm + "' not found");
+  if (o.sub == "synth")
+  {
+    if (o.settings.empty() || o.output.empty())
+      throw InputError("validate synth needs --settings S.csv and --output M.csv (and --hidden "
+                       "KEY=V for a hidden effect)");
+  }
+  else if (o.data.empty())
+    throw InputError("validate " + o.sub + " needs --data M.csv");
+  if (o.sub == "calibrate" && o.effect.empty())
+    throw InputError("validate calibrate needs --effect NAME (one of the model's catalogue)");
+  if (o.output.empty())
+    o.output = "output/validate_" + o.sub;
+  if (o.python.empty())
+  {
+    const char* env = std::getenv("TUBERFLOW_PYTHON");
+    o.python = env && *env ? env : "/usr/bin/python3";
+  }
+  o.calibrate.compare = co;
+  return o;
+}
+
+std::string fmt(double v, int prec = 3)
+{
+  std::ostringstream o;
+  o.precision(prec);
+  o << v;
+  return o.str();
+}
+
+/// Probe values: baseline + probe step, stepping inwards at an upper bound.
+std::vector<double> probe_values(const Effect& e)
+{
+  std::vector<double> v;
+  for (const auto& p : e.parameters)
+    v.push_back(p.baseline + p.probe_step <= p.upper ? p.baseline + p.probe_step
+                                                     : p.baseline - p.probe_step);
+  return v;
+}
+
+Overrides with(const Overrides& fixed, const Overrides& more)
+{
+  Overrides o = fixed;
+  o.insert(o.end(), more.begin(), more.end());
+  return o;
+}
+
+Overrides effect_overrides(const Effect& e, const std::vector<double>& v)
+{
+  Overrides o;
+  for (std::size_t j = 0; j < v.size(); ++j)
+    o.emplace_back(e.parameters[j].key, v[j]);
+  return o;
+}
+
+/// Runs fn on rank 0 only; an exception there is rethrown on every rank (no rank is left waiting).
+void on_rank0(MPI_Comm comm, const std::function<void()>& fn)
+{
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  int failed = 0;
+  std::string message;
+  if (rank == 0)
+  {
+    try
+    {
+      fn();
+    }
+    catch (const std::exception& e)
+    {
+      failed = 1;
+      message = e.what();
+    }
+  }
+  MPI_Bcast(&failed, 1, MPI_INT, 0, comm);
+  if (!failed)
+    return;
+  unsigned long long n = message.size();
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+  message.resize(n);
+  MPI_Bcast(message.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
+  throw std::runtime_error(message);
+}
+
+/// Common state of the data-driven subcommands.
+struct Session
+{
+  Options o;
+  MPI_Comm comm = MPI_COMM_NULL;
+  int rank = 0, size = 1;
+  MeasurementSet data;
+  std::unique_ptr<DistributedModel> model;
+  ModelCallback callback;
+
+  Comparison run(const Overrides& overrides, std::size_t fitted)
+  {
+    return compare(data, callback(data.setting_list(), with(o.fixed, overrides)),
+                   o.diagnose.compare, fitted);
+  }
+
+  ReportInput report_input() const
+  {
+    ReportInput in;
+    in.command = o.sub;
+    in.data_path = o.data;
+    in.model_path = o.prm;
+    in.data = &data;
+    in.options = o.diagnose;
+    in.fixed = o.fixed;
+    in.ranks = size;
+    in.groups = o.groups;
+    return in;
+  }
+
+  void write(ReportInput in, const std::map<std::string, std::string>& extra = {})
+  {
+    in.model_runs = model->runs();
+    on_rank0(comm,
+             [&]
+             {
+               ReportFiles f;
+               f.plots = o.plots;
+               f.python = o.python;
+               f.plot_script = o.plot_script;
+               f.extra = extra;
+               write_report(o.output, report_json(in), f);
+               // the report path, then the one-line verdict as the very last line
+               std::cout << "report: " << o.output << (o.plots ? "/report.html" : "/report.json")
+                         << (o.plots ? " (and report.json" : " (") << (extra.empty() ? "" : ", ");
+               for (auto it = extra.begin(); it != extra.end(); ++it)
+                 std::cout << (it == extra.begin() ? "" : ", ") << it->first;
+               std::cout << (o.plots || !extra.empty() ? "; " : "") << in.model_runs
+                         << " model runs)" << std::endl;
+               std::cout << in.summary << std::endl;
+             });
+  }
+
+  void print(const std::string& text) const
+  {
+    if (rank == 0)
+      std::cout << text << std::flush;
+  }
+};
+
+std::string ranking_table(const Diagnosis& d)
+{
+  std::ostringstream s;
+  s << "candidates (ranked by confirmed " << (d.ranking == Criterion::bic ? "BIC" : "AIC")
+    << "):\n";
+  int i = 1;
+  for (const auto& c : d.candidates)
+  {
+    s << "  " << i++ << ". " << c.effect.name << ": explains " << fmt(100 * c.explained_share)
+      << " % of chi2 (linear " << fmt(100 * c.linear_explained_share) << " %), chi2/dof "
+      << fmt(c.confirmed.chi2_per_dof()) << ", dAIC " << fmt(c.delta_aic) << ", dBIC "
+      << fmt(c.delta_bic) << ", at";
+    for (std::size_t j = 0; j < c.confirmed_values.size(); ++j)
+      s << " " << c.effect.parameters[j].key << " = " << fmt(c.confirmed_values[j], 4);
+    s << "\n";
+  }
+  return s.str();
+}
+
+std::string comparison_line(const std::string& what, const Comparison& c)
+{
+  return what + ": chi2 = " + fmt(c.chi2, 5) + " for " + std::to_string(c.terms) +
+         " terms, chi2/dof " + fmt(c.chi2_per_dof()) + ", p = " + fmt(c.p_value) + ", " +
+         std::to_string(c.flags.size()) + " flagged\n";
+}
+
+/// "; strongest residual trend: OBS against VAR (corr +0.96)" for a residual nothing explains.
+std::string trend_hint(const Comparison& c, const MeasurementSet& data)
+{
+  const auto t = residual_trends(c, data);
+  if (t.empty())
+    return "";
+  const auto& s = t.front();
+  std::ostringstream o;
+  o << "; strongest residual trend: " << s.observable
+    << (s.statistic == Statistic::value ? "" : std::string(" ") + to_string(s.statistic))
+    << " against " << s.variable << " (corr " << std::showpos << std::setprecision(2)
+    << s.correlation << ")";
+  return o.str();
+}
+
+std::string fragment(const Calibration& cal, const Options& o, const std::string& verdict)
+{
+  std::vector<std::string> comments = {
+      "tuberflow validate " + o.sub + ": calibrated parameters of effect '" + cal.effect + "'",
+      "base model " + o.prm + ", data " + o.data + "; " + verdict,
+      "chi2/dof " + fmt(cal.final.chi2_per_dof()) + " (p = " + fmt(cal.final.p_value) + ")"};
+  for (const auto& p : cal.parameters)
+    comments.push_back(p.key + " = " + format_number(p.value) + " +- " + fmt(p.standard_error) +
+                       (p.at_bound ? " (at a bound)" : ""));
+  return prm_fragment(with(o.fixed, cal.overrides()), comments);
+}
+
+int compare_cmd(Session& s)
+{
+  ReportInput in = s.report_input();
+  const Comparison c = s.run({}, 0);
+  in.stages.push_back({"baseline", s.o.fixed, c});
+  in.verdict = c.passes ? "passes" : "fails";
+  in.summary = std::string(c.passes ? "the model passes" : "the model fails") + ": chi2/dof " +
+               fmt(c.chi2_per_dof()) + " (p = " + fmt(c.p_value) + "), " +
+               std::to_string(c.flags.size()) + " flagged setting/observable pairs";
+  s.print(comparison_line("baseline", c));
+  s.write(in);
+  return c.passes ? 0 : 1;
+}
+
+int diagnose_cmd(Session& s)
+{
+  ReportInput in = s.report_input();
+  const Comparison c0 = s.run({}, 0);
+  s.print(comparison_line("baseline", c0));
+  const Diagnosis d =
+      diagnose(s.data, s.callback, s.model->catalogue(), c0, s.o.diagnose, s.o.fixed);
+  s.print(ranking_table(d));
+  in.stages.push_back({"baseline", s.o.fixed, c0});
+  if (!d.candidates.empty() && d.verdict != Verdict::nothing_missing)
+  {
+    const CandidateResult& b = d.candidates.front();
+    in.stages.push_back({"+" + b.effect.name + " (diagnosed)",
+                         with(s.o.fixed, b.overrides(b.confirmed_values)), b.confirmed});
+  }
+  in.diagnosis = &d;
+  in.verdict = to_string(d.verdict);
+  in.summary = d.message;
+  if (d.verdict == Verdict::no_candidate)
+    in.summary += trend_hint(d.candidates.empty() ? c0 : d.candidates.front().confirmed, s.data);
+  s.write(in);
+  return d.verdict == Verdict::nothing_missing || d.verdict == Verdict::effect_found ? 0 : 1;
+}
+
+int calibrate_cmd(Session& s)
+{
+  ReportInput in = s.report_input();
+  const Effect& e = find_effect(s.model->catalogue(), s.o.effect);
+  std::vector<double> initial = probe_values(e);
+  for (const auto& [key, v] : s.o.initial)
+  {
+    bool found = false;
+    for (std::size_t j = 0; j < e.parameters.size(); ++j)
+      if (e.parameters[j].key == key)
+        initial[j] = v, found = true;
+    if (!found)
+      throw InputError("--initial " + key + ": not a parameter of effect '" + e.name + "'");
+  }
+  const Comparison c0 = s.run({}, 0);
+  s.print(comparison_line("baseline", c0));
+  const Calibration cal = calibrate(s.data, s.callback, e, initial, s.o.calibrate, s.o.fixed);
+  in.stages.push_back({"baseline", s.o.fixed, c0});
+  in.stages.push_back(
+      {"+" + e.name + " (initial)", with(s.o.fixed, effect_overrides(e, initial)), cal.initial});
+  in.stages.push_back({"calibrated", with(s.o.fixed, cal.overrides()), cal.final});
+  in.calibration = &cal;
+  const bool ok = cal.final.p_value >= s.o.diagnose.compare.fail_p_value;
+  in.verdict = ok ? "calibrated" : "still_fails";
+  std::ostringstream sum;
+  sum << "calibrated " << e.name << ":";
+  for (const auto& p : cal.parameters)
+    sum << " " << p.key << " = " << fmt(p.value, 4) << " +- " << fmt(p.standard_error, 2);
+  sum << "; chi2/dof before " << fmt(c0.chi2_per_dof()) << " after "
+      << fmt(cal.final.chi2_per_dof()) << " (p = " << fmt(cal.final.p_value)
+      << (ok ? ")" : ", still fails)");
+  in.summary = sum.str();
+  s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
+  return ok ? 0 : 1;
+}
+
+int loop_cmd(Session& s)
+{
+  ReportInput in = s.report_input();
+  const Comparison c0 = s.run({}, 0);
+  s.print(comparison_line("baseline", c0));
+  in.stages.push_back({"baseline", s.o.fixed, c0});
+  Diagnosis d = diagnose(s.data, s.callback, s.model->catalogue(), c0, s.o.diagnose, s.o.fixed);
+  s.print(ranking_table(d));
+  in.diagnosis = &d;
+  if (d.verdict == Verdict::nothing_missing || d.candidates.empty())
+  {
+    in.verdict = to_string(d.verdict);
+    in.summary = d.message;
+    s.write(in);
+    return d.verdict == Verdict::nothing_missing ? 0 : 1;
+  }
+  const Effect best = d.candidates.front().effect;
+  const std::vector<double> probe = probe_values(best);
+  in.stages.push_back({"+" + best.name + " (probe)", with(s.o.fixed, effect_overrides(best, probe)),
+                       s.run(effect_overrides(best, probe), best.parameters.size())});
+  const Calibration cal = calibrate(s.data, s.callback, best, d.candidates.front().confirmed_values,
+                                    s.o.calibrate, s.o.fixed);
+  in.stages.push_back({"calibrated", with(s.o.fixed, cal.overrides()), cal.final});
+  in.calibration = &cal;
+
+  // the verdict on the calibrated (best confirmed) chi^2 of the best candidate
+  CandidateResult& b = d.candidates.front();
+  // (chi^2 differences over the terms both runs have: see chi2_change)
+  if (chi2_change(b.confirmed, cal.final) < 0)
+  {
+    const double N = static_cast<double>(c0.terms), k = static_cast<double>(b.k);
+    const double change = chi2_change(c0, cal.final);
+    b.confirmed_values = cal.values();
+    b.confirmed_chi2 = cal.final.chi2;
+    b.confirmed_p_value = cal.final.p_value;
+    b.explained_share = -change / c0.chi2;
+    b.delta_aic = change + 2 * k;
+    b.delta_bic = change + k * std::log(N);
+    b.confirmed = cal.final;
+  }
+  decide(d, s.o.diagnose);
+  const std::string numbers =
+      "chi2/dof before " + fmt(c0.chi2_per_dof()) + " after " + fmt(cal.final.chi2_per_dof());
+  if (d.verdict == Verdict::effect_found)
+  {
+    std::string values;
+    for (const auto& p : cal.parameters)
+      values += (values.empty() ? "" : ", ") + p.key + " = " + fmt(p.value, 4) + " +- " +
+                fmt(p.standard_error, 2);
+    in.summary = "effect found: " + best.name + ", " + numbers + " (" + values + ")";
+  }
+  else if (d.verdict == Verdict::ambiguous)
+    in.summary = "ambiguous: " + best.name + " or " + d.candidates[1].effect.name +
+                 " explain the residual equally well; " + numbers + " with " + best.name +
+                 " calibrated";
+  else
+    in.summary = "no candidate explains the residual: the best, " + best.name + ", leaves " +
+                 numbers + " (p = " + fmt(cal.final.p_value) + ")" + trend_hint(cal.final, s.data);
+  in.verdict = to_string(d.verdict);
+  s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
+  return d.verdict == Verdict::effect_found ? 0 : 1;
+}
+
+int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
+{
+  std::vector<std::string> variables;
+  std::vector<Setting> settings = read_settings(o.settings, &variables);
+  DistributedModel model(factory, o.prm, comm, o.groups);
+  const MeasurementSet data =
+      synthesize(model.callback(), with(o.fixed, o.hidden), settings, variables, o.noise);
+  const std::string rep = o.noise.repetitions_column;
+  std::string hidden;
+  for (const auto& [k, v] : o.hidden)
+    hidden += (hidden.empty() ? "" : ", ") + k + " = " + format_number(v);
+  if (hidden.empty())
+    hidden = "none (baseline model)";
+  std::string real;
+  for (const auto& [k, v] : o.noise.realisation_overrides)
+    real += (real.empty() ? "" : ", ") + k + " = " + format_number(v);
+  on_rank0(comm,
+           [&]
+           {
+             write_measurements(
+                 o.output, data,
+                 {"synthetic measurements: tuberflow validate synth " + o.prm + " --settings " +
+                      o.settings,
+                  "hidden effect: " + hidden + (real.empty() ? "" : "; truth realisation: " + real),
+                  "noise: seed " + std::to_string(o.noise.seed) + ", " +
+                      std::to_string(o.noise.samples_per_test) +
+                      " samples per test, relative sample error " +
+                      format_number(o.noise.sample_relative_error) +
+                      (o.noise.independent_tests_key.empty()
+                           ? ", binomial throughput over " + o.noise.tubers_column + " tubers x " +
+                                 rep + " tests"
+                           : ", " + rep + " independent tests per setting (each its own model run, " +
+                                 o.noise.independent_tests_key + " = V + test)")});
+             std::size_t rows = 0;
+             for (const auto& ms : data.settings)
+             {
+               rows += ms.means.size();
+               for (const auto& [k, v] : ms.samples)
+                 rows += v.size();
+             }
+             std::cout << "synthetic data: " << o.output << " (" << data.settings.size()
+                       << " settings, " << rows << " rows; hidden " << hidden << ")" << std::endl;
+           });
+  return 0;
+}
+} // namespace
+
+const char* validate_usage()
+{
+  return usage_text;
+}
+
+int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& factory)
+{
+  const Options o = parse(args);
+  if (o.sub == "synth")
+    return synth_cmd(o, comm, factory);
+  Session s;
+  s.o = o;
+  s.comm = comm;
+  MPI_Comm_rank(comm, &s.rank);
+  MPI_Comm_size(comm, &s.size);
+  s.data = read_measurements(o.data);
+  s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
+  check_catalogue(s.model->catalogue());
+  s.callback = s.model->callback();
+  if (o.sub == "compare")
+    return compare_cmd(s);
+  if (o.sub == "diagnose")
+    return diagnose_cmd(s);
+  if (o.sub == "calibrate")
+    return calibrate_cmd(s);
+  return loop_cmd(s);
+}
+} // namespace tuberflow::validate
