@@ -4,4 +4,4 @@ set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -q
 apt-get install -y -q cmake g++ make ccache libdeal.ii-dev libeigen3-dev libhdf5-openmpi-dev \
-  libmetis-dev nlohmann-json3-dev openmpi-bin libgtest-dev python3-matplotlib python3-numpy
+  libboost-math-dev libmetis-dev nlohmann-json3-dev openmpi-bin libgtest-dev python3-matplotlib python3-numpy

@@ -15,6 +15,9 @@ add_library(tuberflow_rsm STATIC
   src/rsm_command.cc
   src/rsm_report.cc)
 target_include_directories(tuberflow_rsm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Special functions (incomplete beta / gamma) from Boost.Math, header-only.
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(tuberflow_rsm PRIVATE Boost::headers)
 target_link_libraries(tuberflow_rsm PUBLIC tuberflow_util Eigen3::Eigen MPI::MPI_CXX)
 target_compile_options(tuberflow_rsm PRIVATE ${TUBERFLOW_WARNINGS})
 target_compile_features(tuberflow_rsm PUBLIC cxx_std_17)

@@ -26,6 +26,9 @@ add_library(tuberflow_validate STATIC
 target_include_directories(tuberflow_validate
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+# Special functions (incomplete beta / gamma) from Boost.Math, header-only.
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(tuberflow_validate PRIVATE Boost::headers)
 target_link_libraries(tuberflow_validate PUBLIC tuberflow_util MPI::MPI_CXX Eigen3::Eigen)
 target_compile_features(tuberflow_validate PUBLIC cxx_std_17)
 target_compile_options(tuberflow_validate PRIVATE ${TUBERFLOW_WARNINGS})

@@ -1,4 +1,5 @@
 #include "rsm/csv_table.h"
+#include "util/csv.h"
 #include "util/text.h"
 
 #include "util/input_error.h"
@@ -14,27 +15,6 @@ namespace tuberflow::apps::rsm
 {
 namespace
 {
-using util::trim;
-
-std::vector<std::string> split_cells(const std::string& line)
-{
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  while (true)
-  {
-    const auto comma = line.find(',', start);
-    std::string c =
-        trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-    if (c.size() >= 2 && c.front() == '"' && c.back() == '"')
-      c = trim(c.substr(1, c.size() - 2));
-    cells.push_back(c);
-    if (comma == std::string::npos)
-      break;
-    start = comma + 1;
-  }
-  return cells;
-}
-
 /// Levenshtein distance, for "did you mean" hints.
 std::size_t edit_distance(const std::string& a, const std::string& b)
 {
@@ -120,10 +100,8 @@ std::vector<double> CsvTable::numbers(int c) const
     if (cell.empty())
       throw InputError(where(row_lines[r]) + "column '" + header[c] +
                        "': empty cell (a number is needed)");
-    errno = 0;
-    char* end = nullptr;
-    const double x = std::strtod(cell.c_str(), &end);
-    if (end != cell.c_str() + cell.size() || errno == ERANGE || !std::isfinite(x))
+    double x = 0;
+    if (!util::parse_finite(cell, x))
       throw InputError(where(row_lines[r]) + "column '" + header[c] + "': '" + cell +
                        "' is not a finite number");
     v.push_back(x);
@@ -133,49 +111,33 @@ std::vector<double> CsvTable::numbers(int c) const
 
 CsvTable read_csv_table(const std::string& path)
 {
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(path + ": cannot open the data file (does it exist?)");
+  const util::CsvFile f = util::read_csv(path, util::CsvQuotes::strip);
   CsvTable t;
   t.file = path;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line))
-  {
-    ++number;
-    if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) // UTF-8 byte-order mark (Excel exports)
-      line.erase(0, 3);
-    const std::string trimmed = trim(line);
-    if (trimmed.empty() || trimmed.front() == '#')
-      continue;
-    std::vector<std::string> cells = split_cells(trimmed);
-    if (t.header_line == 0)
-    {
-      t.header_line = number;
-      for (std::size_t i = 0; i < cells.size(); ++i)
-      {
-        if (cells[i].empty())
-          throw InputError(t.where(number) + "header column " + std::to_string(i + 1) +
-                           " has no name");
-        for (std::size_t j = 0; j < i; ++j)
-          if (cells[j] == cells[i])
-            throw InputError(t.where(number) + "duplicate column name '" + cells[i] +
-                             "' (columns " + std::to_string(j + 1) + " and " +
-                             std::to_string(i + 1) + ")");
-      }
-      t.header = std::move(cells);
-      continue;
-    }
-    if (cells.size() != t.header.size())
-      throw InputError(t.where(number) + std::to_string(cells.size()) +
-                       " cells, but the header (line " + std::to_string(t.header_line) + ") has " +
-                       std::to_string(t.header.size()) + " columns");
-    t.rows.push_back(std::move(cells));
-    t.row_lines.push_back(number);
-  }
-  if (t.header_line == 0)
-    throw InputError(path + ":" + std::to_string(std::max(number, 1)) +
+  if (f.rows.empty())
+    throw InputError(path + ":" + std::to_string(std::max(f.lines, 1)) +
                      ": no header line (the file is empty or holds only comments)");
+  const util::CsvRow& header = f.rows.front();
+  t.header_line = header.line;
+  for (std::size_t i = 0; i < header.cells.size(); ++i)
+  {
+    if (header.cells[i].empty())
+      throw InputError(t.where(header.line) + "header column " + std::to_string(i + 1) + " has no name");
+    for (std::size_t j = 0; j < i; ++j)
+      if (header.cells[j] == header.cells[i])
+        throw InputError(t.where(header.line) + "duplicate column name '" + header.cells[i] + "' (columns " +
+                         std::to_string(j + 1) + " and " + std::to_string(i + 1) + ")");
+  }
+  t.header = header.cells;
+  for (std::size_t r = 1; r < f.rows.size(); ++r)
+  {
+    const util::CsvRow& row = f.rows[r];
+    if (row.cells.size() != t.header.size())
+      throw InputError(t.where(row.line) + std::to_string(row.cells.size()) + " cells, but the header (line " +
+                       std::to_string(t.header_line) + ") has " + std::to_string(t.header.size()) + " columns");
+    t.rows.push_back(row.cells);
+    t.row_lines.push_back(row.line);
+  }
   return t;
 }
 } // namespace tuberflow::apps::rsm

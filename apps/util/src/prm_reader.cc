@@ -160,6 +160,73 @@ void ParameterHandler::declare_entry(const std::string& name, const std::string&
   s.entries[n] = Entry{def, doc, std::shared_ptr<Pattern>(pattern.clone())};
 }
 
+std::vector<LogicalLine> read_logical_lines(std::istream& in, int& lines)
+{
+  std::vector<LogicalLine> out;
+  std::string raw, pending;
+  int first = 0;
+  lines = 0;
+  while (std::getline(in, raw))
+  {
+    ++lines;
+    if (const auto hash = raw.find('#'); hash != std::string::npos)
+      raw.resize(hash);
+    if (pending.empty())
+      first = lines;
+    std::string t = trim(raw);
+    if (!t.empty() && t.back() == '\\')
+    {
+      t.pop_back();
+      pending += t + " ";
+      continue;
+    }
+    const std::string l = trim(pending + t);
+    pending.clear();
+    if (!l.empty())
+      out.push_back({first, l});
+  }
+  return out;
+}
+
+void ParameterHandler::set_from_file(const std::string& l, const std::string& where, bool skip_undefined)
+{
+  const auto eq = l.find('=');
+  if (eq == std::string::npos)
+    throw InputError(where + "Invalid line: " + l);
+  const std::string key = normalise(l.substr(3, eq - 3)), value = trim(l.substr(eq + 1));
+  auto& entries = current().entries;
+  const auto it = entries.find(key);
+  if (it == entries.end())
+  {
+    if (skip_undefined)
+      return;
+    throw InputError(where + "No entry with name <" + key + "> was declared in the current subsection.");
+  }
+  if (!it->second.pattern->match(value))
+    throw InputError(where + "The entry value <" + value + "> for the entry named <" + key +
+                     "> does not match the given pattern <" + it->second.pattern->description() + ">.");
+  it->second.value = value;
+}
+
+void ParameterHandler::include(const std::string& l, const std::string& filename, const std::string& where,
+                               bool skip_undefined)
+{
+  // As deal.II's ParameterHandler: the named file is read here, in the current subsection.
+  // A relative name is taken relative to the including file (deal.II: the working directory).
+  std::string name = trim(l.substr(7));
+  if (name.empty())
+    throw InputError(where + "include needs a file name");
+  if (name[0] != '/')
+  {
+    const auto slash = filename.find_last_of('/');
+    if (slash != std::string::npos)
+      name = filename.substr(0, slash + 1) + name;
+  }
+  if (!std::ifstream(name).good())
+    throw InputError(where + "cannot open included file '" + name + "'");
+  parse_input(name, "", skip_undefined);
+}
+
 void ParameterHandler::parse_input(const std::string& filename, const std::string&, bool skip_undefined)
 {
   std::ifstream in(filename);
@@ -173,29 +240,11 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
     ~Restore() { path = saved; }
   } restore{path_, saved};
   int skipping = 0; // depth inside undeclared subsections (skip_undefined)
-  std::string line, raw;
-  int line_no = 0, first_line = 0;
-  auto where = [&](int l) { return "Line <" + std::to_string(l) + "> of file <" + filename + ">: "; };
-  while (std::getline(in, raw))
+  int lines = 0;
+  for (const LogicalLine& line : read_logical_lines(in, lines))
   {
-    ++line_no;
-    const auto hash = raw.find('#');
-    if (hash != std::string::npos)
-      raw.resize(hash);
-    if (line.empty())
-      first_line = line_no;
-    std::string t = trim(raw);
-    if (!t.empty() && t.back() == '\\')
-    {
-      t.pop_back();
-      line += t + " ";
-      continue;
-    }
-    line += t;
-    const std::string l = trim(line);
-    line.clear();
-    if (l.empty())
-      continue;
+    const std::string& l = line.text;
+    const std::string where = "Line <" + std::to_string(line.line) + "> of file <" + filename + ">: ";
     std::istringstream ws(l);
     std::string word;
     ws >> word;
@@ -205,8 +254,7 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
       if (skipping > 0 || !current().subsections.count(name))
       {
         if (!skip_undefined)
-          throw InputError(where(first_line) + "There is no subsection <" + name +
-                           "> in the current subsection.");
+          throw InputError(where + "There is no subsection <" + name + "> in the current subsection.");
         ++skipping;
         continue;
       }
@@ -219,51 +267,22 @@ void ParameterHandler::parse_input(const std::string& filename, const std::strin
       else if (path_.size() > saved.size())
         path_.pop_back();
       else
-        throw InputError(where(first_line) + "There is no subsection to leave here.");
+        throw InputError(where + "There is no subsection to leave here.");
     }
     else if (word == "set")
     {
       const auto eq = l.find('=');
-      if (eq == std::string::npos)
-        throw InputError(where(first_line) + "Invalid line: " + l);
-      const std::string key = normalise(l.substr(3, eq - 3)), value = trim(l.substr(eq + 1));
-      if (skipping > 0)
+      if (skipping > 0 && eq != std::string::npos)
         continue;
-      auto& entries = current().entries;
-      const auto it = entries.find(key);
-      if (it == entries.end())
-      {
-        if (skip_undefined)
-          continue;
-        throw InputError(where(first_line) + "No entry with name <" + key +
-                         "> was declared in the current subsection.");
-      }
-      if (!it->second.pattern->match(value))
-        throw InputError(where(first_line) + "The entry value <" + value + "> for the entry named <" + key +
-                         "> does not match the given pattern <" + it->second.pattern->description() + ">.");
-      it->second.value = value;
+      set_from_file(l, where, skip_undefined);
     }
     else if (word == "include" || word == "INCLUDE")
     {
-      // As deal.II's ParameterHandler: the named file is read here, in the current subsection.
-      // A relative name is taken relative to the including file (deal.II: the working directory).
-      if (skipping > 0)
-        continue;
-      std::string name = trim(l.substr(7));
-      if (name.empty())
-        throw InputError(where(first_line) + "include needs a file name");
-      if (name[0] != '/')
-      {
-        const auto slash = filename.find_last_of('/');
-        if (slash != std::string::npos)
-          name = filename.substr(0, slash + 1) + name;
-      }
-      if (!std::ifstream(name).good())
-        throw InputError(where(first_line) + "cannot open included file '" + name + "'");
-      parse_input(name, "", skip_undefined);
+      if (skipping == 0)
+        include(l, filename, where, skip_undefined);
     }
     else
-      throw InputError(where(first_line) + "Invalid line (expected subsection, set, end or include): " + l);
+      throw InputError(where + "Invalid line (expected subsection, set, end or include): " + l);
   }
   if (path_.size() != saved.size() || skipping != 0)
     throw InputError("file <" + filename + ">: a subsection is not closed with 'end'");

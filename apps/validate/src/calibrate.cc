@@ -1,10 +1,12 @@
 #include "validate/calibrate.h"
 
 #include "util/input_error.h"
+#include "util/nelder_mead.h"
 #include "validate/effect_problem.h"
 #include "validate/statistics.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <limits>
 
@@ -17,8 +19,6 @@ constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double bound_tolerance = 1e-9;
 /// Damping floor for a parameter whose Jacobian column vanishes (no response).
 constexpr double min_curvature = 1e-12;
-// Nelder-Mead coefficients: reflection, expansion, contraction, shrink (Lagarias et al. 1998).
-constexpr double nm_reflect = 1.0, nm_expand = 2.0, nm_contract = 0.5, nm_shrink = 0.5;
 
 bool at_bound(double v, double lo, double hi)
 {
@@ -173,101 +173,42 @@ void levenberg_marquardt(EffectProblem& P, Calibration& cal, std::vector<double>
   cal.stop_reason = "max_iterations reached";
 }
 
-struct Vertex
+/// The fit by Nelder-Mead (util/nelder_mead.h) within the effect's bounds: the probe steps span
+/// the initial simplex and are the units of its size.
+void nelder_mead(EffectProblem& P, Calibration& cal, const std::vector<double>& theta, const CalibrateOptions& o)
 {
-  std::vector<double> x;
-  Comparison c;
-  double f = 0; ///< chi^2 scaled to the term count of the start (see nelder_mead)
-};
-
-void nelder_mead(EffectProblem& P, Calibration& cal, std::vector<double> theta,
-                 const CalibrateOptions& o)
-{
-  const std::size_t k = P.size();
-  const auto hi = P.upper();
   // The simplex compares every vertex with every other, so a pairwise chi^2 over common terms
   // (chi2_change) would not give an ordering; a vertex whose run lost sample terms is scored by
   // its chi^2 per term times the start's term count instead.
   const double n0 = static_cast<double>(cal.initial.terms);
-  auto vertex = [&](std::vector<double> x, Comparison c)
-  {
-    const double f = c.terms == cal.initial.terms || c.terms == 0
-                         ? c.chi2
-                         : c.chi2 * n0 / static_cast<double>(c.terms);
-    return Vertex{std::move(x), std::move(c), f};
+  auto score = [&](const Comparison& c) {
+    return c.terms == cal.initial.terms || c.terms == 0 ? c.chi2 : c.chi2 * n0 / static_cast<double>(c.terms);
   };
-  std::vector<Vertex> s;
-  s.push_back(vertex(theta, cal.initial));
-  for (std::size_t j = 0; j < k; ++j)
-  {
-    std::vector<double> x = theta;
-    const double h = P.effect().parameters[j].probe_step;
-    x[j] = x[j] + h <= hi[j] ? x[j] + h : x[j] - h;
-    x = P.clamp(x);
-    s.push_back(vertex(x, P.evaluate(x, k)));
-  }
-  auto order = [&]
-  {
-    std::stable_sort(s.begin(), s.end(),
-                     [](const Vertex& a, const Vertex& b) { return a.f < b.f; });
-  };
-  auto point = [&](const std::vector<double>& c, const std::vector<double>& toward, double t)
-  {
-    std::vector<double> x(k);
-    for (std::size_t j = 0; j < k; ++j)
-      x[j] = c[j] + t * (toward[j] - c[j]);
-    x = P.clamp(x);
-    return vertex(x, P.evaluate(x, k));
-  };
-  int iteration = 0;
-  while (true)
-  {
-    order();
-    cal.history.push_back({iteration++, s.front().c.chi2, 0.0, s.front().x, P.runs()});
-    double size = 0;
-    for (const auto& v : s)
-      for (std::size_t j = 0; j < k; ++j)
-        size =
-            std::max(size, std::abs(v.x[j] - s.front().x[j]) / P.effect().parameters[j].probe_step);
-    if (s.back().f - s.front().f <= o.simplex_chi2_tolerance && size <= o.simplex_size_tolerance)
-    {
-      cal.converged = true;
-      cal.stop_reason = "simplex collapsed within the tolerances";
-      break;
-    }
-    if (P.runs() >= o.max_evaluations)
-    {
-      cal.stop_reason = "max_evaluations reached";
-      break;
-    }
-    std::vector<double> centroid(k, 0.0);
-    for (std::size_t v = 0; v < k; ++v)
-      for (std::size_t j = 0; j < k; ++j)
-        centroid[j] += s[v].x[j] / static_cast<double>(k);
-    const Vertex& worst = s.back();
-    Vertex r = point(centroid, worst.x, -nm_reflect);
-    if (r.f < s.front().f)
-    {
-      Vertex e = point(centroid, worst.x, -nm_reflect * nm_expand);
-      s.back() = e.f < r.f ? std::move(e) : std::move(r);
-    }
-    else if (r.f < s[k - 1].f)
-      s.back() = std::move(r);
-    else
-    {
-      const bool outside = r.f < worst.f;
-      Vertex ct =
-          outside ? point(centroid, r.x, nm_contract) : point(centroid, worst.x, nm_contract);
-      if (ct.f < std::min(r.f, worst.f))
-        s.back() = std::move(ct);
-      else
-        for (std::size_t v = 1; v < s.size(); ++v)
-          s[v] = point(s.front().x, s[v].x, nm_shrink);
-    }
-  }
-  cal.final = s.front().c;
-  for (std::size_t j = 0; j < k; ++j)
-    cal.parameters[j].value = s.front().x[j];
+  std::map<std::vector<double>, Comparison> seen; // every vertex evaluated, by its point
+  seen[P.clamp(theta)] = cal.initial;
+  util::NelderMeadOptions nm;
+  nm.lower = P.lower();
+  nm.upper = P.upper();
+  for (const auto& p : P.effect().parameters)
+    nm.step.push_back(p.probe_step);
+  nm.scale = nm.step;
+  nm.f_tolerance = o.simplex_chi2_tolerance;
+  nm.size_tolerance = o.simplex_size_tolerance;
+  nm.max_evaluations = o.max_evaluations - P.runs(); // o.max_evaluations counts the runs so far
+  const util::NelderMeadResult r = util::nelder_mead(
+      [&](const std::vector<double>& x) {
+        Comparison& c = seen[x] = P.evaluate(x, P.size());
+        return score(c);
+      },
+      theta, nm, score(cal.initial),
+      [&](int iteration, const std::vector<double>& best, double) {
+        cal.history.push_back({iteration, seen.at(best).chi2, 0.0, best, P.runs()});
+      });
+  cal.converged = r.converged;
+  cal.stop_reason = r.converged ? "simplex collapsed within the tolerances" : "max_evaluations reached";
+  cal.final = seen.at(r.x);
+  for (std::size_t j = 0; j < r.x.size(); ++j)
+    cal.parameters[j].value = r.x[j];
 }
 } // namespace
 

@@ -1,4 +1,5 @@
 #include "validate/measurement_csv.h"
+#include "util/csv.h"
 #include "util/text.h"
 
 #include "util/input_error.h"
@@ -18,58 +19,13 @@ namespace
 {
 const char* const required_columns[] = {"observable", "value", "uncertainty", "n", "kind"};
 
-using util::trim;
 
-/// One non-comment, non-blank line of a CSV file, split at commas and trimmed.
-struct Row
-{
-  int line = 0;
-  std::vector<std::string> fields;
-};
+using Row = util::CsvRow;
 
-/// Reads the rows of a plain CSV file (no quoting). Throws InputError for a missing file and
-/// for quotes.
-std::vector<Row> read_rows(const std::string& path)
-{
-  std::ifstream in(path);
-  if (!in)
-    throw InputError(path + ": cannot open the file (missing or unreadable)");
-  std::vector<Row> rows;
-  std::string text;
-  for (int line = 1; std::getline(in, text); ++line)
-  {
-    const std::string t = trim(text);
-    if (t.empty() || t[0] == '#')
-      continue;
-    if (t.find('"') != std::string::npos)
-      throw InputError(path + ":" + std::to_string(line) +
-                       ": quoted fields are not supported; fields are plain comma-separated "
-                       "numbers and names");
-    Row r;
-    r.line = line;
-    std::string field;
-    std::istringstream s(t);
-    while (std::getline(s, field, ','))
-      r.fields.push_back(trim(field));
-    if (t.back() == ',')
-      r.fields.emplace_back();
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
+/// The rows of a plain CSV file (no quoting; util/csv.h).
+std::vector<Row> read_rows(const std::string& path) { return util::read_csv(path, util::CsvQuotes::reject).rows; }
 
-/// Parses a finite decimal number; false for anything else (including trailing characters).
-bool parse_double(const std::string& s, double& v)
-{
-  if (s.empty())
-    return false;
-  const char* b = s.data();
-  if (*b == '+')
-    ++b;
-  const char* e = s.data() + s.size();
-  const auto [ptr, ec] = std::from_chars(b, e, v);
-  return ec == std::errc() && ptr == e && std::isfinite(v);
-}
+bool parse_double(const std::string& s, double& v) { return util::parse_finite(s, v); }
 
 class Located
 {
@@ -85,9 +41,9 @@ std::map<std::string, std::size_t> header_columns(const std::string& path, const
 {
   const Located at(path, header.line);
   std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.fields.size(); ++i)
+  for (std::size_t i = 0; i < header.cells.size(); ++i)
   {
-    const std::string& name = header.fields[i];
+    const std::string& name = header.cells[i];
     if (name.empty())
       at.fail("column " + std::to_string(i + 1) + " of the header has no name");
     if (!col.emplace(name, i).second)
@@ -114,14 +70,7 @@ std::vector<double> key_of(const Setting& s)
 }
 } // namespace
 
-std::string format_number(double v)
-{
-  if (!std::isfinite(v))
-    return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-  char buf[64];
-  const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, ec == std::errc() ? ptr : buf);
-}
+std::string format_number(double v) { return util::shortest(v); }
 
 MeasurementSet read_measurements(const std::string& path)
 {
@@ -144,11 +93,11 @@ MeasurementSet read_measurements(const std::string& path)
   MeasurementSet data;
   data.source = path;
   std::vector<std::size_t> setting_cols;
-  for (std::size_t i = 0; i < header.fields.size(); ++i)
-    if (std::find(std::begin(required_columns), std::end(required_columns), header.fields[i]) ==
+  for (std::size_t i = 0; i < header.cells.size(); ++i)
+    if (std::find(std::begin(required_columns), std::end(required_columns), header.cells[i]) ==
         std::end(required_columns))
     {
-      data.variables.push_back(header.fields[i]);
+      data.variables.push_back(header.cells[i]);
       setting_cols.push_back(i);
     }
   if (data.variables.empty())
@@ -164,16 +113,16 @@ MeasurementSet read_measurements(const std::string& path)
   {
     const Row& row = rows[r];
     const Located at(path, row.line);
-    if (row.fields.size() != header.fields.size())
-      at.fail(std::to_string(row.fields.size()) + " fields, but the header on line " +
-              std::to_string(header.line) + " has " + std::to_string(header.fields.size()));
-    auto field = [&](const char* c) -> const std::string& { return row.fields[col.at(c)]; };
+    if (row.cells.size() != header.cells.size())
+      at.fail(std::to_string(row.cells.size()) + " fields, but the header on line " +
+              std::to_string(header.line) + " has " + std::to_string(header.cells.size()));
+    auto field = [&](const char* c) -> const std::string& { return row.cells[col.at(c)]; };
 
     Setting s;
     for (std::size_t k = 0; k < setting_cols.size(); ++k)
     {
       double v;
-      const std::string& text = row.fields[setting_cols[k]];
+      const std::string& text = row.cells[setting_cols[k]];
       if (!parse_double(text, v))
         at.fail("setting column '" + data.variables[k] + "': '" + text +
                 "' is not a finite number (setting variables are numeric)");
@@ -322,24 +271,24 @@ std::vector<Setting> read_settings(const std::string& path, std::vector<std::str
   for (std::size_t r = 1; r < rows.size(); ++r)
   {
     const Located at(path, rows[r].line);
-    if (rows[r].fields.size() != header.fields.size())
-      at.fail(std::to_string(rows[r].fields.size()) + " fields, but the header on line " +
-              std::to_string(header.line) + " has " + std::to_string(header.fields.size()));
+    if (rows[r].cells.size() != header.cells.size())
+      at.fail(std::to_string(rows[r].cells.size()) + " fields, but the header on line " +
+              std::to_string(header.line) + " has " + std::to_string(header.cells.size()));
     Setting s;
-    for (std::size_t i = 0; i < header.fields.size(); ++i)
+    for (std::size_t i = 0; i < header.cells.size(); ++i)
     {
       double v;
-      if (!parse_double(rows[r].fields[i], v))
-        at.fail("column '" + header.fields[i] + "': '" + rows[r].fields[i] +
+      if (!parse_double(rows[r].cells[i], v))
+        at.fail("column '" + header.cells[i] + "': '" + rows[r].cells[i] +
                 "' is not a finite number (setting variables are numeric)");
-      s.variables[header.fields[i]] = v;
+      s.variables[header.cells[i]] = v;
     }
     if (!seen.insert(key_of(s)).second)
       at.fail("setting (" + s.label() + ") appears twice");
     settings.push_back(std::move(s));
   }
   if (variables)
-    *variables = header.fields;
+    *variables = header.cells;
   return settings;
 }
 } // namespace tuberflow::validate

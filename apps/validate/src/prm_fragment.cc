@@ -1,4 +1,5 @@
 #include "validate/prm_fragment.h"
+#include "util/prm_reader.h"
 #include "util/text.h"
 
 #include "util/input_error.h"
@@ -111,26 +112,11 @@ std::map<std::string, std::string> read_prm_values(const std::string& path)
     throw InputError(path + ": cannot open the parameter file (missing or unreadable)");
   std::map<std::string, std::string> values;
   std::vector<std::string> sections;
-  std::string text, pending;
-  int line = 0, start = 0;
-  while (std::getline(in, text))
+  int lines = 0;
+  for (const prm::LogicalLine& line : prm::read_logical_lines(in, lines))
   {
-    ++line;
-    if (const auto h = text.find('#'); h != std::string::npos)
-      text.resize(h);
-    text = trim(text);
-    if (pending.empty())
-      start = line;
-    if (!text.empty() && text.back() == '\\')
-    {
-      pending += text.substr(0, text.size() - 1) + " ";
-      continue;
-    }
-    const std::string l = trim(pending + text);
-    pending.clear();
-    if (l.empty())
-      continue;
-    const std::string where = path + ":" + std::to_string(start) + ": ";
+    const std::string& l = line.text;
+    const std::string where = path + ":" + std::to_string(line.line) + ": ";
     if (l.rfind("subsection ", 0) == 0)
       sections.push_back(trim(l.substr(11)));
     else if (l == "end")
@@ -154,7 +140,7 @@ std::map<std::string, std::string> read_prm_values(const std::string& path)
       throw InputError(where + "expected 'subsection NAME', 'set KEY = VALUE' or 'end', got: " + l);
   }
   if (!sections.empty())
-    throw InputError(path + ":" + std::to_string(line) + ": subsection '" + sections.back() +
+    throw InputError(path + ":" + std::to_string(lines) + ": subsection '" + sections.back() +
                      "' is not closed by 'end'");
   return values;
 }
@@ -166,12 +152,8 @@ Override parse_override(const std::string& text)
     throw InputError("override '" + text + "': expected Section/key=value");
   const std::string key = trim(text.substr(0, eq)), value = trim(text.substr(eq + 1));
   split_path(key);
-  double v;
-  const char* b = value.data();
-  if (!value.empty() && *b == '+')
-    ++b;
-  const auto [ptr, ec] = std::from_chars(b, value.data() + value.size(), v);
-  if (value.empty() || ec != std::errc() || ptr != value.data() + value.size() || !std::isfinite(v))
+  double v = 0;
+  if (!util::parse_finite(value, v))
     throw InputError("override '" + text + "': '" + value + "' is not a finite number");
   return {key, v};
 }

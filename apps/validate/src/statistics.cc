@@ -1,5 +1,7 @@
 #include "validate/statistics.h"
 
+#include <boost/math/special_functions/gamma.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -10,12 +12,6 @@ namespace
 {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double pi = 3.14159265358979323846;
-/// Relative accuracy at which the incomplete-gamma series and fraction stop.
-constexpr double gamma_eps = 1e-15;
-/// Iteration cap of the incomplete-gamma series and fraction (enough for a up to ~1e6).
-constexpr int gamma_max_iterations = 100000;
-/// Lentz's algorithm: replaces exact zeros in denominators (Numerical Recipes 5.2).
-constexpr double lentz_tiny = 1e-300;
 /// Below this lambda the first Kolmogorov series is used; both are accurate around it.
 constexpr double kolmogorov_switch = 1.18;
 /// Terms of the Kolmogorov series (each converges to double precision in far fewer).
@@ -26,43 +22,6 @@ constexpr double stephens_b = 0.11;
 /// Kurtosis of a normal distribution.
 constexpr double normal_kurtosis = 3.0;
 
-/// P(a, x) by its series, x < a + 1: P = e^{-x} x^a / Gamma(a+1) sum_n x^n / ((a+1)...(a+n)).
-double gamma_p_series(double a, double x)
-{
-  double ap = a, sum = 1.0 / a, del = sum;
-  for (int n = 0; n < gamma_max_iterations; ++n)
-  {
-    ap += 1;
-    del *= x / ap;
-    sum += del;
-    if (std::abs(del) < std::abs(sum) * gamma_eps)
-      break;
-  }
-  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
-}
-
-/// Q(a, x) by its continued fraction, x >= a + 1 (modified Lentz).
-double gamma_q_fraction(double a, double x)
-{
-  double b = x + 1 - a, c = 1 / lentz_tiny, d = 1 / b, h = d;
-  for (int i = 1; i < gamma_max_iterations; ++i)
-  {
-    const double an = -i * (i - a);
-    b += 2;
-    d = an * d + b;
-    if (std::abs(d) < lentz_tiny)
-      d = lentz_tiny;
-    c = b + an / c;
-    if (std::abs(c) < lentz_tiny)
-      c = lentz_tiny;
-    d = 1 / d;
-    const double del = d * c;
-    h *= del;
-    if (std::abs(del - 1) < gamma_eps)
-      break;
-  }
-  return std::exp(-x + a * std::log(x) - std::lgamma(a)) * h;
-}
 } // namespace
 
 double mean(const std::vector<double>& x)
@@ -122,7 +81,7 @@ double gamma_q(double a, double x)
     return 1;
   if (std::isinf(x))
     return 0;
-  return x < a + 1 ? 1 - gamma_p_series(a, x) : gamma_q_fraction(a, x);
+  return boost::math::gamma_q(a, x);
 }
 
 double chi2_p_value(double chi2, double dof)

@@ -2,6 +2,7 @@
 
 #include "validate/calibrate.h"
 #include "util/command.h"
+#include "util/text.h"
 #include "validate/compare.h"
 #include "validate/diagnose.h"
 #include "validate/distributed_model.h"
@@ -93,12 +94,8 @@ struct Options
 
 double number(const std::string& opt, const std::string& text)
 {
-  double v;
-  const char* b = text.data();
-  if (!text.empty() && *b == '+')
-    ++b;
-  const auto [p, ec] = std::from_chars(b, text.data() + text.size(), v);
-  if (text.empty() || ec != std::errc() || p != text.data() + text.size() || !std::isfinite(v))
+  double v = 0;
+  if (!util::parse_finite(text, v))
     throw InputError(opt + " '" + text + "': not a finite number");
   return v;
 }

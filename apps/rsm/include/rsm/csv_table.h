@@ -1,9 +1,9 @@
 #pragma once
-// The data table of a response-surface study: a CSV file with one header line of column names and
-// one line per run. Lines starting with '#' and blank lines are ignored (comments, as in
-// inputs/paper1/table2.csv). Cells are separated by commas; surrounding blanks and one pair of
-// double quotes around a cell are removed. Every problem is reported as tuberflow::InputError
-// "FILE:LINE: problem", LINE counting from 1 in the file as written.
+// The data table of a response-surface study: a CSV file (util/csv.h: one header line of column
+// names, one line per run, '#' comments and blank lines ignored, one pair of double quotes around
+// a cell removed) with distinct, non-empty column names and as many cells per line as columns.
+// Every problem is reported as tuberflow::InputError "FILE:LINE: problem", LINE counting from 1
+// in the file as written.
 #include <string>
 #include <vector>
 

@@ -1,7 +1,8 @@
 #pragma once
 // The regularised incomplete beta function and the F distribution built on it (for the p values of
-// the ANOVA tables). No dependency: a modified-Lentz continued fraction, as in Numerical Recipes
-// 3rd ed. Sec. 6.4 and DiDonato & Morris, ACM TOMS 18 (1992) 360.
+// the ANOVA tables). I_x(a, b) is Boost.Math's ibeta (DiDonato & Morris, ACM TOMS 18 (1992) 360,
+// relative accuracy near machine precision); these wrappers add the domain checks and the F
+// distribution's tails.
 
 namespace tuberflow::apps::rsm
 {

@@ -1,8 +1,6 @@
 #pragma once
-// Nelder–Mead downhill simplex (Nelder & Mead, Comput. J. 7 (1965) 308; the standard coefficients
-// 1, 2, 1/2, 1/2 of Lagarias et al., SIAM J. Optim. 9 (1998) 112) restricted to a box: every trial
-// point is projected onto [lower, upper]^k before it is evaluated, so the search can settle on a
-// face or corner of the box.
+// Nelder–Mead on the box [lower, upper]^k in the factors' coded units: util/nelder_mead.h (the one
+// implementation, shared with apps/validate) with Eigen vectors and one step for every factor.
 #include <Eigen/Dense>
 
 #include <functional>

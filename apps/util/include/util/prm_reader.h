@@ -104,6 +104,18 @@ private:
 };
 } // namespace Patterns
 
+/// One logical line of a .prm file: a comment ('#' to the end of the line) removed, a line ending
+/// in '\' joined with the next one (with a blank), trimmed.
+struct LogicalLine
+{
+  int line = 0; ///< the line it starts on (from 1)
+  std::string text;
+};
+
+/// The non-blank logical lines of `in` (the one .prm tokenizer: ParameterHandler::parse_input and
+/// apps/validate's read_prm_values read through it); `lines` gets the number of physical lines.
+std::vector<LogicalLine> read_logical_lines(std::istream& in, int& lines);
+
 /// Splits at commas and trims each piece (deal.II's Utilities::split_string_list); "" -> {}.
 std::vector<std::string> split_string_list(const std::string& s, char delimiter = ',');
 
@@ -150,6 +162,10 @@ private:
   const Section& current() const;
   const Entry& entry(const std::string& name) const;
   void print(std::ostream& out, const Section& s, int indent) const;
+  /// One `set key = value` line (`where` prefixes messages); an undeclared key is skipped or an error.
+  void set_from_file(const std::string& line, const std::string& where, bool skip_undefined);
+  /// One `include file` line of `filename`.
+  void include(const std::string& line, const std::string& filename, const std::string& where, bool skip_undefined);
 
   Section root_;
   std::vector<std::string> path_;

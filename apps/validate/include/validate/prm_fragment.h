@@ -7,9 +7,9 @@
 //     end
 //   end
 //
-// from key paths "Interactions/potato-steel/rolling friction"; and a minimal reader of the
-// (subsection / set / end) structure into key paths, for models that only need values (the
-// analytic stand-in). Full .prm parsing with patterns is apps/prm_reader.h.
+// from key paths "Interactions/potato-steel/rolling friction"; and a reader of the (subsection /
+// set / end) structure into key paths, for models that only need values (the tests' analytic
+// stand-in), on the .prm tokenizer of util/prm_reader.h (which also parses with patterns).
 #include "validate/validation.h"
 
 #include <map>

@@ -28,8 +28,8 @@ double pooled_kurtosis(const std::vector<double>& a, const std::vector<double>& 
 double std_error_of_std(double s, std::size_t n, double kappa);
 
 /// Regularised upper incomplete gamma function Q(a, x) = Gamma(a, x) / Gamma(a), a > 0, x >= 0:
-/// series for x < a + 1, Lentz continued fraction otherwise (Press et al., Numerical Recipes,
-/// 3rd ed., section 6.2). Relative accuracy about 1e-14.
+/// Boost.Math's gamma_q (DiDonato & Morris 1986, Temme's uniform asymptotics; relative accuracy
+/// near machine precision); NaN outside the domain.
 double gamma_q(double a, double x);
 
 /// Tail probability of the chi^2 distribution with dof degrees of freedom,
@@ -44,7 +44,9 @@ double chi2_critical(double p, double dof);
 /// Kolmogorov's limiting distribution, Q_KS(lambda) = P(sqrt(n) D > lambda)
 ///   = 2 sum_{j>=1} (-1)^(j-1) exp(-2 j^2 lambda^2)                          (lambda >= 1.18)
 ///   = 1 - sqrt(2 pi)/lambda sum_{j>=1} exp(-(2j-1)^2 pi^2 / (8 lambda^2))   (lambda < 1.18)
-/// (Numerical Recipes, 3rd ed., section 6.14.12; both series converge fast on their side).
+/// (Numerical Recipes, 3rd ed., section 6.14.12; both series converge fast on their side). Kept
+/// here: Boost.Math has the Kolmogorov-Smirnov distribution only from Boost 1.75 (Debian 12 ships
+/// 1.74).
 double kolmogorov_q(double lambda);
 
 struct KsResult
