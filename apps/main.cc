@@ -1,15 +1,10 @@
 // tuberflow: coupled DEM–FEM simulation of potato harvesting machines. main() only initialises
-// MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/.
-#include "util/input_error.h"
-#include "commands.h"
-#include "rig_model.h"
+// MPI and dispatches to a subcommand; every subcommand lives in its own file in apps/commands/
+// (rsm: apps/rsm, validate: apps/validate).
+#include "commands/commands.h"
 #include "rsm/rsm_command.h"
-#include "validate/validate_command.h"
 
 #include <mpi.h>
-
-#include <dlfcn.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <iostream>
@@ -18,32 +13,6 @@
 
 namespace
 {
-#ifdef TUBERFLOW_HAVE_FEM
-/// `tuberflow fem`: loads the FEM plugin (next to this executable) and runs it.
-int fem_via_plugin(const tuberflow::apps::Args& args, MPI_Comm comm)
-{
-  char exe[4096] = {};
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  std::string dir = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string("./tuberflow");
-  dir.resize(dir.find_last_of('/') + 1);
-  const std::string path = dir + "libtuberflow_fem_plugin.so";
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-  if (!handle)
-    throw std::runtime_error("cannot load the FEM plugin " + path + ": " + dlerror());
-  using Main = int (*)(const std::vector<std::string>*, MPI_Comm);
-  auto entry = reinterpret_cast<Main>(dlsym(handle, "tuberflow_fem_plugin_main"));
-  if (!entry)
-    throw std::runtime_error("the FEM plugin " + path + " lacks tuberflow_fem_plugin_main");
-  return entry(&args, comm); // the plugin stays loaded until exit (deal.II cannot be unloaded)
-}
-#endif
-
-/// `tuberflow validate`: the validation workflow with the Paper 1 rig as the model.
-int validate_rig(const tuberflow::apps::Args& args, MPI_Comm comm)
-{
-  return tuberflow::validate::validate_main(args, comm, tuberflow::apps::rig_model);
-}
-
 struct Entry
 {
   tuberflow::apps::Command command;
@@ -56,12 +25,19 @@ const std::map<std::string, Entry>& commands()
   static const std::map<std::string, Entry> c = {
       {"run", {run_command, "run a DEM case from a .prm file (tuberflow run --help)"}},
       {"sweep", {sweep_command, "run Paper 1 rig settings over MPI groups -> DIR/sweep.csv"}},
-      {"validate", {validate_rig, "hold the rig model against measurements: compare|diagnose|calibrate|synth|loop"}},
-      {"rsm", {rsm_command, "response-surface fits, ANOVA and desirability optimum of a designed study (CSV)"}},
+      {"validate",
+       {validate_command,
+        "hold the rig model against measurements: compare|diagnose|calibrate|synth|loop"}},
+      {"rsm",
+       {rsm_command,
+        "response-surface fits, ANOVA and desirability optimum of a designed study (CSV)"}},
       {"compare", {compare_command, "compare two checkpoints particle by particle"}},
       {"restitution", {restitution_command, "restitution <-> damping maps for Hertz contacts"}},
-      {"agglomerate", {agglomerate_command, "generate the Paper 2 potato-soil agglomerate (settle, compress, bond) -> DIR/agglomerate.h5"}},
-      {"separator", {separator_command, "Paper 2 soil-crushing and separating device on an agglomerate"}},
+      {"agglomerate",
+       {agglomerate_command, "generate the Paper 2 potato-soil agglomerate (settle, compress, "
+                             "bond) -> DIR/agglomerate.h5"}},
+      {"separator",
+       {separator_command, "Paper 2 soil-crushing and separating device on an agglomerate"}},
 #ifdef TUBERFLOW_HAVE_FEM
       {"fem", {fem_via_plugin, "run a finite-element case of a deformable machine part (deal.II)"}},
 #endif

@@ -19,9 +19,3 @@ add_library(tuberflow_fem STATIC
 target_include_directories(tuberflow_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 DEAL_II_SETUP_TARGET(tuberflow_fem)
 target_compile_options(tuberflow_fem PRIVATE ${TUBERFLOW_WARNINGS})
-
-# The `tuberflow fem` subcommand (apps/fem_command.cc); the lead links it into `tuberflow`.
-add_library(tuberflow_fem_app STATIC ${CMAKE_CURRENT_SOURCE_DIR}/../apps/fem_command.cc)
-target_link_libraries(tuberflow_fem_app tuberflow_fem)
-DEAL_II_SETUP_TARGET(tuberflow_fem_app)
-target_compile_options(tuberflow_fem_app PRIVATE ${TUBERFLOW_WARNINGS})

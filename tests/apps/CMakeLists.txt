@@ -133,7 +133,7 @@ bad_input(bond_negative_strength "Bonds/soil-soil/normal critical stress = -4500
 bad_input(bond_unknown_material "Bonds/soil materials = 'clay': 'clay' is not one of Materials/names (soil, potato, steel)"
           ${DATA}/bond_agglomerate.prm --set "Bonds/soil materials=clay")
 
-# Paper 2 separator (apps/paper2_separator.h, `tuberflow separator`): geometry units and the
+# Paper 2 separator (apps/machines/paper2_separator/, `tuberflow separator`): geometry units and the
 # checkpoint import; a tiny agglomerate (fixture) run through a short device at 1, 2 and 3 ranks
 # (identical counts, conservation of soil and bonds); bad input.
 add_executable(paper2_separator_tests test_paper2_separator.cc ${CMAKE_SOURCE_DIR}/tests/dem/test_main.cc)
@@ -162,3 +162,9 @@ separator_bad_input(bar_pitch "Paper2 separator/bar pitch = 0.008: must exceed t
                     --set "Paper2 separator/bar pitch=0.008")
 separator_bad_input(rack "Paper2 separator/rack type=round: The string <round> does not match the given pattern <[Selection triangular|rectangular|oblique ]>" --set "Paper2 separator/rack type=round")
 separator_bad_input(outside "lies outside the domain after the shift" --set "Paper2 separator/agglomerate start=3")
+
+# The layers' include rules (apps/README.md): the executable includes no deal.II and no fem/
+# header but fem/input_error.h; rsm/, validate/ and util/ nothing of the executable; dem/ and fem/
+# nothing of the layers above them.
+add_test(NAME layering_includes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(layering_includes PROPERTIES LABELS "unit")

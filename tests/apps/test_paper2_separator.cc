@@ -1,7 +1,7 @@
 // Paper 2 separator: geometry units (blade motion law of Sec. 2.2.4, lift chain bar speed, rack
 // types of Figure 8, gravity of the tilt, collector/removal regions) and the checkpoint import
 // (dem/output.h ImportOptions) that places an agglomerate at the device's inlet.
-#include "paper2_separator.h"
+#include "machines/paper2_separator/separator_geometry.h"
 
 #include "dem/output.h"
 #include "dem/solver.h"

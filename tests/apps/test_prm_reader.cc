@@ -1,6 +1,6 @@
 // The .prm reader: deal.II syntax (subsections, continuation lines, comments), patterns with
 // deal.II's descriptions, unknown keys and pattern mismatches reported with file and line.
-#include "cli.h"
+#include "util/input_error.h"
 #include "util/prm_reader.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Parallel bonds (VERIFICATION.md "Bonds"; Potyondy & Cundall 2004; EDEM Hertz-Mindlin with
+// Parallel bonds (Potyondy & Cundall 2004; EDEM Hertz-Mindlin with
 // bonding). BondUnit.*: the kernel's increments, frame rotation and strength criterion against
 // hand-computed values (label unit). BondVerification.*: bonds in the solver against analytic
 // results: tension and shear breakage at sigma_c A and tau_c A, an Euler-Bernoulli cantilever, and

@@ -1,6 +1,6 @@
 // Chung & Ooi (2011), Granular Matter 13:643–656, benchmark tests 1–8 at the particle impact
 // level. Expected values are computed here from Hertz theory and rigid-body impulse theory; each
-// test states its tolerance. Material data as collected in VERIFICATION.md (Yade/Kratos
+// test states its tolerance. Material data of the benchmark (as in the Yade and Kratos
 // reimplementations); definitions used: v is the relative normal approach speed, R* and m* the
 // effective radius and mass, E* = (sum (1-nu^2)/E)^-1.
 #include "test_util.h"

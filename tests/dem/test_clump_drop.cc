@@ -1,4 +1,4 @@
-// A potato-tuber clump dropped onto a plane (VERIFICATION.md, rigid bodies): free fall exactly
+// A potato-tuber clump dropped onto a plane (rigid bodies): free fall exactly
 // ballistic with its spin conserved, and at rest the floor carries exactly its weight.
 #include "test_util.h"
 

@@ -1,4 +1,4 @@
-// Rigid bodies (VERIFICATION.md): mass and inertia of overlapping-sphere clumps — exact for one
+// Rigid bodies: mass and inertia of overlapping-sphere clumps — exact for one
 // sphere and for two overlapping spheres, converged for a six-sphere tuber — and the torque-free
 // asymmetric top: angular momentum and kinetic energy conserved, intermediate-axis flip.
 #include "test_util.h"

@@ -1,4 +1,4 @@
-// Rolling on an incline (VERIFICATION.md, rigid bodies) and energy conservation for e = 1.
+// Rolling on an incline (rigid bodies) and energy conservation for e = 1.
 // The incline is a horizontal plane with gravity turned by theta (as Paper 2 tilts its machine).
 #include "test_util.h"
 

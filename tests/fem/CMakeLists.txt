@@ -1,5 +1,5 @@
 # FEM verification tests (label `fem`; multi-rank ones also `mpi`). Each checks a theory value
-# with a stated tolerance; see the comments in the sources and /work/shared/VERIFICATION.md.
+# with a stated tolerance; see the comments in the sources and fem/README.md.
 find_package(GTest REQUIRED)
 
 add_library(tuberflow_fem_test_main STATIC test_main.cc)

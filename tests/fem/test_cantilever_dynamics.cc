@@ -53,7 +53,7 @@ double period(const CantileverSpec& spec) { return 1.0 / euler_bernoulli_first_f
 
 TEST(CantileverDynamics, FirstBendingFrequencyMatchesEulerBernoulli)
 {
-  constexpr double tolerance = 0.02;           // VERIFICATION.md: f1 within 2 %
+  constexpr double tolerance = 0.02;           // f1 within 2 %
   constexpr unsigned int steps_per_period = 50; // Newmark period error (w dt)^2 / 12 ~ 1e-3
   constexpr unsigned int n_periods = 3;
   const CantileverSpec spec = slender_beam();
@@ -72,7 +72,7 @@ TEST(CantileverDynamics, FirstBendingFrequencyMatchesEulerBernoulli)
 
 TEST(CantileverDynamics, UndampedNewmarkConservesEnergy)
 {
-  constexpr double tolerance = 1.0e-6; // VERIFICATION.md: relative energy drift
+  constexpr double tolerance = 1.0e-6; // relative energy drift
   constexpr unsigned int steps_per_period = 20;
   constexpr unsigned int n_steps = 60;
   const CantileverSpec spec;

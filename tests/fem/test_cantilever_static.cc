@@ -7,7 +7,7 @@ namespace tuberflow::fem::testing
 {
 namespace
 {
-constexpr double tolerance = 0.02; // VERIFICATION.md: tip deflection within 2 %
+constexpr double tolerance = 0.02; // tip deflection within 2 %
 
 /// L/h = 10, Q2 on 20 x 2 x 2 cells (3075 dofs).
 CantileverSpec beam(const double poisson_ratio, const unsigned int degree_cells_along = 20)

@@ -1,4 +1,4 @@
-# Paper 2 potato-soil agglomerate (`tuberflow agglomerate`, apps/agglomerate_command.cc) on the
+# Paper 2 potato-soil agglomerate (`tuberflow agglomerate`, apps/machines/paper2_agglomerate/) on the
 # tiny case tests/data/agglomerate_tiny.prm (800 soil spheres, one 0.2 kg potato, 1,216 N; ~10 s
 # per run). The generation runs once at 1, 2 and 3 ranks (fixture); the checks read its outputs.
 set(EXE $<TARGET_FILE:tuberflow>)

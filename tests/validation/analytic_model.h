@@ -1,5 +1,5 @@
 #pragma once
-// An analytic stand-in for the Paper 1 validation rig (seeds/paper1_potato_validation_rig.txt):
+// An analytic stand-in for the Paper 1 validation rig (README.md, "Paper 1: the potato validation rig"):
 // cheap, smooth, with switchable effects and deterministic model noise, so that the validation
 // machinery can be tested and demonstrated before the DEM rig is plugged in. Not physics: the
 // trends follow Paper 1 (throughput rises with belt speed, falls with head angle; omega after

@@ -1,4 +1,4 @@
-// The workflow on synthetic Paper 1 data from the analytic model (DESIGN.md 5.5): with a hidden
+// The workflow on synthetic Paper 1 data from the analytic model (apps/validate/README.md): with a hidden
 // effect the baseline fails, the diagnosis ranks the hidden effect first, the calibration brings
 // chi^2/dof to the noise level and recovers the hidden parameter within its uncertainty; without
 // one nothing is reported missing; with an effect the catalogue lacks, no candidate is named.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -51,11 +52,71 @@ int automatic_grid(int k)
     --m;
   return std::clamp(m, 3, 41);
 }
-} // namespace
 
-DesirabilityOptimum maximise_desirability(const std::vector<ResponseModel>& models,
-                                          const std::vector<DesirabilityGoal>& goals, int k,
-                                          const OptimiserSettings& settings)
+/// Pseudo-random search points instead of a grid above this many grid points.
+constexpr double max_grid_points = 1.0e6;
+/// The number of pseudo-random search points, and their seed (fixed: results are reproducible).
+constexpr int random_points = 200000;
+constexpr std::uint64_t random_seed = 20240229;
+
+/// The global search points: a regular grid of m points per axis on [-1, 1]^k, or (when that
+/// would be too large) the centre and fixed pseudo-random points.
+std::vector<Eigen::VectorXd> search_points(int k, int m, double spacing)
+{
+  std::vector<Eigen::VectorXd> points;
+  if (std::pow(static_cast<double>(m), k) > max_grid_points)
+  {
+    std::mt19937_64 rng(random_seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    points.push_back(Eigen::VectorXd::Zero(k));
+    for (int n = 0; n < random_points; ++n)
+    {
+      Eigen::VectorXd z(k);
+      for (int i = 0; i < k; ++i)
+        z(i) = u(rng);
+      points.push_back(z);
+    }
+    return points;
+  }
+  std::vector<int> idx(k, 0);
+  while (true)
+  {
+    Eigen::VectorXd z(k);
+    for (int i = 0; i < k; ++i)
+      z(i) = -1.0 + spacing * idx[i];
+    points.push_back(z);
+    int i = 0;
+    while (i < k && ++idx[i] == m)
+      idx[i++] = 0;
+    if (i == k)
+      return points;
+  }
+}
+
+/// Starts of the local search: the best points, none a grid neighbour of one already taken.
+std::vector<std::size_t> start_points(const std::vector<Eigen::VectorXd>& points,
+                                      const std::vector<double>& values, int wanted, double spacing)
+{
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](auto a, auto b) { return values[a] > values[b]; });
+  std::vector<std::size_t> starts;
+  for (auto i : order)
+  {
+    if (static_cast<int>(starts.size()) >= std::max(1, wanted))
+      break;
+    bool distinct = true;
+    for (auto s : starts)
+      distinct = distinct && (points[i] - points[s]).cwiseAbs().maxCoeff() > 1.5 * spacing;
+    if (distinct)
+      starts.push_back(i);
+  }
+  return starts;
+}
+
+void check_goals(const std::vector<ResponseModel>& models,
+                 const std::vector<DesirabilityGoal>& goals, int k)
 {
   if (models.size() != goals.size() || models.empty())
     throw std::invalid_argument("maximise_desirability: one model per goal needed");
@@ -65,7 +126,14 @@ DesirabilityOptimum maximise_desirability(const std::vector<ResponseModel>& mode
     if (!(g.shape > 0) || !(g.importance > 0) || !(g.upper > g.lower))
       throw std::invalid_argument("desirability of '" + g.response +
                                   "': need shape > 0, importance > 0 and upper > lower");
+}
+} // namespace
 
+DesirabilityOptimum maximise_desirability(const std::vector<ResponseModel>& models,
+                                          const std::vector<DesirabilityGoal>& goals, int k,
+                                          const OptimiserSettings& settings)
+{
+  check_goals(models, goals, k);
   auto desirability = [&](const Eigen::VectorXd& z)
   {
     std::vector<double> d(goals.size());
@@ -73,64 +141,19 @@ DesirabilityOptimum maximise_desirability(const std::vector<ResponseModel>& mode
       d[i] = individual_desirability(models[i](z), goals[i]);
     return overall_desirability(d, goals);
   };
-
   // 1. Global search: a regular grid, or (when that would be too large) fixed pseudo-random points.
-  int m = settings.grid_points_per_factor > 0 ? settings.grid_points_per_factor : automatic_grid(k);
+  const int m =
+      settings.grid_points_per_factor > 0 ? settings.grid_points_per_factor : automatic_grid(k);
   if (m < 3 || m % 2 == 0)
     throw std::invalid_argument("grid points per factor must be odd and >= 3 (got " +
                                 std::to_string(m) + ")");
   const double spacing = 2.0 / (m - 1);
-  std::vector<Eigen::VectorXd> points;
-  if (std::pow(static_cast<double>(m), k) <= 1.0e6)
-  {
-    std::vector<int> idx(k, 0);
-    while (true)
-    {
-      Eigen::VectorXd z(k);
-      for (int i = 0; i < k; ++i)
-        z(i) = -1.0 + spacing * idx[i];
-      points.push_back(z);
-      int i = 0;
-      while (i < k && ++idx[i] == m)
-        idx[i++] = 0;
-      if (i == k)
-        break;
-    }
-  }
-  else
-  {
-    std::mt19937_64 rng(20240229);
-    std::uniform_real_distribution<double> u(-1.0, 1.0);
-    points.push_back(Eigen::VectorXd::Zero(k));
-    for (int n = 0; n < 200000; ++n)
-    {
-      Eigen::VectorXd z(k);
-      for (int i = 0; i < k; ++i)
-        z(i) = u(rng);
-      points.push_back(z);
-    }
-  }
+  const std::vector<Eigen::VectorXd> points = search_points(k, m, spacing);
   std::vector<double> values(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)
     values[i] = desirability(points[i]);
-
   // 2. Starts: the best grid points, none a grid neighbour of one already taken.
-  std::vector<std::size_t> order(points.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](auto a, auto b) { return values[a] > values[b]; });
-  std::vector<std::size_t> starts;
-  for (auto i : order)
-  {
-    if (static_cast<int>(starts.size()) >= std::max(1, settings.starts))
-      break;
-    bool distinct = true;
-    for (auto s : starts)
-      distinct = distinct && (points[i] - points[s]).cwiseAbs().maxCoeff() > 1.5 * spacing;
-    if (distinct)
-      starts.push_back(i);
-  }
-
+  const std::vector<std::size_t> starts = start_points(points, values, settings.starts, spacing);
   // 3. Local refinement: Nelder–Mead on -D inside the cube.
   DesirabilityOptimum best;
   best.point = points[starts.front()];

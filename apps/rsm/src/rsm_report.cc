@@ -85,72 +85,66 @@ std::string p_text(double p)
 }
 } // namespace
 
-std::string rsm_json(const RsmAnalysis& a)
+namespace
 {
-  const auto names = a.factor_names();
-  util::Json root = util::Json::object();
-  root["tool"] = "tuberflow rsm";
-  root["data"] = a.data_file;
-  root["runs"] = static_cast<int>(a.real.rows());
-  root["model"] = "full quadratic (intercept, linear, two-factor interactions, squares), least "
-      "squares by column-pivoted QR, coefficients in coded units z = (x - centre) / half_range";
-
+util::Json factors_json(const RsmAnalysis& a)
+{
   util::Json factors = util::Json::object();
   for (std::size_t i = 0; i < a.factors.size(); ++i)
   {
     const auto& f = a.factors[i];
-    util::Json o = util::Json::object();
-    o["symbol"] = factor_symbol(static_cast<int>(i));
-    o["low"] = f.low;
-    o["high"] = f.high;
-    o["centre"] = f.centre();
-    o["half_range"] = f.half_range();
-    factors[f.name] = o;
+    factors[f.name] = {{"symbol", factor_symbol(static_cast<int>(i))},
+                       {"low", f.low},
+                       {"high", f.high},
+                       {"centre", f.centre()},
+                       {"half_range", f.half_range()}};
   }
-  root["factors"] = factors;
+  return factors;
+}
 
-  util::Json fits = util::Json::object();
-  for (std::size_t j = 0; j < a.responses.size(); ++j)
-  {
-    const QuadraticFit& f = a.fits[j];
-    util::Json o = util::Json::object();
-    o["coefficients"] = coefficients_json(f.model, f.term_names);
-    util::Json se = util::Json::object();
-    for (std::size_t t = 0; t < f.term_names.size(); ++t)
-      se[f.term_names[t]] = f.standard_errors(static_cast<Eigen::Index>(t));
-    o["standard_errors"] = se;
-    o["coefficients_real_units"] = coefficients_json(f.model.in_real_units(a.factors), f.term_names);
-    o["coded_model"] = model_arrays(f.model);
-    o["r_squared"] = f.r_squared;
-    o["adjusted_r_squared"] = f.adjusted_r_squared;
-    o["predicted_r_squared"] = f.predicted_r_squared;
-    o["press"] = f.press;
-    o["std_dev"] = f.std_dev;
-    o["mean"] = f.mean;
-    o["cv_percent"] = f.cv_percent;
-    o["adequate_precision"] = f.adequate_precision;
-    o["anova"] = anova_json(f);
-    o["observed"] = to_vector(a.y.col(static_cast<Eigen::Index>(j)));
-    o["fitted"] = to_vector(f.ls.fitted);
-    o["residuals"] = to_vector(f.ls.residuals);
-    o["leverage"] = to_vector(f.ls.leverage);
-    fits[a.responses[j]] = o;
-  }
-  root["fits"] = fits;
+util::Json fit_json(const RsmAnalysis& a, std::size_t j)
+{
+  const QuadraticFit& f = a.fits[j];
+  util::Json o = util::Json::object();
+  o["coefficients"] = coefficients_json(f.model, f.term_names);
+  util::Json se = util::Json::object();
+  for (std::size_t t = 0; t < f.term_names.size(); ++t)
+    se[f.term_names[t]] = f.standard_errors(static_cast<Eigen::Index>(t));
+  o["standard_errors"] = se;
+  o["coefficients_real_units"] = coefficients_json(f.model.in_real_units(a.factors), f.term_names);
+  o["coded_model"] = model_arrays(f.model);
+  o["r_squared"] = f.r_squared;
+  o["adjusted_r_squared"] = f.adjusted_r_squared;
+  o["predicted_r_squared"] = f.predicted_r_squared;
+  o["press"] = f.press;
+  o["std_dev"] = f.std_dev;
+  o["mean"] = f.mean;
+  o["cv_percent"] = f.cv_percent;
+  o["adequate_precision"] = f.adequate_precision;
+  o["anova"] = anova_json(f);
+  o["observed"] = to_vector(a.y.col(static_cast<Eigen::Index>(j)));
+  o["fitted"] = to_vector(f.ls.fitted);
+  o["residuals"] = to_vector(f.ls.residuals);
+  o["leverage"] = to_vector(f.ls.leverage);
+  return o;
+}
 
+util::Json goals_json(const RsmAnalysis& a)
+{
   util::Json goals = util::Json::object();
   for (const auto& g : a.goals)
-  {
-    util::Json o = util::Json::object();
-    o["goal"] = g.kind == DesirabilityGoal::Kind::maximise ? "maximise" : "minimise";
-    o["lower"] = g.lower;
-    o["upper"] = g.upper;
-    o["shape"] = g.shape;
-    o["importance"] = g.importance;
-    goals[g.response] = o;
-  }
-  root["desirability_goals"] = goals;
+    goals[g.response] = {
+        {"goal", g.kind == DesirabilityGoal::Kind::maximise ? "maximise" : "minimise"},
+        {"lower", g.lower},
+        {"upper", g.upper},
+        {"shape", g.shape},
+        {"importance", g.importance}};
+  return goals;
+}
 
+util::Json optimum_json(const RsmAnalysis& a)
+{
+  const auto names = a.factor_names();
   util::Json opt = util::Json::object();
   const Eigen::VectorXd x = a.optimum_real();
   for (std::size_t i = 0; i < a.factors.size(); ++i)
@@ -167,16 +161,42 @@ std::string rsm_json(const RsmAnalysis& a)
   opt["predicted"] = predicted;
   opt["desirability"] = a.optimum.desirability;
   opt["individual_desirability"] = individual;
-  opt["search"] = util::Json{{"grid_points", a.optimum.grid_points}, {"nelder_mead_starts", a.optimum.starts}, {"plateau_fraction", a.optimum.plateau_fraction}};
-  root["optimum"] = opt;
+  opt["search"] = {{"grid_points", a.optimum.grid_points},
+                   {"nelder_mead_starts", a.optimum.starts},
+                   {"plateau_fraction", a.optimum.plateau_fraction}};
+  return opt;
+}
 
+util::Json data_json(const RsmAnalysis& a)
+{
+  const auto names = a.factor_names();
   util::Json data = util::Json::object();
   data["line"] = std::vector<double>(a.run_lines.begin(), a.run_lines.end());
   for (std::size_t i = 0; i < a.factors.size(); ++i)
     data[names[i]] = to_vector(a.real.col(static_cast<Eigen::Index>(i)));
   for (std::size_t j = 0; j < a.responses.size(); ++j)
     data[a.responses[j]] = to_vector(a.y.col(static_cast<Eigen::Index>(j)));
-  root["data_table"] = data;
+  return data;
+}
+} // namespace
+
+std::string rsm_json(const RsmAnalysis& a)
+{
+  util::Json root = util::Json::object();
+  root["tool"] = "tuberflow rsm";
+  root["data"] = a.data_file;
+  root["runs"] = static_cast<int>(a.real.rows());
+  root["model"] =
+      "full quadratic (intercept, linear, two-factor interactions, squares), least "
+      "squares by column-pivoted QR, coefficients in coded units z = (x - centre) / half_range";
+  root["factors"] = factors_json(a);
+  util::Json fits = util::Json::object();
+  for (std::size_t j = 0; j < a.responses.size(); ++j)
+    fits[a.responses[j]] = fit_json(a, j);
+  root["fits"] = fits;
+  root["desirability_goals"] = goals_json(a);
+  root["optimum"] = optimum_json(a);
+  root["data_table"] = data_json(a);
   return util::json_text(root) + "\n";
 }
 

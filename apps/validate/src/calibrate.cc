@@ -52,10 +52,113 @@ void uncertainties(EffectProblem& P, Calibration& cal, const CalibrateOptions& o
   }
 }
 
+/// The damped normal equations of one Levenberg-Marquardt iteration on the free parameters: a
+/// parameter at a bound whose descent direction -g points outside stays put (active set).
+struct DampedSystem
+{
+  std::vector<Eigen::Index> free;
+  Eigen::MatrixXd Af;
+  Eigen::VectorXd gf;
+  double max_diag = 0;
+
+  DampedSystem(const Eigen::MatrixXd& A, const Eigen::VectorXd& g, const std::vector<double>& theta,
+               const std::vector<double>& lo, const std::vector<double>& hi)
+  {
+    for (std::size_t j = 0; j < theta.size(); ++j)
+    {
+      const auto jj = static_cast<Eigen::Index>(j);
+      const bool pinned = (theta[j] <= lo[j] && g[jj] > 0) || (theta[j] >= hi[j] && g[jj] < 0);
+      if (!pinned)
+        free.push_back(jj);
+    }
+    const auto nf = static_cast<Eigen::Index>(free.size());
+    Af.resize(nf, nf);
+    gf.resize(nf);
+    for (Eigen::Index a = 0; a < nf; ++a)
+    {
+      gf[a] = g[free[static_cast<std::size_t>(a)]];
+      for (Eigen::Index b = 0; b < nf; ++b)
+        Af(a, b) = A(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
+    }
+    if (nf > 0)
+      max_diag = std::max(Af.diagonal().maxCoeff(), min_curvature);
+  }
+  /// (A_f + lambda D) d = -g_f, D = diag(A_f) floored; theta + d projected onto the bounds.
+  std::vector<double> trial_point(const EffectProblem& P, const std::vector<double>& theta,
+                                  double damping) const
+  {
+    const auto nf = static_cast<Eigen::Index>(free.size());
+    Eigen::MatrixXd M = Af;
+    for (Eigen::Index a = 0; a < nf; ++a)
+      M(a, a) += damping * std::max(Af(a, a), min_curvature * max_diag);
+    const Eigen::VectorXd d = M.ldlt().solve(-gf);
+    std::vector<double> trial = theta;
+    for (Eigen::Index a = 0; a < nf; ++a)
+      trial[static_cast<std::size_t>(free[static_cast<std::size_t>(a)])] += d[a];
+    return P.clamp(trial);
+  }
+};
+
+/// Converged when even the (projected) Gauss-Newton step promises almost nothing: with
+/// chi^2(theta + d) ~ |r + J d|^2 the predicted decrease is -(2 g.d + d.A d); no model run.
+bool gauss_newton_converged(const EffectProblem& P, const DampedSystem& S,
+                            const std::vector<double>& theta, const Eigen::VectorXd& g,
+                            const Eigen::MatrixXd& A, double chi2, const CalibrateOptions& o)
+{
+  const std::vector<double> gn = S.trial_point(P, theta, o.min_lambda);
+  Eigen::VectorXd d(static_cast<Eigen::Index>(theta.size()));
+  for (std::size_t j = 0; j < theta.size(); ++j)
+    d[static_cast<Eigen::Index>(j)] = gn[j] - theta[j];
+  const double predicted = -(2 * g.dot(d) + d.dot(A * d));
+  return predicted < std::max(o.chi2_relative_tolerance * chi2, o.chi2_absolute_tolerance);
+}
+
+/// One iteration's trial steps, raising lambda until chi^2 falls (over the terms both runs have:
+/// a run that lost a sample term must not win by it). Returns whether a step was accepted; sets
+/// cal.converged and the reason when the accepted step was small enough to stop.
+bool lm_step(EffectProblem& P, Calibration& cal, const DampedSystem& S, std::vector<double>& theta,
+             Comparison& c, double& lambda, int iteration, const CalibrateOptions& o)
+{
+  const std::size_t k = P.size();
+  for (int rejected = 0; rejected <= o.max_rejected_steps && lambda <= o.max_lambda; ++rejected)
+  {
+    const std::vector<double> trial = S.trial_point(P, theta, lambda);
+    if (trial == theta)
+    {
+      lambda *= o.lambda_factor;
+      continue;
+    }
+    Comparison ct = P.evaluate(trial, k);
+    const double change = chi2_change(c, ct);
+    if (!(change < 0))
+    {
+      lambda *= o.lambda_factor;
+      continue;
+    }
+    bool small_step = true;
+    for (std::size_t j = 0; j < k; ++j)
+      small_step = small_step && std::abs(trial[j] - theta[j]) <
+                                     o.step_tolerance * P.effect().parameters[j].probe_step;
+    const double decrease = -change;
+    theta = trial;
+    c = std::move(ct);
+    lambda = std::max(lambda / o.lambda_factor, o.min_lambda);
+    cal.history.push_back({iteration, c.chi2, lambda, theta, P.runs()});
+    if (decrease < std::max(o.chi2_relative_tolerance * c.chi2, o.chi2_absolute_tolerance) ||
+        small_step)
+    {
+      cal.converged = true;
+      cal.stop_reason = small_step ? "step below step_tolerance of the probe steps"
+                                   : "chi^2 decrease below the tolerance";
+    }
+    return true;
+  }
+  return false;
+}
+
 void levenberg_marquardt(EffectProblem& P, Calibration& cal, std::vector<double> theta,
                          const CalibrateOptions& o)
 {
-  const std::size_t k = P.size();
   const auto lo = P.lower(), hi = P.upper();
   Comparison c = cal.initial;
   double lambda = o.initial_lambda;
@@ -65,101 +168,24 @@ void levenberg_marquardt(EffectProblem& P, Calibration& cal, std::vector<double>
     const Eigen::VectorXd r = to_eigen(residual_vector(c));
     const Eigen::VectorXd g = J.transpose() * r;
     const Eigen::MatrixXd A = J.transpose() * J;
-    // active set: a parameter at a bound whose descent direction -g points outside stays put
-    std::vector<Eigen::Index> free;
-    for (std::size_t j = 0; j < k; ++j)
-    {
-      const auto jj = static_cast<Eigen::Index>(j);
-      const bool pinned = (theta[j] <= lo[j] && g[jj] > 0) || (theta[j] >= hi[j] && g[jj] < 0);
-      if (!pinned)
-        free.push_back(jj);
-    }
-    if (free.empty())
+    const DampedSystem S(A, g, theta, lo, hi);
+    if (S.free.empty())
     {
       cal.converged = true;
       cal.stop_reason = "every parameter at a bound with chi^2 decreasing outwards";
       return;
     }
-    const auto nf = static_cast<Eigen::Index>(free.size());
-    Eigen::MatrixXd Af(nf, nf);
-    Eigen::VectorXd gf(nf);
-    for (Eigen::Index a = 0; a < nf; ++a)
+    if (gauss_newton_converged(P, S, theta, g, A, c.chi2, o))
     {
-      gf[a] = g[free[static_cast<std::size_t>(a)]];
-      for (Eigen::Index b = 0; b < nf; ++b)
-        Af(a, b) = A(free[static_cast<std::size_t>(a)], free[static_cast<std::size_t>(b)]);
+      cal.converged = true;
+      cal.stop_reason = "predicted chi^2 decrease below the tolerance";
+      cal.final = c;
+      return;
     }
-    const double max_diag = std::max(Af.diagonal().maxCoeff(), min_curvature);
-    // damped normal equations (A_f + lambda D) d = -g_f, D = diag(A_f) floored; the trial point
-    // is theta + d projected onto the bounds
-    auto trial_point = [&](double damping)
-    {
-      Eigen::MatrixXd M = Af;
-      for (Eigen::Index a = 0; a < nf; ++a)
-        M(a, a) += damping * std::max(Af(a, a), min_curvature * max_diag);
-      const Eigen::VectorXd d = M.ldlt().solve(-gf);
-      std::vector<double> trial = theta;
-      for (Eigen::Index a = 0; a < nf; ++a)
-        trial[static_cast<std::size_t>(free[static_cast<std::size_t>(a)])] += d[a];
-      return P.clamp(trial);
-    };
-    // converged when even the (projected) Gauss-Newton step promises almost nothing: with
-    // chi^2(theta + d) ~ |r + J d|^2 the predicted decrease is -(2 g.d + d.A d); no model run
-    {
-      const std::vector<double> gn = trial_point(o.min_lambda);
-      Eigen::VectorXd d(static_cast<Eigen::Index>(k));
-      for (std::size_t j = 0; j < k; ++j)
-        d[static_cast<Eigen::Index>(j)] = gn[j] - theta[j];
-      const double predicted = -(2 * g.dot(d) + d.dot(A * d));
-      if (predicted < std::max(o.chi2_relative_tolerance * c.chi2, o.chi2_absolute_tolerance))
-      {
-        cal.converged = true;
-        cal.stop_reason = "predicted chi^2 decrease below the tolerance";
-        cal.final = c;
-        return;
-      }
-    }
-    bool accepted = false;
-    std::vector<double> step(k, 0.0);
-    for (int rejected = 0; rejected <= o.max_rejected_steps && lambda <= o.max_lambda; ++rejected)
-    {
-      const std::vector<double> trial = trial_point(lambda);
-      if (trial == theta)
-      {
-        lambda *= o.lambda_factor;
-        continue;
-      }
-      Comparison ct = P.evaluate(trial, k);
-      // over the terms both runs have: a run that lost a sample term must not win by it
-      const double change = chi2_change(c, ct);
-      if (change < 0)
-      {
-        for (std::size_t j = 0; j < k; ++j)
-          step[j] = trial[j] - theta[j];
-        const double decrease = -change;
-        theta = trial;
-        c = std::move(ct);
-        lambda = std::max(lambda / o.lambda_factor, o.min_lambda);
-        accepted = true;
-        cal.history.push_back({it, c.chi2, lambda, theta, P.runs()});
-        bool small_step = true;
-        for (std::size_t j = 0; j < k; ++j)
-          small_step = small_step &&
-                       std::abs(step[j]) < o.step_tolerance * P.effect().parameters[j].probe_step;
-        if (decrease < std::max(o.chi2_relative_tolerance * c.chi2, o.chi2_absolute_tolerance) ||
-            small_step)
-        {
-          cal.converged = true;
-          cal.stop_reason = small_step ? "step below step_tolerance of the probe steps"
-                                       : "chi^2 decrease below the tolerance";
-          cal.final = c;
-          return;
-        }
-        break;
-      }
-      lambda *= o.lambda_factor;
-    }
+    const bool accepted = lm_step(P, cal, S, theta, c, lambda, it, o);
     cal.final = c;
+    if (cal.converged)
+      return;
     if (!accepted)
     {
       cal.converged = true;

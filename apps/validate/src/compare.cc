@@ -49,166 +49,199 @@ const char* to_string(Statistic s)
   return "?";
 }
 
+namespace
+{
+/// Builds one Comparison: the residual terms, the distributions, the flags.
+class Comparer
+{
+public:
+  Comparer(const MeasurementSet& data, const CompareOptions& options, std::size_t fitted)
+      : data_(data), o_(options)
+  {
+    c_.fitted_parameters = fitted;
+  }
+  void setting(std::size_t i, const ModelOutput& out)
+  {
+    const MeasuredSetting& ms = data_.settings[i];
+    for (const auto& [obs, m] : ms.means)
+      mean_term(i, obs, m, out);
+    for (const auto& [obs, meas] : ms.samples)
+      samples(i, obs, meas, out);
+  }
+  Comparison result();
+
+private:
+  void flag(std::size_t s, const std::string& obs, const std::string& why)
+  {
+    std::string& r = reasons_[{s, obs}];
+    r += (r.empty() ? "" : "; ") + why;
+  }
+  void add(Residual r);
+  void mean_term(std::size_t i, const std::string& obs, const MeanMeasurement& m,
+                 const ModelOutput& out);
+  void samples(std::size_t i, const std::string& obs, const std::vector<double>& meas,
+               const ModelOutput& out);
+  void std_term(const DistributionComparison& d);
+
+  const MeasurementSet& data_;
+  const CompareOptions& o_;
+  Comparison c_;
+  /// reasons per (setting, observable), in insertion order
+  std::map<std::pair<std::size_t, std::string>, std::string> reasons_;
+};
+
+void Comparer::add(Residual r)
+{
+  r.sigma = std::hypot(r.measured_sigma, r.simulated_sigma);
+  if (!(r.sigma > 0) || !std::isfinite(r.sigma))
+  {
+    flag(r.setting, r.observable,
+         std::string("zero combined uncertainty of the ") + to_string(r.statistic) +
+             ": term left out of chi^2");
+    return;
+  }
+  r.r = (r.simulated - r.measured) / r.sigma;
+  if (std::abs(r.r) > o_.residual_threshold)
+    flag(r.setting, r.observable,
+         "|r| = " + fmt(std::abs(r.r)) + " > " + fmt(o_.residual_threshold) + " (" +
+             to_string(r.statistic) + ")");
+  c_.residuals.push_back(std::move(r));
+}
+
+void Comparer::mean_term(std::size_t i, const std::string& obs, const MeanMeasurement& m,
+                         const ModelOutput& out)
+{
+  const auto it = out.scalars.find(obs);
+  if (it == out.scalars.end())
+    throw InputError(data_.source + ":" + std::to_string(m.line) +
+                     ": the model gives no scalar observable '" + obs + "' at setting (" +
+                     data_.settings[i].setting.label() + "); it gives: " + known_keys(out, false));
+  Residual r;
+  r.setting = i;
+  r.observable = obs;
+  r.statistic = Statistic::value;
+  r.measured = m.value;
+  r.measured_sigma = m.uncertainty;
+  r.simulated = it->second.value;
+  r.simulated_sigma = it->second.standard_error;
+  add(r);
+}
+
+void Comparer::samples(std::size_t i, const std::string& obs, const std::vector<double>& meas,
+                       const ModelOutput& out)
+{
+  const auto it = out.samples.find(obs);
+  if (it == out.samples.end())
+    throw InputError(data_.source + ": the model gives no sample list '" + obs + "' at setting (" +
+                     data_.settings[i].setting.label() + "); it gives: " + known_keys(out, true));
+  const std::vector<double>& sim = it->second;
+  for (const auto& [who, n] :
+       {std::pair<const char*, std::size_t>{"the data have ", meas.size()},
+        std::pair<const char*, std::size_t>{"the model produced ", sim.size()}})
+    if (n < minimum_samples_per_setting)
+      return flag(i, obs,
+                  who + std::to_string(n) + " samples (needs >= " +
+                      std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
+  DistributionComparison d;
+  d.setting = i;
+  d.observable = obs;
+  d.n_measured = meas.size();
+  d.n_simulated = sim.size();
+  d.mean_measured = stats::mean(meas);
+  d.std_measured = stats::sample_std(meas);
+  d.mean_simulated = stats::mean(sim);
+  d.std_simulated = stats::sample_std(sim);
+  const auto ks = stats::ks_two_sample(meas, sim);
+  d.ks_d = ks.d;
+  d.ks_p = ks.p;
+  d.w1 = stats::wasserstein1(meas, sim);
+  d.measured = meas;
+  d.simulated = sim;
+  Residual rm;
+  rm.setting = i;
+  rm.observable = obs;
+  rm.statistic = Statistic::mean;
+  rm.measured = d.mean_measured;
+  rm.measured_sigma = d.std_measured / std::sqrt(static_cast<double>(meas.size()));
+  rm.simulated = d.mean_simulated;
+  rm.simulated_sigma = d.std_simulated / std::sqrt(static_cast<double>(sim.size()));
+  add(rm);
+  if (o_.compare_sample_std)
+    std_term(d);
+  if (d.ks_p < o_.ks_p_threshold)
+    flag(i, obs,
+         "KS p = " + fmt(d.ks_p) + " < " + fmt(o_.ks_p_threshold) + " (D = " + fmt(d.ks_d) + ")");
+  c_.distributions.push_back(std::move(d));
+}
+
+/// The standard deviation's term, the simulated spread widened by the known measurement error of
+/// each sample: s_eff = sqrt(s_sim^2 + e^2 mean(x_sim^2)).
+void Comparer::std_term(const DistributionComparison& d)
+{
+  const std::vector<double>& meas = d.measured;
+  const std::vector<double>& sim = d.simulated;
+  const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
+  double mean_sq = 0;
+  for (double x : sim)
+    mean_sq += x * x / ns;
+  const double eps = o_.sample_relative_error;
+  const double s_eff = std::sqrt(d.std_simulated * d.std_simulated + eps * eps * mean_sq);
+  const double kappa = stats::pooled_kurtosis(meas, sim);
+  // Both standard errors from the pooled spread (the best estimate of the common sigma if
+  // the distributions agree), not each sample's own: weights 1/SE^2 that depend on the
+  // measured s itself favour the settings where s came out low and bias a fit of the
+  // spread downwards (Neyman's versus Pearson's chi^2).
+  const double s_pool = std::sqrt(
+      ((nm - 1) * d.std_measured * d.std_measured + (ns - 1) * s_eff * s_eff) / (nm + ns - 2));
+  Residual rs;
+  rs.setting = d.setting;
+  rs.observable = d.observable;
+  rs.statistic = Statistic::std;
+  rs.measured = d.std_measured;
+  rs.measured_sigma = stats::std_error_of_std(s_pool, meas.size(), kappa);
+  rs.simulated = s_eff;
+  // delta method: d s_eff / d s_sim = s_sim / s_eff
+  rs.simulated_sigma = stats::std_error_of_std(s_pool, sim.size(), kappa) *
+                       (s_eff > 0 ? d.std_simulated / s_eff : 1.0);
+  add(rs);
+}
+
+Comparison Comparer::result()
+{
+  std::map<std::string, ObservableChi2> per;
+  for (const auto& r : c_.residuals)
+  {
+    auto& o = per[r.observable];
+    o.observable = r.observable;
+    o.kind = data_.observables.at(r.observable);
+    o.chi2 += r.r * r.r;
+    o.terms += 1;
+    c_.chi2 += r.r * r.r;
+  }
+  for (auto& [name, o] : per)
+  {
+    o.p_value = stats::chi2_p_value(o.chi2, static_cast<double>(o.terms));
+    c_.observables.push_back(o);
+  }
+  c_.terms = c_.residuals.size();
+  c_.p_value = c_.dof() > 0 ? stats::chi2_p_value(c_.chi2, c_.dof()) : std::nan("");
+  c_.passes = c_.p_value >= o_.pass_p_value;
+  for (const auto& [key, why] : reasons_)
+    c_.flags.push_back({key.first, key.second, why});
+  return c_;
+}
+} // namespace
+
 Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& outputs,
                    const CompareOptions& options, std::size_t fitted_parameters)
 {
   if (outputs.size() != data.settings.size())
     throw std::runtime_error("the model returned " + std::to_string(outputs.size()) +
                              " outputs for " + std::to_string(data.settings.size()) + " settings");
-  Comparison c;
-  c.fitted_parameters = fitted_parameters;
-  // reasons per (setting, observable), in insertion order
-  std::map<std::pair<std::size_t, std::string>, std::string> reasons;
-  auto flag = [&](std::size_t s, const std::string& obs, const std::string& why)
-  {
-    std::string& r = reasons[{s, obs}];
-    r += (r.empty() ? "" : "; ") + why;
-  };
-  auto add = [&](Residual r)
-  {
-    r.sigma = std::hypot(r.measured_sigma, r.simulated_sigma);
-    if (!(r.sigma > 0) || !std::isfinite(r.sigma))
-    {
-      flag(r.setting, r.observable,
-           std::string("zero combined uncertainty of the ") + to_string(r.statistic) +
-               ": term left out of chi^2");
-      return;
-    }
-    r.r = (r.simulated - r.measured) / r.sigma;
-    if (std::abs(r.r) > options.residual_threshold)
-      flag(r.setting, r.observable,
-           "|r| = " + fmt(std::abs(r.r)) + " > " + fmt(options.residual_threshold) + " (" +
-               to_string(r.statistic) + ")");
-    c.residuals.push_back(std::move(r));
-  };
-
+  Comparer c(data, options, fitted_parameters);
   for (std::size_t i = 0; i < data.settings.size(); ++i)
-  {
-    const MeasuredSetting& ms = data.settings[i];
-    const ModelOutput& out = outputs[i];
-    for (const auto& [obs, m] : ms.means)
-    {
-      const auto it = out.scalars.find(obs);
-      if (it == out.scalars.end())
-        throw InputError(data.source + ":" + std::to_string(m.line) +
-                         ": the model gives no scalar observable '" + obs + "' at setting (" +
-                         ms.setting.label() + "); it gives: " + known_keys(out, false));
-      Residual r;
-      r.setting = i;
-      r.observable = obs;
-      r.statistic = Statistic::value;
-      r.measured = m.value;
-      r.measured_sigma = m.uncertainty;
-      r.simulated = it->second.value;
-      r.simulated_sigma = it->second.standard_error;
-      add(r);
-    }
-    for (const auto& [obs, meas] : ms.samples)
-    {
-      const auto it = out.samples.find(obs);
-      if (it == out.samples.end())
-        throw InputError(data.source + ": the model gives no sample list '" + obs +
-                         "' at setting (" + ms.setting.label() +
-                         "); it gives: " + known_keys(out, true));
-      const std::vector<double>& sim = it->second;
-      if (meas.size() < minimum_samples_per_setting)
-      {
-        flag(i, obs,
-             "the data have " + std::to_string(meas.size()) + " samples (needs >= " +
-                 std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
-        continue;
-      }
-      if (sim.size() < minimum_samples_per_setting)
-      {
-        flag(i, obs,
-             "the model produced " + std::to_string(sim.size()) + " samples (needs >= " +
-                 std::to_string(minimum_samples_per_setting) + "): left out of chi^2");
-        continue;
-      }
-      DistributionComparison d;
-      d.setting = i;
-      d.observable = obs;
-      d.n_measured = meas.size();
-      d.n_simulated = sim.size();
-      d.mean_measured = stats::mean(meas);
-      d.std_measured = stats::sample_std(meas);
-      d.mean_simulated = stats::mean(sim);
-      d.std_simulated = stats::sample_std(sim);
-      const auto ks = stats::ks_two_sample(meas, sim);
-      d.ks_d = ks.d;
-      d.ks_p = ks.p;
-      d.w1 = stats::wasserstein1(meas, sim);
-      d.measured = meas;
-      d.simulated = sim;
-      const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
-
-      Residual rm;
-      rm.setting = i;
-      rm.observable = obs;
-      rm.statistic = Statistic::mean;
-      rm.measured = d.mean_measured;
-      rm.measured_sigma = d.std_measured / std::sqrt(nm);
-      rm.simulated = d.mean_simulated;
-      rm.simulated_sigma = d.std_simulated / std::sqrt(ns);
-      add(rm);
-
-      if (options.compare_sample_std)
-      {
-        // widen the simulated spread by the known measurement error of each sample
-        double mean_sq = 0;
-        for (double x : sim)
-          mean_sq += x * x / ns;
-        const double eps = options.sample_relative_error;
-        const double s_eff = std::sqrt(d.std_simulated * d.std_simulated + eps * eps * mean_sq);
-        const double kappa = stats::pooled_kurtosis(meas, sim);
-        // Both standard errors from the pooled spread (the best estimate of the common sigma if
-        // the distributions agree), not each sample's own: weights 1/SE^2 that depend on the
-        // measured s itself favour the settings where s came out low and bias a fit of the
-        // spread downwards (Neyman's versus Pearson's chi^2).
-        const double s_pool =
-            std::sqrt(((nm - 1) * d.std_measured * d.std_measured + (ns - 1) * s_eff * s_eff) /
-                      (nm + ns - 2));
-        Residual rs;
-        rs.setting = i;
-        rs.observable = obs;
-        rs.statistic = Statistic::std;
-        rs.measured = d.std_measured;
-        rs.measured_sigma = stats::std_error_of_std(s_pool, meas.size(), kappa);
-        rs.simulated = s_eff;
-        // delta method: d s_eff / d s_sim = s_sim / s_eff
-        rs.simulated_sigma = stats::std_error_of_std(s_pool, sim.size(), kappa) *
-                             (s_eff > 0 ? d.std_simulated / s_eff : 1.0);
-        add(rs);
-      }
-      if (d.ks_p < options.ks_p_threshold)
-        flag(i, obs,
-             "KS p = " + fmt(d.ks_p) + " < " + fmt(options.ks_p_threshold) +
-                 " (D = " + fmt(d.ks_d) + ")");
-      c.distributions.push_back(std::move(d));
-    }
-  }
-
-  std::map<std::string, ObservableChi2> per;
-  for (const auto& r : c.residuals)
-  {
-    auto& o = per[r.observable];
-    o.observable = r.observable;
-    o.kind = data.observables.at(r.observable);
-    o.chi2 += r.r * r.r;
-    o.terms += 1;
-    c.chi2 += r.r * r.r;
-  }
-  for (auto& [name, o] : per)
-  {
-    o.p_value = stats::chi2_p_value(o.chi2, static_cast<double>(o.terms));
-    c.observables.push_back(o);
-  }
-  c.terms = c.residuals.size();
-  c.p_value = c.dof() > 0 ? stats::chi2_p_value(c.chi2, c.dof()) : std::nan("");
-  c.passes = c.p_value >= options.pass_p_value;
-  for (const auto& [key, why] : reasons)
-    c.flags.push_back({key.first, key.second, why});
-  return c;
+    c.setting(i, outputs[i]);
+  return c.result();
 }
 
 std::vector<ResidualTrend> residual_trends(const Comparison& c, const MeasurementSet& data)

@@ -72,154 +72,192 @@ std::vector<double> key_of(const Setting& s)
 
 std::string format_number(double v) { return util::shortest(v); }
 
+namespace
+{
+/// Reads a measurement file row by row into a MeasurementSet (see measurement_csv.h).
+class MeasurementReader
+{
+public:
+  MeasurementReader(const std::string& path, const Row& header);
+  void row(const Row& row);
+  /// Every sampled observable has enough samples at every setting.
+  void check_sample_counts() const;
+  MeasurementSet data;
+
+private:
+  Setting setting_of(const Row& row, const Located& at) const;
+  Kind kind_of(const Row& row, const Located& at, const std::string& observable);
+  void add_mean(MeasuredSetting& ms, const Row& row, const Located& at,
+                const std::string& observable, double value, double n_value, const Setting& s);
+  const std::string& field(const Row& row, const char* c) const { return row.cells[col_.at(c)]; }
+
+  std::string path_;
+  const Row& header_;
+  std::map<std::string, std::size_t> col_;
+  std::vector<std::size_t> setting_cols_;
+  std::map<std::vector<double>, std::size_t> index_; ///< setting values -> data.settings index
+  std::map<std::string, int> kind_line_;             ///< observable -> line that fixed its kind
+  std::map<std::pair<std::size_t, std::string>, int> sample_line_; ///< first sample line
+};
+
+MeasurementReader::MeasurementReader(const std::string& path, const Row& header)
+    : path_(path), header_(header), col_(header_columns(path, header))
+{
+  const Located at_header(path, header.line);
+  std::string missing;
+  for (const char* c : required_columns)
+    if (!col_.count(c))
+      missing += std::string(missing.empty() ? "" : ", ") + "'" + c + "'";
+  if (!missing.empty())
+    at_header.fail("missing column(s) " + missing +
+                   "; required: observable, value, uncertainty, n, kind (every other column is a "
+                   "numeric setting variable)");
+  data.source = path;
+  for (std::size_t i = 0; i < header.cells.size(); ++i)
+    if (std::find(std::begin(required_columns), std::end(required_columns), header.cells[i]) ==
+        std::end(required_columns))
+    {
+      data.variables.push_back(header.cells[i]);
+      setting_cols_.push_back(i);
+    }
+  if (data.variables.empty())
+    at_header.fail("no setting columns: at least one numeric setting variable (e.g. "
+                   "belt_speed_m_per_min) must identify the settings");
+}
+
+Setting MeasurementReader::setting_of(const Row& row, const Located& at) const
+{
+  Setting s;
+  for (std::size_t k = 0; k < setting_cols_.size(); ++k)
+  {
+    double v;
+    const std::string& text = row.cells[setting_cols_[k]];
+    if (!parse_double(text, v))
+      at.fail("setting column '" + data.variables[k] + "': '" + text +
+              "' is not a finite number (setting variables are numeric)");
+    s.variables[data.variables[k]] = v;
+  }
+  return s;
+}
+
+Kind MeasurementReader::kind_of(const Row& row, const Located& at, const std::string& observable)
+{
+  const std::string& kind_text = field(row, "kind");
+  Kind kind = Kind::mean;
+  if (kind_text == "sample")
+    kind = Kind::sample;
+  else if (kind_text != "mean")
+    at.fail("column 'kind': '" + kind_text + "' is neither 'mean' nor 'sample'");
+  if (const auto it = data.observables.find(observable); it == data.observables.end())
+  {
+    data.observables[observable] = kind;
+    kind_line_[observable] = row.line;
+  }
+  else if (it->second != kind)
+    at.fail("observable '" + observable + "' has kind '" + kind_text + "' here but kind '" +
+            to_string(it->second) + "' on line " + std::to_string(kind_line_[observable]) +
+            "; an observable has one kind throughout the file");
+  return kind;
+}
+
+void MeasurementReader::add_mean(MeasuredSetting& ms, const Row& row, const Located& at,
+                                 const std::string& observable, double value, double n_value,
+                                 const Setting& s)
+{
+  const std::string& u_text = field(row, "uncertainty");
+  double u;
+  if (u_text.empty())
+    at.fail("column 'uncertainty' is empty; a 'mean' row needs its standard error");
+  if (!parse_double(u_text, u))
+    at.fail("column 'uncertainty': '" + u_text + "' is not a finite number");
+  if (u < 0)
+    at.fail("column 'uncertainty': " + u_text + " is negative; a standard error is > 0");
+  if (u == 0)
+    at.fail("column 'uncertainty': 0 is not allowed; residuals are divided by it (give the "
+            "standard error, > 0)");
+  if (field(row, "n").empty())
+    at.fail("column 'n' is empty; a 'mean' row states how many measurements it averages");
+  if (const auto prev = ms.means.find(observable); prev != ms.means.end())
+    at.fail("a second 'mean' row for '" + observable + "' at setting (" + s.label() +
+            "); the first is on line " + std::to_string(prev->second.line));
+  ms.means[observable] = {value, u, static_cast<int>(n_value), row.line};
+}
+
+void MeasurementReader::row(const Row& row)
+{
+  const Located at(path_, row.line);
+  if (row.cells.size() != header_.cells.size())
+    at.fail(std::to_string(row.cells.size()) + " fields, but the header on line " +
+            std::to_string(header_.line) + " has " + std::to_string(header_.cells.size()));
+  const Setting s = setting_of(row, at);
+  const std::string& observable = field(row, "observable");
+  const std::string& value_text = field(row, "value");
+  if (observable.empty() && value_text.empty())
+    at.fail("setting (" + s.label() + ") has no data: columns 'observable' and 'value' are empty");
+  if (observable.empty())
+    at.fail("column 'observable' is empty");
+  if (!valid_name(observable))
+    at.fail("observable '" + observable + "' is not a name (letters, digits, '_', '-', '.')");
+  if (value_text.empty())
+    at.fail("setting (" + s.label() + ") has no data for '" + observable +
+            "': column 'value' is empty");
+  double value;
+  if (!parse_double(value_text, value))
+    at.fail("column 'value': '" + value_text + "' is not a finite number");
+  const Kind kind = kind_of(row, at, observable);
+  const std::string& n_text = field(row, "n");
+  double n_value = 1;
+  if (!n_text.empty() &&
+      (!parse_double(n_text, n_value) || n_value != std::floor(n_value) || n_value < 1))
+    at.fail("column 'n': '" + n_text + "' is not a whole number >= 1");
+  auto [it, inserted] = index_.emplace(key_of(s), data.settings.size());
+  if (inserted)
+  {
+    MeasuredSetting ms;
+    ms.setting = s;
+    ms.line = row.line;
+    data.settings.push_back(std::move(ms));
+  }
+  MeasuredSetting& ms = data.settings[it->second];
+  if (kind == Kind::mean)
+    return add_mean(ms, row, at, observable, value, n_value, s);
+  if (!field(row, "uncertainty").empty())
+    at.fail("column 'uncertainty' must be empty for a 'sample' row (one raw sample; the "
+            "spread comes from the samples themselves)");
+  if (n_value != 1)
+    at.fail("column 'n' of a 'sample' row must be 1 or empty (one row = one sample)");
+  ms.samples[observable].push_back(value);
+  sample_line_.emplace(std::make_pair(it->second, observable), row.line);
+}
+
+void MeasurementReader::check_sample_counts() const
+{
+  for (const auto& [key, line] : sample_line_)
+  {
+    const MeasuredSetting& ms = data.settings[key.first];
+    if (ms.samples.at(key.second).size() < minimum_samples_per_setting)
+      Located(path_, line)
+          .fail("observable '" + key.second + "' has only " +
+                std::to_string(ms.samples.at(key.second).size()) + " sample at setting (" +
+                ms.setting.label() + "); a sampled observable needs >= " +
+                std::to_string(minimum_samples_per_setting) + " samples per setting");
+  }
+}
+} // namespace
+
 MeasurementSet read_measurements(const std::string& path)
 {
   const std::vector<Row> rows = read_rows(path);
   if (rows.empty())
     throw InputError(path + ":1: the file has no header line (empty or only comments); expected "
                             "setting columns and observable,value,uncertainty,n,kind");
-  const Row& header = rows.front();
-  const auto col = header_columns(path, header);
-  const Located at_header(path, header.line);
-  std::string missing;
-  for (const char* c : required_columns)
-    if (!col.count(c))
-      missing += std::string(missing.empty() ? "" : ", ") + "'" + c + "'";
-  if (!missing.empty())
-    at_header.fail("missing column(s) " + missing +
-                   "; required: observable, value, uncertainty, n, kind (every other column is a "
-                   "numeric setting variable)");
-
-  MeasurementSet data;
-  data.source = path;
-  std::vector<std::size_t> setting_cols;
-  for (std::size_t i = 0; i < header.cells.size(); ++i)
-    if (std::find(std::begin(required_columns), std::end(required_columns), header.cells[i]) ==
-        std::end(required_columns))
-    {
-      data.variables.push_back(header.cells[i]);
-      setting_cols.push_back(i);
-    }
-  if (data.variables.empty())
-    at_header.fail("no setting columns: at least one numeric setting variable (e.g. "
-                   "belt_speed_m_per_min) must identify the settings");
+  MeasurementReader reader(path, rows.front());
   if (rows.size() == 1)
-    at_header.fail("no data rows after the header");
-
-  std::map<std::vector<double>, std::size_t> index; // setting values -> data.settings index
-  std::map<std::string, int> kind_line;             // observable -> line that fixed its kind
-  std::map<std::pair<std::size_t, std::string>, int> sample_line; // first sample line
+    Located(path, rows.front().line).fail("no data rows after the header");
   for (std::size_t r = 1; r < rows.size(); ++r)
-  {
-    const Row& row = rows[r];
-    const Located at(path, row.line);
-    if (row.cells.size() != header.cells.size())
-      at.fail(std::to_string(row.cells.size()) + " fields, but the header on line " +
-              std::to_string(header.line) + " has " + std::to_string(header.cells.size()));
-    auto field = [&](const char* c) -> const std::string& { return row.cells[col.at(c)]; };
-
-    Setting s;
-    for (std::size_t k = 0; k < setting_cols.size(); ++k)
-    {
-      double v;
-      const std::string& text = row.cells[setting_cols[k]];
-      if (!parse_double(text, v))
-        at.fail("setting column '" + data.variables[k] + "': '" + text +
-                "' is not a finite number (setting variables are numeric)");
-      s.variables[data.variables[k]] = v;
-    }
-    const std::string& observable = field("observable");
-    const std::string& value_text = field("value");
-    if (observable.empty() && value_text.empty())
-      at.fail("setting (" + s.label() +
-              ") has no data: columns 'observable' and 'value' are empty");
-    if (observable.empty())
-      at.fail("column 'observable' is empty");
-    if (!valid_name(observable))
-      at.fail("observable '" + observable + "' is not a name (letters, digits, '_', '-', '.')");
-    if (value_text.empty())
-      at.fail("setting (" + s.label() + ") has no data for '" + observable +
-              "': column 'value' is empty");
-    double value;
-    if (!parse_double(value_text, value))
-      at.fail("column 'value': '" + value_text + "' is not a finite number");
-
-    const std::string& kind_text = field("kind");
-    Kind kind;
-    if (kind_text == "mean")
-      kind = Kind::mean;
-    else if (kind_text == "sample")
-      kind = Kind::sample;
-    else
-      at.fail("column 'kind': '" + kind_text + "' is neither 'mean' nor 'sample'");
-    if (const auto it = data.observables.find(observable); it == data.observables.end())
-    {
-      data.observables[observable] = kind;
-      kind_line[observable] = row.line;
-    }
-    else if (it->second != kind)
-      at.fail("observable '" + observable + "' has kind '" + kind_text + "' here but kind '" +
-              to_string(it->second) + "' on line " + std::to_string(kind_line[observable]) +
-              "; an observable has one kind throughout the file");
-
-    const std::string& u_text = field("uncertainty");
-    const std::string& n_text = field("n");
-    double n_value = 1;
-    if (!n_text.empty() &&
-        (!parse_double(n_text, n_value) || n_value != std::floor(n_value) || n_value < 1))
-      at.fail("column 'n': '" + n_text + "' is not a whole number >= 1");
-
-    auto [it, inserted] = index.emplace(key_of(s), data.settings.size());
-    if (inserted)
-    {
-      MeasuredSetting ms;
-      ms.setting = s;
-      ms.line = row.line;
-      data.settings.push_back(std::move(ms));
-    }
-    MeasuredSetting& ms = data.settings[it->second];
-
-    if (kind == Kind::mean)
-    {
-      double u;
-      if (u_text.empty())
-        at.fail("column 'uncertainty' is empty; a 'mean' row needs its standard error");
-      if (!parse_double(u_text, u))
-        at.fail("column 'uncertainty': '" + u_text + "' is not a finite number");
-      if (u < 0)
-        at.fail("column 'uncertainty': " + u_text + " is negative; a standard error is > 0");
-      if (u == 0)
-        at.fail("column 'uncertainty': 0 is not allowed; residuals are divided by it (give the "
-                "standard error, > 0)");
-      if (n_text.empty())
-        at.fail("column 'n' is empty; a 'mean' row states how many measurements it averages");
-      if (const auto prev = ms.means.find(observable); prev != ms.means.end())
-        at.fail("a second 'mean' row for '" + observable + "' at setting (" + s.label() +
-                "); the first is on line " + std::to_string(prev->second.line));
-      ms.means[observable] = {value, u, static_cast<int>(n_value), row.line};
-    }
-    else
-    {
-      if (!u_text.empty())
-        at.fail("column 'uncertainty' must be empty for a 'sample' row (one raw sample; the "
-                "spread comes from the samples themselves)");
-      if (n_value != 1)
-        at.fail("column 'n' of a 'sample' row must be 1 or empty (one row = one sample)");
-      ms.samples[observable].push_back(value);
-      sample_line.emplace(std::make_pair(it->second, observable), row.line);
-    }
-  }
-  for (const auto& [key, line] : sample_line)
-  {
-    const MeasuredSetting& ms = data.settings[key.first];
-    if (ms.samples.at(key.second).size() < minimum_samples_per_setting)
-      Located(path, line)
-          .fail("observable '" + key.second + "' has only " +
-                std::to_string(ms.samples.at(key.second).size()) + " sample at setting (" +
-                ms.setting.label() + "); a sampled observable needs >= " +
-                std::to_string(minimum_samples_per_setting) + " samples per setting");
-  }
-  return data;
+    reader.row(rows[r]);
+  reader.check_sample_counts();
+  return std::move(reader.data);
 }
 
 void write_measurements(const std::string& path, const MeasurementSet& data,

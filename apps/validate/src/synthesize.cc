@@ -56,6 +56,198 @@ std::vector<double> run_samples(const ModelOutput& out, const std::string& name)
 }
 } // namespace
 
+namespace
+{
+/// The model runs: runs[r][i] is the output of test r at setting i (independent tests), or
+/// runs[0] the one run of every setting.
+using Runs = std::vector<std::vector<ModelOutput>>;
+
+void check_count(const std::vector<ModelOutput>& out, std::size_t n)
+{
+  if (out.size() != n)
+    throw std::runtime_error("the model returned " + std::to_string(out.size()) + " outputs for " +
+                             std::to_string(n) + " settings");
+}
+
+/// Tests per setting: its repetitions column, or noise.repetitions.
+std::vector<int> test_counts(const std::vector<Setting>& settings, const NoiseSpec& noise)
+{
+  std::vector<int> tests(settings.size());
+  for (std::size_t i = 0; i < settings.size(); ++i)
+    tests[i] = settings[i].has(noise.repetitions_column)
+                   ? whole_number(settings[i], noise.repetitions_column, "repetitions per setting")
+                   : noise.repetitions;
+  return tests;
+}
+
+/// Every test its own run, with the independent-tests key at its start value + r.
+Runs independent_runs(const ModelCallback& model, const Overrides& all,
+                      const std::vector<Setting>& settings, const std::vector<int>& tests,
+                      const NoiseSpec& noise)
+{
+  auto k0 = std::find_if(all.begin(), all.end(),
+                         [&](const auto& kv) { return kv.first == noise.independent_tests_key; });
+  if (k0 == all.end() ||
+      std::find_if(noise.realisation_overrides.begin(), noise.realisation_overrides.end(),
+                   [&](const auto& kv) { return kv.first == noise.independent_tests_key; }) ==
+          noise.realisation_overrides.end())
+    throw InputError("synth: the independent-tests key '" + noise.independent_tests_key +
+                     "' must be given a start value with --realisation KEY=V");
+  const double start = k0->second;
+  const int max_tests = *std::max_element(tests.begin(), tests.end());
+  Runs runs;
+  for (int r = 0; r < max_tests; ++r)
+  {
+    // only the settings that have a test r run it; the others keep an empty slot
+    std::vector<Setting> subset;
+    std::vector<std::size_t> where;
+    for (std::size_t i = 0; i < settings.size(); ++i)
+      if (tests[i] > r)
+      {
+        subset.push_back(settings[i]);
+        where.push_back(i);
+      }
+    Overrides o = all;
+    for (auto& kv : o)
+      if (kv.first == noise.independent_tests_key)
+        kv.second = start + r;
+    const std::vector<ModelOutput> out = model(subset, o);
+    check_count(out, subset.size());
+    runs.emplace_back(settings.size());
+    for (std::size_t j = 0; j < where.size(); ++j)
+      runs.back()[where[j]] = out[j];
+  }
+  return runs;
+}
+
+/// What one setting's measurements are made from.
+struct SettingDraw
+{
+  const Setting& setting;
+  std::size_t index; ///< in the settings list
+  int tests;         ///< R
+  std::uint64_t seed;
+  const Runs& runs;
+  const NoiseSpec& noise;
+  bool independent;
+};
+
+/// A binomial count (e.g. retained tubers of N per test, R tests) -> value in % and its error.
+MeanMeasurement binomial_mean(const SettingDraw& d, const std::string& name, double model_value)
+{
+  MeanMeasurement m;
+  m.n = d.tests;
+  Random rng(observable_seed(d.seed, binomial_stream, name));
+  const int N = whole_number(d.setting, d.noise.tubers_column, "tubers per test");
+  const double trials = static_cast<double>(N) * d.tests;
+  double retained = 0;
+  if (d.independent) // each run is one test: its value is what the test measures
+    for (int r = 0; r < d.tests; ++r)
+      retained += N * run_value(d.runs[r][d.index], name) / 100;
+  else
+  {
+    const double p = std::clamp(model_value / 100, 0.0, 1.0);
+    for (int r = 0; r < d.tests; ++r)
+      retained += rng.binomial(N, p);
+  }
+  m.value = 100 * retained / trials;
+  const double q = (retained + 0.5) / (trials + 1);
+  m.uncertainty = 100 * std::sqrt(q * (1 - q) / trials);
+  return m;
+}
+
+/// A scalar with a relative error e per test: the mean of R tests, value (1 + e z / sqrt(R)).
+MeanMeasurement scalar_mean(const SettingDraw& d, const std::string& name, double model_value)
+{
+  MeanMeasurement m;
+  m.n = d.tests;
+  Random rng(observable_seed(d.seed, scalar_stream, name));
+  const double e = d.noise.scalar_relative_error;
+  const int R = d.tests;
+  double mean = model_value;
+  if (d.independent)
+  {
+    mean = 0;
+    for (int r = 0; r < R; ++r)
+      mean += run_value(d.runs[r][d.index], name) / R;
+  }
+  m.value = mean * (1 + e * rng.normal() / std::sqrt(static_cast<double>(R)));
+  m.uncertainty = e * std::abs(mean) / std::sqrt(static_cast<double>(R));
+  if (!(m.uncertainty > 0))
+    throw InputError("synth: observable '" + name + "' at setting (" + d.setting.label() +
+                     ") would get zero uncertainty (value 0 or scalar relative error 0)");
+  return m;
+}
+
+/// The filmed samples of one setting: per test min(samples per test, available) distinct ones of
+/// that test's run (independent tests; partial Fisher-Yates shuffle: the first t entries are a
+/// uniform draw without replacement), or samples per test drawn from the one run's pool; each
+/// with the relative measurement error. Empty when fewer than 2 were filmed (independent tests).
+std::vector<double> filmed_samples(const SettingDraw& d, const std::string& name,
+                                   const std::vector<double>& pool)
+{
+  Random rng(observable_seed(d.seed, sample_stream, name));
+  const double e = d.noise.sample_relative_error;
+  std::vector<double> list;
+  if (d.independent)
+  {
+    for (int r = 0; r < d.tests; ++r)
+    {
+      std::vector<double> test = run_samples(d.runs[r][d.index], name);
+      const std::size_t filmed =
+          std::min(test.size(), static_cast<std::size_t>(d.noise.samples_per_test));
+      for (std::size_t t = 0; t < filmed; ++t)
+      {
+        std::swap(test[t], test[t + rng.index(test.size() - t)]);
+        list.push_back(test[t] * (1 + e * rng.normal()));
+      }
+    }
+    if (list.size() < minimum_samples_per_setting)
+      list.clear(); // fewer than 2 filmed tubers: no spread, this setting not filmed
+    return list;
+  }
+  for (int r = 0; r < d.tests; ++r)
+    for (int t = 0; t < d.noise.samples_per_test; ++t)
+    {
+      const double x = pool[rng.index(pool.size())];
+      list.push_back(x * (1 + e * rng.normal()));
+    }
+  if (list.size() < minimum_samples_per_setting)
+    throw InputError("synth: " + std::to_string(list.size()) + " sample(s) of '" + name +
+                     "' at setting (" + d.setting.label() +
+                     "); repetitions x samples per test must be >= " +
+                     std::to_string(minimum_samples_per_setting));
+  return list;
+}
+
+/// The measurements of one setting (observables registered in `data`).
+MeasuredSetting measure_setting(const SettingDraw& d, MeasurementSet& data)
+{
+  MeasuredSetting ms;
+  ms.setting = d.setting;
+  ms.setting.variables.erase(d.noise.repetitions_column);
+  const ModelOutput& out = d.runs[0][d.index];
+  for (const auto& [name, x] : out.scalars)
+  {
+    const bool binomial =
+        std::find(d.noise.binomial_observables.begin(), d.noise.binomial_observables.end(), name) !=
+        d.noise.binomial_observables.end();
+    data.observables[name] = Kind::mean;
+    ms.means[name] = binomial ? binomial_mean(d, name, x.value) : scalar_mean(d, name, x.value);
+  }
+  for (const auto& [name, pool] : out.samples)
+  {
+    data.observables[name] = Kind::sample;
+    if (pool.empty() && !d.independent) // (independent tests: the other tests may have some)
+      continue;
+    std::vector<double> list = filmed_samples(d, name, pool);
+    if (!list.empty())
+      ms.samples[name] = std::move(list);
+  }
+  return ms;
+}
+} // namespace
+
 MeasurementSet synthesize(const ModelCallback& model, const Overrides& hidden,
                           const std::vector<Setting>& settings,
                           const std::vector<std::string>& variables, const NoiseSpec& noise)
@@ -67,61 +259,15 @@ MeasurementSet synthesize(const ModelCallback& model, const Overrides& hidden,
   Overrides all = hidden;
   all.insert(all.end(), noise.realisation_overrides.begin(), noise.realisation_overrides.end());
   const bool independent = !noise.independent_tests_key.empty();
-  // tests per setting
-  std::vector<int> tests(settings.size());
-  for (std::size_t i = 0; i < settings.size(); ++i)
-    tests[i] = settings[i].has(noise.repetitions_column)
-                   ? whole_number(settings[i], noise.repetitions_column, "repetitions per setting")
-                   : noise.repetitions;
-  // runs[r][i]: the model output of test r at setting i (independent tests), or runs[0] = the
-  // one run of every setting
-  std::vector<std::vector<ModelOutput>> runs;
-  const auto check = [&](const std::vector<ModelOutput>& out, std::size_t n)
-  {
-    if (out.size() != n)
-      throw std::runtime_error("the model returned " + std::to_string(out.size()) + " outputs for " +
-                               std::to_string(n) + " settings");
-  };
-  if (!independent)
-  {
-    runs.push_back(model(settings, all));
-    check(runs[0], settings.size());
-  }
+  const std::vector<int> tests = test_counts(settings, noise);
+  Runs runs;
+  if (independent)
+    runs = independent_runs(model, all, settings, tests, noise);
   else
   {
-    auto k0 = std::find_if(all.begin(), all.end(),
-                           [&](const auto& kv) { return kv.first == noise.independent_tests_key; });
-    if (k0 == all.end() ||
-        std::find_if(noise.realisation_overrides.begin(), noise.realisation_overrides.end(),
-                     [&](const auto& kv) { return kv.first == noise.independent_tests_key; }) ==
-            noise.realisation_overrides.end())
-      throw InputError("synth: the independent-tests key '" + noise.independent_tests_key +
-                       "' must be given a start value with --realisation KEY=V");
-    const double start = k0->second;
-    const int max_tests = *std::max_element(tests.begin(), tests.end());
-    for (int r = 0; r < max_tests; ++r)
-    {
-      // only the settings that have a test r run it; the others keep an empty slot
-      std::vector<Setting> subset;
-      std::vector<std::size_t> where;
-      for (std::size_t i = 0; i < settings.size(); ++i)
-        if (tests[i] > r)
-        {
-          subset.push_back(settings[i]);
-          where.push_back(i);
-        }
-      Overrides o = all;
-      for (auto& kv : o)
-        if (kv.first == noise.independent_tests_key)
-          kv.second = start + r;
-      const std::vector<ModelOutput> out = model(subset, o);
-      check(out, subset.size());
-      runs.emplace_back(settings.size());
-      for (std::size_t j = 0; j < where.size(); ++j)
-        runs.back()[where[j]] = out[j];
-    }
+    runs.push_back(model(settings, all));
+    check_count(runs[0], settings.size());
   }
-
   MeasurementSet data;
   data.source = "synthetic";
   // the repetitions column is part of the noise, not a setting variable: it becomes the n column
@@ -131,106 +277,20 @@ MeasurementSet synthesize(const ModelCallback& model, const Overrides& hidden,
   std::set<std::vector<double>> seen;
   for (std::size_t i = 0; i < settings.size(); ++i)
   {
-    const Setting& s = settings[i];
-    const int R = tests[i];
-    const std::vector<ModelOutput>& out = runs[0];
-    const std::uint64_t h = setting_seed(noise.seed, s);
-    MeasuredSetting ms;
-    ms.setting = s;
-    ms.setting.variables.erase(noise.repetitions_column);
+    const SettingDraw d{settings[i], i,     tests[i],   setting_seed(noise.seed, settings[i]),
+                        runs,        noise, independent};
     std::vector<double> key;
-    for (const auto& [name, v] : ms.setting.variables)
-      key.push_back(v);
+    for (const auto& [name, v] : settings[i].variables)
+      if (name != noise.repetitions_column)
+        key.push_back(v);
     if (!seen.insert(key).second)
+    {
+      Setting s = settings[i];
+      s.variables.erase(noise.repetitions_column);
       throw InputError("synth: two settings differ only in '" + noise.repetitions_column + "' (" +
-                       ms.setting.label() + "); add a column that tells them apart");
-    for (const auto& [name, x] : out[i].scalars)
-    {
-      const bool binomial =
-          std::find(noise.binomial_observables.begin(), noise.binomial_observables.end(), name) !=
-          noise.binomial_observables.end();
-      MeanMeasurement m;
-      m.n = R;
-      if (binomial)
-      {
-        Random rng(observable_seed(h, binomial_stream, name));
-        const int N = whole_number(s, noise.tubers_column, "tubers per test");
-        const double trials = static_cast<double>(N) * R;
-        double retained = 0;
-        if (independent) // each run is one test: its value is what the test measures
-          for (int r = 0; r < R; ++r)
-            retained += N * run_value(runs[r][i], name) / 100;
-        else
-        {
-          const double p = std::clamp(x.value / 100, 0.0, 1.0);
-          for (int r = 0; r < R; ++r)
-            retained += rng.binomial(N, p);
-        }
-        m.value = 100 * retained / trials;
-        const double q = (retained + 0.5) / (trials + 1);
-        m.uncertainty = 100 * std::sqrt(q * (1 - q) / trials);
-      }
-      else
-      {
-        Random rng(observable_seed(h, scalar_stream, name));
-        const double e = noise.scalar_relative_error;
-        double mean = x.value;
-        if (independent)
-        {
-          mean = 0;
-          for (int r = 0; r < R; ++r)
-            mean += run_value(runs[r][i], name) / R;
-        }
-        m.value = mean * (1 + e * rng.normal() / std::sqrt(static_cast<double>(R)));
-        m.uncertainty = e * std::abs(mean) / std::sqrt(static_cast<double>(R));
-        if (!(m.uncertainty > 0))
-          throw InputError("synth: observable '" + name + "' at setting (" + s.label() +
-                           ") would get zero uncertainty (value 0 or scalar relative error 0)");
-      }
-      data.observables[name] = Kind::mean;
-      ms.means[name] = m;
+                       s.label() + "); add a column that tells them apart");
     }
-    for (const auto& [name, pool] : out[i].samples)
-    {
-      data.observables[name] = Kind::sample;
-      if (pool.empty() && !independent) // (independent tests: the other tests may have some)
-        continue;
-      Random rng(observable_seed(h, sample_stream, name));
-      std::vector<double>& list = ms.samples[name];
-      if (independent)
-      {
-        for (int r = 0; r < R; ++r)
-        {
-          // film min(samples per test, available) distinct tubers of test r (partial
-          // Fisher-Yates shuffle: the first t entries are a uniform draw without replacement)
-          std::vector<double> test = run_samples(runs[r][i], name);
-          const std::size_t filmed =
-              std::min(test.size(), static_cast<std::size_t>(noise.samples_per_test));
-          for (std::size_t t = 0; t < filmed; ++t)
-          {
-            std::swap(test[t], test[t + rng.index(test.size() - t)]);
-            list.push_back(test[t] * (1 + noise.sample_relative_error * rng.normal()));
-          }
-        }
-        if (list.size() < minimum_samples_per_setting)
-        {
-          ms.samples.erase(name); // fewer than 2 filmed tubers: no spread, this setting not filmed
-          continue;
-        }
-      }
-      else
-        for (int r = 0; r < R; ++r)
-          for (int t = 0; t < noise.samples_per_test; ++t)
-          {
-            const double x = pool[rng.index(pool.size())];
-            list.push_back(x * (1 + noise.sample_relative_error * rng.normal()));
-          }
-      if (list.size() < minimum_samples_per_setting)
-        throw InputError("synth: " + std::to_string(list.size()) + " sample(s) of '" + name +
-                         "' at setting (" + s.label() +
-                         "); repetitions x samples per test must be >= " +
-                         std::to_string(minimum_samples_per_setting));
-    }
+    MeasuredSetting ms = measure_setting(d, data);
     if (!ms.means.empty() || !ms.samples.empty())
       data.settings.push_back(std::move(ms));
   }

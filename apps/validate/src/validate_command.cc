@@ -124,120 +124,119 @@ int whole(const std::string& opt, const std::string& text, int min)
   return static_cast<int>(v);
 }
 
-Options parse(const apps::Args& args)
+using Value = std::function<std::string()>;
+
+/// The options every subcommand has (data, output, overrides, groups, plots).
+bool common_option(Options& o, const std::string& a, const Value& value)
 {
-  static const std::set<std::string> subs = {"compare", "diagnose", "calibrate", "synth", "loop"};
-  Options o;
-  if (args.empty())
-    throw InputError(std::string("validate: no subcommand given\n") + usage_text);
-  if (args[0] == "--help" || args[0] == "-h")
-    throw apps::HelpRequested(usage_text);
-  if (!subs.count(args[0]))
-    throw InputError("validate: unknown subcommand '" + args[0] +
-                     "' (compare, diagnose, calibrate, synth, loop)\n" + usage_text);
-  o.sub = args[0];
+  if (a == "--data")
+    o.data = value();
+  else if (a == "--output" || a == "-o")
+    o.output = value();
+  else if (a == "--settings")
+    o.settings = value();
+  else if (a == "--effect")
+    o.effect = value();
+  else if (a == "--set")
+    o.fixed.push_back(parse_override(value()));
+  else if (a == "--hidden")
+    o.hidden.push_back(parse_override(value()));
+  else if (a == "--initial")
+    o.initial.push_back(parse_override(value()));
+  else if (a == "--groups")
+    o.groups = whole(a, value(), 1);
+  else if (a == "--no-plots")
+    o.plots = false;
+  else if (a == "--python")
+    o.python = value();
+  else if (a == "--plot-script")
+    o.plot_script = value();
+  else
+    return false;
+  return true;
+}
+
+/// The thresholds of compare and diagnose.
+bool threshold_option(Options& o, const std::string& a, const Value& value)
+{
   CompareOptions& co = o.diagnose.compare;
-  for (std::size_t i = 1; i < args.size(); ++i)
+  if (a == "--residual-threshold")
+    co.residual_threshold = positive(a, value());
+  else if (a == "--ks-p")
+    co.ks_p_threshold = probability(a, value());
+  else if (a == "--pass-p")
+    co.pass_p_value = probability(a, value());
+  else if (a == "--fail-p")
+    co.fail_p_value = probability(a, value());
+  else if (a == "--delta-bic")
+    o.diagnose.significant_delta_bic = positive(a, value());
+  else if (a == "--ambiguity")
+    o.diagnose.ambiguity_delta_bic = positive(a, value());
+  else if (a == "--criterion")
   {
-    const std::string& a = args[i];
-    auto value = [&]() -> std::string
-    {
-      if (i + 1 >= args.size())
-        throw InputError("validate " + o.sub + ": " + a + " needs a value");
-      return args[++i];
-    };
-    if (a == "--help" || a == "-h")
-      throw apps::HelpRequested(usage_text);
-    else if (a == "--data")
-      o.data = value();
-    else if (a == "--output" || a == "-o")
-      o.output = value();
-    else if (a == "--settings")
-      o.settings = value();
-    else if (a == "--effect")
-      o.effect = value();
-    else if (a == "--set")
-      o.fixed.push_back(parse_override(value()));
-    else if (a == "--hidden")
-      o.hidden.push_back(parse_override(value()));
-    else if (a == "--initial")
-      o.initial.push_back(parse_override(value()));
-    else if (a == "--realisation")
-      o.noise.realisation_overrides.push_back(parse_override(value()));
-    else if (a == "--groups")
-      o.groups = whole(a, value(), 1);
-    else if (a == "--no-plots")
-      o.plots = false;
-    else if (a == "--python")
-      o.python = value();
-    else if (a == "--plot-script")
-      o.plot_script = value();
-    else if (a == "--residual-threshold")
-      co.residual_threshold = positive(a, value());
-    else if (a == "--ks-p")
-      co.ks_p_threshold = probability(a, value());
-    else if (a == "--pass-p")
-      co.pass_p_value = probability(a, value());
-    else if (a == "--fail-p")
-      co.fail_p_value = probability(a, value());
-    else if (a == "--delta-bic")
-      o.diagnose.significant_delta_bic = positive(a, value());
-    else if (a == "--ambiguity")
-      o.diagnose.ambiguity_delta_bic = positive(a, value());
-    else if (a == "--criterion")
-    {
-      const std::string c = value();
-      if (c != "bic" && c != "aic")
-        throw InputError("--criterion '" + c + "': bic or aic");
-      o.diagnose.ranking = c == "bic" ? Criterion::bic : Criterion::aic;
-    }
-    else if (a == "--sample-error")
-    {
-      const double e = number(a, value());
-      if (e < 0)
-        throw InputError("--sample-error: must be >= 0");
-      co.sample_relative_error = o.noise.sample_relative_error = e;
-    }
-    else if (a == "--no-std")
-      co.compare_sample_std = false;
-    else if (a == "--method")
-      o.calibrate.method = parse_calibration_method(value());
-    else if (a == "--max-iterations")
-      o.calibrate.max_iterations = whole(a, value(), 1);
-    else if (a == "--max-evaluations")
-      o.calibrate.max_evaluations = whole(a, value(), 2);
-    else if (a == "--forward-differences")
-      o.calibrate.central_differences = false;
-    else if (a == "--seed")
-      o.noise.seed = static_cast<std::uint64_t>(whole(a, value(), 0));
-    else if (a == "--repetitions")
-      o.noise.repetitions = whole(a, value(), 1);
-    else if (a == "--repetitions-column")
-      o.noise.repetitions_column = value();
-    else if (a == "--tubers-column")
-      o.noise.tubers_column = value();
-    else if (a == "--binomial")
-    {
-      o.noise.binomial_observables.clear();
-      std::istringstream s(value());
-      for (std::string name; std::getline(s, name, ',');)
-        if (!name.empty())
-          o.noise.binomial_observables.push_back(name);
-    }
-    else if (a == "--scalar-error")
-      o.noise.scalar_relative_error = positive(a, value());
-    else if (a == "--independent-tests")
-      o.noise.independent_tests_key = value();
-    else if (a == "--samples-per-test")
-      o.noise.samples_per_test = whole(a, value(), 1);
-    else if (!a.empty() && a[0] == '-')
-      throw InputError("validate " + o.sub + ": unknown option " + a + "\n" + usage_text);
-    else if (o.prm.empty())
-      o.prm = a;
-    else
-      throw InputError("validate " + o.sub + ": more than one base .prm given (" + o.prm + ", " +
-                       a + ")");
+    const std::string c = value();
+    if (c != "bic" && c != "aic")
+      throw InputError("--criterion '" + c + "': bic or aic");
+    o.diagnose.ranking = c == "bic" ? Criterion::bic : Criterion::aic;
   }
+  else if (a == "--sample-error")
+  {
+    const double e = number(a, value());
+    if (e < 0)
+      throw InputError("--sample-error: must be >= 0");
+    co.sample_relative_error = o.noise.sample_relative_error = e;
+  }
+  else if (a == "--no-std")
+    co.compare_sample_std = false;
+  else
+    return false;
+  return true;
+}
+
+/// The options of calibrate and of synth's noise.
+bool calibrate_or_synth_option(Options& o, const std::string& a, const Value& value)
+{
+  if (a == "--method")
+    o.calibrate.method = parse_calibration_method(value());
+  else if (a == "--max-iterations")
+    o.calibrate.max_iterations = whole(a, value(), 1);
+  else if (a == "--max-evaluations")
+    o.calibrate.max_evaluations = whole(a, value(), 2);
+  else if (a == "--forward-differences")
+    o.calibrate.central_differences = false;
+  else if (a == "--realisation")
+    o.noise.realisation_overrides.push_back(parse_override(value()));
+  else if (a == "--seed")
+    o.noise.seed = static_cast<std::uint64_t>(whole(a, value(), 0));
+  else if (a == "--repetitions")
+    o.noise.repetitions = whole(a, value(), 1);
+  else if (a == "--repetitions-column")
+    o.noise.repetitions_column = value();
+  else if (a == "--tubers-column")
+    o.noise.tubers_column = value();
+  else if (a == "--binomial")
+  {
+    o.noise.binomial_observables.clear();
+    std::istringstream s(value());
+    for (std::string name; std::getline(s, name, ',');)
+      if (!name.empty())
+        o.noise.binomial_observables.push_back(name);
+  }
+  else if (a == "--scalar-error")
+    o.noise.scalar_relative_error = positive(a, value());
+  else if (a == "--independent-tests")
+    o.noise.independent_tests_key = value();
+  else if (a == "--samples-per-test")
+    o.noise.samples_per_test = whole(a, value(), 1);
+  else
+    return false;
+  return true;
+}
+
+/// The checks across options, and the defaults that depend on them.
+void finish(Options& o)
+{
+  const CompareOptions& co = o.diagnose.compare;
   if (co.fail_p_value > co.pass_p_value)
     throw InputError("--fail-p " + format_number(co.fail_p_value) + " must not exceed --pass-p " +
                      format_number(co.pass_p_value));
@@ -263,6 +262,42 @@ Options parse(const apps::Args& args)
     o.python = env && *env ? env : "/usr/bin/python3";
   }
   o.calibrate.compare = co;
+}
+
+Options parse(const apps::Args& args)
+{
+  static const std::set<std::string> subs = {"compare", "diagnose", "calibrate", "synth", "loop"};
+  Options o;
+  if (args.empty())
+    throw InputError(std::string("validate: no subcommand given\n") + usage_text);
+  if (args[0] == "--help" || args[0] == "-h")
+    throw apps::HelpRequested(usage_text);
+  if (!subs.count(args[0]))
+    throw InputError("validate: unknown subcommand '" + args[0] +
+                     "' (compare, diagnose, calibrate, synth, loop)\n" + usage_text);
+  o.sub = args[0];
+  for (std::size_t i = 1; i < args.size(); ++i)
+  {
+    const std::string& a = args[i];
+    const Value value = [&]() -> std::string
+    {
+      if (i + 1 >= args.size())
+        throw InputError("validate " + o.sub + ": " + a + " needs a value");
+      return args[++i];
+    };
+    if (a == "--help" || a == "-h")
+      throw apps::HelpRequested(usage_text);
+    if (common_option(o, a, value) || threshold_option(o, a, value) ||
+        calibrate_or_synth_option(o, a, value))
+      continue;
+    if (!a.empty() && a[0] == '-')
+      throw InputError("validate " + o.sub + ": unknown option " + a + "\n" + usage_text);
+    if (!o.prm.empty())
+      throw InputError("validate " + o.sub + ": more than one base .prm given (" + o.prm + ", " +
+                       a + ")");
+    o.prm = a;
+  }
+  finish(o);
   return o;
 }
 

@@ -17,7 +17,7 @@
 //                 F_n < 0 tension.
 //   M_n n + M_t   moment of the bond on b [N m] (twisting M_n, bending M_t); a receives
 //                 -(M_n n + M_t) plus the torques of its force about the two centres.
-// Increments per step dt (Potyondy & Cundall 2004, parallel bond; VERIFICATION.md "Bonds"):
+// Increments per step dt (Potyondy & Cundall 2004, parallel bond; tests: tests/dem/test_bonds.cc):
 //   dF_n = -v_n S_n A dt,  dF_t = -v_t S_t A dt,  dM_n = -w_n S_t J dt,  dM_t = -w_t S_n J/2 dt,
 //   A = pi R_B^2,  J = pi R_B^4 / 2 (polar), I = J / 2 = pi R_B^4 / 4 (bending),
 //   R_B = lambda min(R_a, R_b), v_n = v_rel . n, v_t = v_rel - v_n n, likewise w_n, w_t of w_rel.

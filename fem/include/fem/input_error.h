@@ -1,9 +1,9 @@
 #pragma once
 // User-input errors of the FEM library.
 //
-// Same contract as tuberflow::InputError (apps/cli.h): the message names the key, the value given
-// and what is allowed; main() maps any std::invalid_argument to exit code 2. The FEM library does
-// not include apps/ headers, so it defines its own type with the same base class.
+// The project's one input-error type (apps/ uses it as tuberflow::InputError, apps/util/include/
+// util/input_error.h, so this header must stay free of deal.II): the message names the key, the
+// value given and what is allowed; main() maps any std::invalid_argument to exit code 2.
 #include <sstream>
 #include <stdexcept>
 #include <string>

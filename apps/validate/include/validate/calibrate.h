@@ -1,5 +1,5 @@
 #pragma once
-// Calibrate: fit the parameters of one effect to the measurements (DESIGN.md 5.4).
+// Calibrate: fit the parameters of one effect to the measurements.
 //
 // Minimises chi^2(theta) = |r(theta)|^2 over lower <= theta <= upper, every evaluation being a
 // model run at all settings.

@@ -1,5 +1,5 @@
 #pragma once
-// Compare: measurements against model outputs at every setting (DESIGN.md 5.1).
+// Compare: measurements against model outputs at every setting.
 //
 // Every comparison is a list of residual terms. A `mean` observable gives one term per setting,
 //   r = (sim - meas) / sigma,   sigma^2 = u_meas^2 + se_sim^2,

@@ -1,5 +1,5 @@
 #pragma once
-// Diagnose: which effect of the catalogue is missing from the baseline model (DESIGN.md 5.3)?
+// Diagnose: which effect of the catalogue is missing from the baseline model?
 //
 // For each candidate effect with k parameters theta (baseline theta_0 = effect off):
 //  1. signature: the finite-difference response of every residual term to each parameter,

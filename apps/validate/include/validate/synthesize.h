@@ -1,6 +1,6 @@
 #pragma once
 // Synthesize: measurements from the model with a hidden effect switched on plus realistic
-// measurement noise (DESIGN.md 5.5), in the format of measurement_csv.h.
+// measurement noise, in the format of measurement_csv.h.
 //
 // At every setting the model runs once with the hidden overrides (and realisation_overrides);
 // then, with R repetitions of the test (a setting column or the default) and N tubers per test

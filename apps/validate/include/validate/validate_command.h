@@ -1,7 +1,7 @@
 #pragma once
-// `tuberflow validate compare|diagnose|calibrate|synth|loop BASE.prm ...` — the users' loop of
-// DESIGN.md section 5 (apps/validate/README.md). The model is whatever the factory builds from the
-// base .prm: the Paper 1 rig once it is plugged in, analytic::factory() meanwhile.
+// `tuberflow validate compare|diagnose|calibrate|synth|loop BASE.prm ...` — the users' loop
+// (apps/validate/README.md). The model is whatever the factory builds from the base .prm: the
+// Paper 1 rig (apps/machines/paper1_rig/rig_model.h), or the tests' analytic stand-in.
 #include "util/command.h"
 #include "validate/validation.h"
 

@@ -1,5 +1,5 @@
 #pragma once
-// The data types of the validation workflow (DESIGN.md section 5): settings, model outputs, the
+// The data types of the validation workflow (apps/validate/README.md): settings, model outputs, the
 // model callback, the catalogue of candidate effects, measurement sets and the model factory
 // through which a concrete model (the Paper 1 rig, the analytic stand-in) is plugged in.
 //

@@ -1,0 +1,182 @@
+#include "case/case_run.h"
+
+#include "case/standard_outputs.h"
+#include "util/json.h"
+
+#include "dem/output.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace tuberflow::apps
+{
+namespace
+{
+/// Collective: creates the output directory (with DIR/snapshots when `snapshots`) on rank 0
+/// before any rank writes into it.
+void prepare_output_dir(const std::string& dir, bool snapshots, MPI_Comm comm)
+{
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  if (rank == 0)
+  {
+    std::filesystem::create_directories(dir);
+    if (snapshots)
+      std::filesystem::create_directories(dir + "/snapshots");
+  }
+  MPI_Barrier(comm);
+}
+
+template <class F>
+void for_each_component(CaseSetup& c, F f)
+{
+  f(static_cast<CaseComponent&>(*c.machine));
+  for (const auto& component : c.components)
+    f(*component);
+}
+} // namespace
+
+CaseRun::CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm)
+    : setup_(std::move(setup)), options_(options), comm_(comm),
+      progress_(setup_.output.progress_interval),
+      dir_(options_.output_dir.empty() ? "output/" + setup_.name : options_.output_dir)
+{
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &ranks_);
+  build_solver();
+  // Observers are in place before setup(), which calls after_forces() for the initial forces.
+  for_each_component(setup_, [&](CaseComponent& c) { c.attach(*this); });
+  add_observer(Phase::output, std::make_unique<Checkpoints>(*this));
+  for (auto& phase : observers_)
+    for (auto& o : phase)
+      solver_->add_observer(*o);
+  solver_->setup();
+  first_step_ = solver_->step_count();
+  for_each_component(setup_, [&](CaseComponent& c) { c.check_state(*this); });
+}
+
+CaseRun::~CaseRun() = default;
+
+void CaseRun::build_solver()
+{
+  Machine& machine = *setup_.machine;
+  InitialState state = machine.initial_state(setup_);
+  initial_.spheres = static_cast<long long>(state.spheres.size());
+  initial_.clumps = static_cast<long long>(state.clumps.size());
+  for (std::size_t k = 0; k < state.clumps.size(); ++k)
+    initial_.clump_mass += state.clumps.mass[k];
+  dem::SolverParameters sp = setup_.solver;
+  sp.time_step =
+      std::min(choose_time_step(setup_, state.spheres), choose_time_step(setup_, state.members));
+  std::vector<dem::Wall> walls = make_walls(setup_);
+  for_each_component(setup_, [&](CaseComponent& c) { c.add_walls(setup_, walls); });
+  if (!options_.restart.empty() && !std::ifstream(options_.restart).good())
+    throw InputError("--restart " + options_.restart + ": checkpoint file not found");
+  if (!options_.restart.empty() && machine.restart_refusal())
+    throw InputError(std::string("--restart: ") + machine.restart_refusal());
+  solver_ = std::make_unique<dem::DemSolver>(comm_, sp, setup_.domain, make_material_table(setup_),
+                                             std::move(walls));
+  load_initial_state(state);
+  if (machine.stops_at_end_time())
+    last_step_ = std::llround(setup_.simulation.end_time / sp.time_step);
+}
+
+void CaseRun::load_initial_state(InitialState& state)
+{
+  try
+  {
+    if (!options_.restart.empty())
+      dem::read_checkpoint(*solver_, options_.restart);
+    else if (!state.import_file.empty())
+      dem::read_checkpoint(*solver_, state.import_file, state.import);
+    else
+    {
+      solver_->add_particles(state.spheres);
+      solver_->add_clumps(state.clumps, state.members);
+    }
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(
+        (options_.restart.empty() ? state.import_key + ": " : std::string("--restart: ")) +
+        e.what());
+  }
+}
+
+RunResult CaseRun::run()
+{
+  prepare_output_dir(dir_, setup_.output.snapshot_interval > 0, comm_);
+  if (talk())
+    setup_.machine->announce(*this);
+  for (auto& phase : observers_)
+    for (auto& o : phase)
+      o->start(*this);
+  loop();
+  finish_and_write();
+  RunResult r;
+  r.case_name = setup_.name;
+  r.output_dir = dir_;
+  r.wall_time = timing_.wall_time;
+  r.steps = solver_->step_count();
+  r.machine = setup_.machine;
+  if (!options_.keep_output)
+  {
+    MPI_Barrier(comm_);
+    if (rank_ == 0)
+      std::filesystem::remove_all(dir_);
+  }
+  return r;
+}
+
+void CaseRun::loop()
+{
+  const long long timed_from = first_step_ + setup_.simulation.warmup_steps;
+  double timed_start = MPI_Wtime();
+  while (!stop_ && solver_->step_count() < last_step_)
+  {
+    if (solver_->step_count() == timed_from)
+    {
+      MPI_Barrier(comm_);
+      timed_start = MPI_Wtime();
+      timing_.particles = solver_->stats().particles;
+    }
+    solver_->step();
+  }
+  MPI_Barrier(comm_);
+  timing_.timed_loop = MPI_Wtime() - timed_start;
+  timing_.timed_steps = solver_->step_count() - std::max(timed_from, first_step_);
+  timing_.wall_time = progress_.elapsed();
+}
+
+void CaseRun::finish_and_write()
+{
+  for (auto& phase : observers_)
+    for (auto& o : phase)
+      o->finish(*this);
+  for_each_component(setup_, [&](CaseComponent& c) { c.finish(*this); });
+  const StateFile state = setup_.machine->state_file();
+  if (state.always || setup_.output.final_checkpoint)
+    dem::write_checkpoint(*solver_, dir_ + "/" + state.name);
+  if (rank_ != 0)
+    return;
+  util::Json j = util::Json::object();
+  j["case"] = setup_.name;
+  j["ranks"] = ranks_;
+  j["time_step_s"] = time_step();
+  for_each_component(setup_, [&](CaseComponent& c) { c.summary(*this, j); });
+  util::write_json(dir_ + "/summary.json", j);
+  for_each_component(setup_, [&](CaseComponent& c) { c.report(*this); });
+}
+
+RunResult run_case(const RunOptions& options, MPI_Comm comm)
+{
+  CaseSetup c = read_case(options.case_file, options.overrides);
+  const std::string section = c.machine->section();
+  if (!options.require_machine.empty() && section != options.require_machine)
+    throw InputError(options.require_message);
+  CaseRun run(std::move(c), options, comm);
+  return run.run();
+}
+} // namespace tuberflow::apps

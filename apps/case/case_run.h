@@ -1,0 +1,168 @@
+#pragma once
+// The one case runner: everything `tuberflow run`, `sweep`, `agglomerate`, `separator` and the
+// validation model do with a case file. It reads the case, builds the walls and the initial state,
+// sets up the solver (up to here every problem is an InputError and nothing is written), creates
+// the output directory, lets the components attach their observers, runs the one time loop
+// (DemSolver::step() until Simulation/end time or a stop request), writes the periodic
+// checkpoints and the final state file, and writes summary.json from the components' keys.
+//
+// Observers are added by phase and called in phase order, within a phase in the order added
+// (components attach in their registration order), so the order is part of the case and results
+// stay bitwise reproducible at any rank count:
+//   drive    move walls from outside (servo plane, coupled FEM surface): before_wall_update
+//   modify   change the state at the end of a step (bonds formed at a time)
+//   sense    sensors and stop conditions
+//   output   time series, snapshots, progress lines; the runner's checkpoint writer comes last
+#include "case/case_setup.h"
+#include "case/progress.h"
+
+#include "dem/solver.h"
+#include "dem/step_observer.h"
+
+#include <mpi.h>
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tuberflow::apps
+{
+struct RunOptions
+{
+  std::string case_file, output_dir, restart;
+  std::vector<std::string> overrides;
+  bool quiet = false;      ///< no start-up, progress and closing lines (sweeps, model runs)
+  bool keep_output = true; ///< false: remove the output directory after the run (model runs)
+  /// Section of the machine the command needs ("" for any) and the message if the case lacks it.
+  std::string require_machine, require_message;
+  bool plot = true;                        ///< machines that plot their results (agglomerate)
+  std::string python = "/usr/bin/python3"; ///< ... with this python (matplotlib)
+};
+
+/// What the caller gets back (on every rank of the communicator).
+struct RunResult
+{
+  std::string case_name, output_dir;
+  double wall_time = 0; ///< [s]
+  long long steps = 0;
+  /// The case's machine after the run, for commands that read its results (e.g. `sweep`,
+  /// paper1_rig/rig_machine.h).
+  std::shared_ptr<const Machine> machine;
+};
+
+enum class Phase
+{
+  drive,
+  modify,
+  sense,
+  output
+};
+
+/// An observer of the run: the hooks of the DEM step plus the run's start and finish.
+class RunObserver : public dem::StepObserver
+{
+public:
+  /// Collective, before the first step, after every observer was added (initial rows).
+  virtual void start(CaseRun& run) { (void)run; }
+  /// Collective, after the last step (final rows, closing the files).
+  virtual void finish(CaseRun& run) { (void)run; }
+};
+
+/// The initial state as built (before it is distributed over the ranks).
+struct InitialCounts
+{
+  long long spheres = 0, clumps = 0;
+  double clump_mass = 0; ///< sum of the clumps' masses, in id order [kg]
+};
+
+/// Timing of the loop for the throughput figure (Simulation/warm-up steps excluded).
+struct LoopTiming
+{
+  double wall_time = 0;  ///< [s] from the start of the run to the end of the loop
+  double timed_loop = 0; ///< [s] of the timed steps
+  long long timed_steps = 0;
+  long long particles = 0; ///< particles when the timing started
+  double particle_steps_per_s() const
+  {
+    return timed_loop > 0 && timed_steps > 0 ? double(particles) * double(timed_steps) / timed_loop
+                                             : 0.0;
+  }
+};
+
+class CaseRun
+{
+public:
+  /// Everything that can fail on bad input: the case, the walls, the initial state, the solver
+  /// and the components' checks of it. Throws InputError; writes nothing.
+  CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm);
+  ~CaseRun();
+  CaseRun(const CaseRun&) = delete;
+  CaseRun& operator=(const CaseRun&) = delete;
+
+  /// Runs the case and writes its outputs.
+  RunResult run();
+
+  // --- for components and observers ---
+  const CaseSetup& setup() const { return setup_; }
+  const Machine& machine() const { return *setup_.machine; }
+  const RunOptions& options() const { return options_; }
+  dem::DemSolver& solver() { return *solver_; }
+  const dem::DemSolver& solver() const { return *solver_; }
+  MPI_Comm comm() const { return comm_; }
+  int rank() const { return rank_; }
+  int ranks() const { return ranks_; }
+  /// Rank 0 of a run that is not quiet: prints progress.
+  bool talk() const { return rank_ == 0 && !options_.quiet; }
+  /// The output directory (DIR, or output/<case name>); it exists from the observers' start() on.
+  const std::string& output_dir() const { return dir_; }
+  double time_step() const { return solver_->parameters().time_step; }
+  /// Step count at the start (0, or the checkpoint's), and the last step the loop may reach.
+  long long first_step() const { return first_step_; }
+  long long last_step() const { return last_step_; }
+  /// Wall-clock seconds since the run started (its set-up included).
+  double elapsed() const { return progress_.elapsed(); }
+  Progress& progress() { return progress_; }
+  const LoopTiming& timing() const { return timing_; }
+  /// What the generated initial state held (also when a restart replaces it; zeros for an import).
+  const InitialCounts& initial() const { return initial_; }
+
+  /// Adds an observer (owned by the run) in its phase; before the loop only.
+  template <class T>
+  T& add_observer(Phase phase, std::unique_ptr<T> observer)
+  {
+    T& o = *observer;
+    observers_[static_cast<int>(phase)].push_back(std::move(observer));
+    return o;
+  }
+  /// Collective decision of an observer (every rank calls it at the same step): the loop ends
+  /// after the current step.
+  void request_stop() { stop_ = true; }
+  bool stop_requested() const { return stop_; }
+  /// The current step is the last one (a stop was requested, or the last step is reached).
+  bool at_end() const { return stop_ || solver_->step_count() >= last_step_; }
+
+private:
+  void build_solver();
+  void load_initial_state(InitialState& state);
+  void loop();
+  void finish_and_write();
+
+  CaseSetup setup_;
+  RunOptions options_;
+  MPI_Comm comm_;
+  int rank_ = 0, ranks_ = 1;
+  Progress progress_;
+  std::string dir_;
+  std::unique_ptr<dem::DemSolver> solver_;
+  long long first_step_ = 0, last_step_ = std::numeric_limits<long long>::max();
+  bool stop_ = false;
+  LoopTiming timing_;
+  InitialCounts initial_;
+  std::vector<std::unique_ptr<RunObserver>> observers_[4];
+};
+
+/// Reads the case (options.case_file with options.overrides) and runs it: the engine of every
+/// case command. Throws InputError before anything is written.
+RunResult run_case(const RunOptions& options, MPI_Comm comm);
+} // namespace tuberflow::apps

@@ -1,0 +1,16 @@
+#pragma once
+// Section `Domain`: the simulation box and its periodic directions (machines that build their
+// own geometry replace it, CaseSetup::set_closed_domain).
+#include "case/section.h"
+
+#include "dem/domain.h"
+
+namespace tuberflow::apps
+{
+struct DomainSpec
+{
+  static void declare_parameters(prm::ParameterHandler& prm);
+  /// Throws InputError unless the upper corner exceeds the lower one on every axis.
+  static dem::DomainParameters parse_parameters(Section& s);
+};
+} // namespace tuberflow::apps

@@ -1,0 +1,155 @@
+#include "case/standard_outputs.h"
+
+#include "util/text.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+
+namespace tuberflow::apps
+{
+namespace
+{
+/// Rows of timeseries.csv without Output/time series interval.
+constexpr long long default_time_series_steps = 100;
+
+std::string fmt(double v, int digits = 3)
+{
+  return util::significant(v, digits);
+}
+} // namespace
+
+TimeSeriesCsv::TimeSeriesCsv(CaseRun& run, std::function<std::string()> progress_fields)
+    : run_(run), progress_fields_(std::move(progress_fields)),
+      every_(run.setup().output.time_series_interval > 0
+                 ? steps_per(run.setup().output.time_series_interval, run.time_step())
+                 : default_time_series_steps),
+      file_(run.output_dir() + "/timeseries.csv", run.rank() == 0)
+{
+}
+
+void TimeSeriesCsv::start(CaseRun& run)
+{
+  file_.open();
+  std::ostream& out = file_.out();
+  if (file_.active())
+  {
+    out << "step,time_s,particles,contacts,wall_contacts,kinetic_translational_J,"
+           "kinetic_rotational_J,max_overlap_ratio";
+    for (const auto& w : run.solver().walls())
+      out << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
+    for (const auto& b : run.solver().parameters().bonds.classes)
+      out << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
+    out << "\n";
+  }
+  row(run.solver().stats());
+}
+
+void TimeSeriesCsv::row(const dem::SolverStats& st)
+{
+  if (!file_.active())
+    return;
+  const dem::DemSolver& s = run_.solver();
+  std::ostream& out = file_.out();
+  out << s.step_count() << "," << std::setprecision(10) << s.time() << "," << st.particles << ","
+      << st.contacts << "," << st.wall_contacts << "," << std::setprecision(8)
+      << st.kinetic_translational << "," << st.kinetic_rotational << "," << st.max_overlap_ratio;
+  for (const auto& w : s.walls())
+    out << "," << w.total_force.x << "," << w.total_force.y << "," << w.total_force.z;
+  for (std::size_t k = 0; k < st.bonds.intact.size(); ++k)
+    out << "," << st.bonds.intact[k] << "," << st.bonds.broken[k];
+  out << "\n";
+}
+
+void TimeSeriesCsv::end_of_step(dem::DemSolver& solver)
+{
+  const long long s = solver.step_count();
+  if (s % every_ != 0 && !run_.at_end())
+    return;
+  const dem::SolverStats st = solver.stats();
+  row(st);
+  if (!run_.talk() || !run_.progress().due())
+    return;
+  const long long first = run_.first_step(), last = run_.last_step();
+  const double frac = double(s - first) / double(std::max(1LL, last - first));
+  std::cout << "  step " << s << "/" << last << " (" << fmt(100 * frac)
+            << " %)  t = " << fmt(solver.time(), 4) << " s  particles " << st.particles
+            << "  contacts " << st.contacts << "  KE "
+            << fmt(st.kinetic_translational + st.kinetic_rotational) << " J"
+            << (progress_fields_ ? progress_fields_() : std::string()) << "  "
+            << run_.progress().elapsed_and_eta(frac) << std::endl;
+}
+
+Snapshots::Snapshots(CaseRun& run)
+    : run_(run), every_(steps_per(run.setup().output.snapshot_interval, run.time_step())),
+      xdmf_(run.output_dir() + "/particles.xdmf")
+{
+}
+
+void Snapshots::end_of_step(dem::DemSolver& solver)
+{
+  if (every_ > 0 && solver.step_count() % every_ == 0)
+    write();
+}
+
+void Snapshots::write()
+{
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshots/particles_%06d.h5", index_++);
+  const dem::DemSolver& s = run_.solver();
+  dem::write_snapshot(s, run_.output_dir() + "/" + name);
+  // The spheres in the file: every owned sphere, clump members included.
+  long long local = static_cast<long long>(s.particles().n_owned), n = 0;
+  MPI_Allreduce(&local, &n, 1, MPI_LONG_LONG, MPI_SUM, run_.comm());
+  if (run_.rank() == 0)
+  {
+    xdmf_.add(s.time(), name, static_cast<long>(n));
+    xdmf_.write();
+  }
+}
+
+BondFormation::BondFormation(CaseRun& run)
+    : run_(run), step_(std::llround(run.setup().bonds.formation_time / run.time_step()))
+{
+}
+
+void BondFormation::start(CaseRun& run)
+{
+  if (run.options().restart.empty())
+    form_if_due();
+}
+
+void BondFormation::end_of_step(dem::DemSolver& solver)
+{
+  (void)solver;
+  form_if_due();
+}
+
+void BondFormation::form_if_due()
+{
+  dem::DemSolver& s = run_.solver();
+  if (s.step_count() != step_)
+    return;
+  const std::vector<std::int64_t> formed = s.form_bonds();
+  if (!run_.talk())
+    return;
+  std::cout << "  bonds formed at t = " << s.time() << " s:";
+  for (std::size_t k = 0; k < formed.size(); ++k)
+    std::cout << " " << s.parameters().bonds.classes[k].name << " " << formed[k];
+  std::cout << std::endl;
+}
+
+Checkpoints::Checkpoints(CaseRun& run)
+    : run_(run), every_(steps_per(run.setup().output.checkpoint_interval, run.time_step()))
+{
+}
+
+void Checkpoints::end_of_step(dem::DemSolver& solver)
+{
+  const long long s = solver.step_count();
+  if (every_ > 0 && s % every_ == 0 && s != run_.last_step())
+    dem::write_checkpoint(solver, run_.output_dir() + "/checkpoint_" + std::to_string(s) + ".h5");
+}
+} // namespace tuberflow::apps

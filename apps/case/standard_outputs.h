@@ -1,0 +1,80 @@
+#pragma once
+// The outputs every kind of case can use, as observers of the run (case_run.h):
+//   TimeSeriesCsv   DIR/timeseries.csv: a row per Output/time series interval (0: every 100
+//                   steps), at the start and at the last step (step, time, particles, contacts,
+//                   kinetic energies, max overlap, the force on every wall, bonds per class),
+//                   and the progress line
+//   Snapshots       DIR/snapshots/particles_NNNNNN.h5 + DIR/particles.xdmf per Output/snapshot
+//                   interval, and at the start
+//   BondFormation   the parallel bonds of the Bonds section, formed once, at the step nearest to
+//                   Bonds/formation time (a restart past it has them)
+//   Checkpoints     DIR/checkpoint_<step>.h5 per Output/checkpoint interval (the runner's own,
+//                   called after every other observer)
+#include "case/case_run.h"
+#include "case/output_file.h"
+
+#include "dem/output.h"
+
+#include <functional>
+#include <string>
+
+namespace tuberflow::apps
+{
+class TimeSeriesCsv : public RunObserver
+{
+public:
+  /// `progress_fields`: extra fields of the progress line (e.g. the rig's counts), may be empty.
+  TimeSeriesCsv(CaseRun& run, std::function<std::string()> progress_fields);
+  void start(CaseRun& run) override;
+  void end_of_step(dem::DemSolver& solver) override;
+  void finish(CaseRun& run) override { (void)run, file_.commit(); }
+
+private:
+  void row(const dem::SolverStats& st);
+  CaseRun& run_;
+  std::function<std::string()> progress_fields_;
+  long long every_;
+  OutputFile file_;
+};
+
+class Snapshots : public RunObserver
+{
+public:
+  explicit Snapshots(CaseRun& run);
+  void start(CaseRun& run) override { (void)run, write(); }
+  void end_of_step(dem::DemSolver& solver) override;
+
+private:
+  void write();
+  CaseRun& run_;
+  long long every_;
+  int index_ = 0;
+  dem::XdmfIndex xdmf_;
+};
+
+class BondFormation : public RunObserver
+{
+public:
+  explicit BondFormation(CaseRun& run);
+  void start(CaseRun& run) override;
+  void end_of_step(dem::DemSolver& solver) override;
+  /// The step of the formation time [-].
+  long long step() const { return step_; }
+
+private:
+  void form_if_due();
+  CaseRun& run_;
+  long long step_;
+};
+
+class Checkpoints : public RunObserver
+{
+public:
+  explicit Checkpoints(CaseRun& run);
+  void end_of_step(dem::DemSolver& solver) override;
+
+private:
+  CaseRun& run_;
+  long long every_;
+};
+} // namespace tuberflow::apps

@@ -1,3 +1,0 @@
-#pragma once
-// Command-line conventions shared by every `tuberflow` subcommand: apps/util/include/util/command.h.
-#include "util/command.h"

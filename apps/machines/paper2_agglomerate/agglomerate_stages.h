@@ -1,0 +1,112 @@
+#pragma once
+// The stages of the Paper 2 agglomerate generation (Sec. 2.2.2, Figure 3) as one observer of the
+// run (phase drive), a small state machine that also drives the load plane and writes
+// DIR/timeseries.csv:
+//
+//   settle        soil and potatoes settle under gravity (settle time); the plane is parked.
+//   compress      the plane is put just above the bed and driven by the servo of dem/servo.h,
+//                 v = clip(g (F_target - F_f), -v_max, v_max), until |F_f - F_target| <=
+//                 tol F_target has held for `hold time` (or `max compression time` passed).
+//   release       the plane withdraws at `release speed` until it is clear of the bed.
+//   relax         the bed relaxes for `relax time` (the plane keeps withdrawing).
+//   bonded relax  with `bond moment = after release` only: bonds form after the relaxation,
+//                 then `bonded relax time` of further relaxation.
+// With `bond moment = under load` the bonds form at the end of the compression.
+//
+// Every step: before the wall update the plane moves to z(t + dt) = z(t) - dt v (v positive
+// downwards, chosen from the filtered force of the previous step) with material velocity -v e_z
+// (Wall::driven_velocity); after the step the plane force is summed exactly (Wall::force_fixed,
+// rank-independent) and low-pass filtered, F_f <- F_f + (dt / max(tau, dt)) (F - F_f).
+#include "case/case_run.h"
+#include "case/output_file.h"
+#include "machines/paper2_agglomerate/agglomerate_spec.h"
+
+#include "dem/bonds.h"
+#include "dem/servo.h"
+
+#include <cstddef>
+#include <string>
+
+namespace tuberflow::apps
+{
+/// Indices of the trough's walls and of the load plane among the solver's walls.
+struct TroughWalls
+{
+  std::size_t floor = 0;                  ///< the floor, followed by the four side walls
+  std::size_t plane = 0;                  ///< the load plane
+  double park_z = 0;                      ///< the plane's height while the bed settles [m]
+  static constexpr std::size_t walls = 5; ///< floor and four side walls
+};
+
+/// What the stages measured, for summary.json.
+struct StageRecord
+{
+  double settle_kinetic_energy = 0, compress_start = 0, settled_top = 0;
+  double compress_end = 0, release_start = 0, release_end = 0, bond_time = 0;
+  bool reached = false;
+  long long held = 0; ///< steps the load was held within the tolerance
+  double hold_force = 0, hold_floor = 0, hold_trough = 0, hold_rms_error = 0, hold_max_error = 0;
+  double compressed_height = 0, compressed_overlap = 0, compressed_kinetic_energy = 0,
+         compressed_q99 = 0;
+  double final_top = 0, final_q99 = 0, final_plane_force = 0;
+  dem::BondCounts after_bonding;
+  dem::SolverStats final_stats;
+};
+
+class AgglomerateStages : public RunObserver
+{
+public:
+  AgglomerateStages(CaseRun& run, const Paper2AgglomerateSpec& spec, const TroughWalls& walls,
+                    int soil_material);
+  void start(CaseRun& run) override;
+  void before_wall_update(dem::DemSolver& solver, double t_new) override;
+  void end_of_step(dem::DemSolver& solver) override;
+  void finish(CaseRun& run) override;
+  const StageRecord& record() const { return r_; }
+
+  /// The quantile of the soil tops reported as the bed height [-].
+  static constexpr double bed_quantile = 0.99;
+
+private:
+  enum class Stage
+  {
+    settle,
+    compress,
+    release,
+    relax,
+    bonded_relax,
+    done
+  };
+  static const char* name(Stage s);
+  void measure();
+  void row(bool force);
+  void progress_line(bool force);
+  void count_hold();
+  void bond();
+  void end_settle();
+  void end_compress();
+  void end_release();
+  void end_relax();
+  void end_bonded_relax();
+  void done();
+
+  CaseRun& run_;
+  const Paper2AgglomerateSpec& a_;
+  TroughWalls walls_;
+  int soil_;
+  double dt_;
+  dem::ServoController servo_;
+  double filter_weight_;
+  long long n_settle_, n_hold_, n_compress_max_, n_relax_, n_bonded_relax_, ts_every_;
+  OutputFile csv_;
+  Stage stage_ = Stage::settle;
+  long long k_ = 0; ///< steps in the current stage
+  long long last_row_ =
+      -1; ///< step of the last CSV row (a stage end may coincide with a regular row)
+  double plane_z_, plane_v_ = 0; ///< v: velocity along -z (down, into the bed) [m/s]
+  double F_plane_ = 0, F_filtered_ = 0, R_floor_ = 0, R_trough_ = 0;
+  double sum_F_ = 0, sum_floor_ = 0, sum_trough_ = 0, sum_err2_ = 0;
+  dem::SolverStats st_; ///< the statistics of the last row
+  StageRecord r_;
+};
+} // namespace tuberflow::apps

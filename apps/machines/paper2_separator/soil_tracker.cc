@@ -1,0 +1,56 @@
+#include "machines/paper2_separator/soil_tracker.h"
+
+#include <algorithm>
+
+namespace tuberflow::apps
+{
+void SoilTracker::check(const dem::DemSolver& s)
+{
+  const dem::ParticleStore& p = s.particles();
+  std::vector<long long> fresh;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    if (p.clump[i] == 0 && p.material[i] == soil_ && g_.removed(p.x[i]) &&
+        !std::binary_search(removed_.begin(), removed_.end(), p.gid[i]))
+      fresh.push_back(p.gid[i]);
+  int n_ranks = 1;
+  MPI_Comm_size(s.comm(), &n_ranks);
+  const int n_local = static_cast<int>(fresh.size());
+  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+  MPI_Allgather(&n_local, 1, MPI_INT, counts.data(), 1, MPI_INT, s.comm());
+  for (int r = 1; r < n_ranks; ++r)
+    offsets[r] = offsets[r - 1] + counts[r - 1];
+  const int total = offsets[n_ranks - 1] + counts[n_ranks - 1];
+  if (total == 0)
+    return;
+  std::vector<long long> all(total);
+  MPI_Allgatherv(fresh.data(), n_local, MPI_LONG_LONG, all.data(), counts.data(), offsets.data(),
+                 MPI_LONG_LONG, s.comm());
+  removed_.insert(removed_.end(), all.begin(), all.end());
+  std::sort(removed_.begin(), removed_.end());
+  removed_.erase(std::unique(removed_.begin(), removed_.end()), removed_.end());
+}
+
+Census SoilTracker::census(const dem::DemSolver& s, long long soil_total,
+                           long long potato_total) const
+{
+  const dem::ParticleStore& p = s.particles();
+  long long local[4] = {0, 0, 0, 0}, global[4];
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    if (p.clump[i] == 0 && p.material[i] == soil_ &&
+        !std::binary_search(removed_.begin(), removed_.end(), p.gid[i]))
+      ++local[g_.collected(p.x[i]) ? 1 : 0];
+  const dem::BodyStore& b = s.bodies();
+  for (std::size_t k = 0; k < b.size(); ++k)
+    ++local[g_.collected(b.X[k]) ? 3 : 2];
+  MPI_Allreduce(local, global, 4, MPI_LONG_LONG, MPI_SUM, s.comm());
+  Census c;
+  c.soil_on_device = global[0];
+  c.soil_collected = global[1];
+  c.soil_removed = static_cast<long long>(removed_.size());
+  c.soil_lost = soil_total - c.soil_removed - c.soil_collected - c.soil_on_device;
+  c.potatoes_on_device = global[2];
+  c.potatoes_collected = global[3];
+  c.potatoes_lost = potato_total - c.potatoes_on_device - c.potatoes_collected;
+  return c;
+}
+} // namespace tuberflow::apps
