@@ -175,6 +175,8 @@ inline void wall_contact(const Law& law, ParticleStore& p, Wall& wall, const Pai
     const auto& tri = mesh->triangles[hit.element];
     for (int c = 0; c < 3; ++c)
       mesh->vertex_forces[tri[c]] -= hit.bary[c] * res.force_on_a;
+    if (wall.record_mesh_hits)
+      wall.mesh_hits.push_back({static_cast<std::uint32_t>(i), hit.element, hit.bary, -1.0 * res.force_on_a});
   }
 }
 
@@ -208,6 +210,7 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   next.clear();
   next.width = old.width = Law::history_size;
   wall.touched.clear();
+  wall.mesh_hits.clear();
   std::size_t cursor = 0;
   const Vec3 omega = wall.pose().omega;
   WallHit hits[max_wall_hits];

@@ -64,6 +64,13 @@ struct SolverStats
   BondCounts bonds;                 ///< per bond class (empty without bonds)
 };
 
+/// In-memory state: a DemSolver is copyable, and a copy is its complete state (particles, clumps,
+/// contact and bond histories, neighbour lists, ghosts, decomposition, walls, counters: every
+/// member, so state added later is included automatically) without its observers. Save a state
+/// with `DemSolver saved(solver)` (or `saved = solver`, which reuses the storage) and restore it
+/// with `solver = saved`: the solver keeps its own observers and continues bitwise as it did from
+/// the saved step. The copy works on the same communicator (collective use: every rank copies).
+/// Used by the iterated DEM-FEM coupling (coupling/coupling_observer.h) to repeat a window.
 class DemSolver
 {
 public:
@@ -162,7 +169,7 @@ private:
   std::vector<Vec3> x_ref_;
   std::vector<std::uint16_t> contacts_of_; ///< per owned particle, for cost-weighted balancing
   HistoryRecords pending_pairs_, pending_walls_;
-  std::vector<StepObserver*> observers_; ///< in the order added (fixed: part of the case)
+  ObserverList observers_; ///< in the order added (fixed: part of the case); not copied
   std::int64_t step_ = 0, rebuilds_ = 0, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
   bool restarted_ = false, set_up_ = false;
   // local tallies of the last force evaluation

@@ -20,9 +20,26 @@
 // hooks may be collective (every rank calls them at the same point of the same step). The order
 // is part of the case's definition, so results stay bitwise reproducible at any rank count.
 // Observers are not owned by the solver and must outlive it (or be removed first).
+#include <vector>
+
 namespace tuberflow::dem
 {
 class DemSolver;
+class StepObserver;
+
+/// The observers of a solver. They are not part of its state: a copy of a solver has none, and
+/// assigning one solver's state to another keeps the target's observers (DemSolver's in-memory
+/// save/restore, used by the iterated DEM-FEM coupling, copies solvers). Moves move them.
+class ObserverList : public std::vector<StepObserver*>
+{
+public:
+  ObserverList() = default;
+  ObserverList(const ObserverList&) : std::vector<StepObserver*>() {}
+  ObserverList& operator=(const ObserverList&) { return *this; }
+  ObserverList(ObserverList&&) = default;
+  ObserverList& operator=(ObserverList&&) = default;
+  ~ObserverList() = default;
+};
 
 class StepObserver
 {

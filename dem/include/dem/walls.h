@@ -30,6 +30,17 @@ struct WallHit
   Vec3 omega;         ///< rod belts: angular velocity of the touched rod [rad/s]
 };
 
+/// One contact of an owned particle with a mesh triangle in the last force evaluation, recorded
+/// when Wall::record_mesh_hits is set (the DEM-FEM coupling maps each contact's force onto the
+/// finite-element nodes of the face the triangle belongs to).
+struct MeshHit
+{
+  std::uint32_t particle = 0; ///< owned local index
+  std::int32_t triangle = 0;
+  Vec3 bary;                  ///< barycentric coordinates of the contact point on the triangle
+  Vec3 force;                 ///< force the particle exerts on the wall [N]
+};
+
 /// Half-space bounded by the plane through `point` with unit `normal` (particles on the normal side).
 struct PlaneGeometry
 {
@@ -174,6 +185,13 @@ public:
   /// touched this wall in the last force evaluation (e.g. tubers hitting an impact plate).
   bool record_touches = false;
   std::vector<std::uint32_t> touched;
+
+  /// Meshes (DEM-FEM coupling): when set, `mesh_hits` lists every contact of this rank's owned
+  /// particles in the last force evaluation, in the order of the force loop (ascending particle,
+  /// then the wall loop's hit order). Cleared by each force evaluation, capacity kept (no
+  /// allocation per contact once warmed up).
+  bool record_mesh_hits = false;
+  std::vector<MeshHit> mesh_hits;
 
   WallHistory history, history_next;
   /// Meshes: candidate triangles per owned particle (CSR), rebuilt when needed.
