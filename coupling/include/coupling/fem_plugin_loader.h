@@ -1,0 +1,21 @@
+#pragma once
+// Creates the FEM part of a coupled case from the FEM plugin (a shared module built over deal.II,
+// libtuberflow_fem_plugin.so next to the tuberflow executable, as `tuberflow fem` loads it). The
+// coupling core and the executable never link deal.II: DEM-only runs never map its libraries.
+#include "coupling/fem_part.h"
+
+#include <memory>
+#include <string>
+
+namespace tuberflow::coupling
+{
+/// `libtuberflow_fem_plugin.so` in the directory of the running executable (/proc/self/exe).
+std::string default_fem_plugin_path();
+
+/// dlopen()s `plugin` (RTLD_NOW | RTLD_GLOBAL; it stays loaded until exit, deal.II cannot be
+/// unloaded) and calls its tuberflow_create_fem_part(options, comm). Collective over comm.
+/// A missing plugin or entry point is a std::runtime_error; input errors of the part file
+/// propagate as std::invalid_argument (exit code 2).
+std::unique_ptr<FemPart> create_fem_part(const FemPartOptions& options, MPI_Comm comm,
+                                         const std::string& plugin = default_fem_plugin_path());
+} // namespace tuberflow::coupling

@@ -1,0 +1,76 @@
+#include "coupling/coupling_output.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tuberflow::coupling
+{
+void write_series_header(std::ostream& out)
+{
+  out << "window,time_s,fem_force_x_N,fem_force_y_N,fem_force_z_N,"
+         "impulse_to_fem_x_Ns,impulse_to_fem_y_Ns,impulse_to_fem_z_Ns,"
+         "impulse_on_particles_x_Ns,impulse_on_particles_y_Ns,impulse_on_particles_z_Ns,"
+         "max_deflection_m,contacts,coupling_iterations,fem_iterations,fem_s,dem_s,map_s,exchange_s,"
+         "replay_difference_N,fem_kinetic_J,fem_strain_J\n";
+}
+
+void write_series_row(std::ostream& out, const WindowRecord& r)
+{
+  const auto old = out.precision(12);
+  out << r.window << ',' << r.time;
+  for (const auto* v : {&r.fem_force, &r.impulse_to_fem, &r.impulse_on_particles})
+    for (double c : *v)
+      out << ',' << c;
+  out << ',' << r.max_deflection << ',' << r.contacts << ',' << r.coupling_iterations << ','
+      << r.fem_iterations << ',' << r.fem_seconds << ',' << r.dem_seconds << ',' << r.map_seconds << ','
+      << r.exchange_seconds << ',' << r.replay_difference << ',' << r.fem_kinetic << ',' << r.fem_strain << '\n';
+  out.precision(old);
+}
+
+void SeriesWriter::add(const WindowRecord& r)
+{
+  if (!out_)
+    return;
+  if (!any_)
+    write_series_header(*out_);
+  if (!any_ || r.time >= last_ + interval_)
+  {
+    write_series_row(*out_, r);
+    last_ = r.time;
+    any_ = true;
+  }
+}
+
+void CouplingSummary::add(const WindowRecord& r)
+{
+  ++windows_;
+  iterations_ += r.coupling_iterations;
+  max_iterations_ = std::max(max_iterations_, r.coupling_iterations);
+  max_deflection_ = std::max(max_deflection_, r.max_deflection);
+  peak_force_ = std::max(peak_force_, std::hypot(r.fem_force[0], r.fem_force[1], r.fem_force[2]));
+  fem_ += r.fem_seconds, dem_ += r.dem_seconds, map_ += r.map_seconds, exchange_ += r.exchange_seconds;
+  last_ = r;
+}
+
+std::vector<std::pair<std::string, double>> CouplingSummary::entries() const
+{
+  const double w = windows_ > 0 ? static_cast<double>(windows_) : 1.0;
+  const auto& a = last_.impulse_to_fem;
+  const auto& b = last_.impulse_on_particles;
+  const double jf = std::hypot(a[0], a[1], a[2]), jp = std::hypot(b[0], b[1], b[2]);
+  return {{"coupling_windows", static_cast<double>(windows_)},
+          {"coupling_iterations_mean", static_cast<double>(iterations_) / w},
+          {"coupling_iterations_max", static_cast<double>(max_iterations_)},
+          {"coupling_max_deflection_m", max_deflection_},
+          {"coupling_peak_force_N", peak_force_},
+          {"coupling_impulse_to_fem_Ns", jf},
+          {"coupling_impulse_on_particles_Ns", jp},
+          {"coupling_impulse_pending_Ns", std::hypot(a[0] + b[0], a[1] + b[1], a[2] + b[2])},
+          {"coupling_fem_s", fem_},
+          {"coupling_dem_s", dem_},
+          {"coupling_map_s", map_},
+          {"coupling_exchange_s", exchange_},
+          {"coupling_fem_s_per_window", fem_ / w},
+          {"coupling_dem_s_per_window", dem_ / w}};
+}
+} // namespace tuberflow::coupling
