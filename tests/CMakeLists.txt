@@ -4,6 +4,7 @@ set(TUBERFLOW_EXE $<TARGET_FILE:tuberflow>)
 set(TUBERFLOW_MPIEXEC ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe)
 
 add_subdirectory(dem)
+add_subdirectory(coupling)
 add_subdirectory(apps)
 add_subdirectory(rsm)
 add_subdirectory(validation)
