@@ -290,7 +290,9 @@ void CouplingObserver::reduce(const LoadAccumulator& acc, std::vector<double>& l
 void CouplingObserver::finish_window(dem::DemSolver& solver)
 {
   std::array<double, 3> J{};
-  reduce(acc_, window_load_, J, current_.contacts);
+  long long weighted = 0; // sum of weight x contacts, weights 1, 2, ..., 2, 1: 2 n per contact present throughout
+  reduce(acc_, window_load_, J, weighted);
+  current_.contacts = static_cast<double>(weighted) / (2.0 * static_cast<double>(n_));
   for (int d = 0; d < 3; ++d)
     on_particles_[d] -= J[d];
   // The predictor for the next window from H_w (window_load_) and H_w-1 (previous_load_).

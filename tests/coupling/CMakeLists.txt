@@ -20,5 +20,20 @@ target_compile_definitions(coupling_unit_tests PRIVATE TUBERFLOW_TEST_PLUGIN="$<
 add_dependencies(coupling_unit_tests coupling_test_plugin)
 tuberflow_coupling_test(coupling_physics_tests test_physics.cc)
 
+tuberflow_coupling_test(coupling_mpi_tests test_ranks.cc)
+
 gtest_discover_tests(coupling_unit_tests TEST_PREFIX "coupling." PROPERTIES LABELS coupling DISCOVERY_TIMEOUT 60)
 gtest_discover_tests(coupling_physics_tests TEST_PREFIX "coupling." PROPERTIES LABELS coupling DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+
+# Multi-rank: 1, 2, 3 ranks bitwise (one run on 3 ranks compares sub-communicators of 1, 2, 3),
+# the momentum balance and the 128-bit MPI sum on 2 and 3 ranks.
+add_test(NAME coupling.ranks_1_2_3_bitwise COMMAND ${TUBERFLOW_MPIEXEC} -np 3 $<TARGET_FILE:coupling_mpi_tests>)
+foreach(np 2 3)
+  add_test(NAME coupling.momentum_${np}ranks
+           COMMAND ${TUBERFLOW_MPIEXEC} -np ${np} $<TARGET_FILE:coupling_physics_tests> --gtest_filter=CouplingMomentum.*)
+  add_test(NAME coupling.fixed_sum_${np}ranks
+           COMMAND ${TUBERFLOW_MPIEXEC} -np ${np} $<TARGET_FILE:coupling_unit_tests> --gtest_filter=FixedPoint.*)
+  set_tests_properties(coupling.momentum_${np}ranks coupling.fixed_sum_${np}ranks
+                       PROPERTIES LABELS "coupling;mpi" TIMEOUT 300 PROCESSORS 2)
+endforeach()
+set_tests_properties(coupling.ranks_1_2_3_bitwise PROPERTIES LABELS "coupling;mpi" TIMEOUT 300 PROCESSORS 2)

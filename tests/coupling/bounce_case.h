@@ -20,6 +20,8 @@ struct BounceSetup
   double damping_ratio = 0;                        ///< plate C / (2 sqrt(K M)) [-]
   bool rigid = true;
   int degree = 2, faces = 2;
+  long long sample_steps = 0; ///< sample the deflection every this many DEM steps (0: window ends)
+  double run_until = 0;       ///< keep running after the last counted bounce until this time [s]
 };
 
 struct BounceResult
@@ -30,7 +32,8 @@ struct BounceResult
   double final_drift = 0;            ///< (E - E0) / E0 at the last window end without contact [-]
   std::vector<double> rebound;       ///< sphere's upward speed when each contact ends [m/s]
   double impact_speed = 0;           ///< speed at the first impact [m/s]
-  double max_deflection = 0;         ///< max |u| of the plate [m]
+  double max_deflection = 0;         ///< max |u| of the plate at the window ends [m]
+  double max_sampled_deflection = 0; ///< max |u_z| of the plate every sample_steps DEM steps [m]
   int bounces = 0;
   double mean_iterations = 0;
 };
@@ -100,19 +103,25 @@ inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, in
   double iterations = 0;
   long long windows = 0;
   const long long block = rigid_wall ? 1 : n;
-  while (out.bounces < bounces && solver->time() < max_time)
+  while ((out.bounces < bounces || solver->time() < b.run_until) && solver->time() < max_time)
   {
     for (long long k = 0; k < block; ++k)
     {
       solver->step();
       const auto& p = solver->particles();
       in_contact = solver->walls().back().history.size() > 0; // one rank: all contacts are here
-      if (was_contact && !in_contact)
+      if (was_contact && !in_contact && out.bounces < bounces)
       {
         out.rebound.push_back(p.v[0].z);
         ++out.bounces;
       }
       was_contact = in_contact;
+    }
+    if (!rigid_wall && b.sample_steps > 0 && solver->step_count() % b.sample_steps == 0)
+    {
+      // At a window end the part has advanced one step beyond: the surface the DEM reached is
+      // the part's state before that step, i.e. the window record's (max over nodes) deflection.
+      out.max_sampled_deflection = std::max(out.max_sampled_deflection, c.observer->last_window().max_deflection);
     }
     if (!rigid_wall)
     {

@@ -81,7 +81,7 @@ double momentum_defect(const CouplingParameters& cp, MPI_Comm comm, double* impu
   {
     for (long long k = 0; k < cp.ratio; ++k)
       c.solver->step();
-    const long long contacts = c.observer->last_window().contacts;
+    const double contacts = c.observer->last_window().contacts;
     quiet = c.solver->time() > all_hit && contacts == 0 ? quiet + 1 : 0;
   }
   EXPECT_EQ(quiet, 2) << "the spheres did not leave the plate";
@@ -213,4 +213,116 @@ TEST(CouplingStiffLimit, AVeryStiffPartReproducesTheRigidWall)
                   100 * (r.rebound[0] - rigid.rebound[0]) / rigid.rebound[0], r.max_deflection);
     EXPECT_NEAR(r.rebound[0], rigid.rebound[0], 0.005 * rigid.rebound[0]) << to_string(sch);
   }
+}
+
+namespace
+{
+/// The energy case: a frictionless e = 1 sphere dropped 5 mm onto an undamped support (plate
+/// mass mu x the sphere's, period 5 Hertz contact times); 10 bounces.
+BounceSetup elastic_bounce(double mass_ratio)
+{
+  BounceSetup b;
+  b.e = 1.0, b.mu = 0.0;
+  b.drop = 0.005;
+  b.mass_ratio = mass_ratio;
+  b.period_ratio = 5;
+  b.damping_ratio = 0;
+  return b;
+}
+constexpr int energy_bounces = 10;
+} // namespace
+
+TEST(CouplingEnergy, ElasticBounceConservesEnergyAtTheProductionRatioAndTheDriftTable)
+{
+  // E = sphere kinetic + potential m g z + part kinetic + strain, sampled at window ends with no
+  // contact (the contact spring holds no energy then); drift = max |E - E0| / E0 over 10 bounces.
+  const BounceSetup light = elastic_bounce(2); // a belt's local mass is of the order of a tuber's
+  const int r0 = rank_of(MPI_COMM_WORLD);
+  if (r0 == 0)
+    std::printf("energy drift over %d bounces, mass ratio %g (T/t_c = window / Hertz contact time):\n"
+                "      n   T/t_c   explicit/constant  explicit/linear   iterated (iterations/window)\n",
+                energy_bounces, light.mass_ratio);
+  double drift_constant_n1 = 0, ratio_n1 = 0;
+  for (long long n : {1LL, 5LL, 20LL, 50LL})
+  {
+    const BounceResult c = run_bounce(light, n, Scheme::explicit_staggered, energy_bounces);
+    const BounceResult l = run_bounce(light, n, Scheme::explicit_staggered, energy_bounces, false, Predictor::linear);
+    const BounceResult it = run_bounce(light, n, Scheme::iterated, energy_bounces);
+    const double T_over_tc = static_cast<double>(n) * c.dt / c.contact_time;
+    if (r0 == 0)
+      std::printf("  %5lld  %6.3f  %17.3e  %15.3e  %10.3e (%.2f)\n", n, T_over_tc, c.max_drift, l.max_drift,
+                  it.max_drift, it.mean_iterations);
+    EXPECT_EQ(it.bounces, energy_bounces);
+    // The iterated scheme conserves energy within 1 % at the production ratio and beyond.
+    EXPECT_LT(it.max_drift, 0.01) << "iterated, n = " << n;
+    if (n == 1)
+      drift_constant_n1 = c.max_drift, ratio_n1 = T_over_tc;
+    if (n == 1) // the linear predictor is second order: fine at n = 1 even on a light part
+      EXPECT_LT(l.max_drift, 0.01);
+  }
+  // The constant predictor gains about 2 (T/t_c)/mu per impact (coupling_observer.h); the
+  // documented law, within a factor 2.
+  const double law = energy_bounces * 2 * ratio_n1 / light.mass_ratio;
+  EXPECT_GT(drift_constant_n1, 0.5 * law);
+  EXPECT_LT(drift_constant_n1, 2.0 * law);
+  // At the production ratio the explicit scheme holds 1 % on heavier parts: by the law above
+  // mu > 2 * 10 * 0.107 / 1 % ~ 200 for the constant predictor (mu = 1000 here), less for the
+  // linear one (mu = 200).
+  const BounceResult heavy = run_bounce(elastic_bounce(1000), production_ratio, Scheme::explicit_staggered, energy_bounces);
+  const BounceResult linear = run_bounce(elastic_bounce(200), production_ratio, Scheme::explicit_staggered,
+                                         energy_bounces, false, Predictor::linear);
+  if (r0 == 0)
+    std::printf("  n = %lld: explicit/constant, mass ratio 1000: %.3e; explicit/linear, mass ratio 200: %.3e\n",
+                production_ratio, heavy.max_drift, linear.max_drift);
+  EXPECT_EQ(heavy.bounces, energy_bounces);
+  EXPECT_LT(heavy.max_drift, 0.01);
+  EXPECT_LT(linear.max_drift, 0.01);
+}
+
+TEST(CouplingConvergence, ReboundAndDeflectionConvergeAsTheRatioFalls)
+{
+  // A sphere (e = 0.5) hits a plate of 20 times its mass; the reference is the iterated scheme
+  // at n = 1. The explicit scheme with the constant predictor converges at first order in n
+  // (error ratio ~2 per halving), the iterated one faster. Deflections are sampled every 32 DEM
+  // steps (a window end for every n here) up to the same time, 40 ms (fall 32 ms, contact 2 ms,
+  // then a plate period of free vibration; the sphere is in flight), the same for all n.
+  BounceSetup b;
+  b.e = 0.5, b.mu = 0.0;
+  b.drop = 0.005;
+  b.mass_ratio = 20;
+  b.sample_steps = 32;
+  b.run_until = 0.040;
+  const BounceResult ref = run_bounce(b, 1, Scheme::iterated, 1);
+  ASSERT_EQ(ref.rebound.size(), 1u);
+  const int r0 = rank_of(MPI_COMM_WORLD);
+  if (r0 == 0)
+    std::printf("convergence (reference n = 1 iterated: rebound %.6f m/s, max deflection %.6e m):\n"
+                "      n   rebound error: explicit  iterated   deflection error: explicit  iterated\n",
+                ref.rebound[0], ref.max_sampled_deflection);
+  std::vector<double> e_explicit, e_iterated, d_iterated;
+  for (long long n : {2LL, 4LL, 8LL, 16LL, 32LL})
+  {
+    const BounceResult x = run_bounce(b, n, Scheme::explicit_staggered, 1);
+    const BounceResult it = run_bounce(b, n, Scheme::iterated, 1);
+    const double ex = std::abs(x.rebound[0] - ref.rebound[0]) / ref.rebound[0];
+    const double ei = std::abs(it.rebound[0] - ref.rebound[0]) / ref.rebound[0];
+    const double dx = std::abs(x.max_sampled_deflection - ref.max_sampled_deflection) / ref.max_sampled_deflection;
+    const double di = std::abs(it.max_sampled_deflection - ref.max_sampled_deflection) / ref.max_sampled_deflection;
+    if (r0 == 0)
+      std::printf("  %5lld   %22.3e  %8.3e   %25.3e  %8.3e\n", n, ex, ei, dx, di);
+    e_explicit.push_back(ex), e_iterated.push_back(ei), d_iterated.push_back(di);
+    EXPECT_LT(dx, 0.01) << "n = " << n; // max deflection within 1 % up to n = 32
+    EXPECT_LT(di, 0.01) << "n = " << n;
+  }
+  for (std::size_t k = 1; k < e_explicit.size(); ++k)
+  {
+    const int n = 2 << k;
+    const double order_explicit = std::log2(e_explicit[k] / e_explicit[k - 1]);
+    const double order_iterated = std::log2(e_iterated[k] / e_iterated[k - 1]);
+    EXPECT_GT(order_explicit, 0.7) << "explicit, n = " << n; // first order
+    EXPECT_LT(order_explicit, 1.5) << "explicit, n = " << n;
+    EXPECT_GT(order_iterated, 1.5) << "iterated, n = " << n; // about second order
+    EXPECT_GT(d_iterated[k], d_iterated[k - 1]) << "iterated deflection, n = " << n;
+  }
+  EXPECT_LT(e_explicit.front(), 0.005); // n = 2: rebound within 0.5 % of the reference
 }

@@ -18,7 +18,7 @@ struct WindowRecord
   std::array<double, 3> impulse_to_fem{};        ///< cumulative impulse handed to the FEM [N s]
   std::array<double, 3> impulse_on_particles{};  ///< cumulative impulse the coupled wall gave the particles [N s]
   double max_deflection = 0;                     ///< max |u| of the surface nodes at T_w+1 [m]
-  long long contacts = 0;                        ///< contact evaluations on the coupled wall in the window (global)
+  double contacts = 0;                           ///< mean number of contacts on the coupled wall per DEM step of the window (global) [-]
   int coupling_iterations = 1;                   ///< fixed-point iterations (1: explicit scheme)
   unsigned long long fem_iterations = 0;         ///< linear/Newton iterations of the window's FEM step(s)
   double fem_seconds = 0;                        ///< wall time of FEM advance + surface state [s]
