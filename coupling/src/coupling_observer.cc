@@ -55,19 +55,22 @@ private:
 };
 
 CouplingObserver::CouplingObserver(FemPart& fem, const CouplingParameters& p)
-    : fem_(fem), params_(p), surface_(fem.surface()), tri_(triangulate(surface_)), acc_(surface_, tri_),
-      acc_trial_(surface_, tri_), aitken_(p.aitken_initial_factor), n_(p.ratio)
+    : fem_(fem), params_(p), surface_(fem.surface()), tri_(triangulate(surface_)),
+      acc_(surface_, tri_), acc_trial_(surface_, tri_), aitken_(p.aitken_initial_factor),
+      n_(p.ratio)
 {
   if (n_ < 1)
     throw std::invalid_argument(coupling_section + "/ratio = " + std::to_string(n_) +
-                                " is outside the allowed range [1, " + std::to_string(CouplingParameters::max_ratio) + "]");
+                                " is outside the allowed range [1, " +
+                                std::to_string(CouplingParameters::max_ratio) + "]");
   const std::size_t N = surface_.n_nodes();
   X_.resize(N);
   for (std::size_t k = 0; k < N; ++k)
     X_[k] = {surface_.reference[k][0], surface_.reference[k][1], surface_.reference[k][2]};
   x0_ = x1_ = xs_ = vel_ = X_;
   reduce_buffer_.assign(3 * N + 4, 0);
-  for (auto* v : {&window_load_, &previous_load_, &next_load_, &F_, &H_, &r_, &trial_, &accepted_, &carry_})
+  for (auto* v :
+       {&window_load_, &previous_load_, &next_load_, &F_, &H_, &r_, &trial_, &accepted_, &carry_})
     v->assign(3 * N, 0.0);
 }
 
@@ -76,17 +79,19 @@ CouplingObserver::~CouplingObserver() = default;
 void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
 {
   dem::Wall& w = solver.walls().at(wall);
-  if (!w.is_mesh() || w.mesh().vertices.size() != X_.size() || w.mesh().triangles != tri_.mesh.triangles)
+  if (!w.is_mesh() || w.mesh().vertices.size() != X_.size() ||
+      w.mesh().triangles != tri_.mesh.triangles)
     throw std::logic_error("CouplingObserver::attach: wall '" + w.name() +
                            "' is not the FEM surface (make it with make_coupled_wall)");
   dt_ = solver.parameters().time_step;
   const double T = static_cast<double>(n_) * dt_;
   if (std::abs(fem_.time_step() - T) > 1e-12 * T)
-    throw std::invalid_argument(coupling_section + "/ratio = " + std::to_string(n_) + ": the FEM time step " +
-                                num(fem_.time_step()) + " s must be ratio x the DEM time step = " + num(T) + " s");
+    throw std::invalid_argument(coupling_section + "/ratio = " + std::to_string(n_) +
+                                ": the FEM time step " + num(fem_.time_step()) +
+                                " s must be ratio x the DEM time step = " + num(T) + " s");
   if (std::abs(fem_.time() - solver.time()) > time_tolerance * T)
-    throw std::invalid_argument("the FEM part starts at t = " + num(fem_.time()) + " s, the DEM at " +
-                                num(solver.time()) + " s");
+    throw std::invalid_argument("the FEM part starts at t = " + num(fem_.time()) +
+                                " s, the DEM at " + num(solver.time()) + " s");
   comm_ = solver.comm();
   wall_ = wall;
   w.record_mesh_hits = true;
@@ -103,8 +108,9 @@ void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
 void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
 {
   if (!started_)
-    throw std::logic_error("CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
-                           "(attach before setup(); coupled restarts are not supported)");
+    throw std::logic_error(
+        "CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
+        "(attach before setup(); coupled restarts are not supported)");
   set_surface(solver);
 }
 
@@ -136,9 +142,11 @@ void CouplingObserver::start(dem::DemSolver& solver)
   MPI_Allreduce(&n_local, &n_global, 1, MPI_LONG_LONG, MPI_SUM, comm_);
   MPI_Allreduce(&id_local, &id_global, 1, MPI_LONG_LONG, MPI_MIN, comm_);
   if (n_global > 0)
-    throw std::invalid_argument(coupling_section + "/mesh wall = '" + solver.walls()[wall_].name() + "': " +
-                                std::to_string(n_global) + " particle contacts overlap the FEM surface at the start "
-                                "(e.g. particle id " + std::to_string(id_global) +
+    throw std::invalid_argument(coupling_section + "/mesh wall = '" + solver.walls()[wall_].name() +
+                                "': " + std::to_string(n_global) +
+                                " particle contacts overlap the FEM surface at the start "
+                                "(e.g. particle id " +
+                                std::to_string(id_global) +
                                 "); place the particles clear of the part");
   started_ = true;
   begin_window(solver);
@@ -196,11 +204,12 @@ void CouplingObserver::iterate_window(dem::DemSolver& solver)
     }
     aitken_.update(F_, r_);
   }
-  throw std::runtime_error("coupling window " + std::to_string(completed_) + " at t = " + num(solver.time()) +
-                           " s: the iterated scheme did not converge in " + coupling_section + "/max iterations = " +
-                           std::to_string(params_.max_iterations) + " (last |H(F) - F| / |H(F)| = " + num(ratio) +
-                           "); raise it or " + coupling_section + "/relative tolerance, or lower " + coupling_section +
-                           "/ratio");
+  throw std::runtime_error(
+      "coupling window " + std::to_string(completed_) + " at t = " + num(solver.time()) +
+      " s: the iterated scheme did not converge in " + coupling_section +
+      "/max iterations = " + std::to_string(params_.max_iterations) +
+      " (last |H(F) - F| / |H(F)| = " + num(ratio) + "); raise it or " + coupling_section +
+      "/relative tolerance, or lower " + coupling_section + "/ratio");
 }
 
 void CouplingObserver::run_trial(dem::DemSolver& solver, std::vector<double>& load)
@@ -290,7 +299,8 @@ void CouplingObserver::reduce(const LoadAccumulator& acc, std::vector<double>& l
 void CouplingObserver::finish_window(dem::DemSolver& solver)
 {
   std::array<double, 3> J{};
-  long long weighted = 0; // sum of weight x contacts, weights 1, 2, ..., 2, 1: 2 n per contact present throughout
+  long long weighted =
+      0; // sum of weight x contacts, weights 1, 2, ..., 2, 1: 2 n per contact present throughout
   reduce(acc_, window_load_, J, weighted);
   current_.contacts = static_cast<double>(weighted) / (2.0 * static_cast<double>(n_));
   for (int d = 0; d < 3; ++d)
@@ -324,8 +334,8 @@ void CouplingObserver::finish_window(dem::DemSolver& solver)
     const FemEnergies e = fem_.energies();
     current_.fem_kinetic = e.kinetic, current_.fem_strain = e.strain;
   }
-  current_.dem_seconds = seconds_since(window_start_) - current_.fem_seconds - current_.map_seconds -
-                         current_.exchange_seconds;
+  current_.dem_seconds = seconds_since(window_start_) - current_.fem_seconds -
+                         current_.map_seconds - current_.exchange_seconds;
   record_ = current_;
   ++completed_;
   summary_.add(record_);
@@ -335,6 +345,7 @@ void CouplingObserver::finish_window(dem::DemSolver& solver)
 
 std::array<double, 3> CouplingObserver::pending_impulse() const
 {
-  return {-on_particles_[0] - handed_[0], -on_particles_[1] - handed_[1], -on_particles_[2] - handed_[2]};
+  return {-on_particles_[0] - handed_[0], -on_particles_[1] - handed_[1],
+          -on_particles_[2] - handed_[2]};
 }
 } // namespace tuberflow::coupling

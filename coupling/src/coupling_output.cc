@@ -10,7 +10,8 @@ void write_series_header(std::ostream& out)
   out << "window,time_s,fem_force_x_N,fem_force_y_N,fem_force_z_N,"
          "impulse_to_fem_x_Ns,impulse_to_fem_y_Ns,impulse_to_fem_z_Ns,"
          "impulse_on_particles_x_Ns,impulse_on_particles_y_Ns,impulse_on_particles_z_Ns,"
-         "max_deflection_m,contacts,coupling_iterations,fem_iterations,fem_s,dem_s,map_s,exchange_s,"
+         "max_deflection_m,contacts,coupling_iterations,fem_iterations,fem_s,dem_s,map_s,exchange_"
+         "s,"
          "replay_difference_N,fem_kinetic_J,fem_strain_J\n";
 }
 
@@ -22,8 +23,9 @@ void write_series_row(std::ostream& out, const WindowRecord& r)
     for (double c : *v)
       out << ',' << c;
   out << ',' << r.max_deflection << ',' << r.contacts << ',' << r.coupling_iterations << ','
-      << r.fem_iterations << ',' << r.fem_seconds << ',' << r.dem_seconds << ',' << r.map_seconds << ','
-      << r.exchange_seconds << ',' << r.replay_difference << ',' << r.fem_kinetic << ',' << r.fem_strain << '\n';
+      << r.fem_iterations << ',' << r.fem_seconds << ',' << r.dem_seconds << ',' << r.map_seconds
+      << ',' << r.exchange_seconds << ',' << r.replay_difference << ',' << r.fem_kinetic << ','
+      << r.fem_strain << '\n';
   out.precision(old);
 }
 
@@ -48,7 +50,8 @@ void CouplingSummary::add(const WindowRecord& r)
   max_iterations_ = std::max(max_iterations_, r.coupling_iterations);
   max_deflection_ = std::max(max_deflection_, r.max_deflection);
   peak_force_ = std::max(peak_force_, std::hypot(r.fem_force[0], r.fem_force[1], r.fem_force[2]));
-  fem_ += r.fem_seconds, dem_ += r.dem_seconds, map_ += r.map_seconds, exchange_ += r.exchange_seconds;
+  fem_ += r.fem_seconds, dem_ += r.dem_seconds, map_ += r.map_seconds,
+      exchange_ += r.exchange_seconds;
   last_ = r;
 }
 

@@ -11,7 +11,10 @@ namespace tuberflow::coupling
 {
 namespace
 {
-std::string key_name(const std::string& key) { return coupling_section + "/" + key; }
+std::string key_name(const std::string& key)
+{
+  return coupling_section + "/" + key;
+}
 
 [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& why)
 {
@@ -57,8 +60,14 @@ double parse_double(const std::string& key, const std::string& text)
 }
 } // namespace
 
-std::string to_string(Scheme s) { return s == Scheme::iterated ? "iterated" : "explicit"; }
-std::string to_string(Predictor p) { return p == Predictor::linear ? "linear" : "constant"; }
+std::string to_string(Scheme s)
+{
+  return s == Scheme::iterated ? "iterated" : "explicit";
+}
+std::string to_string(Predictor p)
+{
+  return p == Predictor::linear ? "linear" : "constant";
+}
 
 void validate(const CouplingParameters& p)
 {
@@ -78,14 +87,17 @@ void validate(const CouplingParameters& p)
          "is outside the allowed range [1, " + std::to_string(CouplingParameters::max_ratio) +
              "] (n = dt_FEM / dt_DEM, a positive integer)");
   if (!(p.aitken_initial_factor > 0 && p.aitken_initial_factor <= 1))
-    fail("Aitken initial factor", num(p.aitken_initial_factor), "is outside the allowed range (0, 1]");
+    fail("Aitken initial factor", num(p.aitken_initial_factor),
+         "is outside the allowed range (0, 1]");
   if (!(p.relative_tolerance > 0 && p.relative_tolerance < 1))
     fail("relative tolerance", num(p.relative_tolerance), "is outside the allowed range (0, 1)");
   if (!(p.absolute_tolerance >= 0) || !std::isfinite(p.absolute_tolerance))
-    fail("absolute tolerance", num(p.absolute_tolerance), "is outside the allowed range [0, inf) N");
+    fail("absolute tolerance", num(p.absolute_tolerance),
+         "is outside the allowed range [0, inf) N");
   if (p.max_iterations < 1 || p.max_iterations > CouplingParameters::max_max_iterations)
     fail("max iterations", std::to_string(p.max_iterations),
-         "is outside the allowed range [1, " + std::to_string(CouplingParameters::max_max_iterations) + "]");
+         "is outside the allowed range [1, " +
+             std::to_string(CouplingParameters::max_max_iterations) + "]");
   if (!(p.output_interval >= 0) || !std::isfinite(p.output_interval))
     fail("output interval", num(p.output_interval), "is outside the allowed range [0, inf) s");
 }
@@ -98,7 +110,8 @@ void validate_against_walls(const CouplingParameters& p, const std::vector<dem::
     if (w.name() == p.mesh_wall)
     {
       if (!w.is_mesh())
-        fail("mesh wall", "'" + p.mesh_wall + "'", "is not a mesh wall (the coupled wall must have type = mesh)");
+        fail("mesh wall", "'" + p.mesh_wall + "'",
+             "is not a mesh wall (the coupled wall must have type = mesh)");
       return;
     }
     names += (names.empty() ? "" : ", ") + w.name();
@@ -115,12 +128,19 @@ std::size_t coupled_wall_index(const CouplingParameters& p, const std::vector<de
   return walls.size(); // not reached
 }
 
-CouplingParameters from_entries(const std::map<std::string, std::string>& e, const std::string& base)
+CouplingParameters from_entries(const std::map<std::string, std::string>& e,
+                                const std::string& base)
 {
-  static const std::set<std::string> known = {"mesh wall",          "part file",          "boundary ids",
-                                              "ratio",              "scheme",             "load predictor",
+  static const std::set<std::string> known = {"mesh wall",
+                                              "part file",
+                                              "boundary ids",
+                                              "ratio",
+                                              "scheme",
+                                              "load predictor",
                                               "Aitken initial factor",
-                                              "relative tolerance", "absolute tolerance", "max iterations",
+                                              "relative tolerance",
+                                              "absolute tolerance",
+                                              "max iterations",
                                               "output interval"};
   for (const auto& [k, v] : e)
     if (!known.count(k))
@@ -173,7 +193,8 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e, con
     const long long m = parse_integer(it->first, it->second);
     if (m < 1 || m > CouplingParameters::max_max_iterations)
       fail(it->first, std::to_string(m),
-           "is outside the allowed range [1, " + std::to_string(CouplingParameters::max_max_iterations) + "]");
+           "is outside the allowed range [1, " +
+               std::to_string(CouplingParameters::max_max_iterations) + "]");
     p.max_iterations = static_cast<int>(m);
   }
   if (auto it = e.find("output interval"); it != e.end())

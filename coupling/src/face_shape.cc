@@ -13,7 +13,8 @@ FaceShape::FaceShape(const std::vector<double>& s)
   const int p = static_cast<int>(s.size()) - 1;
   if (p < 1 || p > max_degree)
     throw std::invalid_argument("FEM surface: face degree " + std::to_string(p) +
-                                " is outside the supported range [1, " + std::to_string(max_degree) + "]");
+                                " is outside the supported range [1, " +
+                                std::to_string(max_degree) + "]");
   if (s.front() != 0.0 || s.back() != 1.0)
     throw std::invalid_argument("FEM surface: support points must start at 0 and end at 1");
   for (int i = 1; i <= p; ++i)
@@ -33,13 +34,20 @@ FaceShape::FaceShape(const std::vector<double>& s)
 
 void FaceShape::basis_1d(double s, double* l) const
 {
-  for (int i = 0; i <= degree_; ++i)
+  // l_i = inv_denominator_i prod_{m < i} (s - s_m) prod_{m > i} (s - s_m), with prefix and
+  // suffix products (no branch per factor).
+  const int q = degree_ + 1;
+  double d[max_degree + 1], suffix[max_degree + 2];
+  for (int m = 0; m < q; ++m)
+    d[m] = s - points_[m];
+  suffix[q] = 1.0;
+  for (int m = q - 1; m >= 0; --m)
+    suffix[m] = suffix[m + 1] * d[m];
+  double prefix = 1.0;
+  for (int i = 0; i < q; ++i)
   {
-    double v = inv_denominator_[i];
-    for (int m = 0; m <= degree_; ++m)
-      if (m != i)
-        v *= s - points_[m];
-    l[i] = v;
+    l[i] = inv_denominator_[i] * prefix * suffix[i + 1];
+    prefix *= d[i];
   }
 }
 
@@ -59,14 +67,15 @@ void FaceShape::fixed_values(double xi, double eta, std::int64_t* N) const
   double v[max_nodes];
   values(xi, eta, v);
   const int n = n_nodes();
+  // |N| <= 2, so |N 2^40| < 2^51: adding and subtracting 1.5 * 2^52 rounds to nearest (even).
+  constexpr double magic = 6755399441055744.0;
   std::int64_t sum = 0;
   int largest = 0;
   for (int a = 0; a < n; ++a)
   {
-    N[a] = std::llrint(v[a] * shape_scale); // |N| <= 2: far inside int64
+    N[a] = static_cast<std::int64_t>((v[a] * shape_scale + magic) - magic);
     sum += N[a];
-    if (std::fabs(v[a]) > std::fabs(v[largest]))
-      largest = a;
+    largest = v[a] > v[largest] ? a : largest; // the largest value is positive (they sum to 1)
   }
   N[largest] += static_cast<std::int64_t>(shape_scale) - sum;
 }

@@ -11,12 +11,14 @@ std::string default_fem_plugin_path()
 {
   char exe[4096] = {};
   const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  std::string dir = n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string("./tuberflow");
+  std::string dir =
+      n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string("./tuberflow");
   dir.resize(dir.find_last_of('/') + 1);
   return dir + "libtuberflow_fem_plugin.so";
 }
 
-std::unique_ptr<FemPart> create_fem_part(const FemPartOptions& options, MPI_Comm comm, const std::string& plugin)
+std::unique_ptr<FemPart> create_fem_part(const FemPartOptions& options, MPI_Comm comm,
+                                         const std::string& plugin)
 {
   void* handle = dlopen(plugin.c_str(), RTLD_NOW | RTLD_GLOBAL);
   if (!handle)

@@ -1,6 +1,7 @@
 #include "coupling/load_accumulator.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <string>
 
 namespace tuberflow::coupling
@@ -19,7 +20,8 @@ void LoadAccumulator::clear()
   contacts_ = 0;
 }
 
-void LoadAccumulator::add(const std::vector<dem::MeshHit>& hits, int weight)
+template <int Weight>
+void LoadAccumulator::add_weighted(const std::vector<dem::MeshHit>& hits)
 {
   std::int64_t N[FaceShape::max_nodes];
   for (const dem::MeshHit& h : hits)
@@ -31,18 +33,29 @@ void LoadAccumulator::add(const std::vector<dem::MeshHit>& hits, int weight)
     for (int d = 0; d < 3; ++d)
     {
       F[d] = round_fixed(h.force[d], force_scale);
-      total_[d] += fixed128(weight) * F[d];
+      total_[d] += fixed128(Weight) * F[d];
     }
-    const std::int32_t* nodes = face_nodes_ + static_cast<std::size_t>(tri_face_[h.triangle]) * nodes_per_face_;
+    const std::int32_t* nodes =
+        face_nodes_ + static_cast<std::size_t>(tri_face_[h.triangle]) * nodes_per_face_;
     for (int a = 0; a < nodes_per_face_; ++a)
     {
       fixed128* out = nodal_.data() + 3 * static_cast<std::size_t>(nodes[a]);
-      const fixed128 wN = fixed128(weight) * N[a];
       for (int d = 0; d < 3; ++d)
-        out[d] += wN * F[d];
+        out[d] += fixed128(Weight) * (fixed128(N[a]) * F[d]); // one 64 x 64 -> 128 bit product
     }
   }
-  contacts_ += static_cast<long long>(hits.size()) * weight;
+  contacts_ += static_cast<long long>(hits.size()) * Weight;
+}
+
+void LoadAccumulator::add(const std::vector<dem::MeshHit>& hits, int weight)
+{
+  if (weight == 1)
+    add_weighted<1>(hits);
+  else if (weight == 2)
+    add_weighted<2>(hits);
+  else
+    throw std::invalid_argument("LoadAccumulator::add: weight " + std::to_string(weight) +
+                                " is not 1 or 2");
 }
 
 void LoadAccumulator::map_point(double xi, double eta, const dem::Vec3& F, double* f) const

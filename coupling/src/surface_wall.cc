@@ -12,17 +12,19 @@ void check_surface(const FemSurface& s)
 {
   if (s.degree < 1 || static_cast<int>(s.support_points.size()) != s.degree + 1)
     throw std::invalid_argument("FEM surface: degree " + std::to_string(s.degree) + " with " +
-                                std::to_string(s.support_points.size()) + " support points (need degree + 1)");
+                                std::to_string(s.support_points.size()) +
+                                " support points (need degree + 1)");
   if (s.node_ids.size() != s.n_nodes())
-    throw std::invalid_argument("FEM surface: " + std::to_string(s.node_ids.size()) + " node ids for " +
-                                std::to_string(s.n_nodes()) + " nodes");
+    throw std::invalid_argument("FEM surface: " + std::to_string(s.node_ids.size()) +
+                                " node ids for " + std::to_string(s.n_nodes()) + " nodes");
   if (s.faces.size() != s.n_faces() * s.nodes_per_face())
-    throw std::invalid_argument("FEM surface: " + std::to_string(s.faces.size()) + " face node indices for " +
-                                std::to_string(s.n_faces()) + " faces of " + std::to_string(s.nodes_per_face()) + " nodes");
+    throw std::invalid_argument("FEM surface: " + std::to_string(s.faces.size()) +
+                                " face node indices for " + std::to_string(s.n_faces()) +
+                                " faces of " + std::to_string(s.nodes_per_face()) + " nodes");
   for (std::int32_t k : s.faces)
     if (k < 0 || static_cast<std::size_t>(k) >= s.n_nodes())
-      throw std::invalid_argument("FEM surface: face node index " + std::to_string(k) + " outside [0, " +
-                                  std::to_string(s.n_nodes()) + ")");
+      throw std::invalid_argument("FEM surface: face node index " + std::to_string(k) +
+                                  " outside [0, " + std::to_string(s.n_nodes()) + ")");
   if (s.n_faces() == 0)
     throw std::invalid_argument("FEM surface: no faces on the coupled boundary ids");
 }
@@ -86,12 +88,13 @@ double matching_tolerance(const FemSurface& s)
 namespace
 {
 /// Index of `a`'s points in `b` within tol (one to one), -1 where none; by sorting along x.
-std::vector<std::int64_t> match_points(const std::vector<dem::Vec3>& a, const std::vector<dem::Vec3>& b,
-                                       double tol)
+std::vector<std::int64_t> match_points(const std::vector<dem::Vec3>& a,
+                                       const std::vector<dem::Vec3>& b, double tol)
 {
   std::vector<std::size_t> order(b.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return b[i].x < b[j].x; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return b[i].x < b[j].x; });
   std::vector<double> bx(b.size());
   for (std::size_t k = 0; k < order.size(); ++k)
     bx[k] = b[order[k]].x;
@@ -99,7 +102,8 @@ std::vector<std::int64_t> match_points(const std::vector<dem::Vec3>& a, const st
   std::vector<char> used(b.size(), 0);
   for (std::size_t i = 0; i < a.size(); ++i)
   {
-    auto k = static_cast<std::size_t>(std::lower_bound(bx.begin(), bx.end(), a[i].x - tol) - bx.begin());
+    auto k =
+        static_cast<std::size_t>(std::lower_bound(bx.begin(), bx.end(), a[i].x - tol) - bx.begin());
     for (; k < bx.size() && bx[k] <= a[i].x + tol; ++k)
       if (!used[order[k]] && norm(a[i] - b[order[k]]) <= tol)
       {
@@ -126,16 +130,18 @@ void check_wall_matches_surface(const dem::Wall& wall, const SurfaceTriangles& s
   const dem::MeshGeometry& w = wall.mesh();
   const dem::MeshGeometry& s = surface.mesh;
   if (w.vertices.size() != s.vertices.size() || w.triangles.size() != s.triangles.size())
-    throw std::invalid_argument(who + ": the wall has " + std::to_string(w.vertices.size()) + " vertices and " +
-                                std::to_string(w.triangles.size()) + " triangles, the FEM surface " +
-                                std::to_string(s.vertices.size()) + " nodes and " +
-                                std::to_string(s.triangles.size()) + " triangles (they must be the same surface)");
+    throw std::invalid_argument(who + ": the wall has " + std::to_string(w.vertices.size()) +
+                                " vertices and " + std::to_string(w.triangles.size()) +
+                                " triangles, the FEM surface " + std::to_string(s.vertices.size()) +
+                                " nodes and " + std::to_string(s.triangles.size()) +
+                                " triangles (they must be the same surface)");
   const std::vector<std::int64_t> m = match_points(s.vertices, w.vertices, tol);
   for (std::size_t k = 0; k < m.size(); ++k)
     if (m[k] < 0)
-      throw std::invalid_argument(who + ": FEM surface node " + std::to_string(k) + " at " + xyz(s.vertices[k]) +
-                                  " m has no wall vertex within " + std::to_string(tol) +
-                                  " m (the wall and the FEM part must be the same surface, in the same place)");
+      throw std::invalid_argument(
+          who + ": FEM surface node " + std::to_string(k) + " at " + xyz(s.vertices[k]) +
+          " m has no wall vertex within " + std::to_string(tol) +
+          " m (the wall and the FEM part must be the same surface, in the same place)");
 }
 
 dem::Wall make_coupled_wall(const dem::Wall& declared, const SurfaceTriangles& surface)

@@ -37,3 +37,9 @@ foreach(np 2 3)
                        PROPERTIES LABELS "coupling;mpi" TIMEOUT 300 PROCESSORS 2)
 endforeach()
 set_tests_properties(coupling.ranks_1_2_3_bitwise PROPERTIES LABELS "coupling;mpi" TIMEOUT 300 PROCESSORS 2)
+
+# Benchmark driver (not a test): tests/benchmarks/coupling.sh.
+add_executable(coupling_benchmark benchmark_coupling.cc)
+target_link_libraries(coupling_benchmark PRIVATE tuberflow_coupling)
+target_include_directories(coupling_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/../dem)
+target_compile_options(coupling_benchmark PRIVATE ${TUBERFLOW_WARNINGS})

@@ -12,12 +12,12 @@ namespace tuberflow::coupling::test
 struct BounceSetup
 {
   double R = 0.01, rho = 1000, E = 1e7, nu = 0.3; ///< sphere (and wall material) [m, kg/m^3, Pa, -]
-  double e = 1.0, mu = 0.0;                        ///< restitution, friction [-]
-  double drop = 0.02;                              ///< initial gap below the sphere [m]
-  double rayleigh_fraction = 0.02;                 ///< dt_DEM / T_R [-]
-  double mass_ratio = 2;                           ///< plate mass / sphere mass [-]
-  double period_ratio = 5;                         ///< plate period 2 pi sqrt(M/K) / Hertz contact time [-]
-  double damping_ratio = 0;                        ///< plate C / (2 sqrt(K M)) [-]
+  double e = 1.0, mu = 0.0;                       ///< restitution, friction [-]
+  double drop = 0.02;                             ///< initial gap below the sphere [m]
+  double rayleigh_fraction = 0.02;                ///< dt_DEM / T_R [-]
+  double mass_ratio = 2;                          ///< plate mass / sphere mass [-]
+  double period_ratio = 5;  ///< plate period 2 pi sqrt(M/K) / Hertz contact time [-]
+  double damping_ratio = 0; ///< plate C / (2 sqrt(K M)) [-]
   bool rigid = true;
   int degree = 2, faces = 2;
   long long sample_steps = 0; ///< sample the deflection every this many DEM steps (0: window ends)
@@ -47,8 +47,9 @@ inline double hertz_contact_time(double m, double R, double E_star, double v)
 
 /// Drops the sphere and runs until `bounces` contacts have ended (or `max_time`), coupled with
 /// ratio n and `scheme` (rigid_wall: a static mesh wall instead of the coupling).
-inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, int bounces, bool rigid_wall = false,
-                               Predictor predictor = Predictor::constant, double max_time = 10.0)
+inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, int bounces,
+                               bool rigid_wall = false, Predictor predictor = Predictor::constant,
+                               double max_time = 10.0)
 {
   System s;
   const int mat = s.material("ball", b.E, b.nu, b.rho);
@@ -92,7 +93,8 @@ inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, in
     c.observer->record_energies = true;
     solver = c.solver.get();
   }
-  auto energy = [&] {
+  auto energy = [&]
+  {
     double e = particle_energy(*solver);
     if (!rigid_wall)
       e += c.observer->last_window().fem_kinetic + c.observer->last_window().fem_strain;
@@ -121,7 +123,8 @@ inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, in
     {
       // At a window end the part has advanced one step beyond: the surface the DEM reached is
       // the part's state before that step, i.e. the window record's (max over nodes) deflection.
-      out.max_sampled_deflection = std::max(out.max_sampled_deflection, c.observer->last_window().max_deflection);
+      out.max_sampled_deflection =
+          std::max(out.max_sampled_deflection, c.observer->last_window().max_deflection);
     }
     if (!rigid_wall)
     {

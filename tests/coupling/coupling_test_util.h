@@ -38,14 +38,15 @@ struct Coupled
 
 /// Builds the solver of `s` with the FEM surface of `part` as an extra mesh wall named "plate" of
 /// material `wall_material`, attaches the coupling and sets up.
-inline Coupled build_coupled(System& s, FemPart& part, const CouplingParameters& cp, int wall_material,
-                             MPI_Comm comm = MPI_COMM_WORLD)
+inline Coupled build_coupled(System& s, FemPart& part, const CouplingParameters& cp,
+                             int wall_material, MPI_Comm comm = MPI_COMM_WORLD)
 {
   Coupled c;
   c.observer = std::make_unique<CouplingObserver>(part, cp);
   std::vector<dem::Wall> walls = s.walls;
-  walls.push_back(make_coupled_wall(dem::Wall("plate", dem::PlaneGeometry{}, wall_material, dem::Kinematics{}),
-                                    c.observer->triangles()));
+  walls.push_back(
+      make_coupled_wall(dem::Wall("plate", dem::PlaneGeometry{}, wall_material, dem::Kinematics{}),
+                        c.observer->triangles()));
   c.wall = walls.size() - 1;
   const std::size_t n = s.materials.size();
   s.interactions.assign(n * n, {});
@@ -54,9 +55,11 @@ inline Coupled build_coupled(System& s, FemPart& part, const CouplingParameters&
     s.interactions[s.pair_keys[k][0] * n + s.pair_keys[k][1]] = s.pair_values[k];
     s.interactions[s.pair_keys[k][1] * n + s.pair_keys[k][0]] = s.pair_values[k];
   }
-  c.solver = std::make_unique<dem::DemSolver>(
-      comm, s.params, s.domain,
-      dem::MaterialTable(s.materials, s.interactions, s.mapping, s.params.contact.limit_normal_force), walls);
+  c.solver =
+      std::make_unique<dem::DemSolver>(comm, s.params, s.domain,
+                                       dem::MaterialTable(s.materials, s.interactions, s.mapping,
+                                                          s.params.contact.limit_normal_force),
+                                       walls);
   c.solver->add_particles(s.particles);
   c.observer->attach(*c.solver, c.wall);
   c.solver->setup();
@@ -64,7 +67,8 @@ inline Coupled build_coupled(System& s, FemPart& part, const CouplingParameters&
 }
 
 /// The same case with the surface as a static (rigid) mesh wall instead of the coupling.
-inline std::unique_ptr<dem::DemSolver> build_rigid(System& s, const SurfaceTriangles& tri, int wall_material,
+inline std::unique_ptr<dem::DemSolver> build_rigid(System& s, const SurfaceTriangles& tri,
+                                                   int wall_material,
                                                    MPI_Comm comm = MPI_COMM_WORLD)
 {
   dem::test::System copy = s;
@@ -129,11 +133,13 @@ inline std::vector<double> gathered_state(const dem::DemSolver& s)
   MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, s.comm());
   std::partial_sum(counts.begin(), counts.end() - 1, offsets.begin() + 1);
   std::vector<double> all(static_cast<std::size_t>(offsets.back() + counts.back()));
-  MPI_Allgatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, s.comm());
+  MPI_Allgatherv(local.data(), count, MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
+                 MPI_DOUBLE, s.comm());
   constexpr std::size_t stride = 10;
   std::vector<std::size_t> order(all.size() / stride);
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return all[a * stride] < all[b * stride]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return all[a * stride] < all[b * stride]; });
   std::vector<double> sorted;
   for (std::size_t k : order)
     sorted.insert(sorted.end(), all.begin() + k * stride, all.begin() + (k + 1) * stride);

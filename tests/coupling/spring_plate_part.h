@@ -26,15 +26,15 @@ namespace tuberflow::coupling::test
 {
 struct SpringPlateOptions
 {
-  int degree = 2;           ///< p [-]
-  int nx = 2, ny = 2;       ///< faces along x and y [-]
+  int degree = 2;                                  ///< p [-]
+  int nx = 2, ny = 2;                              ///< faces along x and y [-]
   double x0 = -0.1, y0 = -0.1, lx = 0.2, ly = 0.2; ///< lower corner and size [m]
-  double z0 = 0;            ///< plane of the plate [m]
-  bool rigid = true;        ///< rigid body, else Winkler nodes
-  double mass = 1;          ///< M [kg]
-  double stiffness = 1e5;   ///< K [N/m] per direction
-  double damping = 0;       ///< C [N s/m] per direction
-  double time_step = 1e-4;  ///< dt_FEM [s]
+  double z0 = 0;                                   ///< plane of the plate [m]
+  bool rigid = true;                               ///< rigid body, else Winkler nodes
+  double mass = 1;                                 ///< M [kg]
+  double stiffness = 1e5;                          ///< K [N/m] per direction
+  double damping = 0;                              ///< C [N s/m] per direction
+  double time_step = 1e-4;                         ///< dt_FEM [s]
 };
 
 class SpringPlatePart final : public FemPart
@@ -54,7 +54,8 @@ public:
       }
     weight_.assign(s_.n_nodes(), 0.0);
     // 1D consistent weights of a uniform load on an element of degree p (Newton-Cotes for p <= 2).
-    std::vector<double> w1 = p == 1 ? std::vector<double>{0.5, 0.5} : std::vector<double>{1.0 / 6, 4.0 / 6, 1.0 / 6};
+    std::vector<double> w1 =
+        p == 1 ? std::vector<double>{0.5, 0.5} : std::vector<double>{1.0 / 6, 4.0 / 6, 1.0 / 6};
     if (p > 2)
       throw std::invalid_argument("SpringPlatePart: degree <= 2");
     const double faces = static_cast<double>(o.nx) * o.ny;
@@ -122,7 +123,10 @@ public:
     seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  void save_state() override { saved_ = {u_, v_, a_, std::vector<double>{t_, work_, received_[0], received_[1], received_[2]}}; }
+  void save_state() override
+  {
+    saved_ = {u_, v_, a_, std::vector<double>{t_, work_, received_[0], received_[1], received_[2]}};
+  }
   void restore_state() override
   {
     u_ = saved_[0], v_ = saved_[1], a_ = saved_[2];
@@ -157,8 +161,11 @@ public:
   void read_checkpoint(const std::string&) override {}
 
   // Independent bookkeeping of the part (tests).
-  std::array<double, 3> received_impulse() const { return received_; } ///< sum of f dt over steps [N s]
-  double load_work() const { return work_; }        ///< sum of f . du over steps [J]
+  std::array<double, 3> received_impulse() const
+  {
+    return received_;
+  }                                          ///< sum of f dt over steps [N s]
+  double load_work() const { return work_; } ///< sum of f . du over steps [J]
   long long steps() const { return steps_; }
   const std::vector<double>& weights() const { return weight_; }
   const SpringPlateOptions& options() const { return o_; }

@@ -61,8 +61,8 @@ TEST(FaceShape, PartitionOfUnityAndLinearCompletenessConserveForceAndMoment)
           const dem::Vec3 Xa = face.at(static_cast<double>(i) / p, static_cast<double>(j) / p);
           sum += Na;
           X += Na * Xa;
-          force += Na * F;                 // f_a = N_a F
-          moment += cross(Xa, Na * F);     // sum_a X_a x f_a
+          force += Na * F;             // f_a = N_a F
+          moment += cross(Xa, Na * F); // sum_a X_a x f_a
         }
       // Exact identities, evaluated in floating point: round-off of ~10 terms of size <= 1.
       constexpr double tol = 1e-14;
@@ -132,7 +132,8 @@ TEST(LoadMapping, UniformLoadGivesTheConsistentQ2NodalLoadsOnAllNineNodes)
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 3; ++i)
     {
-      EXPECT_NEAR(f[3 * (3 * j + i) + 2], -expected[i] * expected[j], 1e-15) << "node " << i << "," << j;
+      EXPECT_NEAR(f[3 * (3 * j + i) + 2], -expected[i] * expected[j], 1e-15)
+          << "node " << i << "," << j;
       EXPECT_LT(f[3 * (3 * j + i) + 2], 0.0); // every node, mid-side and centre included
     }
   EXPECT_NEAR(part.weights()[4], 16.0 / 36, 1e-15); // the test part's weights are the same
@@ -183,7 +184,8 @@ TEST(LoadMapping, FixedPointSumsAreExactAndOrderIndependent)
     fixed128 sum = 0;
     for (std::size_t a = 0; a < s.n_nodes(); ++a)
       sum += all.nodal()[3 * a + d];
-    EXPECT_TRUE(sum == all.total()[d] * static_cast<fixed128>(static_cast<std::int64_t>(shape_scale)))
+    EXPECT_TRUE(sum ==
+                all.total()[d] * static_cast<fixed128>(static_cast<std::int64_t>(shape_scale)))
         << "component " << d;
   }
   // Against the double mapping: per contact and node |error| <= 2 (F ulp + N ulp |F|).
@@ -199,7 +201,8 @@ TEST(LoadMapping, FixedPointSumsAreExactAndOrderIndependent)
       for (int d = 0; d < 3; ++d)
         f[3 * nodes[a] + d] += local[3 * a + d];
   }
-  const double resolution = 2 * 500 * 2 * (40.0 * 10) / shape_scale; // contacts x weight x (|F| N-ulps + F-ulps)
+  const double resolution =
+      2 * 500 * 2 * (40.0 * 10) / shape_scale; // contacts x weight x (|F| N-ulps + F-ulps)
   for (std::size_t k = 0; k < f.size(); ++k)
     EXPECT_NEAR(fixed_to_double(all.nodal()[k], 80), f[k], resolution) << "dof " << k;
 }

@@ -108,8 +108,8 @@ TEST(CouplingMomentum, ImpulseGivenToTheFemEqualsMinusTheImpulseTheWallGaveThePa
       double J = 0;
       const double defect = momentum_defect(cp, MPI_COMM_WORLD, &J);
       if (rank_of(MPI_COMM_WORLD) == 0)
-        std::printf("momentum %s/%s: |J| = %.6e N s, relative defect %.3e\n", to_string(sch).c_str(),
-                    to_string(pr).c_str(), J, defect);
+        std::printf("momentum %s/%s: |J| = %.6e N s, relative defect %.3e\n",
+                    to_string(sch).c_str(), to_string(pr).c_str(), J, defect);
       EXPECT_LT(defect, 1e-12) << to_string(sch) << "/" << to_string(pr);
     }
 }
@@ -169,8 +169,9 @@ TEST(CouplingStatics, SupportReactionOfAStaticBedIsItsWeight)
     const auto Rz = part.support_reaction();
     const dem::SolverStats st = c.solver->stats();
     if (rank_of(MPI_COMM_WORLD) == 0)
-      std::printf("static bed (%s): reaction %.12f N, weight %.12f N, rel %.2e, KE %.2e J\n", rigid ? "rigid" : "winkler",
-                  Rz[2], W, (Rz[2] - W) / W, st.kinetic_translational + st.kinetic_rotational);
+      std::printf("static bed (%s): reaction %.12f N, weight %.12f N, rel %.2e, KE %.2e J\n",
+                  rigid ? "rigid" : "winkler", Rz[2], W, (Rz[2] - W) / W,
+                  st.kinetic_translational + st.kinetic_rotational);
     EXPECT_NEAR(Rz[2], W, 1e-6 * W);
     // Horizontally the bed may lean on the box walls and hold itself by friction on the plate
     // (statically indeterminate): the support's horizontal reaction balances the walls' load.
@@ -208,7 +209,8 @@ TEST(CouplingStiffLimit, AVeryStiffPartReproducesTheRigidWall)
     const BounceResult r = run_bounce(b, production_ratio, sch, 1);
     ASSERT_EQ(r.rebound.size(), 1u);
     if (rank_of(MPI_COMM_WORLD) == 0)
-      std::printf("stiff limit %s: rebound %.6f m/s, rigid wall %.6f m/s (%.3f %%), max deflection %.3e m\n",
+      std::printf("stiff limit %s: rebound %.6f m/s, rigid wall %.6f m/s (%.3f %%), max deflection "
+                  "%.3e m\n",
                   to_string(sch).c_str(), r.rebound[0], rigid.rebound[0],
                   100 * (r.rebound[0] - rigid.rebound[0]) / rigid.rebound[0], r.max_deflection);
     EXPECT_NEAR(r.rebound[0], rigid.rebound[0], 0.005 * rigid.rebound[0]) << to_string(sch);
@@ -239,26 +241,29 @@ TEST(CouplingEnergy, ElasticBounceConservesEnergyAtTheProductionRatioAndTheDrift
   const BounceSetup light = elastic_bounce(2); // a belt's local mass is of the order of a tuber's
   const int r0 = rank_of(MPI_COMM_WORLD);
   if (r0 == 0)
-    std::printf("energy drift over %d bounces, mass ratio %g (T/t_c = window / Hertz contact time):\n"
-                "      n   T/t_c   explicit/constant  explicit/linear   iterated (iterations/window)\n",
-                energy_bounces, light.mass_ratio);
+    std::printf(
+        "energy drift over %d bounces, mass ratio %g (T/t_c = window / Hertz contact time):\n"
+        "      n   T/t_c   explicit/constant  explicit/linear   iterated (iterations/window)\n",
+        energy_bounces, light.mass_ratio);
   double drift_constant_n1 = 0, ratio_n1 = 0;
   for (long long n : {1LL, 5LL, 20LL, 50LL})
   {
     const BounceResult c = run_bounce(light, n, Scheme::explicit_staggered, energy_bounces);
-    const BounceResult l = run_bounce(light, n, Scheme::explicit_staggered, energy_bounces, false, Predictor::linear);
+    const BounceResult l =
+        run_bounce(light, n, Scheme::explicit_staggered, energy_bounces, false, Predictor::linear);
     const BounceResult it = run_bounce(light, n, Scheme::iterated, energy_bounces);
     const double T_over_tc = static_cast<double>(n) * c.dt / c.contact_time;
     if (r0 == 0)
-      std::printf("  %5lld  %6.3f  %17.3e  %15.3e  %10.3e (%.2f)\n", n, T_over_tc, c.max_drift, l.max_drift,
-                  it.max_drift, it.mean_iterations);
+      std::printf("  %5lld  %6.3f  %17.3e  %15.3e  %10.3e (%.2f)\n", n, T_over_tc, c.max_drift,
+                  l.max_drift, it.max_drift, it.mean_iterations);
     EXPECT_EQ(it.bounces, energy_bounces);
     // The iterated scheme conserves energy within 1 % at the production ratio and beyond.
     EXPECT_LT(it.max_drift, 0.01) << "iterated, n = " << n;
     if (n == 1)
+    {
       drift_constant_n1 = c.max_drift, ratio_n1 = T_over_tc;
-    if (n == 1) // the linear predictor is second order: fine at n = 1 even on a light part
-      EXPECT_LT(l.max_drift, 0.01);
+      EXPECT_LT(l.max_drift, 0.01); // the linear predictor is second order: fine on a light part
+    }
   }
   // The constant predictor gains about 2 (T/t_c)/mu per impact (coupling_observer.h); the
   // documented law, within a factor 2.
@@ -268,11 +273,14 @@ TEST(CouplingEnergy, ElasticBounceConservesEnergyAtTheProductionRatioAndTheDrift
   // At the production ratio the explicit scheme holds 1 % on heavier parts: by the law above
   // mu > 2 * 10 * 0.107 / 1 % ~ 200 for the constant predictor (mu = 1000 here), less for the
   // linear one (mu = 200).
-  const BounceResult heavy = run_bounce(elastic_bounce(1000), production_ratio, Scheme::explicit_staggered, energy_bounces);
-  const BounceResult linear = run_bounce(elastic_bounce(200), production_ratio, Scheme::explicit_staggered,
-                                         energy_bounces, false, Predictor::linear);
+  const BounceResult heavy = run_bounce(elastic_bounce(1000), production_ratio,
+                                        Scheme::explicit_staggered, energy_bounces);
+  const BounceResult linear =
+      run_bounce(elastic_bounce(200), production_ratio, Scheme::explicit_staggered, energy_bounces,
+                 false, Predictor::linear);
   if (r0 == 0)
-    std::printf("  n = %lld: explicit/constant, mass ratio 1000: %.3e; explicit/linear, mass ratio 200: %.3e\n",
+    std::printf("  n = %lld: explicit/constant, mass ratio 1000: %.3e; explicit/linear, mass ratio "
+                "200: %.3e\n",
                 production_ratio, heavy.max_drift, linear.max_drift);
   EXPECT_EQ(heavy.bounces, energy_bounces);
   EXPECT_LT(heavy.max_drift, 0.01);
@@ -296,9 +304,10 @@ TEST(CouplingConvergence, ReboundAndDeflectionConvergeAsTheRatioFalls)
   ASSERT_EQ(ref.rebound.size(), 1u);
   const int r0 = rank_of(MPI_COMM_WORLD);
   if (r0 == 0)
-    std::printf("convergence (reference n = 1 iterated: rebound %.6f m/s, max deflection %.6e m):\n"
-                "      n   rebound error: explicit  iterated   deflection error: explicit  iterated\n",
-                ref.rebound[0], ref.max_sampled_deflection);
+    std::printf(
+        "convergence (reference n = 1 iterated: rebound %.6f m/s, max deflection %.6e m):\n"
+        "      n   rebound error: explicit  iterated   deflection error: explicit  iterated\n",
+        ref.rebound[0], ref.max_sampled_deflection);
   std::vector<double> e_explicit, e_iterated, d_iterated;
   for (long long n : {2LL, 4LL, 8LL, 16LL, 32LL})
   {
@@ -306,8 +315,10 @@ TEST(CouplingConvergence, ReboundAndDeflectionConvergeAsTheRatioFalls)
     const BounceResult it = run_bounce(b, n, Scheme::iterated, 1);
     const double ex = std::abs(x.rebound[0] - ref.rebound[0]) / ref.rebound[0];
     const double ei = std::abs(it.rebound[0] - ref.rebound[0]) / ref.rebound[0];
-    const double dx = std::abs(x.max_sampled_deflection - ref.max_sampled_deflection) / ref.max_sampled_deflection;
-    const double di = std::abs(it.max_sampled_deflection - ref.max_sampled_deflection) / ref.max_sampled_deflection;
+    const double dx = std::abs(x.max_sampled_deflection - ref.max_sampled_deflection) /
+                      ref.max_sampled_deflection;
+    const double di = std::abs(it.max_sampled_deflection - ref.max_sampled_deflection) /
+                      ref.max_sampled_deflection;
     if (r0 == 0)
       std::printf("  %5lld   %22.3e  %8.3e   %25.3e  %8.3e\n", n, ex, ei, dx, di);
     e_explicit.push_back(ex), e_iterated.push_back(ei), d_iterated.push_back(di);

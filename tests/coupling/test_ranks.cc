@@ -29,7 +29,8 @@ System heap()
   s.params.skin = 1.5e-3;
   s.params.balance_interval = 200;
   s.params.balance_tolerance = 1.01;
-  s.domain = {{-0.15, -0.15, -0.05}, {0.15, 0.15, 0.15}, {false, false, false}}; // cuts across the plate
+  s.domain = {
+      {-0.15, -0.15, -0.05}, {0.15, 0.15, 0.15}, {false, false, false}}; // cuts across the plate
   int id = 1;
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 4; ++j)
@@ -61,7 +62,8 @@ Result run(MPI_Comm comm, Scheme sch)
   Coupled c = build_coupled(s, part, cp, 1, comm);
   std::vector<double> series;
   double most = 0;
-  c.observer->on_window = [&](const WindowRecord& r) {
+  c.observer->on_window = [&](const WindowRecord& r)
+  {
     most = std::max(most, r.contacts);
     for (const auto* v : {&r.fem_force, &r.impulse_to_fem, &r.impulse_on_particles})
       series.insert(series.end(), v->begin(), v->end());
@@ -77,7 +79,8 @@ Result run(MPI_Comm comm, Scheme sch)
   }
   long long fewest = 0;
   MPI_Allreduce(&mapped_here, &fewest, 1, MPI_LONG_LONG, MPI_MIN, comm);
-  EXPECT_GT(fewest, 0) << "a rank mapped no contact: the decomposition did not split the plate's contacts";
+  EXPECT_GT(fewest, 0)
+      << "a rank mapped no contact: the decomposition did not split the plate's contacts";
   Result out;
   out.state = gathered_state(*c.solver);
   out.load = c.observer->window_load();
@@ -118,12 +121,16 @@ TEST(CouplingRanks, OneToAllRanksGiveBitwiseIdenticalParticlesAndFemLoads)
     ASSERT_EQ(results.size(), static_cast<std::size_t>(size));
     for (int k = 1; k < size; ++k)
     {
-      EXPECT_TRUE(same_bits(results[k].state, results[0].state)) << to_string(sch) << ": particles, " << k + 1 << " ranks vs 1";
-      EXPECT_TRUE(same_bits(results[k].load, results[0].load)) << to_string(sch) << ": FEM load, " << k + 1 << " ranks vs 1";
-      EXPECT_TRUE(same_bits(results[k].u, results[0].u)) << to_string(sch) << ": FEM displacement, " << k + 1 << " ranks vs 1";
-      EXPECT_TRUE(same_bits(results[k].series, results[0].series)) << to_string(sch) << ": time series, " << k + 1 << " ranks vs 1";
+      EXPECT_TRUE(same_bits(results[k].state, results[0].state))
+          << to_string(sch) << ": particles, " << k + 1 << " ranks vs 1";
+      EXPECT_TRUE(same_bits(results[k].load, results[0].load))
+          << to_string(sch) << ": FEM load, " << k + 1 << " ranks vs 1";
+      EXPECT_TRUE(same_bits(results[k].u, results[0].u))
+          << to_string(sch) << ": FEM displacement, " << k + 1 << " ranks vs 1";
+      EXPECT_TRUE(same_bits(results[k].series, results[0].series))
+          << to_string(sch) << ": time series, " << k + 1 << " ranks vs 1";
     }
-    std::printf("%s: %d rank counts compared, %zu particle values, %zu load values\n", to_string(sch).c_str(), size,
-                results[0].state.size(), results[0].load.size());
+    std::printf("%s: %d rank counts compared, %zu particle values, %zu load values\n",
+                to_string(sch).c_str(), size, results[0].state.size(), results[0].load.size());
   }
 }

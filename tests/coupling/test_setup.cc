@@ -106,7 +106,8 @@ TEST(SurfaceWall, WallMustBeAMeshMatchingTheFemSurface)
   for (std::size_t k = 0; k < perm.size(); ++k)
   {
     const dem::Vec3& v = t.mesh.vertices[k];
-    m.vertices[perm[k]] = {static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+    m.vertices[perm[k]] = {static_cast<float>(v.x), static_cast<float>(v.y),
+                           static_cast<float>(v.z)};
   }
   m.body_vertices = m.vertices;
   for (auto& tri : m.triangles)
@@ -119,23 +120,34 @@ TEST(SurfaceWall, WallMustBeAMeshMatchingTheFemSurface)
   for (auto& v : moved.vertices)
     v.z += 1e-3;
   moved.body_vertices = moved.vertices;
-  const std::string msg = message_of([&] {
-    check_wall_matches_surface(dem::Wall("belt", moved, 0, dem::Kinematics{}), t, tol, "Coupling/mesh wall");
-  });
+  const std::string msg = message_of(
+      [&]
+      {
+        check_wall_matches_surface(dem::Wall("belt", moved, 0, dem::Kinematics{}), t, tol,
+                                   "Coupling/mesh wall");
+      });
   EXPECT_NE(msg.find("Coupling/mesh wall = 'belt'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("has no wall vertex within"), std::string::npos) << msg;
   // Not a mesh.
-  EXPECT_NE(message_of([&] {
-              check_wall_matches_surface(dem::Wall("belt", dem::PlaneGeometry{}, 0, dem::Kinematics{}), t, tol,
-                                         "Coupling/mesh wall");
-            }).find("must be a mesh wall"),
+  EXPECT_NE(message_of(
+                [&]
+                {
+                  check_wall_matches_surface(
+                      dem::Wall("belt", dem::PlaneGeometry{}, 0, dem::Kinematics{}), t, tol,
+                      "Coupling/mesh wall");
+                })
+                .find("must be a mesh wall"),
             std::string::npos);
   // A different mesh (half the triangles).
   dem::MeshGeometry half = m;
   half.triangles.resize(half.triangles.size() / 2);
-  EXPECT_NE(message_of([&] {
-              check_wall_matches_surface(dem::Wall("belt", half, 0, dem::Kinematics{}), t, tol, "Coupling/mesh wall");
-            }).find("must be the same surface"),
+  EXPECT_NE(message_of(
+                [&]
+                {
+                  check_wall_matches_surface(dem::Wall("belt", half, 0, dem::Kinematics{}), t, tol,
+                                             "Coupling/mesh wall");
+                })
+                .find("must be the same surface"),
             std::string::npos);
   // The coupled wall keeps the declared name and material and records its contacts.
   const dem::Wall w = make_coupled_wall(stl, t);
@@ -182,9 +194,16 @@ namespace
 {
 std::map<std::string, std::string> good_entries(const std::string& part)
 {
-  return {{"mesh wall", "belt"}, {"part file", part}, {"boundary ids", "2, 3"}, {"ratio", "20"},
-          {"scheme", "iterated"}, {"load predictor", "linear"}, {"Aitken initial factor", "0.25"},
-          {"relative tolerance", "1e-5"}, {"absolute tolerance", "1e-9"}, {"max iterations", "30"},
+  return {{"mesh wall", "belt"},
+          {"part file", part},
+          {"boundary ids", "2, 3"},
+          {"ratio", "20"},
+          {"scheme", "iterated"},
+          {"load predictor", "linear"},
+          {"Aitken initial factor", "0.25"},
+          {"relative tolerance", "1e-5"},
+          {"absolute tolerance", "1e-9"},
+          {"max iterations", "30"},
           {"output interval", "0.001"}};
 }
 
@@ -226,13 +245,19 @@ TEST(CouplingParameters, ReadsAndValidatesEveryKey)
       {"ratio", "-3", "Coupling/ratio = -3 is outside the allowed range"},
       {"boundary ids", "1, x", "Coupling/boundary ids = 'x' is not an integer"},
       {"boundary ids", "-1", "Coupling/boundary ids = -1 is outside the allowed range [0, 255]"},
-      {"scheme", "implicit", "Coupling/scheme = 'implicit' is not one of the allowed values explicit|iterated"},
-      {"load predictor", "cubic", "Coupling/load predictor = 'cubic' is not one of the allowed values constant|linear"},
-      {"Aitken initial factor", "1.5", "Coupling/Aitken initial factor = 1.5 is outside the allowed range (0, 1]"},
-      {"relative tolerance", "0", "Coupling/relative tolerance = 0 is outside the allowed range (0, 1)"},
-      {"absolute tolerance", "-1", "Coupling/absolute tolerance = -1 is outside the allowed range [0, inf) N"},
+      {"scheme", "implicit",
+       "Coupling/scheme = 'implicit' is not one of the allowed values explicit|iterated"},
+      {"load predictor", "cubic",
+       "Coupling/load predictor = 'cubic' is not one of the allowed values constant|linear"},
+      {"Aitken initial factor", "1.5",
+       "Coupling/Aitken initial factor = 1.5 is outside the allowed range (0, 1]"},
+      {"relative tolerance", "0",
+       "Coupling/relative tolerance = 0 is outside the allowed range (0, 1)"},
+      {"absolute tolerance", "-1",
+       "Coupling/absolute tolerance = -1 is outside the allowed range [0, inf) N"},
       {"max iterations", "0", "Coupling/max iterations = 0 is outside the allowed range [1, 1000]"},
-      {"output interval", "-0.1", "Coupling/output interval = -0.10000000000000001 is outside the allowed range [0, inf) s"},
+      {"output interval", "-0.1",
+       "Coupling/output interval = -0.10000000000000001 is outside the allowed range [0, inf) s"},
       {"part file", "no_such_part.prm", "Coupling/part file = 'no_such_part.prm' : file not found"},
       {"mesh wall", "", "Coupling/mesh wall = '' must name the DEM mesh wall"}};
   for (const auto& [key, value, expected] : bad)
@@ -244,14 +269,17 @@ TEST(CouplingParameters, ReadsAndValidatesEveryKey)
   }
   auto unknown = good_entries(part.name);
   unknown["ration"] = "20";
-  EXPECT_NE(message_of([&] { from_entries(unknown, ""); }).find("Coupling/ration: no such key"), std::string::npos);
+  EXPECT_NE(message_of([&] { from_entries(unknown, ""); }).find("Coupling/ration: no such key"),
+            std::string::npos);
   auto missing = good_entries(part.name);
   missing.erase("ratio");
-  EXPECT_NE(message_of([&] { from_entries(missing, ""); }).find("Coupling/ratio is required"), std::string::npos);
+  EXPECT_NE(message_of([&] { from_entries(missing, ""); }).find("Coupling/ratio is required"),
+            std::string::npos);
   // A relative part file is taken relative to the case's directory.
   auto relative = good_entries(part.name);
-  EXPECT_NE(message_of([&] { from_entries(relative, "/no/such/dir"); }).find("/no/such/dir/" + part.name),
-            std::string::npos);
+  EXPECT_NE(
+      message_of([&] { from_entries(relative, "/no/such/dir"); }).find("/no/such/dir/" + part.name),
+      std::string::npos);
 }
 
 TEST(CouplingParameters, TheCoupledWallMustBeANamedMeshWall)
@@ -264,7 +292,8 @@ TEST(CouplingParameters, TheCoupledWallMustBeANamedMeshWall)
                 .find("Coupling/mesh wall = 'belt' names no wall of the case (walls: floor)"),
             std::string::npos);
   p.mesh_wall = "floor";
-  EXPECT_NE(message_of([&] { validate_against_walls(p, walls); }).find("is not a mesh wall"), std::string::npos);
+  EXPECT_NE(message_of([&] { validate_against_walls(p, walls); }).find("is not a mesh wall"),
+            std::string::npos);
   dem::MeshGeometry m = triangulate(SpringPlatePart(SpringPlateOptions{}).surface()).mesh;
   walls.emplace_back("belt", m, 0, dem::Kinematics{});
   p.mesh_wall = "belt";
@@ -279,7 +308,8 @@ TEST(Aitken, SolvesALinearFixedPointProblemThatPlainIterationCannot)
   // converge to the exact solution (I - A)^-1 b.
   const double A[2][2] = {{-1.5, 0.2}, {0.1, -1.2}}, b[2] = {1.0, -2.0};
   const double det = (1 - A[0][0]) * (1 - A[1][1]) - A[0][1] * A[1][0];
-  const double x[2] = {((1 - A[1][1]) * b[0] + A[0][1] * b[1]) / det, (A[1][0] * b[0] + (1 - A[0][0]) * b[1]) / det};
+  const double x[2] = {((1 - A[1][1]) * b[0] + A[0][1] * b[1]) / det,
+                       (A[1][0] * b[0] + (1 - A[0][0]) * b[1]) / det};
   AitkenRelaxation aitken(0.5);
   std::vector<double> F = {0, 0}, r(2);
   int it = 0;
@@ -309,7 +339,9 @@ TEST(Aitken, SolvesALinearFixedPointProblemThatPlainIterationCannot)
 TEST(FemPluginLoader, CreatesThePartThroughTheCEntryPoint)
 {
   const TempFile part("coupling_test_plugin_part.prm");
-  { std::ofstream(part.name) << "degree 1\nnx 3\nny 2\n"; }
+  {
+    std::ofstream(part.name) << "degree 1\nnx 3\nny 2\n";
+  }
   FemPartOptions o;
   o.part_file = part.name;
   o.time_step = 2e-4;
@@ -354,7 +386,8 @@ System falling_bed()
   for (int k = 0; k < 3; ++k)
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i)
-        s.sphere(id++, m, 0.01, {-0.03 + 0.026 * i + 0.002 * k, -0.03 + 0.026 * j, 0.012 + 0.022 * k},
+        s.sphere(id++, m, 0.01,
+                 {-0.03 + 0.026 * i + 0.002 * k, -0.03 + 0.026 * j, 0.012 + 0.022 * k},
                  {0.1 * (i - 1), 0, -0.3});
   return s;
 }
@@ -387,7 +420,7 @@ TEST(DemFacilities, MeshHitRecordsAreTheWallForceContactByContact)
     most = std::max(most, w.mesh_hits.size());
     capacity = std::max(capacity, w.mesh_hits.capacity());
   }
-  EXPECT_GT(most, 4u); // the bed did land
+  EXPECT_GT(most, 4u);                                              // the bed did land
   EXPECT_EQ(solver->walls().back().mesh_hits.capacity(), capacity); // storage reused
 }
 

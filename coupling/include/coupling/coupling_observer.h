@@ -57,13 +57,13 @@
 //   DEM: a scratch copy of the solver runs the n steps towards it -> H(F_i), window load
 //   r_i = H(F_i) - F_i;  stop when |r_i| <= rtol |H(F_i)| + atol;  else F_i+1 = Aitken(F_i, r_i)
 //
-// with F_0 the predictor (as in the explicit scheme). The solver itself then runs the window towards the accepted
-// surface (reproducing the accepted iteration bitwise, replay_difference = 0, unless other
-// observers change the DEM state: they are not run in the iterations), so every other observer
-// sees each step once. The impulse defect of the accepted iterate, c_w = J_w / (n dt) - F_acc,
-// is added to the next window's load, so momentum is conserved exactly as in the explicit scheme
-// (up to the last window's pending c_w). Cost: (iterations + 1) DEM windows and iterations FEM
-// steps per window.
+// with F_0 the predictor (as in the explicit scheme). The solver itself then runs the window
+// towards the accepted surface (reproducing the accepted iteration bitwise, replay_difference = 0,
+// unless other observers change the DEM state: they are not run in the iterations), so every other
+// observer sees each step once. The impulse defect of the accepted iterate, c_w = J_w / (n dt) -
+// F_acc, is added to the next window's load, so momentum is conserved exactly as in the explicit
+// scheme (up to the last window's pending c_w). Cost: (iterations + 1) DEM windows and iterations
+// FEM steps per window.
 //
 // Rank independence: the surface and the FEM state are replicated and computed the same way on
 // every rank; the loads are exact integer sums (each contact mapped once, by the rank owning the
@@ -134,8 +134,8 @@ private:
   void set_surface(dem::DemSolver& solver);
   void map(dem::DemSolver& solver, LoadAccumulator& acc, int weight);
   /// Sums `acc` over ranks; window-averaged nodal load [N] and the wall's window impulse [N s].
-  void reduce(const LoadAccumulator& acc, std::vector<double>& load, std::array<double, 3>& wall_impulse,
-              long long& contacts);
+  void reduce(const LoadAccumulator& acc, std::vector<double>& load,
+              std::array<double, 3>& wall_impulse, long long& contacts);
 
   FemPart& fem_;
   CouplingParameters params_;
@@ -156,13 +156,14 @@ private:
   std::vector<dem::Vec3> X_, x0_, x1_, xs_, vel_;
   std::vector<double> u_, v_;
   std::vector<fixed128> reduce_buffer_;
-  std::vector<double> window_load_; ///< H of the last completed window [N]
+  std::vector<double> window_load_;   ///< H of the last completed window [N]
   std::vector<double> previous_load_; ///< H of the window before [N]
-  std::vector<double> next_load_;   ///< the predictor: what the FEM gets next (explicit), first iterate (iterated) [N]
+  std::vector<double> next_load_;     ///< the predictor: what the FEM gets next (explicit), first
+                                      ///< iterate (iterated) [N]
   std::vector<double> F_, H_, r_, trial_;
-  std::vector<double> accepted_;    ///< iterated: the accepted iterate of the current window
-  std::vector<double> carry_;       ///< iterated: impulse defect of the last window / (n dt) [N]
-  std::array<double, 3> handed_{};   ///< cumulative impulse handed to the FEM [N s]
+  std::vector<double> accepted_;   ///< iterated: the accepted iterate of the current window
+  std::vector<double> carry_;      ///< iterated: impulse defect of the last window / (n dt) [N]
+  std::array<double, 3> handed_{}; ///< cumulative impulse handed to the FEM [N s]
   std::array<double, 3> on_particles_{}; ///< cumulative impulse the wall gave the particles [N s]
   double max_deflection_next_ = 0;
 

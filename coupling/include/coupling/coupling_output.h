@@ -12,22 +12,26 @@ namespace tuberflow::coupling
 /// What one coupling window did (written as one time series row).
 struct WindowRecord
 {
-  long long window = 0;                          ///< index w (window w spans [T_w, T_w+1])
-  double time = 0;                               ///< T_w+1, the window's end [s]
-  std::array<double, 3> fem_force{};             ///< sum over nodes of the window's load on the FEM [N]
-  std::array<double, 3> impulse_to_fem{};        ///< cumulative impulse handed to the FEM [N s]
-  std::array<double, 3> impulse_on_particles{};  ///< cumulative impulse the coupled wall gave the particles [N s]
-  double max_deflection = 0;                     ///< max |u| of the surface nodes at T_w+1 [m]
-  double contacts = 0;                           ///< mean number of contacts on the coupled wall per DEM step of the window (global) [-]
-  int coupling_iterations = 1;                   ///< fixed-point iterations (1: explicit scheme)
-  unsigned long long fem_iterations = 0;         ///< linear/Newton iterations of the window's FEM step(s)
-  double fem_seconds = 0;                        ///< wall time of FEM advance + surface state [s]
-  double dem_seconds = 0;                        ///< wall time of the DEM substeps (incl. iterations), without the coupling's own work [s]
-  double map_seconds = 0;                        ///< contact forces -> nodal loads [s]
-  double exchange_seconds = 0;                   ///< reductions, load conversion, surface interpolation [s]
-  double replay_difference = 0;                  ///< iterated: max |load of the run - load of its accepted iteration| [N] (0: bitwise replay)
-  double fem_kinetic = 0;                        ///< FEM kinetic energy at T_w+1 [J] (CouplingObserver::record_energies)
-  double fem_strain = 0;                         ///< FEM strain energy at T_w+1 [J] (idem)
+  long long window = 0;                   ///< index w (window w spans [T_w, T_w+1])
+  double time = 0;                        ///< T_w+1, the window's end [s]
+  std::array<double, 3> fem_force{};      ///< sum over nodes of the window's load on the FEM [N]
+  std::array<double, 3> impulse_to_fem{}; ///< cumulative impulse handed to the FEM [N s]
+  std::array<double, 3>
+      impulse_on_particles{}; ///< cumulative impulse the coupled wall gave the particles [N s]
+  double max_deflection = 0;  ///< max |u| of the surface nodes at T_w+1 [m]
+  double contacts =
+      0; ///< mean number of contacts on the coupled wall per DEM step of the window (global) [-]
+  int coupling_iterations = 1;           ///< fixed-point iterations (1: explicit scheme)
+  unsigned long long fem_iterations = 0; ///< linear/Newton iterations of the window's FEM step(s)
+  double fem_seconds = 0;                ///< wall time of FEM advance + surface state [s]
+  double dem_seconds =
+      0; ///< wall time of the DEM substeps (incl. iterations), without the coupling's own work [s]
+  double map_seconds = 0;       ///< contact forces -> nodal loads [s]
+  double exchange_seconds = 0;  ///< reductions, load conversion, surface interpolation [s]
+  double replay_difference = 0; ///< iterated: max |load of the run - load of its accepted
+                                ///< iteration| [N] (0: bitwise replay)
+  double fem_kinetic = 0; ///< FEM kinetic energy at T_w+1 [J] (CouplingObserver::record_energies)
+  double fem_strain = 0;  ///< FEM strain energy at T_w+1 [J] (idem)
 };
 
 void write_series_header(std::ostream& out);

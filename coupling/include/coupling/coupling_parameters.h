@@ -5,9 +5,9 @@
 //   mesh wall             name of the DEM wall the FEM surface drives (a mesh wall)      required
 //   part file             FEM part .prm (inputs/fem/*.prm), relative to the case file      required
 //   boundary ids          comma-separated FEM boundary ids touched by particles (>= 0)     required
-//   ratio                 n = dt_FEM / dt_DEM, integer in [1, 100000] [-]                   required
-//   scheme                explicit | iterated                                               explicit
-//   load predictor        load the FEM gets for window w+1 from the measured H_w, H_w-1:   constant
+//   ratio                 n = dt_FEM / dt_DEM, integer in [1, 100000] [-] required scheme explicit
+//   | iterated                                               explicit load predictor        load
+//   the FEM gets for window w+1 from the measured H_w, H_w-1:   constant
 //                         constant (H_w) | linear (2 H_w - H_w-1); iterated: its first guess
 //   Aitken initial factor omega_0 of the iterated scheme, in (0, 1] [-]                     0.5
 //   relative tolerance    iterated: converged when |H(F) - F| <= rtol |H(F)| + atol, (0, 1)  1e-6

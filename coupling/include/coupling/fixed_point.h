@@ -30,12 +30,24 @@ namespace tuberflow::coupling
 {
 using fixed128 = __int128;
 
-constexpr int force_fraction_bits = 40; ///< F_fix = F * 2^40 [1/N]
-constexpr int shape_fraction_bits = 40; ///< N_fix = N * 2^40 [-]
+constexpr int force_fraction_bits = 40;         ///< F_fix = F * 2^40 [1/N]
+constexpr int shape_fraction_bits = 40;         ///< N_fix = N * 2^40 [-]
 constexpr double force_scale = 1099511627776.0; ///< 2^40 [1/N]
 constexpr double shape_scale = 1099511627776.0; ///< 2^40 [-]
 /// Largest |F| per contact and component (round_fixed's limit 2^62 / force_scale) [N].
 constexpr double max_contact_force = 4194304.0; ///< 2^22 N
+
+/// Rounds y to the nearest integer, ties to even, for |y| < 2^62, without a library call
+/// (std::llrint is one unless errno handling is off): below 2^52, adding and subtracting 1.5 * 2^52
+/// rounds in the default rounding mode; from 2^52 on every double is an integer already.
+inline std::int64_t round_to_int64(double y)
+{
+  constexpr double two52 = 4503599627370496.0; // 2^52
+  constexpr double magic = 1.5 * two52;
+  if (std::fabs(y) < two52)
+    return static_cast<std::int64_t>((y + magic) - magic);
+  return static_cast<std::int64_t>(y);
+}
 
 /// Rounds x * scale to the nearest integer (ties to even); throws std::overflow_error if
 /// |x * scale| >= 2^62 or x is not finite.
@@ -46,11 +58,14 @@ inline std::int64_t round_fixed(double x, double scale)
   if (!(std::fabs(y) < limit))
     throw std::overflow_error("coupling fixed point: value " + std::to_string(x) +
                               " is out of range (|value| < " + std::to_string(limit / scale) + ")");
-  return std::llrint(y);
+  return round_to_int64(y);
 }
 
 /// The value of a fixed-point integer in units of 2^-bits, rounded once to double.
-inline double fixed_to_double(fixed128 a, int bits) { return std::ldexp(static_cast<double>(a), -bits); }
+inline double fixed_to_double(fixed128 a, int bits)
+{
+  return std::ldexp(static_cast<double>(a), -bits);
+}
 
 /// MPI sum of fixed128 arrays with a user reduction (MPI has no 128-bit integer type). The
 /// datatype and the operation are created on construction and freed on destruction (before

@@ -55,11 +55,14 @@ public:
   }
 
 private:
+  template <int Weight>
+  void add_weighted(const std::vector<dem::MeshHit>& hits);
+
   FaceShape shape_;
   int nodes_per_face_;
-  const std::int32_t* face_nodes_;                    ///< FemSurface::faces (outlives this)
-  const std::int32_t* tri_face_;                      ///< SurfaceTriangles::face
-  const std::array<double, 6>* face_coords_;          ///< SurfaceTriangles::face_coords
+  const std::int32_t* face_nodes_;           ///< FemSurface::faces (outlives this)
+  const std::int32_t* tri_face_;             ///< SurfaceTriangles::face
+  const std::array<double, 6>* face_coords_; ///< SurfaceTriangles::face_coords
   std::vector<fixed128> nodal_;
   std::array<fixed128, 3> total_{};
   long long contacts_ = 0;

@@ -29,9 +29,9 @@ namespace tuberflow::coupling
 {
 struct SurfaceTriangles
 {
-  dem::MeshGeometry mesh;                          ///< vertices = surface nodes (reference), externally driven
-  std::vector<std::int32_t> face;                  ///< per triangle: its FEM face
-  std::vector<std::array<double, 6>> face_coords;  ///< per triangle: xi0, eta0, xi1, eta1, xi2, eta2
+  dem::MeshGeometry mesh;         ///< vertices = surface nodes (reference), externally driven
+  std::vector<std::int32_t> face; ///< per triangle: its FEM face
+  std::vector<std::array<double, 6>> face_coords; ///< per triangle: xi0, eta0, xi1, eta1, xi2, eta2
 };
 
 /// Checks the surface's own consistency (degree, sizes, node indices); std::invalid_argument.
