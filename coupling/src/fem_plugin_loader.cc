@@ -17,7 +17,7 @@ std::string default_fem_plugin_path()
   return dir + "libtuberflow_fem_plugin.so";
 }
 
-std::unique_ptr<FemPart> create_fem_part(const FemPartOptions& options, MPI_Comm comm,
+std::unique_ptr<FemPart> load_fem_part(const FemPartOptions& options, MPI_Comm comm,
                                          const std::string& plugin)
 {
   void* handle = dlopen(plugin.c_str(), RTLD_NOW | RTLD_GLOBAL);

@@ -346,18 +346,18 @@ TEST(FemPluginLoader, CreatesThePartThroughTheCEntryPoint)
   o.part_file = part.name;
   o.time_step = 2e-4;
   o.coupled_boundary_ids = {0};
-  auto fem = create_fem_part(o, MPI_COMM_WORLD, TUBERFLOW_TEST_PLUGIN);
+  auto fem = load_fem_part(o, MPI_COMM_WORLD, TUBERFLOW_TEST_PLUGIN);
   ASSERT_TRUE(fem);
   EXPECT_EQ(fem->surface().degree, 1);
   EXPECT_EQ(fem->surface().n_faces(), 6u);
   EXPECT_EQ(fem->time_step(), 2e-4);
   // Input errors of the part propagate as std::invalid_argument (exit code 2).
   o.part_file = "no_such_part.prm";
-  EXPECT_THROW(create_fem_part(o, MPI_COMM_WORLD, TUBERFLOW_TEST_PLUGIN), std::invalid_argument);
+  EXPECT_THROW(load_fem_part(o, MPI_COMM_WORLD, TUBERFLOW_TEST_PLUGIN), std::invalid_argument);
   // A missing plugin is a runtime error naming it.
   try
   {
-    create_fem_part(o, MPI_COMM_WORLD, "/no/such/libplugin.so");
+    load_fem_part(o, MPI_COMM_WORLD, "/no/such/libplugin.so");
     FAIL() << "no exception";
   }
   catch (const std::runtime_error& e)

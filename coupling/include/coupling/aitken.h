@@ -9,7 +9,7 @@
 //
 // the vector form of Aitken's delta^2 method (Irons & Tuck 1969, Int. J. Numer. Meth. Eng. 1:
 // 275-277), as used for partitioned fluid-structure interaction by Kuettler & Wall 2008
-// (Comput. Mech. 43: 61-72, eq. 44) and in preCICE's "aitken" acceleration.
+// (Comput. Mech. 43: 61-72) and in preCICE's "aitken" acceleration.
 #include <vector>
 
 namespace tuberflow::coupling

@@ -16,6 +16,6 @@ std::string default_fem_plugin_path();
 /// unloaded) and calls its tuberflow_create_fem_part(options, comm). Collective over comm.
 /// A missing plugin or entry point is a std::runtime_error; input errors of the part file
 /// propagate as std::invalid_argument (exit code 2).
-std::unique_ptr<FemPart> create_fem_part(const FemPartOptions& options, MPI_Comm comm,
+std::unique_ptr<FemPart> load_fem_part(const FemPartOptions& options, MPI_Comm comm,
                                          const std::string& plugin = default_fem_plugin_path());
 } // namespace tuberflow::coupling
