@@ -1,5 +1,6 @@
 #include "fem/elastic_solver.h"
 
+#include "fem/cell_kernels.h"
 #include "fem/input_error.h"
 
 #include <deal.II/base/quadrature_lib.h>
@@ -178,9 +179,6 @@ void ElasticSolver::assemble_operator(const double c_M, const double c_K)
   const unsigned int n = fe_.n_dofs_per_cell();
   FullMatrix<double> cell_mass(n, n), cell_stiffness(n, n), cell_operator(n, n);
   std::vector<types::global_dof_index> dofs(n);
-  std::vector<SymmetricTensor<2, 3>> eps(n);
-  std::vector<double> div(n);
-  const FEValuesExtractors::Vector displacement(0);
   const AffineConstraints<double> no_constraints;
 
   for (const auto& cell : dof_handler_.active_cell_iterators())
@@ -188,37 +186,7 @@ void ElasticSolver::assemble_operator(const double c_M, const double c_K)
     if (!cell->is_locally_owned())
       continue;
     fe_values.reinit(cell);
-    const Material& m = materials_.at(cell->material_id());
-    const double lambda = m.lambda(), mu = m.mu();
-    cell_mass = 0.0;
-    cell_stiffness = 0.0;
-    for (unsigned int q = 0; q < quadrature.size(); ++q)
-    {
-      const double JxW = fe_values.JxW(q);
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        eps[i] = fe_values[displacement].symmetric_gradient(i, q);
-        div[i] = trace(eps[i]);
-      }
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        const unsigned int ci = fe_.system_to_component_index(i).first;
-        for (unsigned int j = 0; j <= i; ++j)
-        {
-          // lambda div(N_i) div(N_j) + 2 mu eps(N_i) : eps(N_j)
-          cell_stiffness(i, j) += (lambda * div[i] * div[j] + 2.0 * mu * (eps[i] * eps[j])) * JxW;
-          if (ci == fe_.system_to_component_index(j).first)
-            cell_mass(i, j) += m.density * fe_values.shape_value(i, q) *
-                               fe_values.shape_value(j, q) * JxW;
-        }
-      }
-    }
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int j = 0; j < i; ++j)
-      {
-        cell_stiffness(j, i) = cell_stiffness(i, j);
-        cell_mass(j, i) = cell_mass(i, j);
-      }
+    linear_cell_matrices(fe_values, materials_.at(cell->material_id()), cell_mass, cell_stiffness);
     cell_operator.equ(c_M, cell_mass, c_K, cell_stiffness);
     cell->get_dof_indices(dofs);
     if (assemble_mk)
@@ -304,31 +272,14 @@ void ElasticSolver::assemble_load(const Tensor<1, 3>& gravity,
   std::vector<types::global_dof_index> dofs(n);
   const std::set<types::boundary_id> loaded(traction_ids.begin(), traction_ids.end());
   const AffineConstraints<double> no_constraints;
-  const bool has_gravity = gravity.norm() > 0.0;
 
   for (const auto& cell : dof_handler_.active_cell_iterators())
   {
     if (!cell->is_locally_owned())
       continue;
     cell_f = 0.0;
-    if (has_gravity)
-    {
-      fe_values.reinit(cell);
-      const double rho = materials_.at(cell->material_id()).density;
-      for (unsigned int q = 0; q < quadrature.size(); ++q)
-        for (unsigned int i = 0; i < n; ++i)
-          cell_f(i) += rho * gravity[fe_.system_to_component_index(i).first] *
-                       fe_values.shape_value(i, q) * fe_values.JxW(q);
-    }
-    for (const auto f_no : cell->face_indices())
-      if (cell->face(f_no)->at_boundary() && loaded.count(cell->face(f_no)->boundary_id()) > 0)
-      {
-        fe_face_values.reinit(cell, f_no);
-        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
-          for (unsigned int i = 0; i < n; ++i)
-            cell_f(i) += traction[fe_.system_to_component_index(i).first] *
-                         fe_face_values.shape_value(i, q) * fe_face_values.JxW(q);
-      }
+    add_cell_load(cell, fe_values, fe_face_values, materials_.at(cell->material_id()).density,
+                  gravity, loaded, traction, cell_f);
     cell->get_dof_indices(dofs);
     no_constraints.distribute_local_to_global(cell_f, dofs, f);
   }

@@ -1,7 +1,7 @@
 // ElasticSolver, neo-Hookean model: total-Lagrangian internal force, consistent tangent, stored
 // energy and the Newton-Raphson solve (equations in elastic_solver.h and newton_solver.h).
 #include "fem/elastic_solver.h"
-#include "fem/neo_hookean.h"
+#include "fem/cell_kernels.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
@@ -48,7 +48,6 @@ bool ElasticSolver::assemble_hyperelastic(const double c_M, const double c_D, co
   const bool with_matrix = matrix != nullptr;
   Assert(!with_matrix || (system_constraints != nullptr && rhs != nullptr),
          ExcMessage("the Newton system needs its constraints and right-hand side"));
-  const bool with_linear = c_M != 0.0 || c_D != 0.0; // c_M M + c_D K_0 part
   if (with_matrix)
     *matrix = 0.0;
 
@@ -56,23 +55,13 @@ bool ElasticSolver::assemble_hyperelastic(const double c_M, const double c_D, co
   FEValues<3> fe_values(mapping_, fe_, quadrature,
                         update_values | update_gradients | update_JxW_values);
   const unsigned int n = fe_.n_dofs_per_cell();
-  const unsigned int n_q = quadrature.size();
-  FullMatrix<double> cell_matrix(n, n), cell_linear(n, n);
-  Vector<double> cell_force(n), cell_rhs(n), u_cell(n), linear_u(n);
+  FullMatrix<double> cell_matrix(n, n);
+  Vector<double> cell_force(n), cell_rhs(n), u_cell(n);
   std::vector<types::global_dof_index> dofs(n);
-  std::vector<Tensor<2, 3>> grad_u(n_q);
-  std::vector<Tensor<2, 3>> grad_N(n);                // Grad N_i (only row c_i is non-zero)
-  std::vector<SymmetricTensor<2, 3>> dE(n), CC_dE(n); // sym(F^T Grad N_i), CC : dE_i
-  std::vector<SymmetricTensor<2, 3>> eps(n);          // sym(Grad N_i), for K_0
-  std::vector<double> N(n);                           // N_i (of component c_i), for M
-  std::vector<Tensor<1, 3>> S_grad_N(n);              // S Grad N_i of component c_i
-  std::vector<unsigned int> component(n);
-  for (unsigned int i = 0; i < n; ++i)
-    component[i] = fe_.system_to_component_index(i).first;
+  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
+  HyperelasticScratch scratch;
   const FEValuesExtractors::Vector displacement(0);
-  const Tensor<2, 3> I = unit_symmetric_tensor<3>();
   bool valid = true;
-  // J > 0 everywhere: -1 < J - 1 (NeoHookean::volume_change avoids round-off in 1 + H).
 
   for (const auto& cell : dof_handler_.active_cell_iterators())
   {
@@ -80,89 +69,16 @@ bool ElasticSolver::assemble_hyperelastic(const double c_M, const double c_D, co
       continue;
     fe_values.reinit(cell);
     fe_values[displacement].get_function_gradients(u, grad_u);
-    const Material& m = materials_.at(cell->material_id());
-    const NeoHookean law(m);
-    const double lambda = m.lambda(), mu = m.mu();
-    cell_matrix = 0.0;
-    cell_linear = 0.0;
-    cell_force = 0.0;
-    for (unsigned int q = 0; q < n_q && valid; ++q)
-    {
-      const Tensor<2, 3>& H = grad_u[q];
-      if (!(NeoHookean::volume_change(H) > -1.0))
-      {
-        valid = false;
-        break;
-      }
-      const Tensor<2, 3> F = I + H;
-      const SymmetricTensor<2, 3> S = law.second_piola_kirchhoff(H);
-      const double JxW = fe_values.JxW(q);
-      SymmetricTensor<4, 3> CC;
-      if (with_matrix)
-        CC = law.material_tangent(H);
-      for (unsigned int i = 0; i < n; ++i)
-      {
-        grad_N[i] = fe_values[displacement].gradient(i, q);
-        dE[i] = symmetrize(transpose(F) * grad_N[i]);
-        if (with_matrix)
-        {
-          CC_dE[i] = CC * dE[i];
-          S_grad_N[i] = S * grad_N[i][component[i]];
-        }
-        if (with_linear)
-        {
-          eps[i] = symmetrize(grad_N[i]);
-          N[i] = fe_values.shape_value(i, q);
-        }
-        // f_int,i = int S : dE_i dV
-        cell_force(i) += c_int * (S * dE[i]) * JxW;
-      }
-      if (!with_matrix && !with_linear)
-        continue;
-      for (unsigned int i = 0; i < n; ++i)
-        for (unsigned int j = 0; j <= i; ++j)
-        {
-          const bool same_component = component[i] == component[j];
-          if (with_matrix)
-          {
-            // K_T,ij = dE_i : CC : dE_j + delta_{c_i c_j} Grad N_i . S Grad N_j
-            double k = dE[i] * CC_dE[j];
-            if (same_component)
-              k += grad_N[i][component[i]] * S_grad_N[j];
-            cell_matrix(i, j) += c_int * k * JxW;
-          }
-          if (with_linear)
-          {
-            // c_M rho N_i . N_j + c_D (lambda div N_i div N_j + 2 mu eps(N_i) : eps(N_j))
-            double a =
-                c_D == 0.0
-                    ? 0.0
-                    : c_D * (lambda * trace(eps[i]) * trace(eps[j]) + 2.0 * mu * (eps[i] * eps[j]));
-            if (same_component)
-              a += c_M * m.density * N[i] * N[j];
-            cell_linear(i, j) += a * JxW;
-          }
-        }
-    }
+    cell->get_dof_values(u, u_cell);
+    valid = hyperelastic_cell(fe_values, materials_.at(cell->material_id()), grad_u, u_cell, c_M,
+                              c_D, c_int, cell_force, with_matrix ? &cell_matrix : nullptr,
+                              scratch);
     if (!valid)
       break;
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int j = 0; j < i; ++j)
-      {
-        cell_matrix(j, i) = cell_matrix(i, j);
-        cell_linear(j, i) = cell_linear(i, j);
-      }
     cell->get_dof_indices(dofs);
-    if (with_linear)
-    {
-      cell->get_dof_values(u, u_cell);
-      cell_linear.vmult(linear_u, u_cell);
-      cell_force += linear_u;
-    }
     force_constraints.distribute_local_to_global(cell_force, dofs, force);
     if (with_matrix)
     {
-      cell_matrix.add(1.0, cell_linear);
       cell_rhs.equ(-1.0, cell_force);
       system_constraints->distribute_local_to_global(cell_matrix, cell_rhs, dofs, *matrix, *rhs);
     }
@@ -189,12 +105,7 @@ double ElasticSolver::hyperelastic_energy(const VectorType& u) const
       continue;
     fe_values.reinit(cell);
     fe_values[displacement].get_function_gradients(u, grad_u);
-    const NeoHookean law(materials_.at(cell->material_id()));
-    for (unsigned int q = 0; q < quadrature.size(); ++q)
-      // An inverted element has no stored energy: NaN on every rank after the sum.
-      energy += NeoHookean::volume_change(grad_u[q]) > -1.0
-                    ? law.energy_density(grad_u[q]) * fe_values.JxW(q)
-                    : std::numeric_limits<double>::quiet_NaN();
+    energy += hyperelastic_cell_energy(fe_values, materials_.at(cell->material_id()), grad_u);
   }
   return Utilities::MPI::sum(energy, communicator());
 }

@@ -251,6 +251,7 @@ void CaseParameters::declare_parameters(ParameterHandler& prm)
   LinearSolverParameters::declare_parameters(prm);
   NewtonParameters::declare_parameters(prm);
   OutputParameters::declare_parameters(prm);
+  PartSolverParameters::declare_parameters(prm);
 }
 
 void CaseParameters::parse_parameters(ParameterHandler& prm)
@@ -265,6 +266,7 @@ void CaseParameters::parse_parameters(ParameterHandler& prm)
   solver.parse_parameters(prm);
   newton.parse_parameters(prm);
   output.parse_parameters(prm);
+  coupled.parse_parameters(prm);
   newton.verbose = output.verbose;
 }
 

@@ -18,6 +18,10 @@ void NewtonParameters::declare_parameters(dealii::ParameterHandler& prm)
   prm.declare_entry("Load steps", "1", Integer(1, 1000),
                     "Static scheme: loads and prescribed displacements / hub angle are applied "
                     "in this many equal increments, each solved by Newton [-], 1..1000");
+  prm.declare_entry("Tangent update contraction", "0.25", Double(0.0, 1.0),
+                    "Replicated (direct) solver of a coupled part: the factorised tangent is "
+                    "reused while each correction reduces ||R|| by at least this factor, else "
+                    "refactorised; 0 = full Newton [-], [0, 1]");
   prm.leave_subsection();
 }
 
@@ -28,6 +32,7 @@ void NewtonParameters::parse_parameters(dealii::ParameterHandler& prm)
   residual_tolerance = prm.get_double("Residual tolerance");
   increment_tolerance = prm.get_double("Increment tolerance");
   load_steps = prm.get_integer("Load steps");
+  tangent_update_contraction = prm.get_double("Tangent update contraction");
   prm.leave_subsection();
 }
 

@@ -71,13 +71,31 @@ double von_mises_of_stress(const SymmetricTensor<2, 3>& sigma)
 
 OutputWriter::OutputWriter(const ElasticSolver& solver, std::string directory,
                            std::string basename)
-  : solver_(solver), directory_(std::move(directory)), basename_(std::move(basename))
+  : OutputWriter(OutputSource{solver.dof_handler(), solver.mapping(), solver.materials(),
+                              solver.model(), solver.communicator(), false},
+                 std::move(directory), std::move(basename))
+{
+}
+
+OutputWriter::OutputWriter(const OutputSource& source, std::string directory, std::string basename)
+  : source_(source), directory_(std::move(directory)), basename_(std::move(basename))
 {
 }
 
 std::string OutputWriter::write(const VectorType& u, const VectorType& v, const double time)
 {
-  const MPI_Comm comm = solver_.communicator();
+  return write_fields(u, v, time);
+}
+
+std::string OutputWriter::write(const Vector<double>& u, const Vector<double>& v, const double time)
+{
+  return write_fields(u, v, time);
+}
+
+template <typename VectorT>
+std::string OutputWriter::write_fields(const VectorT& u, const VectorT& v, const double time)
+{
+  const MPI_Comm comm = source_.comm;
   const unsigned int rank = Utilities::MPI::this_mpi_process(comm);
   const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
   const unsigned int step = records_.size();
@@ -85,22 +103,39 @@ std::string OutputWriter::write(const VectorType& u, const VectorType& v, const 
 
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector_field(
     3, DataComponentInterpretation::component_is_part_of_vector);
-  const VonMisesPostprocessor von_mises(solver_.materials(), solver_.model());
+  const VonMisesPostprocessor von_mises(source_.materials, source_.model);
   DataOut<3> data_out;
-  data_out.attach_dof_handler(solver_.dof_handler());
+  data_out.attach_dof_handler(source_.dof_handler);
   data_out.add_data_vector(u, std::vector<std::string>(3, "displacement"),
                            DataOut<3>::type_dof_data, vector_field);
   data_out.add_data_vector(v, std::vector<std::string>(3, "velocity"), DataOut<3>::type_dof_data,
                            vector_field);
   data_out.add_data_vector(u, von_mises);
-  Vector<float> material(solver_.dof_handler().get_triangulation().n_active_cells());
-  for (const auto& cell : solver_.dof_handler().active_cell_iterators())
+  Vector<float> material(source_.dof_handler.get_triangulation().n_active_cells());
+  for (const auto& cell : source_.dof_handler.active_cell_iterators())
     if (cell->is_locally_owned())
       material(cell->active_cell_index()) = cell->material_id();
   data_out.add_data_vector(material, "material_id");
-  data_out.build_patches(solver_.mapping(), solver_.dof_handler().get_fe().degree);
+  data_out.build_patches(source_.mapping, source_.dof_handler.get_fe().degree);
 
   const std::string stem = basename_ + "_" + Utilities::int_to_string(step, n_digits);
+  if (source_.replicated)
+  {
+    // Every rank holds the whole field: rank 0 writes it as one file.
+    const std::string file = stem + ".vtu";
+    records_.emplace_back(time, file);
+    if (rank == 0)
+    {
+      {
+        std::ofstream out(directory_ + "/" + file + ".tmp");
+        data_out.write_vtu(out);
+      }
+      rename_or_throw(directory_ + "/" + file + ".tmp", directory_ + "/" + file);
+      write_pvd();
+    }
+    MPI_Barrier(comm);
+    return file;
+  }
   const std::string piece = stem + "." + Utilities::int_to_string(rank, n_digits) + ".vtu";
   {
     std::ofstream out(directory_ + "/" + piece + ".tmp");
@@ -121,13 +156,18 @@ std::string OutputWriter::write(const VectorType& u, const VectorType& v, const 
       data_out.write_pvtu_record(out, pieces);
     }
     rename_or_throw(directory_ + "/" + record + ".tmp", directory_ + "/" + record);
-    const std::string pvd = directory_ + "/" + basename_ + ".pvd";
-    {
-      std::ofstream out(pvd + ".tmp");
-      DataOutBase::write_pvd_record(out, records_);
-    }
-    rename_or_throw(pvd + ".tmp", pvd);
+    write_pvd();
   }
   return record;
+}
+
+void OutputWriter::write_pvd() const
+{
+  const std::string pvd = directory_ + "/" + basename_ + ".pvd";
+  {
+    std::ofstream out(pvd + ".tmp");
+    DataOutBase::write_pvd_record(out, records_);
+  }
+  rename_or_throw(pvd + ".tmp", pvd);
 }
 } // namespace tuberflow::fem

@@ -270,7 +270,7 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
 }
 
 void create_part_mesh(const GeometryParameters& parameters,
-                      dealii::parallel::distributed::Triangulation<3>& triangulation)
+                      dealii::Triangulation<3>& triangulation)
 {
   switch (parameters.part)
   {

@@ -1,6 +1,8 @@
 #include "fem/time_integrator.h"
 
 #include "fem/input_error.h"
+#include "fem/modal_model.h"
+#include "fem/replicated_solver.h"
 
 namespace tuberflow::fem
 {
@@ -77,19 +79,21 @@ GeneralizedAlphaCoefficients GeneralizedAlphaCoefficients::chung_hulbert(const d
   return c;
 }
 
-TimeIntegrator::TimeIntegrator(ElasticSolver& solver,
-                               const GeneralizedAlphaCoefficients& coefficients,
-                               const double rayleigh_alpha, const double rayleigh_beta,
-                               const double time_step)
+template <typename Solver>
+TimeIntegratorT<Solver>::TimeIntegratorT(Solver& solver,
+                                         const GeneralizedAlphaCoefficients& coefficients,
+                                         const double rayleigh_alpha, const double rayleigh_beta,
+                                         const double time_step)
   : solver_(solver), c_(coefficients), alpha_R_(rayleigh_alpha), beta_R_(rayleigh_beta),
     dt_(time_step)
 {
 }
 
-SolveStatistics TimeIntegrator::initialize(DynamicState& state, const VectorType& f_0)
+template <typename Solver>
+SolveStatistics TimeIntegratorT<Solver>::initialize(State& state, const Vector& f_0)
 {
   // b = f_0 - f_int(u_0) - C v_0, C = alpha_R M + beta_R K_0 (f_int(u) = K u if linear)
-  VectorType b = solver_.make_vector(), tmp = solver_.make_vector();
+  Vector b = solver_.make_vector(), tmp = solver_.make_vector();
   b = f_0;
   solver_.internal_force(state.u, tmp);
   b.add(-1.0, tmp);
@@ -107,8 +111,10 @@ SolveStatistics TimeIntegrator::initialize(DynamicState& state, const VectorType
   return solver_.solve(1.0, 0.0, b, {}, state.a);
 }
 
-SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f_n,
-                                        const VectorType& f_np1, const DirichletValues& dirichlet)
+template <typename Solver>
+SolveStatistics TimeIntegratorT<Solver>::advance(State& state, const Vector& f_n,
+                                                 const Vector& f_np1,
+                                                 const DirichletValues& dirichlet)
 {
   const double am = c_.alpha_m, af = c_.alpha_f, beta = c_.beta, gamma = c_.gamma;
   const double c0 = 1.0 / (beta * dt_ * dt_);
@@ -118,7 +124,7 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
 
   // Parts of a_{n+1}, v_{n+1} independent of u_{n+1}:
   //   a* = -c0 u_n - c1 v_n - c2 a_n,  v* = v_n + dt (1 - gamma) a_n + dt gamma a*.
-  VectorType a_star = solver_.make_vector(), v_star = solver_.make_vector();
+  Vector a_star = solver_.make_vector(), v_star = solver_.make_vector();
   a_star.equ(-c0, state.u);
   a_star.add(-c1, state.v, -c2, state.a);
   v_star = state.v;
@@ -127,11 +133,11 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   // rhs = f_{n+1-af} - M [ (1-am) a* + am a_n + alpha_R v~ ] - K [ af u_n + beta_R v~ ],
   // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af};
   // neo-Hookean: K af u_n -> af f_int(u_n), K beta_R v~ -> K_0 beta_R v~.
-  VectorType v_tilde = solver_.make_vector();
+  Vector v_tilde = solver_.make_vector();
   v_tilde.equ(1.0 - af, v_star);
   v_tilde.add(af, state.v);
 
-  VectorType m_arg = solver_.make_vector(), k_arg = solver_.make_vector();
+  Vector m_arg = solver_.make_vector(), k_arg = solver_.make_vector();
   m_arg.equ(1.0 - am, a_star);
   m_arg.add(am, state.a, alpha_R_, v_tilde);
   const bool linear = solver_.model() == MaterialModel::linear;
@@ -143,13 +149,16 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   else
     k_arg.equ(beta_R_, v_tilde);
 
-  VectorType rhs = solver_.make_vector(), tmp = solver_.make_vector();
+  Vector rhs = solver_.make_vector(), tmp = solver_.make_vector();
   rhs.equ(1.0 - af, f_np1);
   rhs.add(af, f_n);
   solver_.mass_matrix().vmult(tmp, m_arg);
   rhs.add(-1.0, tmp);
-  solver_.stiffness_matrix().vmult(tmp, k_arg);
-  rhs.add(-1.0, tmp);
+  if (beta_R_ != 0.0 || (linear && af != 0.0)) // else k_arg = 0 (e.g. undamped Newmark)
+  {
+    solver_.stiffness_matrix().vmult(tmp, k_arg);
+    rhs.add(-1.0, tmp);
+  }
   if (!linear && af != 0.0)
   {
     solver_.internal_force(state.u, tmp);
@@ -193,9 +202,13 @@ SolveStatistics TimeIntegrator::advance(DynamicState& state, const VectorType& f
   return stats;
 }
 
-double TimeIntegrator::energy(const DynamicState& state) const
+template <typename Solver>
+double TimeIntegratorT<Solver>::energy(const State& state) const
 {
   // Linear: 1/2 u.K u; neo-Hookean: int W(F) dV (solver_.strain_energy dispatches).
   return solver_.kinetic_energy(state.v) + solver_.strain_energy(state.u);
 }
+template class TimeIntegratorT<ElasticSolver>;
+template class TimeIntegratorT<ReplicatedElasticSolver>;
+template class TimeIntegratorT<ModalModel>;
 } // namespace tuberflow::fem

@@ -51,6 +51,8 @@ using DirichletValues = std::map<dealii::types::global_dof_index, double>;
 class ElasticSolver
 {
 public:
+  using vector_type = VectorType; ///< for TimeIntegratorT
+
   /// `dirichlet_ids`: boundaries whose displacement is prescribed (values given per solve).
   /// `model` applies to all cells; `newton` is used by solve_nonlinear() only.
   ElasticSolver(const dealii::parallel::distributed::Triangulation<3>& triangulation,

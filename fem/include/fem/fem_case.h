@@ -6,6 +6,7 @@
 #include "fem/material.h"
 #include "fem/newton_solver.h"
 #include "fem/part_geometry.h"
+#include "fem/part_solver.h"
 #include "fem/time_integrator.h"
 
 #include <deal.II/base/parameter_handler.h>
@@ -42,6 +43,7 @@ struct CaseParameters
   LinearSolverParameters solver;
   NewtonParameters newton; ///< used with Material model/Model = neo-Hookean
   OutputParameters output;
+  PartSolverParameters coupled; ///< "Coupled part": read by the coupling only
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

@@ -41,6 +41,11 @@ struct NewtonParameters
   double increment_tolerance = 1e-8; ///< tol_u [-]
   /// Static solves apply loads and Dirichlet data in this many equal increments [-].
   unsigned int load_steps = 1;
+  /// Replicated model only (modified Newton, replicated_solver.h): the factorised tangent is kept
+  /// across iterations and time steps while every correction reduces the residual at least by
+  /// this factor, ||R_{k+1}|| <= theta_max ||R_k||; otherwise it is reassembled and refactorised
+  /// at the current iterate. 0 = full Newton (new tangent every iteration) [-].
+  double tangent_update_contraction = 0.25;
   bool verbose = false; ///< ||R||, ||du|| per iteration on rank 0 (set from Output/Verbose)
 
   static void declare_parameters(dealii::ParameterHandler& prm);

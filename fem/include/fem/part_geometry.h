@@ -74,5 +74,5 @@ struct GeometryParameters
 
 /// Creates the coarse mesh with boundary and material ids, then refines it globally.
 void create_part_mesh(const GeometryParameters& parameters,
-                      dealii::parallel::distributed::Triangulation<3>& triangulation);
+                      dealii::Triangulation<3>& triangulation);
 } // namespace tuberflow::fem

@@ -80,38 +80,53 @@ struct GeneralizedAlphaCoefficients
 };
 
 /// Displacement, velocity and acceleration at one time level (locally owned vectors).
-struct DynamicState
+template <typename Vector>
+struct DynamicStateT
 {
-  VectorType u, v, a;
+  Vector u, v, a;
   double time = 0.0;
 };
+using DynamicState = DynamicStateT<VectorType>;
 
-class TimeIntegrator
+/// The scheme above for any model with the interface of ElasticSolver (make_vector, model,
+/// mass_matrix, stiffness_matrix, internal_force, solve, solve_nonlinear, kinetic_energy,
+/// strain_energy): the distributed ElasticSolver, the replicated ReplicatedElasticSolver
+/// (replicated_solver.h) and the reduced modal model (modal_model.h). Instantiated for those.
+template <typename Solver>
+class TimeIntegratorT
 {
 public:
-  TimeIntegrator(ElasticSolver& solver, const GeneralizedAlphaCoefficients& coefficients,
-                 double rayleigh_alpha, double rayleigh_beta, double time_step);
+  using Vector = typename Solver::vector_type;
+  using State = DynamicStateT<Vector>;
+
+  TimeIntegratorT(Solver& solver, const GeneralizedAlphaCoefficients& coefficients,
+                  double rayleigh_alpha, double rayleigh_beta, double time_step);
 
   /// Consistent initial acceleration: M a_0 = f_0 - K u_0 - C v_0 (a_0 = 0 on Dirichlet dofs).
-  SolveStatistics initialize(DynamicState& state, const VectorType& f_0);
+  SolveStatistics initialize(State& state, const Vector& f_0);
 
   /// Advances `state` from t_n to t_{n+1} = t_n + dt; f_n, f_{n+1} are the external loads at both
   /// levels; `dirichlet` are the prescribed displacements at t_{n+1}.
-  SolveStatistics advance(DynamicState& state, const VectorType& f_n, const VectorType& f_np1,
+  SolveStatistics advance(State& state, const Vector& f_n, const Vector& f_np1,
                           const DirichletValues& dirichlet);
 
   /// Total mechanical energy 1/2 v.M v + 1/2 u.K u [J] (neo-Hookean: + int W(F) dV instead).
-  double energy(const DynamicState& state) const;
+  double energy(const State& state) const;
   double time_step() const { return dt_; }
+  const GeneralizedAlphaCoefficients& coefficients() const { return c_; }
+  double rayleigh_alpha() const { return alpha_R_; }
+  double rayleigh_beta() const { return beta_R_; }
   /// Newton history of the last advance() of a neo-Hookean solver (empty if linear).
   const NewtonStatistics& last_newton() const { return last_newton_; }
 
 private:
-  ElasticSolver& solver_;
+  Solver& solver_;
   GeneralizedAlphaCoefficients c_;
   double alpha_R_;
   double beta_R_;
   double dt_;
   NewtonStatistics last_newton_;
 };
+
+using TimeIntegrator = TimeIntegratorT<ElasticSolver>;
 } // namespace tuberflow::fem

@@ -1,0 +1,501 @@
+#include "fem/replicated_solver.h"
+
+#include "fem/cell_kernels.h"
+#include "fem/input_error.h"
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/diagonal_matrix.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace tuberflow::fem
+{
+using namespace dealii;
+
+namespace
+{
+/// A correction that inverts an element is halved at most this many times (as the distributed
+/// Newton, elastic_solver_newton.cc).
+constexpr unsigned int max_step_halvings = 8;
+
+/// The mass solve (solve_mass): relative residual and iteration limit of CG. M + Jacobi has a
+/// condition number of O(10) for Q2 hexahedra, so 1e-13 takes a few dozen iterations.
+constexpr double mass_solver_tolerance = 1.0e-13;
+constexpr unsigned int mass_solver_max_iterations = 1000;
+
+constexpr const char* newton_advice =
+  "raise Nonlinear solver/Max iterations, lower Nonlinear solver/Tangent update contraction "
+  "(0 = full Newton) or use a smaller Time/Time step";
+
+std::string history(const std::vector<double>& values)
+{
+  std::ostringstream s;
+  s.precision(3);
+  for (std::size_t k = 0; k < values.size(); ++k)
+    s << (k ? ", " : "") << values[k];
+  return s.str();
+}
+} // namespace
+
+double SparseRows::weighted_row_sum(const std::vector<double>& weights, const Vector<double>& x) const
+{
+  double sum = 0.0;
+  for (std::size_t k = 0; k < rows.size(); ++k)
+  {
+    double row_value = 0.0;
+    for (std::size_t e = start[k]; e < start[k + 1]; ++e)
+      row_value += values[e] * x[columns[e]];
+    sum += weights[k] * row_value;
+  }
+  return sum;
+}
+
+ReplicatedElasticSolver::ReplicatedElasticSolver(const Triangulation<3>& triangulation,
+                                                 const MaterialTable& materials,
+                                                 const unsigned int degree,
+                                                 const std::set<types::boundary_id>& dirichlet_ids,
+                                                 const MaterialModel model,
+                                                 const NewtonParameters& newton)
+  : triangulation_(triangulation), materials_(materials), dirichlet_ids_(dirichlet_ids),
+    model_(model), newton_(newton), fe_(FE_Q<3>(degree), 3), dof_handler_(triangulation)
+{
+}
+
+void ReplicatedElasticSolver::setup()
+{
+  for (const auto& cell : triangulation_.active_cell_iterators())
+    require(materials_.count(cell->material_id()) > 0, "cell material id",
+            static_cast<unsigned int>(cell->material_id()), "an id with a \"Material <id>\" section");
+  dof_handler_.distribute_dofs(fe_);
+  const types::global_dof_index n = dof_handler_.n_dofs();
+  DynamicSparsityPattern dsp(n);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp);
+  pattern_.copy_from(dsp);
+  mass_.reinit(pattern_);
+  stiffness_.reinit(pattern_);
+
+  const QGauss<3> quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature,
+                        update_values | update_gradients | update_JxW_values);
+  const unsigned int n_cell = fe_.n_dofs_per_cell();
+  FullMatrix<double> cell_mass(n_cell, n_cell), cell_stiffness(n_cell, n_cell);
+  std::vector<types::global_dof_index> dofs(n_cell);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    fe_values.reinit(cell);
+    linear_cell_matrices(fe_values, materials_.at(cell->material_id()), cell_mass, cell_stiffness);
+    cell->get_dof_indices(dofs);
+    mass_.add(dofs, cell_mass);
+    stiffness_.add(dofs, cell_stiffness);
+  }
+  collect_dirichlet_dofs(dirichlet_ids_);
+  dirichlet_mass_rows_ = restrict_rows(mass_, false);
+  dirichlet_stiffness_rows_ = restrict_rows(stiffness_, false);
+  if (model_ != MaterialModel::linear)
+    tangent_matrix_.reinit(pattern_);
+  operator_c_M_ = operator_c_K_ = -1.0;
+  tangent_ = TangentState();
+}
+
+void ReplicatedElasticSolver::collect_dirichlet_dofs(const std::set<types::boundary_id>& ids)
+{
+  const types::global_dof_index n = dof_handler_.n_dofs();
+  is_dirichlet_.assign(n, false);
+  dirichlet_dofs_.clear();
+  std::vector<Point<3>> support_points(n);
+  DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support_points);
+  std::vector<types::global_dof_index> face_dofs(fe_.n_dofs_per_face());
+  for (const auto id : ids) // ascending: a dof on two boundaries belongs to the lower id
+    for (const auto& cell : dof_handler_.active_cell_iterators())
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
+        {
+          cell->face(f)->get_dof_indices(face_dofs);
+          for (unsigned int k = 0; k < face_dofs.size(); ++k)
+            if (const auto i = face_dofs[k]; !is_dirichlet_[i])
+            {
+              is_dirichlet_[i] = true;
+              dirichlet_dofs_.push_back(
+                {i, fe_.face_system_to_component_index(k).first, id, support_points[i]});
+            }
+        }
+  std::sort(dirichlet_dofs_.begin(), dirichlet_dofs_.end(),
+            [](const DirichletDof& a, const DirichletDof& b) { return a.dof < b.dof; });
+}
+
+SparseRows ReplicatedElasticSolver::restrict_rows(const Matrix& A, const bool free_columns_only) const
+{
+  SparseRows rows;
+  rows.start.push_back(0);
+  for (const DirichletDof& d : dirichlet_dofs_)
+  {
+    rows.rows.push_back(d.dof);
+    for (auto it = A.begin(d.dof); it != A.end(d.dof); ++it)
+      if (!free_columns_only || !is_dirichlet_[it->column()])
+      {
+        rows.columns.push_back(it->column());
+        rows.values.push_back(it->value());
+      }
+    rows.start.push_back(rows.columns.size());
+  }
+  return rows;
+}
+
+void ReplicatedElasticSolver::factorise(const Matrix& A, FactorisedOperator& op)
+{
+  Timer timer;
+  // By symmetry, the free-row entries of Dirichlet column j are the free-column entries of row j.
+  op.dirichlet_columns = restrict_rows(A, true);
+  op.cholesky.factorise(A, &is_dirichlet_);
+  ++factorisation_.count;
+  factorisation_.seconds += timer.wall_time();
+  factorisation_.factor_nonzeros = op.cholesky.factor_nonzeros();
+  factorisation_.factor_bytes = op.cholesky.factor_bytes();
+}
+
+void ReplicatedElasticSolver::FactorisedOperator::solve(const Vector& r, const Vector& u_D,
+                                                        Vector& w) const
+{
+  w = r;
+  const SparseRows& c = dirichlet_columns;
+  for (std::size_t k = 0; k < c.rows.size(); ++k)
+  {
+    const double value = u_D[c.rows[k]];
+    if (value != 0.0)
+      for (std::size_t e = c.start[k]; e < c.start[k + 1]; ++e)
+        w[c.columns[e]] -= c.values[e] * value; // r_f - A_fD u_D
+    w[c.rows[k]] = 0.0;
+  }
+  cholesky.solve(w);
+  for (std::size_t k = 0; k < c.rows.size(); ++k)
+    w[c.rows[k]] = u_D[c.rows[k]];
+}
+
+ReplicatedElasticSolver::Vector
+ReplicatedElasticSolver::dirichlet_vector(const DirichletValues& dirichlet) const
+{
+  Vector u_D = make_vector();
+  for (const auto& [dof, value] : dirichlet)
+    u_D[dof] = value;
+  return u_D;
+}
+
+void ReplicatedElasticSolver::assemble_load(const Tensor<1, 3>& gravity,
+                                            const std::vector<types::boundary_id>& traction_ids,
+                                            const Tensor<1, 3>& traction, Vector& f) const
+{
+  f.reinit(dof_handler_.n_dofs());
+  const QGauss<3> quadrature(fe_.degree + 1);
+  const QGauss<2> face_quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature, update_values | update_JxW_values);
+  FEFaceValues<3> fe_face_values(mapping_, fe_, face_quadrature, update_values | update_JxW_values);
+  const unsigned int n = fe_.n_dofs_per_cell();
+  Vector cell_f(n);
+  std::vector<types::global_dof_index> dofs(n);
+  const std::set<types::boundary_id> loaded(traction_ids.begin(), traction_ids.end());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    cell_f = 0.0;
+    add_cell_load(cell, fe_values, fe_face_values, materials_.at(cell->material_id()).density,
+                  gravity, loaded, traction, cell_f);
+    cell->get_dof_indices(dofs);
+    for (unsigned int i = 0; i < n; ++i)
+      f[dofs[i]] += cell_f[i];
+  }
+}
+
+SolveStatistics ReplicatedElasticSolver::solve(const double c_M, const double c_K, const Vector& b,
+                                               const DirichletValues& dirichlet, Vector& u)
+{
+  SolveStatistics stats;
+  const Vector u_D = dirichlet_vector(dirichlet);
+  if (c_K == 0.0)
+    return solve_mass(c_M, b, u_D, u);
+  if (c_M != operator_c_M_ || c_K != operator_c_K_)
+  {
+    Timer timer;
+    Matrix A(pattern_);
+    A.copy_from(mass_);
+    A *= c_M;
+    A.add(c_K, stiffness_);
+    factorisation_.seconds += timer.wall_time();
+    factorise(A, operator_);
+    operator_c_M_ = c_M;
+    operator_c_K_ = c_K;
+  }
+  operator_.solve(b, u_D, u);
+  stats.iterations = 1; // one direct solve
+  return stats;
+}
+
+SolveStatistics ReplicatedElasticSolver::solve_mass(const double c_M, const Vector& b,
+                                                    const Vector& u_D, Vector& u) const
+{
+  // c_M M u = b, used once (the initial acceleration): CG with the diagonal of M as
+  // preconditioner (M is spectrally equivalent to its diagonal; Wathen 1987) instead of a second
+  // factorisation. u = w + u_D, c_M M_ff w_f = b_f - c_M M_fD u_D.
+  Vector r = b, Mu_D = make_vector();
+  mass_.vmult(Mu_D, u_D);
+  r.add(-c_M, Mu_D);
+  for (const DirichletDof& d : dirichlet_dofs_)
+    r[d.dof] = 0.0;
+  SolveStatistics stats;
+  u = 0.0;
+  const double r_norm = r.l2_norm();
+  if (r_norm > 0.0)
+  {
+    // The operator: c_M M on the free dofs, identity on the Dirichlet dofs (r and w are 0 there).
+    struct FreeMass
+    {
+      const Matrix& M;
+      const std::vector<DirichletDof>& fixed;
+      double c;
+      void vmult(Vector& dst, const Vector& src) const
+      {
+        Vector s = src;
+        for (const DirichletDof& d : fixed)
+          s[d.dof] = 0.0;
+        M.vmult(dst, s);
+        dst *= c;
+        for (const DirichletDof& d : fixed)
+          dst[d.dof] = src[d.dof];
+      }
+    } op{mass_, dirichlet_dofs_, c_M};
+    Vector diagonal_inverse = make_vector();
+    for (types::global_dof_index i = 0; i < diagonal_inverse.size(); ++i)
+      diagonal_inverse[i] = is_dirichlet_[i] ? 1.0 : 1.0 / (c_M * mass_.diag_element(i));
+    const DiagonalMatrix<Vector> jacobi(diagonal_inverse);
+    SolverControl control(mass_solver_max_iterations, mass_solver_tolerance * r_norm);
+    SolverCG<Vector> cg(control);
+    cg.solve(op, u, r, jacobi);
+    stats.iterations = control.last_step();
+    stats.residual = control.last_value();
+  }
+  u += u_D;
+  return stats;
+}
+
+bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f) const
+{
+  f.reinit(dof_handler_.n_dofs());
+  const QGauss<3> quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
+  const unsigned int n = fe_.n_dofs_per_cell();
+  Vector cell_force(n), u_cell(n);
+  std::vector<types::global_dof_index> dofs(n);
+  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
+  HyperelasticScratch scratch;
+  const FEValuesExtractors::Vector displacement(0);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    fe_values.reinit(cell);
+    fe_values[displacement].get_function_gradients(u, grad_u);
+    if (!hyperelastic_cell(fe_values, materials_.at(cell->material_id()), grad_u, u_cell, 0.0, 0.0,
+                           1.0, cell_force, nullptr, scratch))
+      return false;
+    cell->get_dof_indices(dofs);
+    for (unsigned int i = 0; i < n; ++i)
+      f[dofs[i]] += cell_force[i];
+  }
+  return true;
+}
+
+bool ReplicatedElasticSolver::assemble_tangent(const Vector& u)
+{
+  tangent_matrix_ = 0.0;
+  const QGauss<3> quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
+  const unsigned int n = fe_.n_dofs_per_cell();
+  Vector cell_force(n), u_cell(n);
+  FullMatrix<double> cell_matrix(n, n);
+  std::vector<types::global_dof_index> dofs(n);
+  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
+  HyperelasticScratch scratch;
+  const FEValuesExtractors::Vector displacement(0);
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    fe_values.reinit(cell);
+    fe_values[displacement].get_function_gradients(u, grad_u);
+    if (!hyperelastic_cell(fe_values, materials_.at(cell->material_id()), grad_u, u_cell, 0.0, 0.0,
+                           1.0, cell_force, &cell_matrix, scratch))
+      return false;
+    cell->get_dof_indices(dofs);
+    tangent_matrix_.add(dofs, cell_matrix);
+  }
+  return true;
+}
+
+bool ReplicatedElasticSolver::residual(const double c_M, const double c_D, const double c_int,
+                                       const Vector& b, const Vector& u, Vector& R) const
+{
+  if (!assemble_internal_force(u, R))
+    return false;
+  R *= c_int;
+  Vector tmp = make_vector();
+  if (c_M != 0.0)
+  {
+    mass_.vmult(tmp, u);
+    R.add(c_M, tmp);
+  }
+  if (c_D != 0.0)
+  {
+    stiffness_.vmult(tmp, u);
+    R.add(c_D, tmp);
+  }
+  R -= b;
+  for (const DirichletDof& d : dirichlet_dofs_)
+    R[d.dof] = 0.0;
+  return true;
+}
+
+void ReplicatedElasticSolver::refactorise_tangent(const double c_M, const double c_D,
+                                                  const double c_int, const Vector& u)
+{
+  Timer timer;
+  if (!assemble_tangent(u))
+    throw NewtonError("fem: the tangent is requested at a state with an inverted element "
+                      "(det F <= 0); " + std::string(newton_advice));
+  // J = c_M M + c_D K_0 + c_int K_T(u)
+  tangent_matrix_ *= c_int;
+  tangent_matrix_.add(c_M, mass_);
+  tangent_matrix_.add(c_D, stiffness_);
+  factorisation_.seconds += timer.wall_time();
+  factorise(tangent_matrix_, tangent_operator_);
+  tangent_.u = u;
+  tangent_.c_M = c_M;
+  tangent_.c_D = c_D;
+  tangent_.c_int = c_int;
+  tangent_.version = ++next_tangent_version_;
+}
+
+void ReplicatedElasticSolver::restore_tangent(const TangentState& state)
+{
+  if (state.version == tangent_.version)
+    return;
+  if (state.version == 0) // no tangent yet
+  {
+    tangent_ = state;
+    return;
+  }
+  refactorise_tangent(state.c_M, state.c_D, state.c_int, state.u);
+  tangent_.version = state.version; // the very same factor (deterministic refactorisation)
+}
+
+NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, const double c_D,
+                                                          const double c_int, const Vector& b,
+                                                          const DirichletValues& dirichlet,
+                                                          Vector& u)
+{
+  AssertThrow(model_ == MaterialModel::neo_hookean,
+              ExcMessage("solve_nonlinear() needs Material model/Model = neo-Hookean"));
+  NewtonStatistics stats;
+  Vector b_free = b;
+  for (const DirichletDof& d : dirichlet_dofs_)
+    b_free[d.dof] = 0.0;
+  stats.residual_reference = b_free.l2_norm();
+  const Vector u_D = dirichlet_vector(dirichlet);
+  Vector R = make_vector(), R_new = make_vector(), du = make_vector(), du_D = make_vector();
+  if (!residual(c_M, c_D, c_int, b, u, R))
+    throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
+                      "use a smaller Time/Time step");
+  double res = R.l2_norm();
+  stats.residual_norms.push_back(res);
+  stats.residual_reference = std::max(stats.residual_reference, res);
+  bool refresh = false;
+  for (unsigned int k = 0;; ++k)
+  {
+    if (k == newton_.max_iterations)
+    {
+      std::ostringstream msg;
+      msg.precision(3);
+      msg << "fem: modified Newton did not converge in Nonlinear solver/Max iterations = "
+          << newton_.max_iterations << " iterations: ||R|| = " << res << " N (allowed <= "
+          << newton_.residual_tolerance * stats.residual_reference << " N); ||R|| history "
+          << history(stats.residual_norms) << "; " << newton_advice;
+      throw NewtonError(msg.str());
+    }
+    if (refresh || tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D ||
+        tangent_.c_int != c_int)
+      refactorise_tangent(c_M, c_D, c_int, u);
+    refresh = false;
+
+    // J du = -R, du = u_D - u on the Dirichlet dofs
+    R *= -1.0;
+    for (const DirichletDof& d : dirichlet_dofs_)
+      du_D[d.dof] = u_D[d.dof] - u[d.dof];
+    tangent_operator_.solve(R, du_D, du);
+    double step = 1.0;
+    u += du;
+    bool valid = residual(c_M, c_D, c_int, b, u, R_new);
+    for (unsigned int h = 0; !valid && h < max_step_halvings; ++h)
+    {
+      step /= 2.0;
+      u.add(-step, du);
+      valid = residual(c_M, c_D, c_int, b, u, R_new);
+    }
+    if (!valid)
+      throw NewtonError("fem: modified Newton iteration " + std::to_string(k) +
+                        " reached an inverted element (det F <= 0) even after " +
+                        std::to_string(max_step_halvings) + " step halvings; " + newton_advice);
+    ++stats.iterations;
+    stats.step_lengths.push_back(step);
+    stats.increment_norms.push_back(step * du.l2_norm());
+    const double res_new = R_new.l2_norm();
+    stats.residual_norms.push_back(res_new);
+    stats.residual_reference = std::max(stats.residual_reference, res_new);
+    if (!std::isfinite(res_new))
+      throw NewtonError("fem: Newton residual is not finite (" + history(stats.residual_norms) +
+                        "); " + newton_advice);
+    if (newton_.converged(res_new, stats.residual_reference, stats.increment_norms.back(),
+                          u.l2_norm()))
+      return stats;
+    // Poor contraction: the kept tangent is too far from J(u); refactorise at this iterate.
+    refresh = res_new > newton_.tangent_update_contraction * res;
+    res = res_new;
+    R.swap(R_new);
+  }
+}
+
+void ReplicatedElasticSolver::internal_force(const Vector& u, Vector& f) const
+{
+  if (model_ == MaterialModel::linear)
+  {
+    stiffness_.vmult(f, u);
+    return;
+  }
+  if (!assemble_internal_force(u, f))
+    throw NewtonError("fem: internal force requested for an inverted element (det F <= 0)");
+}
+
+double ReplicatedElasticSolver::strain_energy(const Vector& u) const
+{
+  if (model_ == MaterialModel::linear)
+    return 0.5 * stiffness_.matrix_scalar_product(u, u);
+  const QGauss<3> quadrature(fe_.degree + 1);
+  FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
+  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
+  const FEValuesExtractors::Vector displacement(0);
+  double energy = 0.0;
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+  {
+    fe_values.reinit(cell);
+    fe_values[displacement].get_function_gradients(u, grad_u);
+    energy += hyperelastic_cell_energy(fe_values, materials_.at(cell->material_id()), grad_u);
+  }
+  return energy;
+}
+
+double ReplicatedElasticSolver::kinetic_energy(const Vector& v) const
+{
+  return 0.5 * mass_.matrix_scalar_product(v, v);
+}
+} // namespace tuberflow::fem
