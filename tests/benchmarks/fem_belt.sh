@@ -1,28 +1,50 @@
 #!/usr/bin/env bash
-# FEM benchmark (not a ctest): time per implicit generalised-alpha step of the pintle-belt segment
-# (inputs/fem/pintle_belt.prm) at 1 and 2 ranks, and CG/BoomerAMG iterations per step at several
-# global refinement levels.
+# FEM benchmark (not a ctest): the cost of one implicit generalised-alpha step of the pintle-belt
+# segment (inputs/fem/pintle_belt.prm, linear model, its own loads) at several global refinement
+# levels, on the two paths:
+#   old - `tuberflow fem` (distributed ElasticSolver, CG + AMG, at 1 and 2 ranks);
+#   new - the coupling's FEM part (tuberflow_fem_part_bench over coupling::FemPart) with
+#         Coupled part/Solver = direct (replicated model, sparse Cholesky factorised once) and
+#         modal (static + MODES eigenmodes), at 1 rank (the replicated model does the same work
+#         on every rank).
 #
 # usage: tests/benchmarks/fem_belt.sh BUILD_DIR [LEVELS] [STEPS] [PRECONDITIONER]
-#   BUILD_DIR       build tree containing apps/tuberflow or tests/fem/tuberflow_fem_run
-#   LEVELS          refinement levels, default "0 1 2"
-#   STEPS           time steps per run, default 3
-#   PRECONDITIONER  gamg (default, as in pintle_belt.prm) or boomeramg
-# Prints one line per run; raw summaries are kept in $BUILD_DIR/fem_belt_bench/.
+#   BUILD_DIR       build tree (apps/tuberflow or tests/fem/tuberflow_fem_run, and
+#                   tests/coupling_fem/tuberflow_fem_part_bench)
+#   LEVELS          refinement levels of the 0.04 m base mesh, default "0 1" (4,005 and 23,595 dofs)
+#   STEPS           time steps per run, default 3 (the new path's first step factorises)
+#   PRECONDITIONER  gamg (default, as in pintle_belt.prm) or boomeramg, old path
+# environment:
+#   MODE=wall       (default) wall times; REPS repetitions (default 1), old and new interleaved
+#                   within each repetition, so that their ratio is fair on a shared machine;
+#   MODE=callgrind  instructions per step (valgrind --tool=callgrind, counting only inside the
+#                   step function, one dump per step): machine-independent, usable while other
+#                   jobs run; slow (~50x), so use STEPS=2 or 3.
+#   MODES=20        eigenmodes of the modal path; NEW_SOLVERS="direct modal".
+# Prints one line per run; raw output is kept in $BUILD_DIR/fem_belt_bench/.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-build="$(cd "${1:?usage: fem_belt.sh BUILD_DIR [LEVELS] [STEPS]}" && pwd)"
-levels="${2:-0 1 2}"
+build="$(cd "${1:?usage: fem_belt.sh BUILD_DIR [LEVELS] [STEPS] [PRECONDITIONER]}" && pwd)"
+levels="${2:-0 1}"
 steps="${3:-3}"
 preconditioner="${4:-gamg}"
+mode="${MODE:-wall}"
+reps="${REPS:-1}"
+modes="${MODES:-20}"
+new_solvers="${NEW_SOLVERS:-direct modal}"
 case_file="$here/../../inputs/fem/pintle_belt.prm"
 
 if [[ -x "$build/apps/tuberflow" ]]; then
-  run=("$build/apps/tuberflow" fem)
+  old=("$build/apps/tuberflow" fem)
 elif [[ -x "$build/tests/fem/tuberflow_fem_run" ]]; then
-  run=("$build/tests/fem/tuberflow_fem_run")
+  old=("$build/tests/fem/tuberflow_fem_run")
 else
   echo "fem_belt.sh: neither apps/tuberflow nor tests/fem/tuberflow_fem_run in $build" >&2
+  exit 1
+fi
+new="$build/tests/coupling_fem/tuberflow_fem_part_bench"
+if [[ ! -x "$new" ]]; then
+  echo "fem_belt.sh: $new is missing (build target tuberflow_fem_part_bench)" >&2
   exit 1
 fi
 
@@ -31,16 +53,14 @@ mkdir -p "$work"
 dt=1e-3
 end_time=$(python3 -c "print($steps * $dt)")
 
-echo "pintle belt, generalised-alpha, CG + $preconditioner, rtol 1e-8"
-printf "%-6s %-6s %-9s %-8s %-12s %-14s\n" level ranks dofs steps "its/step" "s/step"
-for level in $levels; do
-  prm="$work/belt_${preconditioner}_level$level.prm"
-  # Later "set" lines override earlier ones: the benchmark uses a coarse base mesh (0.04 m cells)
-  # refined `level` times, no output, the number of steps requested.
+# The case file with the benchmark's overrides (later "set" lines win): a coarse base mesh
+# (0.04 m cells) refined `level` times, no output, the steps requested, the new path's solver.
+make_prm() { # level solver -> file
+  local prm="$work/belt_level$1_$2.prm"
   cat "$case_file" > "$prm"
   cat >> "$prm" <<EOP
 subsection Geometry
-  set Global refinements = $level
+  set Global refinements = $1
   subsection Pintle belt
     set Element size = 0.04
   end
@@ -56,17 +76,104 @@ subsection Output
   set Write VTU = false
   set Verbose = false
 end
+subsection Coupled part
+  set Solver = $2
+  set Modes = $modes
+end
 EOP
-  for ranks in 1 2; do
-    out="$work/${preconditioner}_level${level}_np${ranks}"
-    mpirun --allow-run-as-root --oversubscribe -np "$ranks" "${run[@]}" "$prm" --output "$out" \
-      > "$out.log" 2>&1
-    python3 - "$out/summary.json" "$level" "$ranks" <<'EOP'
+  echo "$prm"
+}
+
+# Peak resident memory [MB] of the largest rank, from /usr/bin/time -v logs.
+peak_rss() { grep -h "Maximum resident set size" "$@" | awk '{ if ($6 > m) m = $6 } END { printf "%.0f", m / 1024 }'; }
+
+# Instructions per step (callgrind dumps after each call of the step function $2) of log dir $1.
+instructions_per_step() {
+  python3 - "$1" <<'EOP'
+import glob, sys
+counts = []
+for f in sorted(glob.glob(sys.argv[1] + "/callgrind.out.*")):
+    for line in open(f):
+        if line.startswith("summary:") or line.startswith("totals:"):
+            counts.append(int(line.split()[1]))
+            break
+counts = [c for c in counts if c > 0]
+if not counts:
+    print("n/a n/a")
+else:
+    rest = counts[1:] or counts
+    print(f"{counts[0]:.4g} {sum(rest) / len(rest):.4g}")
+EOP
+}
+
+run_old() { # level ranks rep
+  local prm out log
+  prm=$(make_prm "$1" direct)
+  out="$work/old_level$1_np$2_rep$3"
+  log="$out.log"
+  rm -rf "$out" "$out".cg
+  if [[ "$mode" == callgrind ]]; then
+    mkdir -p "$out.cg"
+    mpirun --allow-run-as-root --oversubscribe -np 1 valgrind --tool=callgrind \
+      --toggle-collect='*TimeIntegratorT<tuberflow::fem::ElasticSolver>::advance*' \
+      --dump-after='*TimeIntegratorT<tuberflow::fem::ElasticSolver>::advance*' \
+      --callgrind-out-file="$out.cg/callgrind.out.%p" "${old[@]}" "$prm" --output "$out" > "$log" 2>&1
+    read -r first rest < <(instructions_per_step "$out.cg")
+    printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" "old CG+$preconditioner" "$1" 1 \
+      "$(python3 -c "import json;print(json.load(open('$out/summary.json'))['dofs'])")" "$first" "$rest"
+    return
+  fi
+  mpirun --allow-run-as-root --oversubscribe -np "$2" /usr/bin/time -v "${old[@]}" "$prm" \
+    --output "$out" > "$log" 2>&1
+  python3 - "$out/summary.json" "$1" "$2" "$(peak_rss "$log")" "$preconditioner" <<'EOP'
 import json, sys
 s = json.load(open(sys.argv[1]))
-its = s["solver_iterations_per_step"]
-print(f'{sys.argv[2]:<6} {sys.argv[3]:<6} {s["dofs"]:<9} {s["steps"]:<8} {its:<12.1f} '
-      f'{s["time_per_step_s"]:<14.4f}')
+setup = s["wall_time_s"] - s["steps"] * s["time_per_step_s"] if "wall_time_s" in s else float("nan")
+print(f'{"old CG+" + sys.argv[5]:<22} {sys.argv[2]:<6} {sys.argv[3]:<6} {s["dofs"]:<9} '
+      f'{setup:<10.3f} {"-":<12} {s["time_per_step_s"]:<12.4f} {sys.argv[4]:<8} '
+      f'{s["solver_iterations_per_step"]:.0f} CG its/step')
 EOP
+}
+
+run_new() { # level solver rep
+  local prm out
+  prm=$(make_prm "$1" "$2")
+  out="$work/new_level$1_$2_rep$3"
+  rm -rf "$out.cg"
+  if [[ "$mode" == callgrind ]]; then
+    mkdir -p "$out.cg"
+    valgrind --tool=callgrind --toggle-collect='*IntegratedFemPart<*>::advance*' \
+      --dump-after='*IntegratedFemPart<*>::advance*' \
+      --callgrind-out-file="$out.cg/callgrind.out.%p" "$new" "$prm" "$steps" > "$out.log" 2>&1
+    read -r first rest < <(instructions_per_step "$out.cg")
+    printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" "new $2" "$1" 1 \
+      "$(python3 -c "import json;print(json.loads(open('$out.log').read().splitlines()[-1])['dofs'])")" \
+      "$first" "$rest"
+    return
+  fi
+  "$new" "$prm" "$steps" > "$out.log" 2>&1
+  python3 - "$out.log" "$1" "$2" <<'EOP'
+import json, sys
+s = json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
+print(f'{"new " + sys.argv[3]:<22} {sys.argv[2]:<6} {1:<6} {s["dofs"]:<9} {s["setup_s"]:<10.3f} '
+      f'{s["first_step_s"]:<12.4f} {s["step_s"]:<12.5f} {s["max_rss_mb"]:<8.0f}')
+EOP
+}
+
+echo "pintle belt, generalised-alpha (dt = $dt s), $steps steps per run, mode $mode, $(nproc) cores," \
+     "load average $(cut -d' ' -f1-3 /proc/loadavg)"
+if [[ "$mode" == callgrind ]]; then
+  printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" path level ranks "dofs/size" "Ir 1st step" "Ir/step (rest)"
+else
+  printf "%-22s %-6s %-6s %-9s %-10s %-12s %-12s %-8s\n" path level ranks "dofs/size" "setup s" \
+    "1st step s" "s/step" "RSS MB"
+fi
+for rep in $(seq 1 "$reps"); do
+  for level in $levels; do
+    run_old "$level" 1 "$rep"
+    for solver in $new_solvers; do
+      run_new "$level" "$solver" "$rep"
+    done
+    [[ "$mode" == callgrind ]] || run_old "$level" 2 "$rep"
   done
 done
