@@ -38,6 +38,18 @@ foreach(np 2 3)
 endforeach()
 set_tests_properties(coupling.ranks_1_2_3_bitwise PROPERTIES LABELS "coupling;mpi" TIMEOUT 300 PROCESSORS 2)
 
+# The coupling with the real FEM part, loaded from the FEM plugin as a coupled run loads it (the
+# test itself stays deal.II-free).
+if(TARGET tuberflow_fem_plugin)
+  tuberflow_coupling_test(coupling_real_fem_tests test_real_fem.cc)
+  target_compile_definitions(coupling_real_fem_tests PRIVATE
+    TUBERFLOW_FEM_PLUGIN="$<TARGET_FILE:tuberflow_fem_plugin>"
+    TUBERFLOW_COUPLING_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(coupling_real_fem_tests tuberflow_fem_plugin)
+  gtest_discover_tests(coupling_real_fem_tests TEST_PREFIX "coupling." PROPERTIES LABELS "coupling;fem"
+                       DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+endif()
+
 # Benchmark driver (not a test): tests/benchmarks/coupling.sh.
 add_executable(coupling_benchmark benchmark_coupling.cc)
 target_link_libraries(coupling_benchmark PRIVATE tuberflow_coupling)

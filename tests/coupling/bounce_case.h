@@ -5,6 +5,8 @@
 #include "spring_plate_part.h"
 
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <vector>
 
 namespace tuberflow::coupling::test
@@ -21,7 +23,10 @@ struct BounceSetup
   bool rigid = true;
   int degree = 2, faces = 2;
   long long sample_steps = 0; ///< sample the deflection every this many DEM steps (0: window ends)
-  double run_until = 0;       ///< keep running after the last counted bounce until this time [s]
+  /// Another FEM part (e.g. the real one from the plugin) for the window dt_FEM [s], instead of
+  /// the spring plate; the sphere falls onto the top (largest z) of its surface, centred.
+  std::function<std::unique_ptr<FemPart>(double)> part;
+  double run_until = 0; ///< keep running after the last counted bounce until this time [s]
 };
 
 struct BounceResult
@@ -58,8 +63,6 @@ inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, in
   s.params.gravity = {0, 0, -9.81};
   s.params.time_step = b.rayleigh_fraction * dem::rayleigh_time(b.R, s.materials[mat]);
   s.params.skin = 0.2 * b.R;
-  s.domain = {{-0.2, -0.2, -0.2}, {0.2, 0.2, 0.4}, {false, false, false}};
-  s.sphere(1, mat, b.R, {0.003, -0.002, b.R + b.drop});
   const double m = s.mass(mat, b.R);
   const double E_star = 1.0 / (2 * (1 - b.nu * b.nu) / b.E);
   BounceResult out;
@@ -75,7 +78,20 @@ inline BounceResult run_bounce(const BounceSetup& b, long long n, Scheme sch, in
   po.stiffness = po.mass * omega * omega;
   po.damping = b.damping_ratio * 2 * std::sqrt(po.stiffness * po.mass);
   po.time_step = static_cast<double>(n) * out.dt;
-  SpringPlatePart part(po);
+  std::unique_ptr<FemPart> owned =
+      b.part ? b.part(po.time_step) : std::make_unique<SpringPlatePart>(po);
+  FemPart& part = *owned;
+  // The domain around the part's surface; the sphere above the middle of its top.
+  dem::Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (const auto& X : part.surface().reference)
+    for (int d = 0; d < 3; ++d)
+      lo[d] = std::min(lo[d], X[d]), hi[d] = std::max(hi[d], X[d]);
+  constexpr double margin = 0.2; // [m]
+  s.domain = {lo - dem::Vec3{margin, margin, margin},
+              hi + dem::Vec3{margin, margin, 2 * margin},
+              {false, false, false}};
+  s.sphere(1, mat, b.R,
+           {0.5 * (lo.x + hi.x) + 0.003, 0.5 * (lo.y + hi.y) - 0.002, hi.z + b.R + b.drop});
 
   Coupled c;
   std::unique_ptr<dem::DemSolver> rigid;

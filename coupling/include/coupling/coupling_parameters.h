@@ -10,7 +10,9 @@
 //   the FEM gets for window w+1 from the measured H_w, H_w-1:   constant
 //                         constant (H_w) | linear (2 H_w - H_w-1); iterated: its first guess
 //   Aitken initial factor omega_0 of the iterated scheme, in (0, 1] [-]                     0.5
-//   relative tolerance    iterated: converged when |H(F) - F| <= rtol |H(F)| + atol, (0, 1)  1e-6
+//   relative tolerance    iterated: converged when |H(F) - F| <= rtol |H(F)| + atol, (0, 1)  1e-4
+//                         (contacts that start or switch triangles within a window make H(F)
+//                         piecewise smooth: beds stall at ~1e-5 .. 1e-4)
 //   absolute tolerance    atol [N], >= 0 (Euclidean norm over all nodal components)         0
 //   max iterations        iterated: fixed-point iterations per window, [1, 1000] [-]        50
 //   output interval       coupling time series row every this [s], >= 0 (0: every window)   0
@@ -49,7 +51,7 @@ struct CouplingParameters
   Scheme scheme = Scheme::explicit_staggered;
   Predictor predictor = Predictor::constant;
   double aitken_initial_factor = 0.5;
-  double relative_tolerance = 1e-6;
+  double relative_tolerance = 1e-4;
   double absolute_tolerance = 0;
   int max_iterations = 50;
   double output_interval = 0;
