@@ -47,6 +47,35 @@ void linear_cell_matrices(const FEValues<3>& fe_values, const Material& m, FullM
     }
 }
 
+namespace
+{
+/// The tangent in nodal form: A[c][d]_JL = sum_IK F_cI CC_IJKL F_dK + delta_cd S_JL, so that
+/// K_T,ij = grad N_i . A[c_i][c_j] grad N_j (Grad N_i = e_{c_i} (x) grad N_i; dE_i : CC : dE_j
+/// with dE_i = sym(F^T Grad N_i) and the minor symmetries of CC, plus the geometric term).
+void nodal_tangent(const Tensor<2, 3>& F, const SymmetricTensor<4, 3>& CC,
+                   const SymmetricTensor<2, 3>& S, Tensor<2, 3> (&A)[3][3])
+{
+  double C[3][3][3][3]; // CC as a plain array (the symmetric storage's accessors are slow)
+  for (unsigned int I = 0; I < 3; ++I)
+    for (unsigned int J = 0; J < 3; ++J)
+      for (unsigned int K = 0; K < 3; ++K)
+        for (unsigned int L = 0; L < 3; ++L)
+          C[I][J][K][L] = CC[TableIndices<4>(I, J, K, L)];
+  double B[3][3][3][3]; // B_cJKL = sum_I F_cI CC_IJKL
+  for (unsigned int c = 0; c < 3; ++c)
+    for (unsigned int J = 0; J < 3; ++J)
+      for (unsigned int K = 0; K < 3; ++K)
+        for (unsigned int L = 0; L < 3; ++L)
+          B[c][J][K][L] = F[c][0] * C[0][J][K][L] + F[c][1] * C[1][J][K][L] + F[c][2] * C[2][J][K][L];
+  for (unsigned int c = 0; c < 3; ++c)
+    for (unsigned int d = 0; d < 3; ++d)
+      for (unsigned int J = 0; J < 3; ++J)
+        for (unsigned int L = 0; L < 3; ++L)
+          A[c][d][J][L] = B[c][J][0][L] * F[d][0] + B[c][J][1][L] * F[d][1] +
+                          B[c][J][2][L] * F[d][2] + (c == d ? S[J][L] : 0.0);
+}
+} // namespace
+
 bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
                        const std::vector<Tensor<2, 3>>& grad_u, const Vector<double>& u_cell,
                        const double c_M, const double c_D, const double c_int,
@@ -59,26 +88,25 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
   const bool with_linear = c_M != 0.0 || c_D != 0.0; // c_M M + c_D K_0 part
   if (s.component.size() != n)
   {
-    s.grad_N.resize(n);
-    s.dE.resize(n);
-    s.CC_dE.resize(n);
+    s.g.resize(n);
+    s.h.resize(n);
     s.eps.resize(n);
     s.N.resize(n);
-    s.S_grad_N.resize(n);
     s.component.resize(n);
     for (unsigned int i = 0; i < n; ++i)
       s.component[i] = fe.system_to_component_index(i).first;
     s.linear.reinit(n, n);
     s.linear_u.reinit(n);
   }
-  const FEValuesExtractors::Vector displacement(0);
   const Tensor<2, 3> I = unit_symmetric_tensor<3>();
   const NeoHookean law(m);
   const double lambda = m.lambda(), mu = m.mu();
   if (with_matrix)
     *cell_matrix = 0.0;
-  s.linear = 0.0;
+  if (with_linear)
+    s.linear = 0.0;
   cell_force = 0.0;
+  Tensor<2, 3> A[3][3];
   for (unsigned int q = 0; q < fe_values.n_quadrature_points; ++q)
   {
     const Tensor<2, 3>& H = grad_u[q];
@@ -88,57 +116,60 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
     const Tensor<2, 3> F = I + H;
     const SymmetricTensor<2, 3> S = law.second_piola_kirchhoff(H);
     const double JxW = fe_values.JxW(q);
-    if (!with_matrix && !with_linear)
-    {
-      // Force only: f_int,i = int S : dE_i dV = int P : Grad N_i dV with P = F S, and Grad N_i
-      // has the single row c_i (primitive FESystem), so P : Grad N_i = P[c_i] . grad N_i.
-      const Tensor<2, 3> P = F * static_cast<Tensor<2, 3>>(S);
-      for (unsigned int i = 0; i < n; ++i)
-        cell_force(i) += c_int * (P[s.component[i]] * fe_values.shape_grad(i, q)) * JxW;
-      continue;
-    }
-    SymmetricTensor<4, 3> CC;
-    if (with_matrix)
-      CC = law.material_tangent(H);
+    // f_int,i = int S : dE_i dV = int P : Grad N_i dV with P = F S, and Grad N_i has the single
+    // row c_i (primitive FESystem): P : Grad N_i = P[c_i] . grad N_i.
+    const Tensor<2, 3> P = F * static_cast<Tensor<2, 3>>(S);
     for (unsigned int i = 0; i < n; ++i)
     {
-      s.grad_N[i] = fe_values[displacement].gradient(i, q);
-      s.dE[i] = symmetrize(transpose(F) * s.grad_N[i]);
-      if (with_matrix)
+      const Tensor<1, 3> g = fe_values.shape_grad(i, q);
+      const Tensor<1, 3>& P_c = P[s.component[i]];
+      s.g[i] = {{g[0], g[1], g[2]}};
+      cell_force(i) += c_int * (P_c[0] * g[0] + P_c[1] * g[1] + P_c[2] * g[2]) * JxW;
+    }
+    if (with_matrix)
+    {
+      // K_T,ij = grad N_i . A[c_i][c_j] grad N_j; h_j[c] = A[c][c_j] grad N_j (plain arrays: this
+      // double loop is the cost of the tangent)
+      nodal_tangent(F, law.material_tangent(H), S, A);
+      for (unsigned int j = 0; j < n; ++j)
+        for (unsigned int c = 0; c < 3; ++c)
+        {
+          const Tensor<2, 3>& a = A[c][s.component[j]];
+          const auto& g = s.g[j];
+          for (unsigned int J = 0; J < 3; ++J)
+            s.h[j][c][J] = a[J][0] * g[0] + a[J][1] * g[1] + a[J][2] * g[2];
+        }
+      const double w = c_int * JxW;
+      for (unsigned int i = 0; i < n; ++i)
       {
-        s.CC_dE[i] = CC * s.dE[i];
-        s.S_grad_N[i] = S * s.grad_N[i][s.component[i]];
+        const auto& g = s.g[i];
+        const unsigned int c_i = s.component[i];
+        double* row = &(*cell_matrix)(i, 0);
+        for (unsigned int j = 0; j <= i; ++j)
+        {
+          const auto& h = s.h[j][c_i];
+          row[j] += w * (g[0] * h[0] + g[1] * h[1] + g[2] * h[2]);
+        }
       }
-      if (with_linear)
-      {
-        s.eps[i] = symmetrize(s.grad_N[i]);
-        s.N[i] = fe_values.shape_value(i, q);
-      }
-      // f_int,i = int S : dE_i dV
-      cell_force(i) += c_int * (S * s.dE[i]) * JxW;
+    }
+    if (!with_linear)
+      continue;
+    const FEValuesExtractors::Vector displacement(0);
+    for (unsigned int i = 0; i < n; ++i)
+    {
+      s.eps[i] = fe_values[displacement].symmetric_gradient(i, q);
+      s.N[i] = fe_values.shape_value(i, q);
     }
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int j = 0; j <= i; ++j)
       {
-        const bool same_component = s.component[i] == s.component[j];
-        if (with_matrix)
-        {
-          // K_T,ij = dE_i : CC : dE_j + delta_{c_i c_j} Grad N_i . S Grad N_j
-          double k = s.dE[i] * s.CC_dE[j];
-          if (same_component)
-            k += s.grad_N[i][s.component[i]] * s.S_grad_N[j];
-          (*cell_matrix)(i, j) += c_int * k * JxW;
-        }
-        if (with_linear)
-        {
-          // c_M rho N_i . N_j + c_D (lambda div N_i div N_j + 2 mu eps(N_i) : eps(N_j))
-          double a = c_D == 0.0 ? 0.0
-                                : c_D * (lambda * trace(s.eps[i]) * trace(s.eps[j]) +
-                                         2.0 * mu * (s.eps[i] * s.eps[j]));
-          if (same_component)
-            a += c_M * m.density * s.N[i] * s.N[j];
-          s.linear(i, j) += a * JxW;
-        }
+        // c_M rho N_i . N_j + c_D (lambda div N_i div N_j + 2 mu eps(N_i) : eps(N_j))
+        double a = c_D == 0.0 ? 0.0
+                              : c_D * (lambda * trace(s.eps[i]) * trace(s.eps[j]) +
+                                       2.0 * mu * (s.eps[i] * s.eps[j]));
+        if (s.component[i] == s.component[j])
+          a += c_M * m.density * s.N[i] * s.N[j];
+        s.linear(i, j) += a * JxW;
       }
   }
   for (unsigned int i = 0; i < n; ++i)
@@ -146,15 +177,16 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
     {
       if (with_matrix)
         (*cell_matrix)(j, i) = (*cell_matrix)(i, j);
-      s.linear(j, i) = s.linear(i, j);
+      if (with_linear)
+        s.linear(j, i) = s.linear(i, j);
     }
   if (with_linear)
   {
     s.linear.vmult(s.linear_u, u_cell);
     cell_force += s.linear_u;
+    if (with_matrix)
+      cell_matrix->add(1.0, s.linear);
   }
-  if (with_matrix)
-    cell_matrix->add(1.0, s.linear);
   return true;
 }
 

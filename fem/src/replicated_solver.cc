@@ -155,7 +155,9 @@ void ReplicatedElasticSolver::factorise(const Matrix& A, FactorisedOperator& op)
   Timer timer;
   // By symmetry, the free-row entries of Dirichlet column j are the free-column entries of row j.
   op.dirichlet_columns = restrict_rows(A, true);
-  op.cholesky.factorise(A, &is_dirichlet_);
+  // Every operator of this model has the pattern of M and K: the analysis of an earlier
+  // factorisation of `op` is reused.
+  op.cholesky.factorise(A, &is_dirichlet_, op.cholesky.factorised());
   ++factorisation_.count;
   factorisation_.seconds += timer.wall_time();
   factorisation_.factor_nonzeros = op.cholesky.factor_nonzeros();
@@ -369,7 +371,15 @@ void ReplicatedElasticSolver::refactorise_tangent(const double c_M, const double
   tangent_matrix_.add(c_M, mass_);
   tangent_matrix_.add(c_D, stiffness_);
   factorisation_.seconds += timer.wall_time();
-  factorise(tangent_matrix_, tangent_operator_);
+  try
+  {
+    factorise(tangent_matrix_, tangent_operator_);
+  }
+  catch (const std::runtime_error& e)
+  {
+    throw NewtonError(std::string(e.what()) + ": the Newton tangent is indefinite (past a limit "
+                      "point, or too large a step); " + newton_advice);
+  }
   tangent_.u = u;
   tangent_.c_M = c_M;
   tangent_.c_D = c_D;
@@ -390,6 +400,34 @@ void ReplicatedElasticSolver::restore_tangent(const TangentState& state)
   tangent_.version = state.version; // the very same factor (deterministic refactorisation)
 }
 
+double ReplicatedElasticSolver::newton_correction(const double c_M, const double c_D,
+                                                  const double c_int, const Vector& b,
+                                                  const Vector& u_D, const unsigned int k,
+                                                  Vector& u, Vector& R, Vector& R_new, Vector& du)
+{
+  // J du = -R, du = u_D - u on the Dirichlet dofs; a correction that inverts an element is
+  // halved (u = u_k + s du).
+  Vector du_D = make_vector();
+  R *= -1.0;
+  for (const DirichletDof& d : dirichlet_dofs_)
+    du_D[d.dof] = u_D[d.dof] - u[d.dof];
+  tangent_operator_.solve(R, du_D, du);
+  double step = 1.0;
+  u += du;
+  bool valid = residual(c_M, c_D, c_int, b, u, R_new);
+  for (unsigned int h = 0; !valid && h < max_step_halvings; ++h)
+  {
+    step /= 2.0;
+    u.add(-step, du);
+    valid = residual(c_M, c_D, c_int, b, u, R_new);
+  }
+  if (!valid)
+    throw NewtonError("fem: modified Newton iteration " + std::to_string(k) +
+                      " reached an inverted element (det F <= 0) even after " +
+                      std::to_string(max_step_halvings) + " step halvings; " + newton_advice);
+  return step;
+}
+
 NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, const double c_D,
                                                           const double c_int, const Vector& b,
                                                           const DirichletValues& dirichlet,
@@ -401,16 +439,22 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
   Vector b_free = b;
   for (const DirichletDof& d : dirichlet_dofs_)
     b_free[d.dof] = 0.0;
-  stats.residual_reference = b_free.l2_norm();
-  const Vector u_D = dirichlet_vector(dirichlet);
-  Vector R = make_vector(), R_new = make_vector(), du = make_vector(), du_D = make_vector();
-  if (!residual(c_M, c_D, c_int, b, u, R))
-    throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
-                      "use a smaller Time/Time step");
-  double res = R.l2_norm();
-  stats.residual_norms.push_back(res);
-  stats.residual_reference = std::max(stats.residual_reference, res);
-  bool refresh = false;
+  const Vector u_D = dirichlet_vector(dirichlet), u_start = u;
+  Vector R = make_vector(), R_new = make_vector(), du = make_vector();
+  double res = 0.0;
+  const auto start = [&]() { // from the initial guess, R_ref = max(||b||, ||R(u_start)||)
+    u = u_start;
+    if (!residual(c_M, c_D, c_int, b, u, R))
+      throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
+                        "use a smaller Time/Time step");
+    res = R.l2_norm();
+    stats.residual_norms.push_back(res);
+    stats.residual_reference = std::max(b_free.l2_norm(), res);
+  };
+  start();
+  const double theta_max = newton_.tangent_update_contraction;
+  bool refresh = theta_max == 0.0; // full Newton: a new tangent at every iterate, the first too
+  bool restarted = false, tangent_of_this_step = false;
   for (unsigned int k = 0;; ++k)
   {
     if (k == newton_.max_iterations)
@@ -425,27 +469,11 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
     }
     if (refresh || tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D ||
         tangent_.c_int != c_int)
-      refactorise_tangent(c_M, c_D, c_int, u);
-    refresh = false;
-
-    // J du = -R, du = u_D - u on the Dirichlet dofs
-    R *= -1.0;
-    for (const DirichletDof& d : dirichlet_dofs_)
-      du_D[d.dof] = u_D[d.dof] - u[d.dof];
-    tangent_operator_.solve(R, du_D, du);
-    double step = 1.0;
-    u += du;
-    bool valid = residual(c_M, c_D, c_int, b, u, R_new);
-    for (unsigned int h = 0; !valid && h < max_step_halvings; ++h)
     {
-      step /= 2.0;
-      u.add(-step, du);
-      valid = residual(c_M, c_D, c_int, b, u, R_new);
+      refactorise_tangent(c_M, c_D, c_int, u);
+      tangent_of_this_step = true;
     }
-    if (!valid)
-      throw NewtonError("fem: modified Newton iteration " + std::to_string(k) +
-                        " reached an inverted element (det F <= 0) even after " +
-                        std::to_string(max_step_halvings) + " step halvings; " + newton_advice);
+    const double step = newton_correction(c_M, c_D, c_int, b, u_D, k, u, R, R_new, du);
     ++stats.iterations;
     stats.step_lengths.push_back(step);
     stats.increment_norms.push_back(step * du.l2_norm());
@@ -458,8 +486,20 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
     if (newton_.converged(res_new, stats.residual_reference, stats.increment_norms.back(),
                           u.l2_norm()))
       return stats;
-    // Poor contraction: the kept tangent is too far from J(u); refactorise at this iterate.
-    refresh = res_new > newton_.tangent_update_contraction * res;
+    // Poor contraction (not judged on the first correction, which also carries the step's
+    // Dirichlet increment): the kept tangent is too far from J(u). A tangent kept from an earlier
+    // step may have led to a poor iterate: the step restarts from its initial guess with a
+    // tangent there (the full-Newton path), once; a tangent of this step is refactorised at the
+    // current iterate.
+    const bool poor = k > 0 && res_new > theta_max * res;
+    if (poor && !tangent_of_this_step && !restarted)
+    {
+      restarted = true;
+      start();
+      refresh = true;
+      continue;
+    }
+    refresh = theta_max == 0.0 || poor;
     res = res_new;
     R.swap(R_new);
   }

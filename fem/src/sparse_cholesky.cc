@@ -47,7 +47,8 @@ SparseCholesky::~SparseCholesky() = default;
 bool SparseCholesky::factorised() const { return data_->L != nullptr && data_->common.status == CHOLMOD_OK; }
 std::size_t SparseCholesky::n() const { return data_->n; }
 
-void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std::vector<bool>* fixed)
+void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std::vector<bool>* fixed,
+                               const bool same_pattern)
 {
   Data& d = *data_;
   const std::size_t n = M.m();
@@ -62,7 +63,9 @@ void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std:
     for (auto it = M.begin(i); it != M.end(i); ++it)
       nnz += it->column() < i && kept(i, it->column()) ? 1 : 0;
   nnz += n;
-  cholmod_l_free_factor(&d.L, &d.common);
+  const bool reuse = same_pattern && d.L != nullptr && d.n == n;
+  if (!reuse)
+    cholmod_l_free_factor(&d.L, &d.common);
   cholmod_l_free_sparse(&d.A, &d.common);
   d.A = cholmod_l_allocate_sparse(n, n, nnz, /*sorted*/ 1, /*packed*/ 1, /*stype: upper*/ 1,
                                   CHOLMOD_REAL, &d.common);
@@ -96,8 +99,11 @@ void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std:
   }
   p[n] = k;
 
-  d.L = cholmod_l_analyze(d.A, &d.common);
-  d.check("analysis");
+  if (!reuse)
+  {
+    d.L = cholmod_l_analyze(d.A, &d.common);
+    d.check("analysis");
+  }
   cholmod_l_factorize(d.A, d.L, &d.common);
   d.check("factorisation");
   d.flops = d.common.fl;

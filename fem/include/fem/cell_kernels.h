@@ -14,6 +14,7 @@
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <set>
 #include <vector>
 
@@ -58,10 +59,10 @@ void add_cell_load(const CellIterator& cell, dealii::FEValues<3>& fe_values,
 /// Work arrays of hyperelastic_cell() (sized on first use; one per assembly loop).
 struct HyperelasticScratch
 {
-  std::vector<dealii::Tensor<2, 3>> grad_N;
-  std::vector<dealii::SymmetricTensor<2, 3>> dE, CC_dE, eps;
+  std::vector<std::array<double, 3>> g;                   ///< grad N_i (of component c_i)
+  std::vector<std::array<std::array<double, 3>, 3>> h;    ///< A[c][c_j] grad N_j
+  std::vector<dealii::SymmetricTensor<2, 3>> eps;
   std::vector<double> N;
-  std::vector<dealii::Tensor<1, 3>> S_grad_N;
   std::vector<unsigned int> component;
   dealii::FullMatrix<double> linear;
   dealii::Vector<double> linear_u;

@@ -8,7 +8,9 @@
 //   neo-Hookean model: modified Newton - the factorised tangent J = c_M M + c_D K_0 + c_int K_T(u*)
 //     of an earlier iterate u* is kept across iterations and time steps while the corrections
 //     contract the residual, ||R_{k+1}|| <= theta_max ||R_k|| (Nonlinear solver/Tangent update
-//     contraction); otherwise it is reassembled and refactorised at the current iterate. Converged
+//     contraction); otherwise it is reassembled and refactorised at the current iterate (and if
+//     the tangent was kept from an earlier step, the step restarts once from its initial guess
+//     with a tangent there, which is the full-Newton path). Converged
 //     by the same test as the distributed Newton (newton_solver.h); a modified Newton iteration
 //     converges linearly with the rate ||J^-1 (J - J(u))|| instead of quadratically, which is
 //     small when the inertia term c_M M dominates J (small time steps) or the deformation changes
@@ -166,6 +168,10 @@ private:
   bool residual(double c_M, double c_D, double c_int, const Vector& b, const Vector& u,
                 Vector& R) const;
   void refactorise_tangent(double c_M, double c_D, double c_int, const Vector& u);
+  /// One correction of solve_nonlinear() with the factorised tangent; returns its length s.
+  double newton_correction(double c_M, double c_D, double c_int, const Vector& b,
+                           const Vector& u_D, unsigned int k, Vector& u, Vector& R, Vector& R_new,
+                           Vector& du);
   Vector dirichlet_vector(const DirichletValues& dirichlet) const;
   void collect_dirichlet_dofs(const std::set<dealii::types::boundary_id>& ids);
   SparseRows restrict_rows(const Matrix& A, bool free_columns_only) const;

@@ -35,8 +35,10 @@ public:
   /// matrix A (only its lower triangle is read). If `fixed` is given, the rows and columns i with
   /// fixed[i] are replaced by those of A_ii I (Dirichlet dofs: the factorised operator is then
   /// the free-free block A_ff, block-diagonal with the fixed dofs). Throws std::runtime_error if
-  /// the matrix is not positive definite.
-  void factorise(const dealii::SparseMatrix<double>& A, const std::vector<bool>* fixed = nullptr);
+  /// the matrix is not positive definite. `same_pattern`: A has the sparsity pattern (and
+  /// `fixed`) of the previous factorisation, whose ordering and symbolic factor are then reused.
+  void factorise(const dealii::SparseMatrix<double>& A, const std::vector<bool>* fixed = nullptr,
+                 bool same_pattern = false);
   bool factorised() const;
 
   /// x = A^-1 b (x may be b).
