@@ -18,9 +18,12 @@
 #   MODE=wall       (default) wall times; REPS repetitions (default 1), old and new interleaved
 #                   within each repetition, so that their ratio is fair on a shared machine;
 #   MODE=callgrind  instructions per step (valgrind --tool=callgrind, counting only inside the
-#                   step function, one dump per step): machine-independent, usable while other
-#                   jobs run; slow (~50x), so use STEPS=2 or 3.
+#                   step function): each path runs once with 1 step (= the first step, which
+#                   assembles/factorises the operator) and once with STEPS steps; the steady
+#                   cost per step is their difference / (STEPS - 1). Machine-independent, usable
+#                   while other jobs run; slow (~50x), so STEPS=2 or 3.
 #   MODES=20        eigenmodes of the modal path; NEW_SOLVERS="direct modal".
+#   MODEL=linear    or neo-Hookean (Material model/Model; then use NEW_SOLVERS=direct).
 # Prints one line per run; raw output is kept in $BUILD_DIR/fem_belt_bench/.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -32,6 +35,7 @@ mode="${MODE:-wall}"
 reps="${REPS:-1}"
 modes="${MODES:-20}"
 new_solvers="${NEW_SOLVERS:-direct modal}"
+model="${MODEL:-linear}"
 case_file="$here/../../inputs/fem/pintle_belt.prm"
 
 if [[ -x "$build/apps/tuberflow" ]]; then
@@ -51,12 +55,12 @@ fi
 work="$build/fem_belt_bench"
 mkdir -p "$work"
 dt=1e-3
-end_time=$(python3 -c "print($steps * $dt)")
 
 # The case file with the benchmark's overrides (later "set" lines win): a coarse base mesh
 # (0.04 m cells) refined `level` times, no output, the steps requested, the new path's solver.
-make_prm() { # level solver -> file
-  local prm="$work/belt_level$1_$2.prm"
+make_prm() { # level solver steps -> file
+  local prm="$work/belt_${model}_level$1_$2_steps$3.prm" end_time
+  end_time=$(python3 -c "print($3 * $dt)")
   cat "$case_file" > "$prm"
   cat >> "$prm" <<EOP
 subsection Geometry
@@ -80,6 +84,9 @@ subsection Coupled part
   set Solver = $2
   set Modes = $modes
 end
+subsection Material model
+  set Model = $model
+end
 EOP
   echo "$prm"
 }
@@ -87,80 +94,77 @@ EOP
 # Peak resident memory [MB] of the largest rank, from /usr/bin/time -v logs.
 peak_rss() { grep -h "Maximum resident set size" "$@" | awk '{ if ($6 > m) m = $6 } END { printf "%.0f", m / 1024 }'; }
 
-# Instructions per step (callgrind dumps after each call of the step function $2) of log dir $1.
-instructions_per_step() {
-  python3 - "$1" <<'EOP'
-import glob, sys
-counts = []
-for f in sorted(glob.glob(sys.argv[1] + "/callgrind.out.*")):
-    for line in open(f):
-        if line.startswith("summary:") or line.startswith("totals:"):
-            counts.append(int(line.split()[1]))
-            break
-counts = [c for c in counts if c > 0]
-if not counts:
-    print("n/a n/a")
-else:
-    rest = counts[1:] or counts
-    print(f"{counts[0]:.4g} {sum(rest) / len(rest):.4g}")
-EOP
-}
+# Instructions counted by callgrind (inside the step function) in the output file $1.
+instructions() { grep -h "^summary:" "$1" | awk '{ print $2 }'; }
+# "first-step rest-per-step" from the 1-step and the $steps-step counts.
+per_step() { python3 -c "a, b = $1, $2; print(f'{a:.4g} {(b - a) / max($steps - 1, 1):.4g}')"; }
 
 run_old() { # level ranks rep
   local prm out log
-  prm=$(make_prm "$1" direct)
-  out="$work/old_level$1_np$2_rep$3"
-  log="$out.log"
-  rm -rf "$out" "$out".cg
   if [[ "$mode" == callgrind ]]; then
-    mkdir -p "$out.cg"
-    mpirun --allow-run-as-root --oversubscribe -np 1 valgrind --tool=callgrind \
-      --toggle-collect='*TimeIntegratorT<tuberflow::fem::ElasticSolver>::advance*' \
-      --dump-after='*TimeIntegratorT<tuberflow::fem::ElasticSolver>::advance*' \
-      --callgrind-out-file="$out.cg/callgrind.out.%p" "${old[@]}" "$prm" --output "$out" > "$log" 2>&1
-    read -r first rest < <(instructions_per_step "$out.cg")
+    local counts=()
+    for n in 1 "$steps"; do
+      prm=$(make_prm "$1" direct "$n")
+      out="$work/old_${model}_level$1_cg_steps$n"
+      rm -rf "$out"
+      mpirun --allow-run-as-root --oversubscribe -np 1 valgrind --tool=callgrind \
+        --toggle-collect='*TimeIntegratorT<tuberflow::fem::ElasticSolver>::advance*' \
+        --callgrind-out-file="$out.callgrind" "${old[@]}" "$prm" --output "$out" > "$out.log" 2>&1
+      counts+=("$(instructions "$out.callgrind")")
+    done
+    read -r first rest < <(per_step "${counts[0]}" "${counts[1]}")
     printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" "old CG+$preconditioner" "$1" 1 \
       "$(python3 -c "import json;print(json.load(open('$out/summary.json'))['dofs'])")" "$first" "$rest"
     return
   fi
+  prm=$(make_prm "$1" direct "$steps")
+  out="$work/old_${model}_level$1_np$2_rep$3"
+  log="$out.log"
+  rm -rf "$out"
   mpirun --allow-run-as-root --oversubscribe -np "$2" /usr/bin/time -v "${old[@]}" "$prm" \
     --output "$out" > "$log" 2>&1
   python3 - "$out/summary.json" "$1" "$2" "$(peak_rss "$log")" "$preconditioner" <<'EOP'
 import json, sys
 s = json.load(open(sys.argv[1]))
-setup = s["wall_time_s"] - s["steps"] * s["time_per_step_s"] if "wall_time_s" in s else float("nan")
+setup = s["wall_time_s"] - s["steps"] * s["time_per_step_s"]
 print(f'{"old CG+" + sys.argv[5]:<22} {sys.argv[2]:<6} {sys.argv[3]:<6} {s["dofs"]:<9} '
       f'{setup:<10.3f} {"-":<12} {s["time_per_step_s"]:<12.4f} {sys.argv[4]:<8} '
       f'{s["solver_iterations_per_step"]:.0f} CG its/step')
 EOP
 }
 
+# The JSON line of a tuberflow_fem_part_bench log.
+bench_json() { grep -h '^{' "$1" | tail -1; }
+
 run_new() { # level solver rep
   local prm out
-  prm=$(make_prm "$1" "$2")
-  out="$work/new_level$1_$2_rep$3"
-  rm -rf "$out.cg"
   if [[ "$mode" == callgrind ]]; then
-    mkdir -p "$out.cg"
-    valgrind --tool=callgrind --toggle-collect='*IntegratedFemPart<*>::advance*' \
-      --dump-after='*IntegratedFemPart<*>::advance*' \
-      --callgrind-out-file="$out.cg/callgrind.out.%p" "$new" "$prm" "$steps" > "$out.log" 2>&1
-    read -r first rest < <(instructions_per_step "$out.cg")
+    local counts=()
+    for n in 1 "$steps"; do
+      prm=$(make_prm "$1" "$2" "$n")
+      out="$work/new_${model}_level$1_$2_cg_steps$n"
+      valgrind --tool=callgrind --toggle-collect='*IntegratedFemPart<*>::advance*' \
+        --callgrind-out-file="$out.callgrind" "$new" "$prm" "$n" > "$out.log" 2>&1
+      counts+=("$(instructions "$out.callgrind")")
+    done
+    read -r first rest < <(per_step "${counts[0]}" "${counts[1]}")
     printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" "new $2" "$1" 1 \
-      "$(python3 -c "import json;print(json.loads(open('$out.log').read().splitlines()[-1])['dofs'])")" \
+      "$(bench_json "$out.log" | python3 -c "import json,sys;print(json.load(sys.stdin)['dofs'])")" \
       "$first" "$rest"
     return
   fi
+  prm=$(make_prm "$1" "$2" "$steps")
+  out="$work/new_${model}_level$1_$2_rep$3"
   "$new" "$prm" "$steps" > "$out.log" 2>&1
-  python3 - "$out.log" "$1" "$2" <<'EOP'
+  bench_json "$out.log" | python3 -c "
 import json, sys
-s = json.loads([l for l in open(sys.argv[1]) if l.startswith("{")][-1])
-print(f'{"new " + sys.argv[3]:<22} {sys.argv[2]:<6} {1:<6} {s["dofs"]:<9} {s["setup_s"]:<10.3f} '
-      f'{s["first_step_s"]:<12.4f} {s["step_s"]:<12.5f} {s["max_rss_mb"]:<8.0f}')
-EOP
+s = json.load(sys.stdin)
+print(f'{\"new $2\":<22} {$1:<6} {1:<6} {s[\"dofs\"]:<9} {s[\"setup_s\"]:<10.3f} '
+      f'{s[\"first_step_s\"]:<12.4f} {s[\"step_s\"]:<12.5f} {s[\"max_rss_mb\"]:<8.0f} '
+      f'{s[\"iterations_per_step\"]:.2f} its/step')"
 }
 
-echo "pintle belt, generalised-alpha (dt = $dt s), $steps steps per run, mode $mode, $(nproc) cores," \
+echo "pintle belt ($model), generalised-alpha (dt = $dt s), $steps steps per run, mode $mode, $(nproc) cores," \
      "load average $(cut -d' ' -f1-3 /proc/loadavg)"
 if [[ "$mode" == callgrind ]]; then
   printf "%-22s %-6s %-6s %-9s %-14s %-14s\n" path level ranks "dofs/size" "Ir 1st step" "Ir/step (rest)"

@@ -35,11 +35,13 @@ int main(int argc, char** argv)
   const auto part = tuberflow::coupling::create_fem_part(options, comm);
   const double setup = timer.wall_time();
   double first = 0.0, rest = 0.0;
+  unsigned long long iterations = 0;
   for (unsigned int k = 0; k < steps; ++k)
   {
     timer.restart();
     part->advance();
     (k == 0 ? first : rest) += timer.wall_time();
+    iterations += part->statistics().iterations;
   }
   std::vector<double> u, v;
   part->surface_state(u, v);
@@ -53,6 +55,7 @@ int main(int argc, char** argv)
     std::cout << "{\"dofs\": " << part->statistics().dofs << ", \"steps\": " << steps
               << ", \"setup_s\": " << setup << ", \"first_step_s\": " << first
               << ", \"step_s\": " << (steps > 1 ? rest / (steps - 1) : first)
+              << ", \"iterations_per_step\": " << double(iterations) / steps
               << ", \"max_rss_mb\": " << rss_mb << ", \"surface_max_abs_uz_m\": " << u_max
               << "}" << std::endl;
   return 0;
