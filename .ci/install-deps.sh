@@ -3,5 +3,8 @@
 set -euo pipefail
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -q
+# libsuitesparse-dev (CHOLMOD, fem/sparse_cholesky.h) and slepc-dev (fem/modal_model.h) also come
+# with libdeal.ii-dev; listed because fem/ uses them directly.
 apt-get install -y -q cmake g++ make ccache libdeal.ii-dev libeigen3-dev libhdf5-openmpi-dev \
-  libmetis-dev openmpi-bin libgtest-dev python3-matplotlib python3-numpy
+  libmetis-dev openmpi-bin libgtest-dev python3-matplotlib python3-numpy libsuitesparse-dev \
+  slepc-dev

@@ -182,6 +182,7 @@ TEST(FemPart, SaveRestoreReproducesTheNextStepsBitwise)
   const std::vector<Case> cases = {
     {"direct", "linear", ""},
     {"modal", "linear", ""},
+    {"iterative", "linear", ""},
     {"direct", "neo-Hookean", "subsection Nonlinear solver\n set Tangent update contraction = 0\nend\n"},
     {"direct", "neo-Hookean", ""}};
   for (const Case& c : cases)
@@ -217,30 +218,34 @@ TEST(FemPart, SaveRestoreReproducesTheNextStepsBitwise)
 
 TEST(FemPart, CheckpointRestartIsBitwise)
 {
-  for (const std::string model : {"linear", "neo-Hookean"})
-  {
-    PartSpec spec;
-    spec.model = model;
-    spec.scheme = "generalized alpha";
-    const std::string name = "checkpoint_" + model;
-    const auto part = make_part(name, spec, MPI_COMM_SELF);
-    std::array<double, 3> F = tip_load(spec);
-    for (double& x : F)
-      x *= 20.0;
-    const std::vector<double> f = surface_load(part->surface(), F, spec.length);
-    part->set_surface_forces(f);
-    run(*part, 3);
-    const std::string file = std::string(TUBERFLOW_COUPLING_FEM_WORK_DIR) + "/" + name + ".ckpt";
-    part->write_checkpoint(file);
-    const auto continued = run(*part, 3);
+  for (const std::string solver : {"direct", "modal", "iterative"})
+    for (const std::string model : {"linear", "neo-Hookean"})
+    {
+      if (solver == "modal" && model != "linear")
+        continue;
+      PartSpec spec;
+      spec.solver = solver;
+      spec.model = model;
+      spec.scheme = "generalized alpha";
+      const std::string name = "checkpoint_" + solver + "_" + model;
+      const auto part = make_part(name, spec, MPI_COMM_SELF);
+      std::array<double, 3> F = tip_load(spec);
+      for (double& x : F)
+        x *= 20.0;
+      const std::vector<double> f = surface_load(part->surface(), F, spec.length);
+      part->set_surface_forces(f);
+      run(*part, 3);
+      const std::string file = std::string(TUBERFLOW_COUPLING_FEM_WORK_DIR) + "/" + name + ".ckpt";
+      part->write_checkpoint(file);
+      const auto continued = run(*part, 3);
 
-    const auto restarted_part = make_part(name, spec, MPI_COMM_SELF);
-    restarted_part->read_checkpoint(file);
-    EXPECT_EQ(restarted_part->time(), 3 * spec.time_step);
-    const auto restarted = run(*restarted_part, 3);
-    for (std::size_t k = 0; k < continued.size(); ++k)
-      EXPECT_TRUE(bitwise_equal(continued[k], restarted[k])) << model << " step " << k;
-  }
+      const auto restarted_part = make_part(name, spec, MPI_COMM_SELF);
+      restarted_part->read_checkpoint(file);
+      EXPECT_EQ(restarted_part->time(), 3 * spec.time_step);
+      const auto restarted = run(*restarted_part, 3);
+      for (std::size_t k = 0; k < continued.size(); ++k)
+        EXPECT_TRUE(bitwise_equal(continued[k], restarted[k])) << solver << " " << model << " step " << k;
+    }
 }
 
 TEST(FemPart, ModalReductionErrorAgainstTheFullModel)
@@ -294,10 +299,11 @@ TEST(FemPart, ModalReductionErrorAgainstTheFullModel)
   EXPECT_LT(e12.reaction, e4.reaction);
 }
 
-TEST(FemPart, ModalStaticModesReproduceClampMotionExactly)
+TEST(FemPart, ClampMotionIsTheSameOnEveryPath)
 {
-  // A moving clamp without loads, static scheme: the static response to the clamp's data is
-  // in the span of the static modes S, so the modal model equals the full one to round-off.
+  // A moving clamp without loads, static scheme. The static response to the clamp's data is in
+  // the span of the modal model's static modes S: modal = direct to round-off; the CG + AMG path
+  // = direct to the CG tolerance.
   PartSpec spec;
   spec.scheme = "static";
   const auto motion = [](const double t) {
@@ -308,7 +314,7 @@ TEST(FemPart, ModalStaticModesReproduceClampMotionExactly)
     return m;
   };
   std::vector<std::vector<double>> results;
-  for (const std::string solver : {"direct", "modal"})
+  for (const std::string solver : {"direct", "modal", "iterative"})
   {
     spec.solver = solver;
     const std::string file = write_part_file("clamp_motion_" + solver, part_text(spec), MPI_COMM_WORLD);
@@ -319,7 +325,8 @@ TEST(FemPart, ModalStaticModesReproduceClampMotionExactly)
   }
   const double scale = max_abs(results[0]);
   ASSERT_GT(scale, 0.0);
-  EXPECT_LT(max_abs_difference(results[0], results[1]), 1e-10 * scale);
+  EXPECT_LT(max_abs_difference(results[0], results[1]), 1e-10 * scale) << "modal";
+  EXPECT_LT(max_abs_difference(results[0], results[2]), 1e-8 * scale) << "iterative";
 }
 
 TEST(FemPart, NeoHookeanClampRotationIsRigid)

@@ -64,6 +64,10 @@ void compare(const std::string& solver, const std::string& model, const bool bit
     const std::size_t n_u = world->surface().n_nodes() * 3;
     const std::vector<double> ua(a.begin(), a.begin() + n_u), ub(b.begin(), b.begin() + n_u);
     EXPECT_LT(max_abs_difference(ua, ub), 1e-7 * max_abs(ub)) << solver << " " << model;
+    // energies and the support reaction (the last 5 values)
+    for (std::size_t i = a.size() - 5; i < a.size(); ++i)
+      EXPECT_NEAR(a[i], b[i], 1e-7 * std::max(std::abs(b[i]), max_abs({b.end() - 3, b.end()})))
+        << solver << " " << model << " value " << i - (a.size() - 5);
   }
 }
 } // namespace
