@@ -4,6 +4,7 @@
 #   util/      what every part shares (.prm reader, JSON, CSV, Nelder-Mead, InputError, ...)
 #   case/      the sections of a DEM case, the case components, the one case runner
 #   machines/  one folder per machine (case component), registered below
+#   coupling_case/  the DEM-FEM coupling's case component (section `Coupling`)
 #   commands/  one file per subcommand; main.cc dispatches
 #   rsm/, validate/  the response-surface and validation libraries
 #   fem/       the FEM subcommand (deal.II), built into the plugin fem_plugin.cc
@@ -44,6 +45,8 @@ endfunction()
 add_subdirectory(machines/paper1_rig)
 add_subdirectory(machines/paper2_agglomerate)
 add_subdirectory(machines/paper2_separator)
+# The DEM-FEM coupling (section `Coupling`): a component that is not a machine.
+add_subdirectory(coupling_case)
 # The registry of case/components.h, generated from those folders.
 get_property(components GLOBAL PROPERTY TUBERFLOW_CASE_COMPONENTS)
 set(TUBERFLOW_COMPONENT_DECLARATIONS "")
@@ -59,12 +62,13 @@ add_executable(tuberflow main.cc
   commands/agglomerate.cc
   commands/compare.cc
   commands/fem.cc
+  commands/fem_surface.cc
   commands/restitution.cc
   commands/run.cc
   commands/separator.cc
   commands/sweep.cc
   commands/validate.cc)
-target_link_libraries(tuberflow PRIVATE tuberflow_cases tuberflow_dem tuberflow_rsm tuberflow_validate ${CMAKE_DL_LIBS})
+target_link_libraries(tuberflow PRIVATE tuberflow_cases tuberflow_coupling tuberflow_dem tuberflow_rsm tuberflow_validate ${CMAKE_DL_LIBS})
 target_compile_options(tuberflow PRIVATE ${TUBERFLOW_WARNINGS})
 
 # The FEM side (deal.II), only with fem/: the `tuberflow fem` subcommand (fem/fem_command.cc,

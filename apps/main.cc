@@ -40,6 +40,8 @@ const std::map<std::string, Entry>& commands()
        {separator_command, "Paper 2 soil-crushing and separating device on an agglomerate"}},
 #ifdef TUBERFLOW_HAVE_FEM
       {"fem", {fem_via_plugin, "run a finite-element case of a deformable machine part (deal.II)"}},
+      {"fem-surface",
+       {fem_surface_command, "an FEM part's coupled surface as the STL of a coupled mesh wall"}},
 #endif
   };
   return c;

@@ -12,7 +12,9 @@
 //                 configure                 enabled ones, before Interactions are read: the
 //                                           materials they use, the domain, gravity
 //                 check                     the whole case is read (cross-section checks)
-//   CaseRun:      add_walls                 after the case's own Walls, in component order
+//   CaseRun:      prepare                   collective, the DEM time step is chosen: models from
+//                                           outside the DEM (the coupling's FEM part)
+//                 add_walls                 after the case's own Walls, in component order
 //                 check_state               the solver is set up; nothing is written yet
 //                 attach                    add observers (CaseRun::add_observer) and outputs
 //                 ... the time loop ...
@@ -52,6 +54,9 @@ public:
   virtual void configure(CaseSetup& c) { (void)c; }
   /// The whole case is read: checks across sections (e.g. the Bonds section it needs).
   virtual void check(const CaseSetup& c) const { (void)c; }
+  /// Collective, before the walls are built, once the DEM time step [s] is chosen: creates what
+  /// the component needs from outside the DEM (the coupling loads its FEM part here).
+  virtual void prepare(CaseRun& run, double time_step) { (void)run, (void)time_step; }
   /// Appends its walls (after the case's own Walls and those of earlier components); the index
   /// of the first is walls.size() at the call.
   virtual void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)

@@ -70,6 +70,7 @@ void CaseRun::build_solver()
   dem::SolverParameters sp = setup_.solver;
   sp.time_step =
       std::min(choose_time_step(setup_, state.spheres), choose_time_step(setup_, state.members));
+  for_each_component(setup_, [&](CaseComponent& c) { c.prepare(*this, sp.time_step); });
   std::vector<dem::Wall> walls = make_walls(setup_);
   for_each_component(setup_, [&](CaseComponent& c) { c.add_walls(setup_, walls); });
   if (!options_.restart.empty() && !std::ifstream(options_.restart).good())

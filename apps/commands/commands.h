@@ -19,6 +19,8 @@ int validate_command(const Args& args,
                      MPI_Comm comm); ///< the validation workflow on the Paper 1 rig
 /// `tuberflow fem`: loads the FEM plugin (apps/fem/) next to the executable and runs it.
 int fem_via_plugin(const Args& args, MPI_Comm comm);
+/// `tuberflow fem-surface`: an FEM part's coupled surface as the STL of a coupled mesh wall.
+int fem_surface_command(const Args& args, MPI_Comm comm);
 /// The FEM part (fem/, apps/fem/fem_command.cc), inside the plugin apps/fem_plugin.cc.
 int fem_command(const std::vector<std::string>& args, MPI_Comm comm);
 } // namespace tuberflow::apps

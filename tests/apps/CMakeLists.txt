@@ -174,3 +174,29 @@ set_tests_properties(mpi_bitwise_dense_collide_np8 PROPERTIES LABELS "mpi;regres
 # nothing of the layers above them.
 add_test(NAME layering_includes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(layering_includes PROPERTIES LABELS "unit")
+
+# The DEM-FEM coupling through `tuberflow run` (apps/coupling_case/; the scheme's physics tests are in
+# tests/coupling): a small coupled case (two tubers on the pintle belt) bitwise at 1, 2 and 3 ranks
+# (particle states; the coupling time series, whose loads are exact integer sums and whose FEM
+# part is replicated, byte for byte), and its bad input: exit 2, the key named, nothing written.
+if(TARGET tuberflow_fem_plugin)
+  set(COUPLED ${DATA}/coupled_belt.prm)
+  add_test(NAME coupling_run_ranks_bitwise
+           COMMAND bash -c "bash ${CMAKE_CURRENT_SOURCE_DIR}/ranks_bitwise.sh '${MPI_CMD}' ${EXE} ${COUPLED} ${WORK}/coupled && for n in 2 3; do cmp <(cut -d, -f1-15,20- ${WORK}/coupled/np1/coupling.csv) <(cut -d, -f1-15,20- ${WORK}/coupled/np$n/coupling.csv) || exit 1; done && python3 ${CMAKE_CURRENT_SOURCE_DIR}/json_check.py ${WORK}/coupled/np3/summary.json 'coupling[\"coupling_windows\"] == 120' 'particles + particles_removed == 2'")
+  set_tests_properties(coupling_run_ranks_bitwise PROPERTIES LABELS "coupling;mpi;regression" PROCESSORS 2)
+  function(coupling_bad_input name expected)
+    add_test(NAME bad_input_coupling_${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/bad_coupling_${name} "${expected}" ${COUPLED} ${ARGN})
+    set_tests_properties(bad_input_coupling_${name} PROPERTIES LABELS "coupling;regression")
+  endfunction()
+  coupling_bad_input(not_a_mesh "Coupling/mesh wall = 'floor'" --set "Coupling/mesh wall=floor")
+  coupling_bad_input(no_such_wall "Coupling/mesh wall = 'roller'" --set "Coupling/mesh wall=roller")
+  coupling_bad_input(missing_part "Coupling/part file" --set "Coupling/part file=no_such_part.prm")
+  coupling_bad_input(ratio_fraction "Coupling/ratio" --set "Coupling/ratio=2.5")
+  coupling_bad_input(ratio_zero "Coupling/ratio" --set "Coupling/ratio=0")
+  coupling_bad_input(ratio_missing "Coupling/ratio is required" --set "Coupling/ratio=")
+  coupling_bad_input(surface_mismatch "Coupling/mesh wall" --set "Walls/belt/scale=1.01")
+  coupling_bad_input(overlap_at_start "overlap the FEM surface at the start"
+                     --set "Insertion/tubers/lower corner=0.01, -0.1, -0.04" --set "Insertion/tubers/upper corner=0.19, 0.1, 0.05")
+  coupling_bad_input(restart "--restart: a coupled case" --restart ${DATA}/coupled_belt.prm)
+endif()

@@ -1,0 +1,246 @@
+#include "coupling_case/coupling_component.h"
+
+#include "case/case_run.h"
+#include "case/case_setup.h"
+#include "case/output_file.h"
+#include "util/input_error.h"
+
+#include "coupling/coupling_observer.h"
+#include "coupling/coupling_parameters.h"
+#include "coupling/fem_plugin_loader.h"
+#include "coupling/surface_wall.h"
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace tuberflow::apps
+{
+namespace Patterns = prm::Patterns;
+namespace
+{
+/// Writes the coupling time series (rank 0) and the FEM records; runs in Phase::output. The FEM
+/// records are written from the coupling's window callback, i.e. at window ends, where the FEM
+/// state and the DEM time agree.
+class CouplingOutput : public RunObserver
+{
+public:
+  CouplingOutput(CaseRun& run, coupling::CouplingObserver& observer, coupling::FemPart& fem,
+                 double output_interval, double fem_interval)
+      : observer_(observer), fem_(fem),
+        file_(run.output_dir() + "/coupling.csv", run.rank() == 0),
+        series_(file_.active() ? &file_.out() : nullptr, output_interval), fem_interval_(fem_interval)
+  {
+  }
+
+  void start(CaseRun& run) override
+  {
+    (void)run;
+    file_.open(); // the series writes its header with the first row
+    fem_.write_output(); // the initial record (t = t_0)
+    observer_.on_window = [this](const coupling::WindowRecord& r) { on_window(r); };
+  }
+
+  void finish(CaseRun& run) override
+  {
+    (void)run;
+    if (observer_.windows() > 0 && last_fem_time_ < observer_.last_window().time)
+      fem_.write_output(); // the last window's end
+    observer_.on_window = nullptr;
+    file_.commit();
+  }
+
+private:
+  void on_window(const coupling::WindowRecord& r)
+  {
+    series_.add(r);
+    if (fem_interval_ > 0 && r.time >= next_fem_time_)
+    {
+      fem_.write_output();
+      last_fem_time_ = r.time;
+      next_fem_time_ = fem_interval_ * (std::floor(r.time / fem_interval_) + 1);
+    }
+  }
+
+  coupling::CouplingObserver& observer_;
+  coupling::FemPart& fem_;
+  OutputFile file_;
+  coupling::SeriesWriter series_;
+  double fem_interval_;
+  double next_fem_time_ = 0, last_fem_time_ = 0;
+};
+
+class CouplingComponent final : public CaseComponent
+{
+public:
+  std::string section() const override { return coupling::coupling_section; }
+  void declare_parameters(prm::ParameterHandler& prm) const override;
+  void parse_parameters(Section& s) override;
+  bool enabled() const override { return enabled_; }
+
+  void configure(CaseSetup& c) override;
+  void prepare(CaseRun& run, double time_step) override;
+  void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
+  void attach(CaseRun& run) override;
+  void summary(const CaseRun& run, util::Json& j) const override;
+  void report(const CaseRun& run) const override;
+
+private:
+  bool enabled_ = false;
+  std::map<std::string, std::string> entries_;
+  double fem_output_interval_ = 0;
+  coupling::CouplingParameters params_;
+  std::unique_ptr<coupling::FemPart> fem_;
+  std::unique_ptr<coupling::CouplingObserver> observer_;
+  std::size_t wall_ = 0;
+};
+
+void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
+{
+  prm.enter_subsection(section());
+  prm.declare_entry("enable", "false", Patterns::Bool(),
+                    "Couple a mesh wall of the case to a deformable FEM part (coupling/README.md).");
+  prm.declare_entry("mesh wall", "", Patterns::Anything(),
+                    "Name of the wall (Walls/names, type = mesh) that the FEM surface drives. Its "
+                    "STL must be the FEM surface of `boundary ids` (write it with `tuberflow "
+                    "fem-surface PART.prm --boundary-ids IDS --output FILE.stl`). Required.");
+  prm.declare_entry("part file", "", Patterns::Anything(),
+                    "FEM part file (inputs/fem/*.prm style; its `Coupled part/Solver` chooses "
+                    "direct | modal | iterative), relative to the case file. Required.");
+  prm.declare_entry("boundary ids", "", Patterns::Anything(),
+                    "Comma-separated FEM boundary ids of the surface the particles touch "
+                    "(integers in [0, 255]). Required.");
+  prm.declare_entry("ratio", "", Patterns::Anything(),
+                    "n = dt_FEM / dt_DEM, an integer in [1, 100000] [-]: one FEM step per window "
+                    "of n DEM steps. Required.");
+  prm.declare_entry("scheme", "explicit", Patterns::Selection("explicit|iterated"),
+                    "explicit: staggered, the FEM one window behind (default); iterated: "
+                    "fixed-point iterations per window with Aitken relaxation.");
+  prm.declare_entry("load predictor", "constant", Patterns::Selection("constant|linear"),
+                    "Load the FEM gets for the next window: constant = the last window's H_w; "
+                    "linear = 2 H_w - H_w-1 (the iterated scheme's first guess).");
+  prm.declare_entry("Aitken initial factor", "0.5", Patterns::Anything(),
+                    "omega_0 of the iterated scheme, in (0, 1] [-].");
+  prm.declare_entry("relative tolerance", "1e-4", Patterns::Anything(),
+                    "Iterated: converged when |H(F) - F| <= rtol |H(F)| + atol, rtol in (0, 1) [-].");
+  prm.declare_entry("absolute tolerance", "0", Patterns::Anything(),
+                    "atol of the iterated scheme [N], >= 0 (Euclidean norm over all nodal "
+                    "components).");
+  prm.declare_entry("max iterations", "50", Patterns::Anything(),
+                    "Iterated: fixed-point iterations per window, in [1, 1000] [-]; not converging "
+                    "is an error.");
+  prm.declare_entry("output interval", "0", Patterns::Anything(),
+                    "A row of DIR/coupling.csv every this [s] of simulated time, >= 0 (0: every "
+                    "window).");
+  prm.declare_entry("fem output interval", "0", Patterns::Double(0),
+                    "A record of DIR/fem.pvd at the first window end at or after every multiple "
+                    "of this [s] (also at the start and the end); 0: start and end only.");
+  prm.leave_subsection();
+}
+
+void CouplingComponent::parse_parameters(Section& s)
+{
+  s.enter(section());
+  enabled_ = s.boolean("enable");
+  for (const char* key :
+       {"mesh wall", "part file", "boundary ids", "ratio", "scheme", "load predictor",
+        "Aitken initial factor", "relative tolerance", "absolute tolerance", "max iterations",
+        "output interval"})
+  {
+    const std::string v = s.text(key);
+    if (!v.empty())
+      entries_[key] = v;
+  }
+  fem_output_interval_ = s.real("fem output interval");
+  s.leave();
+}
+
+void CouplingComponent::configure(CaseSetup& c)
+{
+  // Range checks of every key and the existence of the part file (coupling_parameters.h); the
+  // messages name "Coupling/<key>", the value and the allowed range.
+  params_ = coupling::from_entries(entries_, c.dir);
+}
+
+void CouplingComponent::prepare(CaseRun& run, const double time_step)
+{
+  if (!run.options().restart.empty())
+    throw InputError("--restart: a coupled case (Coupling/enable = true) cannot be restarted yet "
+                     "(the coupling's window state is not checkpointed)");
+  coupling::FemPartOptions o;
+  o.part_file = params_.part_file;
+  o.coupled_boundary_ids = params_.boundary_ids;
+  o.time_step = static_cast<double>(params_.ratio) * time_step;
+  o.output_directory = run.output_dir();
+  try
+  {
+    fem_ = coupling::load_fem_part(o, run.comm());
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError("Coupling/part file = '" + params_.part_file + "': " + e.what());
+  }
+  observer_ = std::make_unique<coupling::CouplingObserver>(*fem_, params_);
+  observer_->record_energies = true;
+}
+
+void CouplingComponent::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
+{
+  (void)c;
+  coupling::validate_against_walls(params_, walls);
+  wall_ = coupling::coupled_wall_index(params_, walls);
+  coupling::check_wall_matches_surface(walls[wall_], observer_->triangles(),
+                                       coupling::matching_tolerance(fem_->surface()),
+                                       "Coupling/mesh wall");
+  walls[wall_] = coupling::make_coupled_wall(walls[wall_], observer_->triangles());
+}
+
+void CouplingComponent::attach(CaseRun& run)
+{
+  // The coupling moves its wall before the wall update: it is the first observer of the step
+  // (CouplingObserver::attach adds it to the solver before the runner adds the phased ones).
+  observer_->attach(run.solver(), wall_);
+  run.add_observer(Phase::output,
+                   std::make_unique<CouplingOutput>(run, *observer_, *fem_, params_.output_interval,
+                                                    fem_output_interval_));
+}
+
+void CouplingComponent::summary(const CaseRun& run, util::Json& j) const
+{
+  (void)run;
+  util::Json k = util::Json::object();
+  k["mesh_wall"] = params_.mesh_wall;
+  k["part_file"] = params_.part_file;
+  k["scheme"] = coupling::to_string(params_.scheme);
+  k["load_predictor"] = coupling::to_string(params_.predictor);
+  k["ratio"] = params_.ratio;
+  k["fem_time_step_s"] = fem_->time_step();
+  k["fem_surface_nodes"] = fem_->surface().n_nodes();
+  for (const auto& [name, value] : observer_->summary().entries())
+    k[name] = value;
+  const coupling::FemEnergies e = fem_->energies();
+  k["fem_kinetic_J"] = e.kinetic;
+  k["fem_strain_J"] = e.strain;
+  const auto reaction = fem_->support_reaction();
+  k["fem_support_reaction_N"] = {reaction[0], reaction[1], reaction[2]};
+  j["coupling"] = k;
+}
+
+void CouplingComponent::report(const CaseRun& run) const
+{
+  if (!run.talk())
+    return;
+  const auto& r = observer_->last_window();
+  std::cout << "coupling: " << observer_->windows() << " windows of " << params_.ratio
+            << " DEM steps (" << coupling::to_string(params_.scheme) << "), max deflection "
+            << r.max_deflection << " m at the end; " << run.output_dir()
+            << "/coupling.csv, fem.pvd" << std::endl;
+}
+} // namespace
+
+std::shared_ptr<CaseComponent> make_coupling()
+{
+  return std::make_shared<CouplingComponent>();
+}
+} // namespace tuberflow::apps
