@@ -38,7 +38,8 @@ public:
   {
     (void)run;
     file_.open(); // the series writes its header with the first row
-    fem_.write_output(); // the initial record (t = t_0)
+    // The FEM part has already taken its first step (the window opened in setup()), so its
+    // first record is the first window's end.
     observer_.on_window = [this](const coupling::WindowRecord& r) { on_window(r); };
   }
 
@@ -135,7 +136,7 @@ void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
                     "window).");
   prm.declare_entry("fem output interval", "0", Patterns::Double(0),
                     "A record of DIR/fem.pvd at the first window end at or after every multiple "
-                    "of this [s] (also at the start and the end); 0: start and end only.");
+                    "of this [s] (also at the first window's end and at the end); 0: those two only.");
   prm.leave_subsection();
 }
 

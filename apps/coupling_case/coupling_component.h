@@ -9,8 +9,9 @@
 //
 // Outputs (besides those of the case):
 //   DIR/coupling.csv   one row per window or per `Coupling/output interval` (coupling_output.h)
-//   DIR/fem.pvd + DIR/fem_*.vtu   the FEM part at t = 0, at the first window end at or after
-//                      every multiple of `Coupling/fem output interval`, and at the end; the
+//   DIR/fem.pvd + DIR/fem_*.vtu   the FEM part at the first window's end, at the first window
+//                      end at or after every multiple of `Coupling/fem output interval`, and at
+//                      the end; the
 //                      records carry the physical time, as particles.xdmf does, so one ParaView
 //                      state shows both on one time axis
 //   summary.json       the coupling_* keys of coupling::CouplingSummary and fem_* energies

@@ -40,7 +40,7 @@ def plot(directory):
     c = b.twinx()
     c.plot(t, contacts, color="0.5", lw=0.8, label="contacts")
     c.set_ylabel("contacts per DEM step [-]", color="0.4")
-    b.legend(loc="lower left")
+    b.legend(loc="center right")
     fig.tight_layout()
     out = f"{directory}/deflection.png"
     fig.savefig(out, dpi=120)
