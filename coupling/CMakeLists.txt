@@ -12,9 +12,10 @@ add_library(tuberflow_coupling STATIC
   src/fem_plugin_loader.cc
   src/fixed_point.cc
   src/load_accumulator.cc
+  src/rigid_fit.cc
   src/surface_wall.cc)
 target_include_directories(tuberflow_coupling PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(tuberflow_coupling PUBLIC tuberflow_dem ${CMAKE_DL_LIBS})
+target_link_libraries(tuberflow_coupling PUBLIC tuberflow_dem ${CMAKE_DL_LIBS} PRIVATE Eigen3::Eigen)
 target_compile_options(tuberflow_coupling PRIVATE ${TUBERFLOW_WARNINGS})
 # The interface header alone (no dem/, no sources), for the FEM plugin's side of the interface.
 add_library(tuberflow_coupling_interface INTERFACE)

@@ -1,4 +1,5 @@
 #include "coupling/coupling_observer.h"
+#include "coupling/rigid_fit.h"
 
 #include <algorithm>
 #include <cmath>
@@ -249,6 +250,7 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
     vel_[k] = (1.0 / T) * (x1_[k] - x0_[k]);
   }
   max_deflection_next_ = std::sqrt(d2);
+  max_deformation_next_ = max_rigid_fit_deviation(X_, x1_);
   current_.exchange_seconds += seconds_since(t1);
 }
 
@@ -329,6 +331,7 @@ void CouplingObserver::finish_window(dem::DemSolver& solver)
   current_.impulse_to_fem = handed_;
   current_.impulse_on_particles = on_particles_;
   current_.max_deflection = max_deflection_next_;
+  current_.max_deformation = max_deformation_next_;
   if (record_energies)
   {
     const FemEnergies e = fem_.energies();

@@ -12,7 +12,7 @@ void write_series_header(std::ostream& out)
          "impulse_on_particles_x_Ns,impulse_on_particles_y_Ns,impulse_on_particles_z_Ns,"
          "max_deflection_m,contacts,coupling_iterations,fem_iterations,fem_s,dem_s,map_s,exchange_"
          "s,"
-         "replay_difference_N,fem_kinetic_J,fem_strain_J\n";
+         "replay_difference_N,fem_kinetic_J,fem_strain_J,max_deformation_m\n";
 }
 
 void write_series_row(std::ostream& out, const WindowRecord& r)
@@ -25,7 +25,7 @@ void write_series_row(std::ostream& out, const WindowRecord& r)
   out << ',' << r.max_deflection << ',' << r.contacts << ',' << r.coupling_iterations << ','
       << r.fem_iterations << ',' << r.fem_seconds << ',' << r.dem_seconds << ',' << r.map_seconds
       << ',' << r.exchange_seconds << ',' << r.replay_difference << ',' << r.fem_kinetic << ','
-      << r.fem_strain << '\n';
+      << r.fem_strain << ',' << r.max_deformation << '\n';
   out.precision(old);
 }
 
@@ -49,6 +49,7 @@ void CouplingSummary::add(const WindowRecord& r)
   iterations_ += r.coupling_iterations;
   max_iterations_ = std::max(max_iterations_, r.coupling_iterations);
   max_deflection_ = std::max(max_deflection_, r.max_deflection);
+  max_deformation_ = std::max(max_deformation_, r.max_deformation);
   peak_force_ = std::max(peak_force_, std::hypot(r.fem_force[0], r.fem_force[1], r.fem_force[2]));
   fem_ += r.fem_seconds, dem_ += r.dem_seconds, map_ += r.map_seconds,
       exchange_ += r.exchange_seconds;
@@ -65,6 +66,7 @@ std::vector<std::pair<std::string, double>> CouplingSummary::entries() const
           {"coupling_iterations_mean", static_cast<double>(iterations_) / w},
           {"coupling_iterations_max", static_cast<double>(max_iterations_)},
           {"coupling_max_deflection_m", max_deflection_},
+          {"coupling_max_deformation_m", max_deformation_},
           {"coupling_peak_force_N", peak_force_},
           {"coupling_impulse_to_fem_Ns", jf},
           {"coupling_impulse_on_particles_Ns", jp},

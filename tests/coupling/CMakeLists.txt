@@ -15,7 +15,7 @@ function(tuberflow_coupling_test name)
   target_compile_options(${name} PRIVATE ${TUBERFLOW_WARNINGS})
 endfunction()
 
-tuberflow_coupling_test(coupling_unit_tests test_mapping.cc test_setup.cc)
+tuberflow_coupling_test(coupling_unit_tests test_mapping.cc test_rigid_fit.cc test_setup.cc)
 target_compile_definitions(coupling_unit_tests PRIVATE TUBERFLOW_TEST_PLUGIN="$<TARGET_FILE:coupling_test_plugin>")
 add_dependencies(coupling_unit_tests coupling_test_plugin)
 tuberflow_coupling_test(coupling_physics_tests test_physics.cc)

@@ -165,7 +165,7 @@ private:
   std::vector<double> carry_;      ///< iterated: impulse defect of the last window / (n dt) [N]
   std::array<double, 3> handed_{}; ///< cumulative impulse handed to the FEM [N s]
   std::array<double, 3> on_particles_{}; ///< cumulative impulse the wall gave the particles [N s]
-  double max_deflection_next_ = 0;
+  double max_deflection_next_ = 0, max_deformation_next_ = 0;
 
   std::unique_ptr<dem::DemSolver> scratch_;
   std::unique_ptr<ScratchObserver> scratch_observer_;

@@ -32,6 +32,9 @@ struct WindowRecord
                                 ///< iteration| [N] (0: bitwise replay)
   double fem_kinetic = 0; ///< FEM kinetic energy at T_w+1 [J] (CouplingObserver::record_energies)
   double fem_strain = 0;  ///< FEM strain energy at T_w+1 [J] (idem)
+  /// Max distance of a surface node from the surface's least-squares rigid motion at T_w+1
+  /// (rigid_fit.h) [m]: the deformation without hub rotation or support motion.
+  double max_deformation = 0;
 };
 
 void write_series_header(std::ostream& out);
@@ -64,7 +67,7 @@ private:
   long long windows_ = 0;
   long long iterations_ = 0;
   int max_iterations_ = 0;
-  double max_deflection_ = 0, peak_force_ = 0;
+  double max_deflection_ = 0, max_deformation_ = 0, peak_force_ = 0;
   double fem_ = 0, dem_ = 0, map_ = 0, exchange_ = 0;
   WindowRecord last_;
 };
