@@ -1022,6 +1022,29 @@ SolverStats DemSolver::stats()
 
 std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken)
 {
+  return form_bonds(reform_broken, BondFilter{});
+}
+
+std::vector<DemSolver::PairGap> DemSolver::local_pairs(double max_gap) const
+{
+  std::vector<PairGap> out;
+  for (std::size_t k = 0; k < nlist_.size(); ++k)
+  {
+    const std::uint32_t i = nlist_.a[k], j = nlist_.b[k];
+    if (!p_.is_owned(i))
+      continue;
+    Vec3 d = p_.x[j] - p_.x[i];
+    if (nlist_.periodic[k])
+      d += p_.shift[j] - p_.shift[i];
+    const double gap = std::sqrt(norm2(d)) - p_.radius[i] - p_.radius[j];
+    if (gap < max_gap)
+      out.push_back({p_.gid[i], p_.gid[j], p_.material[i], p_.material[j], p_.radius[i], p_.radius[j], gap});
+  }
+  return out;
+}
+
+std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken, const BondFilter& accept)
+{
   if (!params_.bonds.enabled())
     throw std::logic_error("DemSolver::form_bonds without bond parameters");
   if (!set_up_)
@@ -1045,7 +1068,8 @@ std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken)
     if (nlist_.periodic[k])
       d += p_.shift[j] - p_.shift[i];
     const double dist = std::sqrt(norm2(d));
-    if (dist < bp.formation_distance(p_.radius[i], p_.radius[j]))
+    if (dist < bp.formation_distance(p_.radius[i], p_.radius[j]) &&
+        (!accept || accept(p_.gid[i], p_.gid[j], cls, dist - p_.radius[i] - p_.radius[j])))
     {
       form_bond(s, (1.0 / dist) * d);
       if (p_.is_owned(i)) // counted once: by the rank that owns a

@@ -30,6 +30,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tuberflow::dem
@@ -120,6 +121,23 @@ public:
   /// its own (bitwise rank-independent) geometry, so the same bonds form at any rank count.
   /// New bonds are stress free. Returns the number formed now per class (global).
   std::vector<std::int64_t> form_bonds(bool reform_broken = false);
+  /// Decides whether a pair within the formation distance bonds: (gid a, gid b (a < b), bond
+  /// class, surface gap [m]). Called once per candidate pair by form_bonds(reform, accept).
+  using BondFilter = std::function<bool(std::int64_t, std::int64_t, int, double)>;
+  /// form_bonds restricted to the pairs `accept` admits (it must decide from its arguments only,
+  /// so that the same bonds form at any rank count).
+  std::vector<std::int64_t> form_bonds(bool reform_broken, const BondFilter& accept);
+  /// A listed pair, seen by the rank that owns its lower-gid member (local_pairs).
+  struct PairGap
+  {
+    std::int64_t a = 0, b = 0;       ///< global ids, a < b
+    int material_a = 0, material_b = 0;
+    double R_a = 0, R_b = 0;         ///< radii [m]
+    double gap = 0;                  ///< |x_b - x_a| - R_a - R_b [m] (negative: overlap)
+  };
+  /// The listed pairs with gap < max_gap whose lower-gid member this rank owns (not collective;
+  /// pairs beyond contact + skin are listed only if bonded).
+  std::vector<PairGap> local_pairs(double max_gap) const;
   /// Collective: formed, intact and broken bonds per class.
   BondCounts bond_counts() const;
   /// The bonds (intact and broken-in-range) whose lower-gid member this rank owns.
