@@ -346,6 +346,7 @@ void Wall::move_to(double t)
     belt->offset = belt->path.speed * std::max(t - belt->start_time, 0.0);
     belt->moving = t >= belt->start_time;
   }
+  update_bounds();
   if (is_mesh() && !mesh().externally_driven)
   {
     auto& m = mesh();
@@ -354,6 +355,64 @@ void Wall::move_to(double t)
       m.vertices[k] = pose_.to_world(m.body_vertices[k]);
       m.vertex_velocities[k] = motion_.velocity(pose_, m.vertices[k]);
     }
+  }
+}
+
+void Wall::update_bounds()
+{
+  constexpr double unbounded = 1e300;
+  bound_lo_ = {-unbounded, -unbounded, -unbounded}, bound_hi_ = {unbounded, unbounded, unbounded};
+  // Body-frame box of a primitive: centre and half-extents per axis.
+  Vec3 centre, half;
+  auto abs_extent = [](const Vec3& axis, double h) { return Vec3{std::abs(axis.x) * h, std::abs(axis.y) * h, std::abs(axis.z) * h}; };
+  if (const auto* plate = std::get_if<PlateGeometry>(&geometry_))
+  {
+    const Vec3 v = cross(plate->normal, plate->u_axis);
+    centre = plate->centre, half = abs_extent(plate->u_axis, plate->half_u) + abs_extent(v, plate->half_v);
+  }
+  else if (const auto* cyl = std::get_if<CylinderGeometry>(&geometry_))
+  {
+    const Vec3 a = cyl->axis;
+    const double r = cyl->radius;
+    centre = cyl->centre;
+    half = abs_extent(a, cyl->half_length) + Vec3{r * std::sqrt(std::max(0.0, 1 - a.x * a.x)),
+                                                   r * std::sqrt(std::max(0.0, 1 - a.y * a.y)),
+                                                   r * std::sqrt(std::max(0.0, 1 - a.z * a.z))};
+  }
+  else if (const auto* box = std::get_if<BoxGeometry>(&geometry_))
+  {
+    if (!box->inside) // a container's interior touches its walls everywhere: no bound
+    {
+      centre = 0.5 * (box->lo + box->hi), half = 0.5 * (box->hi - box->lo);
+    }
+    else
+      return;
+  }
+  else if (const auto* belt = std::get_if<RodBeltGeometry>(&geometry_))
+  {
+    // World coordinates: the stadium of rod centres (both sprocket circles) widened by the rod
+    // radius, and half_width along the plane normal.
+    const double r = belt->path.radius + belt->rod_radius;
+    const Vec3 n = belt->path.plane_normal;
+    const Vec3 e{r * std::sqrt(std::max(0.0, 1 - n.x * n.x)), r * std::sqrt(std::max(0.0, 1 - n.y * n.y)),
+                 r * std::sqrt(std::max(0.0, 1 - n.z * n.z))};
+    const Vec3 w = abs_extent(n, belt->half_width);
+    for (int k = 0; k < 3; ++k)
+    {
+      bound_lo_[k] = std::min(belt->path.c1[k], belt->path.c2[k]) - e[k] - w[k];
+      bound_hi_[k] = std::max(belt->path.c1[k], belt->path.c2[k]) + e[k] + w[k];
+    }
+    return;
+  }
+  else
+    return; // half-space planes, meshes
+  // World box of the rotated body box: |R| half-extents about the moved centre.
+  const Vec3 c = pose_.to_world(centre);
+  for (int i = 0; i < 3; ++i)
+  {
+    const double h = std::abs(pose_.R.m[i][0]) * half.x + std::abs(pose_.R.m[i][1]) * half.y +
+                     std::abs(pose_.R.m[i][2]) * half.z;
+    bound_lo_[i] = c[i] - h, bound_hi_[i] = c[i] + h;
   }
 }
 

@@ -139,6 +139,14 @@ public:
 
   /// Moves the wall to time t (mesh vertices follow the motion unless externally driven).
   void move_to(double t);
+  /// False when a sphere of radius r at x certainly cannot touch the wall: x lies farther than r
+  /// outside the wall's world bounding box (set by move_to; unbounded for half-space planes and
+  /// meshes, which have their own candidate lists). A cheap test before the closest-point query.
+  bool may_touch(const Vec3& x, double r) const
+  {
+    return x.x > bound_lo_.x - r && x.x < bound_hi_.x + r && x.y > bound_lo_.y - r &&
+           x.y < bound_hi_.y + r && x.z > bound_lo_.z - r && x.z < bound_hi_.z + r;
+  }
   const Pose& pose() const { return pose_; }
   Vec3 velocity_at(const Vec3& xw) const { return motion_.velocity(pose_, xw); }
 
@@ -186,6 +194,8 @@ private:
   int material_;
   Kinematics motion_;
   Pose pose_;
+  Vec3 bound_lo_, bound_hi_; ///< world bounding box of the surface (may_touch)
+  void update_bounds();
   std::vector<Vec3> ref_vertices_;
   Pose ref_pose_;
 };
