@@ -348,6 +348,11 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   std::size_t cursor = 0;
   const Vec3 omega = wall.pose().omega;
   WallHit hits[max_wall_hits];
+  if (wall.is_mesh() && wall.cand_tri.empty()) // no owned particle near any triangle
+  {
+    std::swap(old, next);
+    return;
+  }
   std::visit(
       [&](auto& g) {
         using G = std::decay_t<decltype(g)>;
@@ -356,6 +361,9 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
           const double r = p.radius[i];
           int n_hits = 0;
           const Vec3 xi = p.x[i];
+          if constexpr (!std::is_same_v<G, MeshGeometry>)
+            if (!wall.may_touch(xi, r)) // outside the wall's bounding box by more than r
+              continue;
           if constexpr (std::is_same_v<G, MeshGeometry>)
           {
             for (std::uint32_t c = wall.cand_start[i]; c < wall.cand_start[i + 1]; ++c)
