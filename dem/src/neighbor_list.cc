@@ -51,7 +51,13 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region,
       r_small = *q;
   }
   auto is_large = [&](std::uint32_t i) { return p.radius[i] > r_small; };
-  const double cutoff = 2.0 * r_small + skin + bonds.reach;
+  // Extra reach of a bonded pair: BondParameters::reach of its larger radius, i.e. for a pair of
+  // small spheres that of r_small, for any other pair the global one (bonds.reach).
+  const double small_bond_reach = bonds.params ? std::min(bonds.reach, bonds.params->reach(r_small)) : bonds.reach;
+  auto bond_reach = [&](std::uint32_t i, std::uint32_t j) {
+    return is_large(i) || is_large(j) ? bonds.reach : small_bond_reach;
+  };
+  const double cutoff = 2.0 * r_small + skin + small_bond_reach;
   // A pair beyond contact reach is listed if it may carry an intact bond.
   auto bonded = [&](std::uint32_t i, std::uint32_t j) {
     if (bonds.all)
@@ -135,8 +141,10 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region,
       return false;
     const double reach = p.radius[i] + p.radius[j] + skin;
     const double r2 = norm2(pos_[j] - pos_[i]);
-    return r2 < reach * reach ||
-           (bonds.reach > 0 && r2 < (reach + bonds.reach) * (reach + bonds.reach) && bonded(i, j));
+    if (r2 < reach * reach)
+      return true;
+    const double extra = bonds.reach > 0 ? bond_reach(i, j) : 0.0;
+    return extra > 0 && r2 < (reach + extra) * (reach + extra) && bonded(i, j);
   };
   // Pairs (lower gid first) in buckets by the canonical rank of their first member.
   found_a_.clear(), found_b_.clear();

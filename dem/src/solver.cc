@@ -722,7 +722,7 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   else
   {
     nlist_.build(p_, params_.skin, region,
-                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state});
+                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
     std::vector<char> used;
     nlist_.restore_history(p_, pairs, &used);
     // Records of bonds whose pair is not listed (broken and drifted apart, or the partner left

@@ -10,6 +10,7 @@
 // intact bond can have (BondParameters::reach). Between rebuilds no particle moves more than
 // skin/2, so a bond that is intact at any time until the next rebuild is always in the list.
 #include "dem/domain.h"
+#include "dem/bonds.h"
 #include "dem/history.h"
 #include "dem/particles.h"
 
@@ -25,6 +26,11 @@ struct BondReach
   bool all = false;                       ///< list every pair within the extra reach (formation)
   const HistoryRecords* records = nullptr; ///< pair records (sorted): which pairs are bonded
   int state_slot = -1;                    ///< record slot holding the bond state (1: intact)
+  /// When set, a bonded pair of two small spheres (radius <= the list's r_small) reaches only
+  /// params->reach(r_small) beyond contact (the largest intact gap of such a pair, dem/bonds.h),
+  /// every other pair `reach`: small-small pairs then do not scan as far as the bonds of the
+  /// largest spheres reach.
+  const BondParameters* params = nullptr;
 };
 
 class NeighborList
