@@ -450,6 +450,7 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
 {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &n_ranks_);
+  sunk_.assign(params_.sinks.size(), 0);
   if (!(params_.time_step > 0))
     throw std::invalid_argument("DemSolver: time step must be > 0");
   params_.contact.dt = params_.time_step;
@@ -693,6 +694,25 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     last_balance_ = step_;
   }
 
+  // Sinks: free spheres inside one leave the run like spheres outside the domain (moved out of
+  // the box, the migration drops them), counted per sink.
+  if (!params_.sinks.empty())
+  {
+    std::vector<std::int64_t> local(params_.sinks.size(), 0), global(params_.sinks.size(), 0);
+    const Vec3 outside = domain_.box().hi + Vec3{1, 1, 1};
+    for (std::size_t i = 0; i < p_.n_owned; ++i)
+      if (p_.clump[i] == 0)
+        if (const int k = sink_of(p_.x[i]); k >= 0)
+        {
+          p_.x[i] = outside;
+          ++local[static_cast<std::size_t>(k)];
+        }
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_INT64_T, MPI_SUM, comm_);
+    sunk_.resize(params_.sinks.size(), 0);
+    for (std::size_t k = 0; k < global.size(); ++k)
+      sunk_[k] += global[k];
+  }
+
   std::vector<int> member_dest;
   const std::int64_t clumps_dropped = migrate_clumps(member_dest);
   std::int64_t members_dropped = 0;
@@ -758,6 +778,19 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
   contacts_of_.assign(p_.n_owned, 0);
   ++rebuilds_;
+}
+
+int DemSolver::sink_of(const Vec3& x) const
+{
+  for (std::size_t k = 0; k < params_.sinks.size(); ++k)
+  {
+    bool inside = true;
+    for (const auto& h : params_.sinks[k])
+      inside = inside && dot(x - h.point, h.normal) < 0.0;
+    if (inside)
+      return static_cast<int>(k);
+  }
+  return -1;
 }
 
 void DemSolver::collect_history(HistoryRecords& pairs, HistoryRecords& wrec) const
@@ -946,6 +979,8 @@ void DemSolver::step()
   const Box& gb = domain_.box();
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
+    if (body_of_[i] < 0 && !params_.sinks.empty() && sink_of(p_.x[i]) >= 0)
+      continue; // sunk: leaves at the next rebuild, whatever triggers it, and triggers none
     crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
     if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
       crit = 2.0;

@@ -51,6 +51,18 @@ struct SolverParameters
     contacts   ///< a particle costs 1 + its number of contacts (measured cost of the force loop)
   } balance_weight = BalanceWeight::particles;
   BondParameters bonds; ///< parallel bonds (none unless classes are given)
+  /// Sinks: a free sphere whose centre is in one no longer counts for the rebuild criterion and
+  /// is removed from the run at the next neighbour-list rebuild (whatever triggers it), counted
+  /// per sink (DemSolver::sunk). Each sink is the intersection of half-spaces {x : (x - point) .
+  /// normal < 0}: e.g. "fallen through a sieve". Particles that can no longer matter then stop
+  /// driving the rebuilds (a falling sphere crosses the skin in a few steps) and costing force
+  /// work. Until it leaves, a sunk sphere moves on with stale lists (contacts among sunk spheres
+  /// may be missed).
+  struct HalfSpace
+  {
+    Vec3 point, normal;
+  };
+  std::vector<std::vector<HalfSpace>> sinks;
 };
 
 /// Global diagnostics (collective to compute).
@@ -109,6 +121,8 @@ public:
   SolverStats stats();
   std::int64_t rebuilds() const { return rebuilds_; }
   std::int64_t dropped() const { return dropped_; } ///< removed free spheres + clumps
+  /// Free spheres removed by the sinks so far, per sink (global; included in dropped()).
+  const std::vector<std::int64_t>& sunk() const { return sunk_; }
   std::int64_t rebalances() const { return rebalances_; }
   /// The ghost exchange (its traffic counters and peers, for the scaling benchmarks).
   const Halo& halo() const { return halo_; }
@@ -186,6 +200,9 @@ private:
   HistoryRecords pending_pairs_, pending_walls_;
   std::vector<StepObserver*> observers_; ///< in the order added (fixed: part of the case)
   std::int64_t step_ = 0, rebuilds_ = 0, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
+  std::vector<std::int64_t> sunk_; ///< per sink, global (SolverParameters::sinks)
+  /// Index of the sink holding x, or -1.
+  int sink_of(const Vec3& x) const;
   bool restarted_ = false, set_up_ = false;
   // local tallies of the last force evaluation
   std::int64_t local_contacts_ = 0, local_wall_contacts_ = 0;
