@@ -451,6 +451,21 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &n_ranks_);
   sunk_.assign(params_.sinks.size(), 0);
+  if (!params_.sinks.empty())
+  {
+    if (domain_.periodic(0) && domain_.periodic(1) && domain_.periodic(2))
+      throw std::invalid_argument("DemSolver: sinks need a non-periodic direction (a sunk sphere "
+                                  "leaves the domain through it)");
+    for (const auto& sink : params_.sinks)
+    {
+      if (sink.empty())
+        throw std::invalid_argument("DemSolver: a sink without half-spaces would take every sphere");
+      for (const auto& h : sink)
+        if (!(norm2(h.normal) > 0) || !std::isfinite(norm2(h.normal)) || !std::isfinite(norm2(h.point)))
+          throw std::invalid_argument("DemSolver: a sink half-space needs a finite point and a "
+                                      "finite non-zero normal");
+    }
+  }
   if (!(params_.time_step > 0))
     throw std::invalid_argument("DemSolver: time step must be > 0");
   params_.contact.dt = params_.time_step;
@@ -699,7 +714,10 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   if (!params_.sinks.empty())
   {
     std::vector<std::int64_t> local(params_.sinks.size(), 0), global(params_.sinks.size(), 0);
-    const Vec3 outside = domain_.box().hi + Vec3{1, 1, 1};
+    Vec3 outside = domain_.box().hi; // beyond the upper face of every non-periodic direction
+    for (int d = 0; d < 3; ++d)
+      if (!domain_.periodic(d))
+        outside[d] += 1.0;
     for (std::size_t i = 0; i < p_.n_owned; ++i)
       if (p_.clump[i] == 0)
         if (const int k = sink_of(p_.x[i]); k >= 0)

@@ -56,8 +56,10 @@ struct SolverParameters
   /// per sink (DemSolver::sunk). Each sink is the intersection of half-spaces {x : (x - point) .
   /// normal < 0}: e.g. "fallen through a sieve". Particles that can no longer matter then stop
   /// driving the rebuilds (a falling sphere crosses the skin in a few steps) and costing force
-  /// work. Until it leaves, a sunk sphere moves on with stale lists (contacts among sunk spheres
-  /// may be missed).
+  /// work. Until it leaves, a sunk sphere moves on with stale lists (its contacts may be missed:
+  /// place sinks where nothing that matters is touched). It leaves through a non-periodic face of
+  /// the box, so a domain periodic in all three directions takes no sinks; every sink needs at
+  /// least one half-space with a finite non-zero normal (the constructor checks both).
   struct HalfSpace
   {
     Vec3 point, normal;
