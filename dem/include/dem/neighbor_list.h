@@ -8,7 +8,11 @@
 // Bonded pairs (dem/bonds.h) are kept beyond contact range: a pair whose record says its bond is
 // intact is listed while |x_b - x_a| < r_a + r_b + skin + reach, with `reach` the largest gap an
 // intact bond can have (BondParameters::reach). Between rebuilds no particle moves more than
-// skin/2, so a bond that is intact at any time until the next rebuild is always in the list.
+// skin/2, so a bond that is intact at any time until the next rebuild is always in the list. With
+// BondReach::params, a pair of two small spheres (radius <= r_small, build()) reaches only the
+// largest intact gap of such a pair, params->reach(r_small), so that the cells stay sized for
+// the small spheres when a few large ones (potato members) carry bonds of a longer reach
+// (tests/dem/test_bond_reach.cc checks the list against a brute-force search).
 #include "dem/domain.h"
 #include "dem/bonds.h"
 #include "dem/history.h"
