@@ -69,3 +69,21 @@ agglomerate_bad_input(servo_gain "Paper2 agglomerate/servo gain=-1"
                       --set "Paper2 agglomerate/servo gain=-1")
 agglomerate_bad_input(disabled "none of Paper1 rig/enable, Paper2 agglomerate/enable"
                       --set "Paper2 agglomerate/enable=false")
+
+# The compaction bond rule (soil-soil bond rule = compaction, inputs/paper2/agglomerate.md) on the
+# tiny case at 2 ranks, with the stage states. Up to the bonding it is the fixture's run (the rule
+# only filters which pairs bond), so: the potato-soil bonds are the contact-reach run's, the
+# soil-soil bonds are a non-empty subset of its pairs (chosen among the pressed pairs), and the
+# three stage states are written.
+add_test(NAME agglomerate_compaction_rule
+         COMMAND bash -c "rm -rf ${WORK}/compaction && ${MPI_CMD} -np 2 ${EXE} agglomerate ${DATA}/agglomerate_tiny.prm --output ${WORK}/compaction --no-plot --stage-states --set 'Paper2 agglomerate/soil-soil bond rule=compaction' > ${WORK}/compaction.log 2>&1 && test -s ${WORK}/compaction/settled.h5 && test -s ${WORK}/compaction/compressed.h5 && test -s ${WORK}/compaction/released.h5 && python3 ${JSON} ${WORK}/compaction/summary.json \"stages['soil_soil_bond_rule'] == 'compaction'\" \"0 < bonds['soil_soil']['formed'] <= stages['compacted_soil_soil_pairs']\" \"bonds['soil_soil']['formed'] < __import__('json').load(open('${WORK}/tiny/np1/summary.json'))['bonds']['soil_soil']['formed']\" \"bonds['potato_soil']['formed'] == __import__('json').load(open('${WORK}/tiny/np1/summary.json'))['bonds']['potato_soil']['formed']\" \"stages['bond_time_s'] == __import__('json').load(open('${WORK}/tiny/np1/summary.json'))['stages']['bond_time_s']\"")
+set_tests_properties(agglomerate_compaction_rule PROPERTIES LABELS "mpi;regression;paper2" PROCESSORS 2
+                     FIXTURES_REQUIRED agglomerate_tiny)
+agglomerate_bad_input(compaction_needs_after_release
+                      "Paper2 agglomerate/soil-soil bond rule = compaction needs Paper2 agglomerate/bond moment = after release"
+                      --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Paper2 agglomerate/bond moment=under load")
+agglomerate_bad_input(compaction_force_ratio
+                      "Paper2 agglomerate/compaction force ratio = 0 is outside the allowed range (0, 1000]"
+                      --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Paper2 agglomerate/compaction force ratio=0")
+agglomerate_bad_input(compaction_needs_hertz "it needs Contact model/normal force = hertz"
+                      --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Contact model/normal force=linear")

@@ -5,4 +5,5 @@ tuberflow_case_component(paper2_agglomerate
   agglomerate_spec.cc
   agglomerate_stages.cc
   bed_height.cc
+  compaction_rule.cc
   plot_agglomerate.cc)

@@ -58,6 +58,11 @@ void Paper2Agglomerate::check(const CaseSetup& c) const
   if (!contains(c.bonds.soil_materials, spec_.soil_material))
     throw InputError("Bonds/soil materials does not contain Paper2 agglomerate/soil material = '" +
                      spec_.soil_material + "'");
+  if (spec_.soil_bond_rule == Paper2AgglomerateSpec::SoilBondRule::compaction &&
+      c.solver.normal_model != dem::NormalModel::hertz)
+    throw InputError("Paper2 agglomerate/soil-soil bond rule = compaction measures the compaction "
+                     "force with the Hertz law: it needs Contact model/normal force = hertz (is "
+                     "linear)");
   if (spec_.potato_count > 0 && !contains(c.bonds.potato_materials, spec_.potato_material))
     throw InputError(
         "Bonds/potato materials does not contain Paper2 agglomerate/potato material = '" +
@@ -135,10 +140,13 @@ util::Json Paper2Agglomerate::stage_json() const
           {"compress_end_s", r.compress_end},
           {"release_start_s", r.release_start},
           {"release_end_s", r.release_end},
-          {"bond_moment", spec_.bond_moment == Paper2AgglomerateSpec::BondMoment::under_load
-                              ? "under load"
-                              : "after release"},
-          {"bond_time_s", r.bond_time}};
+          {"bond_moment", Paper2AgglomerateSpec::name(spec_.bond_moment)},
+          {"bond_time_s", r.bond_time},
+          {"soil_soil_bond_rule",
+           spec_.soil_bond_rule == Paper2AgglomerateSpec::SoilBondRule::compaction
+               ? "compaction"
+               : "contact reach"},
+          {"compacted_soil_soil_pairs", r.compacted_pairs}};
 }
 
 util::Json Paper2Agglomerate::load_json(const CaseRun& run) const

@@ -99,13 +99,33 @@ void declare_stages(ParameterHandler& prm)
   prm.declare_entry("relax time", "0.1", Patterns::Double(0, 100),
                     "... while the bonded bed relaxes for this long [s]; the final state is "
                     "agglomerate.h5.");
-  prm.declare_entry("bond moment", "under load", Patterns::Selection("under load|after release"),
-                    "When stage 3 bonds: under load = at the end of the hold, then the plane is "
+  prm.declare_entry("bond moment", "under load",
+                    Patterns::Selection("under load|after release|before compression"),
+                    "When stage 3 bonds: before compression = in the settled bed, which is then "
+                    "compressed, held, released and relaxed with its bonds (those that cannot "
+                    "follow break); under load = at the end of the hold, then the plane is "
                     "withdrawn and the bed relaxes (relax time); after release = the plane is "
                     "withdrawn and the bed relaxes first (relax time), the bonds form in the "
                     "relaxed, compacted bed, which then relaxes for bonded relax time.");
   prm.declare_entry("bonded relax time", "0.05", Patterns::Double(0, 100),
                     "bond moment = after release: relaxation after bonding [s].");
+  prm.declare_entry(
+      "soil-soil bond rule", "contact reach", Patterns::Selection("contact reach|compaction"),
+      "Which soil-soil pairs bond: contact reach = every pair within the Bonds formation "
+      "distance (contact radius ratio x (R_a + R_b) + formation gap); compaction = the pairs "
+      "touching when the bonds form (needs bond moment = after release and Contact model/normal "
+      "force = hertz) that the load pressed together with a Hertz force 4/3 E* sqrt(R*) "
+      "delta^(3/2) of at least compaction force ratio x sigma_c pi R_B^2 (the bond's tensile "
+      "strength, Bonds/soil-soil) at the end of the hold. Potato-soil pairs always bond by "
+      "contact reach.");
+  prm.declare_entry("compaction force ratio", "1", Patterns::Double(),
+                    "soil-soil bond rule = compaction: the compaction force threshold F_c / "
+                    "(sigma_c pi R_B^2) [-], in (0, 1000] (1: the bond's own tensile strength).");
+  prm.declare_entry("stage states", "false", Patterns::Bool(),
+                    "true: also write the bed at the stage ends, DIR/settled.h5 (end of the "
+                    "settling), DIR/compressed.h5 (end of the hold) and DIR/released.h5 (after the "
+                    "release and relaxation, before bonding after release), dem checkpoints for "
+                    "inputs/paper2/bond_rules.py (`tuberflow agglomerate --stage-states`).");
   prm.declare_entry("time series interval", "0.002", Patterns::Double(1e-6, 10),
                     "Simulated time between rows of timeseries.csv [s].");
 }
@@ -158,10 +178,15 @@ Paper2AgglomerateSpec Paper2AgglomerateSpec::parse_parameters(Section& s)
   a.max_compression_time = s.real("max compression time");
   a.release_speed = s.real("release speed");
   a.relax_time = s.real("relax time");
-  a.bond_moment = s.text("bond moment") == "under load"
-                      ? Paper2AgglomerateSpec::BondMoment::under_load
-                      : Paper2AgglomerateSpec::BondMoment::after_release;
+  const std::string moment = s.text("bond moment");
+  a.bond_moment = moment == "under load"           ? BondMoment::under_load
+                  : moment == "before compression" ? BondMoment::before_compression
+                                                   : BondMoment::after_release;
   a.bonded_relax_time = s.real("bonded relax time");
+  a.soil_bond_rule = s.text("soil-soil bond rule") == "compaction" ? SoilBondRule::compaction
+                                                                   : SoilBondRule::contact_reach;
+  a.compaction_force_ratio = s.in_range("compaction force ratio", 0, 1e3, true, false);
+  a.stage_states = s.boolean("stage states");
   a.time_series_interval = s.real("time series interval");
   if (a.enabled)
   {
@@ -172,6 +197,10 @@ Paper2AgglomerateSpec Paper2AgglomerateSpec::parse_parameters(Section& s)
     if (!(a.tuber_length > 2 * a.tuber_tip_radius))
       throw InputError(s.path("tuber length") + " = " + s.text("tuber length") +
                        " must exceed twice the tip radius (" + s.text("tuber tip radius") + ")");
+    if (a.soil_bond_rule == SoilBondRule::compaction && a.bond_moment != BondMoment::after_release)
+      throw InputError(s.path("soil-soil bond rule") + " = compaction needs " +
+                       s.path("bond moment") + " = after release (is " + moment +
+                       "): the pairs are chosen under the load and bonded after the release");
     const double d = 2 * a.soil_radius * (1 + a.placement_gap);
     if (a.trough_width < d || a.trough_length < d || a.trough_height < d)
       throw InputError(s.path("soil radius") + " = " + s.text("soil radius") +
@@ -182,5 +211,18 @@ Paper2AgglomerateSpec Paper2AgglomerateSpec::parse_parameters(Section& s)
   }
   s.leave();
   return a;
+}
+
+const char* Paper2AgglomerateSpec::name(BondMoment m)
+{
+  switch (m)
+  {
+  case BondMoment::under_load:
+    return "under load";
+  case BondMoment::after_release:
+    return "after release";
+  default:
+    return "before compression";
+  }
 }
 } // namespace tuberflow::apps

@@ -50,14 +50,28 @@ struct Paper2AgglomerateSpec
   double relax_time = 0.1;          ///< the bed relaxes while the plane is withdrawn [s]
   enum class BondMoment
   {
-    under_load,   ///< bond at the end of the hold, then release and relax (Sec. 2.2.2's order)
-    after_release ///< release and relax first, bond the relaxed bed, then relax again
+    under_load,        ///< bond at the end of the hold, then release and relax (Sec. 2.2.2's order)
+    after_release,     ///< release and relax first, bond the relaxed bed, then relax again
+    before_compression ///< bond the settled bed, then compress, hold, release and relax it
   } bond_moment = BondMoment::under_load;
-  double bonded_relax_time = 0.05;     ///< after_release: relaxation after bonding [s]
+  double bonded_relax_time = 0.05; ///< after_release: relaxation after bonding [s]
+  /// Which soil-soil pairs bond (inputs/paper2/agglomerate.md, "Bond formation rule").
+  enum class SoilBondRule
+  {
+    contact_reach, ///< every pair within Bonds' formation distance (contact spheres overlap)
+    compaction     ///< touching after the release, and pressed under the load with a Hertz
+                   ///< force >= compaction force ratio x sigma_c pi R_B^2 (needs after_release)
+  } soil_bond_rule = SoilBondRule::contact_reach;
+  double compaction_force_ratio = 1; ///< F_c / (sigma_c pi R_B^2) of the compaction rule [-]
+  /// Also write the bed at the stage ends (settled.h5, compressed.h5, released.h5: dem
+  /// checkpoints) for offline analysis of the bond rule (inputs/paper2/bond_rules.py).
+  bool stage_states = false;
   double time_series_interval = 0.002; ///< [s] between rows of timeseries.csv
 
   static void declare_parameters(prm::ParameterHandler& prm);
   /// Reads subsection `Paper2 agglomerate` (the caller has not entered it). Throws InputError.
   static Paper2AgglomerateSpec parse_parameters(Section& s);
+  /// The name of a bond moment as in the `bond moment` key (and summary.json).
+  static const char* name(BondMoment m);
 };
 } // namespace tuberflow::apps

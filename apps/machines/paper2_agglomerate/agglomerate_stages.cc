@@ -4,6 +4,8 @@
 #include "machines/paper2_agglomerate/bed_height.h"
 #include "util/text.h"
 
+#include "dem/output.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -38,6 +40,8 @@ AgglomerateStages::AgglomerateStages(CaseRun& run, const Paper2AgglomerateSpec& 
   n_relax_ = steps_of(a_.relax_time);
   n_bonded_relax_ = steps_of(a_.bonded_relax_time);
   ts_every_ = std::max(1LL, steps_of(a_.time_series_interval));
+  if (a_.soil_bond_rule == Paper2AgglomerateSpec::SoilBondRule::compaction)
+    compaction_.cls = run.solver().parameters().bonds.pair_class(soil_material, soil_material);
 }
 
 const char* AgglomerateStages::name(Stage s)
@@ -185,7 +189,11 @@ void AgglomerateStages::bond()
 {
   dem::DemSolver& s = run_.solver();
   r_.bond_time = s.time();
-  const std::vector<std::int64_t> formed = s.form_bonds();
+  const std::vector<std::int64_t> formed =
+      compaction_.cls < 0
+          ? s.form_bonds()
+          : s.form_bonds(false, [this](std::int64_t a, std::int64_t b, int cls, double gap)
+                         { return compaction_.accept(a, b, cls, gap); });
   r_.after_bonding = s.bond_counts();
   if (!run_.talk())
     return;
@@ -194,6 +202,12 @@ void AgglomerateStages::bond()
     std::cout << " " << r_.after_bonding.names[k] << " " << formed[k];
   std::cout << "  (paper: potato_soil " << paper2::potato_soil_bonds << ", soil_soil "
             << paper2::soil_soil_bonds << ")" << std::endl;
+}
+
+void AgglomerateStages::stage_state(const char* name) const
+{
+  if (a_.stage_states)
+    dem::write_checkpoint(run_.solver(), run_.output_dir() + "/" + name);
 }
 
 void AgglomerateStages::end_settle()
@@ -207,6 +221,9 @@ void AgglomerateStages::end_settle()
   if (run_.talk())
     std::cout << "  settled: highest sphere top " << fmt(1e3 * r_.settled_top, 5)
               << " mm; compressing" << std::endl;
+  stage_state("settled.h5");
+  if (a_.bond_moment == Paper2AgglomerateSpec::BondMoment::before_compression)
+    bond();
   stage_ = Stage::compress;
   k_ = 0;
 }
@@ -229,6 +246,16 @@ void AgglomerateStages::end_compress()
               << " s reached without holding the load within " << a_.load_tolerance * 100
               << " % for " << a_.hold_time << " s (F = " << F_plane_
               << " N); bonding anyway (summary.json: load.reached = false)" << std::endl;
+  stage_state("compressed.h5");
+  if (compaction_.cls >= 0)
+  {
+    compaction_.pressed = compacted_pairs(s, compaction_.cls, a_.compaction_force_ratio);
+    r_.compacted_pairs = static_cast<long long>(compaction_.pressed.size());
+    if (run_.talk())
+      std::cout << "  compaction rule: " << r_.compacted_pairs
+                << " soil-soil pairs pressed with F >= " << a_.compaction_force_ratio
+                << " x sigma_c pi R_B^2 under the load" << std::endl;
+  }
   if (a_.bond_moment == Paper2AgglomerateSpec::BondMoment::under_load)
     bond();
   // Release: the plane withdraws at the release speed until it is clear of the bed (no force,
@@ -253,7 +280,8 @@ void AgglomerateStages::end_release()
 void AgglomerateStages::end_relax()
 {
   row(true);
-  if (a_.bond_moment == Paper2AgglomerateSpec::BondMoment::under_load)
+  stage_state("released.h5");
+  if (a_.bond_moment != Paper2AgglomerateSpec::BondMoment::after_release)
     return done();
   bond();
   stage_ = Stage::bonded_relax;

@@ -11,7 +11,11 @@
 //   relax         the bed relaxes for `relax time` (the plane keeps withdrawing).
 //   bonded relax  with `bond moment = after release` only: bonds form after the relaxation,
 //                 then `bonded relax time` of further relaxation.
-// With `bond moment = under load` the bonds form at the end of the compression.
+// With `bond moment = under load` the bonds form at the end of the compression, with `before
+// compression` at the end of the settling. With `soil-soil bond rule = compaction` the soil-soil
+// pairs pressed hard enough are chosen at the end of the hold and bond after the release if they
+// still touch (compaction_rule.h). With `stage states` the bed is written at the ends of the
+// settling (settled.h5), of the hold (compressed.h5) and of the relaxation (released.h5).
 //
 // Every step: before the wall update the plane moves to z(t + dt) = z(t) - dt v (v positive
 // downwards, chosen from the filtered force of the previous step) with material velocity -v e_z
@@ -20,6 +24,7 @@
 #include "case/case_run.h"
 #include "case/output_file.h"
 #include "machines/paper2_agglomerate/agglomerate_spec.h"
+#include "machines/paper2_agglomerate/compaction_rule.h"
 
 #include "dem/bonds.h"
 #include "dem/servo.h"
@@ -43,6 +48,7 @@ struct StageRecord
 {
   double settle_kinetic_energy = 0, compress_start = 0, settled_top = 0;
   double compress_end = 0, release_start = 0, release_end = 0, bond_time = 0;
+  long long compacted_pairs = 0; ///< soil-soil pairs chosen by the compaction rule (0: not used)
   bool reached = false;
   long long held = 0; ///< steps the load was held within the tolerance
   double hold_force = 0, hold_floor = 0, hold_trough = 0, hold_rms_error = 0, hold_max_error = 0;
@@ -83,6 +89,7 @@ private:
   void progress_line(bool force);
   void count_hold();
   void bond();
+  void stage_state(const char* name) const;
   void end_settle();
   void end_compress();
   void end_release();
@@ -108,5 +115,6 @@ private:
   double sum_F_ = 0, sum_floor_ = 0, sum_trough_ = 0, sum_err2_ = 0;
   dem::SolverStats st_; ///< the statistics of the last row
   StageRecord r_;
+  CompactionRule compaction_; ///< soil-soil compaction rule (soil-soil bond rule = compaction)
 };
 } // namespace tuberflow::apps
