@@ -149,6 +149,14 @@ add_test(NAME mpi_paper2_separator_ranks_invariants
                  ${P2_AGG}/checkpoint.h5 ${WORK}/paper2_separator ${CMAKE_CURRENT_SOURCE_DIR}/paper2_separator_invariants.txt)
 set_tests_properties(mpi_paper2_separator_ranks_invariants PROPERTIES LABELS "mpi;regression" PROCESSORS 2
                      FIXTURES_REQUIRED paper2_agglomerate)
+# The same with `delete removed soil = true` (DEM sinks): identical counts at 1, 2 and 3 ranks and
+# the same invariants (soil and bonds conserved: the deleted soil counts as removed, its bonds as
+# lost with the particles).
+add_test(NAME mpi_paper2_separator_sinks_ranks_invariants
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/paper2_separator_ranks.sh ${MPI_CMD} ${EXE} ${DATA}/paper2_tiny_separator_sinks.prm
+                 ${P2_AGG}/checkpoint.h5 ${WORK}/paper2_separator_sinks ${CMAKE_CURRENT_SOURCE_DIR}/paper2_separator_invariants.txt)
+set_tests_properties(mpi_paper2_separator_sinks_ranks_invariants PROPERTIES LABELS "mpi;regression" PROCESSORS 2
+                     FIXTURES_REQUIRED paper2_agglomerate)
 function(separator_bad_input name expected)
   add_test(NAME bad_input_separator_${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} separator ${WORK}/bad_sep_${name}

@@ -253,3 +253,42 @@ TEST(Paper2Separator, ImportShiftsTheStateKeepsBondsAndDropsWallContacts)
   EXPECT_THROW(read_checkpoint(u, file, opt), std::invalid_argument);
   std::remove(file.c_str());
 }
+
+TEST(Paper2Separator, RemovalSinksAreExactlyTheRemovalRegion)
+{
+  // `delete removed soil` hands the removal region to the DEM as sinks (intersections of
+  // half-spaces (x - point) . normal < 0): a point is in one of them iff SoilTracker counts it as
+  // removed (SeparatorLayout::removed), here for a tilted device over its whole domain.
+  Paper2SeparatorSpec r;
+  r.tilt_angle_deg = 30;
+  const SeparatorLayout g = separator_layout(r);
+  const auto sinks = g.removal_sinks();
+  auto in_a_sink = [&](const Vec3& x)
+  {
+    for (const auto& sink : sinks)
+    {
+      bool inside = true;
+      for (const auto& h : sink)
+        inside = inside && dem::dot(x - h.point, h.normal) < 0;
+      if (inside)
+        return true;
+    }
+    return false;
+  };
+  unsigned long long state = 12345;
+  auto u = [&] // 64-bit LCG (Knuth's MMIX constants): enough for sample points
+  {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(state >> 11) / double(1ULL << 53);
+  };
+  const Vec3 lo = g.domain.lo, ext = g.domain.extent();
+  int removed = 0;
+  for (int n = 0; n < 200000; ++n)
+  {
+    const Vec3 x{lo.x + ext.x * u(), lo.y + ext.y * u(), lo.z + ext.z * u()};
+    removed += g.removed(x);
+    EXPECT_EQ(in_a_sink(x), g.removed(x)) << x.x << ", " << x.y << ", " << x.z;
+  }
+  EXPECT_GT(removed, 1000);
+  EXPECT_LT(removed, 199000);
+}

@@ -17,6 +17,7 @@
 // Everything the paper leaves open is a key of subsection `Paper2 separator` (documented in
 // separator_spec.h; inputs/paper2/separator.prm states each assumption).
 #include "dem/domain.h"
+#include "dem/solver.h"
 #include "dem/walls.h"
 #include "machines/paper2_separator/separator_spec.h"
 
@@ -53,6 +54,15 @@ struct SeparatorLayout
   bool removed(const dem::Vec3& x) const
   {
     return (x.z < removal_z && to_world(x).x < collector.lo.x) || x.x < tail_x;
+  }
+  /// The removal region as DEM sinks (SolverParameters::sinks; a sink is an intersection of
+  /// half-spaces (x - point) . normal < 0): below the chain upstream of the collector's back wall
+  /// (z < removal_z and to_world(x).x < collector.lo.x), and behind the tail end (x < tail_x).
+  /// removed(x) holds exactly where one of them does.
+  std::vector<std::vector<dem::SolverParameters::HalfSpace>> removal_sinks() const
+  {
+    const dem::Vec3 back = head_axis + collector.lo.x * world_forward;
+    return {{{{0, 0, removal_z}, {0, 0, 1}}, {back, world_forward}}, {{{tail_x, 0, 0}, {1, 0, 0}}}};
   }
 };
 SeparatorLayout separator_layout(const Paper2SeparatorSpec& r);

@@ -37,6 +37,8 @@ void Paper2Separator::configure(CaseSetup& c)
   const SeparatorLayout g = separator_layout(spec_);
   c.set_closed_domain(g.domain);
   c.solver.gravity = g.gravity; // the tilt is applied by turning gravity (Sec. 2.2.4)
+  if (spec_.delete_removed_soil)
+    c.solver.sinks = g.removal_sinks();
 }
 
 void Paper2Separator::check(const CaseSetup& c) const
@@ -155,6 +157,7 @@ void Paper2Separator::summary(const CaseRun& run, util::Json& j) const
   j["steps"] = run.solver().step_count();
   j["end_time_s"] = run.solver().time();
   j["wall_time_s"] = run.timing().wall_time;
+  j["neighbour_rebuilds"] = run.solver().rebuilds();
   j["setting"] = {{"tilt_angle_deg", spec_.tilt_angle_deg},
                   {"blade_speed_m_s", spec_.blade_speed},
                   {"chain_speed_m_s", spec_.chain_speed},

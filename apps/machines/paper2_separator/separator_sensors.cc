@@ -21,13 +21,15 @@ SeparatorSensors::SeparatorSensors(CaseRun& run, const SeparatorLayout& g, int s
                                    const SeparatorStart& start, double check_interval,
                                    double settle_time)
     : run_(run), tracker_(g, soil_material), start_(start),
-      check_every_(every(check_interval, run.time_step())), settle_time_(settle_time)
+      check_every_(every(check_interval, run.time_step())), settle_time_(settle_time),
+      deletes_(!run.setup().solver.sinks.empty())
 {
 }
 
 void SeparatorSensors::update(const dem::DemSolver& s)
 {
-  tracker_.check(s);
+  if (!deletes_) // with sinks the solver counts the removed soil (SoilTracker::census)
+    tracker_.check(s);
   census_ = tracker_.census(s, start_.soil, start_.potatoes);
 }
 
@@ -95,6 +97,6 @@ void SeparatorTimeSeries::end_of_step(dem::DemSolver& solver)
             << run_.last_step() << ")  soil on device " << k.soil_on_device << ", removed "
             << k.soil_removed << ", collected " << k.soil_collected << ", lost " << k.soil_lost
             << "; potatoes collected " << k.potatoes_collected << "/" << start_.potatoes
-            << "  elapsed " << util::significant(run_.elapsed(), 3) << " s" << std::endl;
+            << "  rebuilds " << solver.rebuilds() << "  elapsed " << util::significant(run_.elapsed(), 3) << " s" << std::endl;
 }
 } // namespace tuberflow::apps

@@ -43,6 +43,7 @@ private:
   const SeparatorStart& start_;
   long long check_every_;
   double settle_time_;
+  bool deletes_; ///< Paper2 separator/delete removed soil: sinks remove the soil
   Census census_;
   double all_collected_time_ = -1;
 };

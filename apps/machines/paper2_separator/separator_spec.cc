@@ -97,6 +97,12 @@ void declare_collector_and_sensors(ParameterHandler& prm)
       "removal depth", "0.011", Patterns::Double(0.001, 0.5),
       "A soil centre this far below the bottom of the upper strand's bars (upstream of the "
       "collection device) has fallen through the chain and counts as removed [m].");
+  prm.declare_entry("delete removed soil", "false", Patterns::Bool(),
+                    "true: a soil sphere is taken out of the run once it counts as removed, at "
+                    "the next neighbour-list rebuild (a DEM sink over the removal region, "
+                    "SolverParameters::sinks), so that the spheres falling through the chain no "
+                    "longer drive the rebuilds; false: it falls on until it leaves the simulation "
+                    "box.");
   prm.declare_entry("check interval", "0.002", Patterns::Double(1e-5, 1),
                     "Simulated time between sensor checks (removed soil, collected potatoes) [s].");
   prm.declare_entry(
@@ -233,6 +239,7 @@ Paper2SeparatorSpec Paper2SeparatorSpec::parse_parameters(Section& s)
   r.placement_gap = s.real("placement gap");
   r.feed_at_chain_speed = s.boolean("feed at chain speed");
   r.removal_depth = s.real("removal depth");
+  r.delete_removed_soil = s.boolean("delete removed soil");
   r.check_interval = s.real("check interval");
   r.settle_time = s.real("settle time");
   r.time_series_interval = s.real("time series interval");

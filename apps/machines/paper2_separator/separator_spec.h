@@ -60,6 +60,7 @@ struct Paper2SeparatorSpec
   bool feed_at_chain_speed = false; ///< the agglomerate arrives moving with the chain (v_c along x)
   double removal_depth =
       0.011; ///< a soil centre this far below the bars' bottom has fallen through [m]
+  bool delete_removed_soil = false; ///< removed soil leaves the run at once (a DEM sink)
   double check_interval = 0.002;      ///< time between sensor checks [s]
   double settle_time = 0.3;           ///< run on after the last potato is collected [s]
   double time_series_interval = 0.01; ///< [s] between rows of separator_timeseries.csv

@@ -34,19 +34,29 @@ Census SoilTracker::census(const dem::DemSolver& s, long long soil_total,
                            long long potato_total) const
 {
   const dem::ParticleStore& p = s.particles();
-  long long local[4] = {0, 0, 0, 0}, global[4];
+  // local[4]: with sinks, soil in the removal region waiting for the rebuild that deletes it.
+  const bool sinks = !s.sunk().empty();
+  long long local[5] = {0, 0, 0, 0, 0}, global[5];
   for (std::size_t i = 0; i < p.n_owned; ++i)
-    if (p.clump[i] == 0 && p.material[i] == soil_ &&
-        !std::binary_search(removed_.begin(), removed_.end(), p.gid[i]))
-      ++local[g_.collected(p.x[i]) ? 1 : 0];
+    if (p.clump[i] == 0 && p.material[i] == soil_)
+    {
+      if (sinks ? g_.removed(p.x[i])
+                : std::binary_search(removed_.begin(), removed_.end(), p.gid[i]))
+        local[4] += sinks ? 1 : 0;
+      else
+        ++local[g_.collected(p.x[i]) ? 1 : 0];
+    }
   const dem::BodyStore& b = s.bodies();
   for (std::size_t k = 0; k < b.size(); ++k)
     ++local[g_.collected(b.X[k]) ? 3 : 2];
-  MPI_Allreduce(local, global, 4, MPI_LONG_LONG, MPI_SUM, s.comm());
+  MPI_Allreduce(local, global, 5, MPI_LONG_LONG, MPI_SUM, s.comm());
   Census c;
   c.soil_on_device = global[0];
   c.soil_collected = global[1];
-  c.soil_removed = static_cast<long long>(removed_.size());
+  long long sunk = 0;
+  for (const std::int64_t k : s.sunk())
+    sunk += k;
+  c.soil_removed = sinks ? sunk + global[4] : static_cast<long long>(removed_.size());
   c.soil_lost = soil_total - c.soil_removed - c.soil_collected - c.soil_on_device;
   c.potatoes_on_device = global[2];
   c.potatoes_collected = global[3];

@@ -7,7 +7,9 @@
 //   collected  its centre is inside the collection device (impurity among the potatoes);
 //   on device  still in the simulation box, neither of the above (on the bars, the blades, ...);
 //   lost       left the box elsewhere without being removed or collected (flung away);
-// so removed + collected + on device + lost = all soil.
+// so removed + collected + on device + lost = all soil. With `delete removed soil` (DEM sinks over
+// the removal region, SeparatorLayout::removal_sinks) the solver deletes removed soil at its next
+// rebuild and counts it (DemSolver::sunk); removed = deleted + those in the removal region now.
 #include "machines/paper2_separator/separator_geometry.h"
 
 #include "dem/solver.h"
@@ -30,7 +32,8 @@ class SoilTracker
 {
 public:
   SoilTracker(const SeparatorLayout& g, int soil_material) : g_(g), soil_(soil_material) {}
-  /// Collective: records the owned soil spheres that have just fallen through.
+  /// Collective: records the owned soil spheres that have just fallen through (not needed, and
+  /// not to be called, when sinks delete the removed soil).
   void check(const dem::DemSolver& s);
   /// Collective.
   Census census(const dem::DemSolver& s, long long soil_total, long long potato_total) const;
