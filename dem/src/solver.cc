@@ -351,6 +351,11 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   std::size_t cursor = 0;
   const Vec3 omega = wall.pose().omega;
   WallHit hits[max_wall_hits];
+  if (wall.is_mesh() && wall.cand_tri.empty()) // no owned particle near any triangle
+  {
+    std::swap(old, next);
+    return;
+  }
   std::visit(
       [&](auto& g) {
         using G = std::decay_t<decltype(g)>;
@@ -359,6 +364,9 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
           const double r = p.radius[i];
           int n_hits = 0;
           const Vec3 xi = p.x[i];
+          if constexpr (!std::is_same_v<G, MeshGeometry>)
+            if (!wall.may_touch(xi, r)) // outside the wall's bounding box by more than r
+              continue;
           if constexpr (std::is_same_v<G, MeshGeometry>)
           {
             for (std::uint32_t c = wall.cand_start[i]; c < wall.cand_start[i + 1]; ++c)
@@ -445,6 +453,22 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
 {
   MPI_Comm_rank(comm_, &rank_);
   MPI_Comm_size(comm_, &n_ranks_);
+  sunk_.assign(params_.sinks.size(), 0);
+  if (!params_.sinks.empty())
+  {
+    if (domain_.periodic(0) && domain_.periodic(1) && domain_.periodic(2))
+      throw std::invalid_argument("DemSolver: sinks need a non-periodic direction (a sunk sphere "
+                                  "leaves the domain through it)");
+    for (const auto& sink : params_.sinks)
+    {
+      if (sink.empty())
+        throw std::invalid_argument("DemSolver: a sink without half-spaces would take every sphere");
+      for (const auto& h : sink)
+        if (!(norm2(h.normal) > 0) || !std::isfinite(norm2(h.normal)) || !std::isfinite(norm2(h.point)))
+          throw std::invalid_argument("DemSolver: a sink half-space needs a finite point and a "
+                                      "finite non-zero normal");
+    }
+  }
   if (!(params_.time_step > 0))
     throw std::invalid_argument("DemSolver: time step must be > 0");
   params_.contact.dt = params_.time_step;
@@ -688,6 +712,28 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     last_balance_ = step_;
   }
 
+  // Sinks: free spheres inside one leave the run like spheres outside the domain (moved out of
+  // the box, the migration drops them), counted per sink.
+  if (!params_.sinks.empty())
+  {
+    std::vector<std::int64_t> local(params_.sinks.size(), 0), global(params_.sinks.size(), 0);
+    Vec3 outside = domain_.box().hi; // beyond the upper face of every non-periodic direction
+    for (int d = 0; d < 3; ++d)
+      if (!domain_.periodic(d))
+        outside[d] += 1.0;
+    for (std::size_t i = 0; i < p_.n_owned; ++i)
+      if (p_.clump[i] == 0)
+        if (const int k = sink_of(p_.x[i]); k >= 0)
+        {
+          p_.x[i] = outside;
+          ++local[static_cast<std::size_t>(k)];
+        }
+    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_INT64_T, MPI_SUM, comm_);
+    sunk_.resize(params_.sinks.size(), 0);
+    for (std::size_t k = 0; k < global.size(); ++k)
+      sunk_[k] += global[k];
+  }
+
   std::vector<int> member_dest;
   const std::int64_t clumps_dropped = migrate_clumps(member_dest);
   std::int64_t members_dropped = 0;
@@ -717,7 +763,7 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   else
   {
     nlist_.build(p_, params_.skin, region,
-                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state});
+                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
     std::vector<char> used;
     nlist_.restore_history(p_, pairs, &used);
     // Records of bonds whose pair is not listed (broken and drifted apart, or the partner left
@@ -753,6 +799,19 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
   contacts_of_.assign(p_.n_owned, 0);
   ++rebuilds_;
+}
+
+int DemSolver::sink_of(const Vec3& x) const
+{
+  for (std::size_t k = 0; k < params_.sinks.size(); ++k)
+  {
+    bool inside = true;
+    for (const auto& h : params_.sinks[k])
+      inside = inside && dot(x - h.point, h.normal) < 0.0;
+    if (inside)
+      return static_cast<int>(k);
+  }
+  return -1;
 }
 
 void DemSolver::collect_history(HistoryRecords& pairs, HistoryRecords& wrec) const
@@ -941,6 +1000,8 @@ void DemSolver::step()
   const Box& gb = domain_.box();
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
+    if (body_of_[i] < 0 && !params_.sinks.empty() && sink_of(p_.x[i]) >= 0)
+      continue; // sunk: leaves at the next rebuild, whatever triggers it, and triggers none
     crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
     if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
       crit = 2.0;
@@ -1025,6 +1086,29 @@ SolverStats DemSolver::stats()
 
 std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken)
 {
+  return form_bonds(reform_broken, BondFilter{});
+}
+
+std::vector<DemSolver::PairGap> DemSolver::local_pairs(double max_gap) const
+{
+  std::vector<PairGap> out;
+  for (std::size_t k = 0; k < nlist_.size(); ++k)
+  {
+    const std::uint32_t i = nlist_.a[k], j = nlist_.b[k];
+    if (!p_.is_owned(i))
+      continue;
+    Vec3 d = p_.x[j] - p_.x[i];
+    if (nlist_.periodic[k])
+      d += p_.shift[j] - p_.shift[i];
+    const double gap = std::sqrt(norm2(d)) - p_.radius[i] - p_.radius[j];
+    if (gap < max_gap)
+      out.push_back({p_.gid[i], p_.gid[j], p_.material[i], p_.material[j], p_.radius[i], p_.radius[j], gap});
+  }
+  return out;
+}
+
+std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken, const BondFilter& accept)
+{
   if (!params_.bonds.enabled())
     throw std::logic_error("DemSolver::form_bonds without bond parameters");
   if (!set_up_)
@@ -1048,7 +1132,8 @@ std::vector<std::int64_t> DemSolver::form_bonds(bool reform_broken)
     if (nlist_.periodic[k])
       d += p_.shift[j] - p_.shift[i];
     const double dist = std::sqrt(norm2(d));
-    if (dist < bp.formation_distance(p_.radius[i], p_.radius[j]))
+    if (dist < bp.formation_distance(p_.radius[i], p_.radius[j]) &&
+        (!accept || accept(p_.gid[i], p_.gid[j], cls, dist - p_.radius[i] - p_.radius[j])))
     {
       form_bond(s, (1.0 / dist) * d);
       if (p_.is_owned(i)) // counted once: by the rank that owns a

@@ -8,8 +8,13 @@
 // Bonded pairs (dem/bonds.h) are kept beyond contact range: a pair whose record says its bond is
 // intact is listed while |x_b - x_a| < r_a + r_b + skin + reach, with `reach` the largest gap an
 // intact bond can have (BondParameters::reach). Between rebuilds no particle moves more than
-// skin/2, so a bond that is intact at any time until the next rebuild is always in the list.
+// skin/2, so a bond that is intact at any time until the next rebuild is always in the list. With
+// BondReach::params, a pair of two small spheres (radius <= r_small, build()) reaches only the
+// largest intact gap of such a pair, params->reach(r_small), so that the cells stay sized for
+// the small spheres when a few large ones (potato members) carry bonds of a longer reach
+// (tests/dem/test_bond_reach.cc checks the list against a brute-force search).
 #include "dem/domain.h"
+#include "dem/bonds.h"
 #include "dem/history.h"
 #include "dem/particles.h"
 
@@ -25,6 +30,11 @@ struct BondReach
   bool all = false;                       ///< list every pair within the extra reach (formation)
   const HistoryRecords* records = nullptr; ///< pair records (sorted): which pairs are bonded
   int state_slot = -1;                    ///< record slot holding the bond state (1: intact)
+  /// When set, a bonded pair of two small spheres (radius <= the list's r_small) reaches only
+  /// params->reach(r_small) beyond contact (the largest intact gap of such a pair, dem/bonds.h),
+  /// every other pair `reach`: small-small pairs then do not scan as far as the bonds of the
+  /// largest spheres reach.
+  const BondParameters* params = nullptr;
 };
 
 class NeighborList

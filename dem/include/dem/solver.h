@@ -30,6 +30,7 @@
 #include <mpi.h>
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace tuberflow::dem
@@ -50,6 +51,20 @@ struct SolverParameters
     contacts   ///< a particle costs 1 + its number of contacts (measured cost of the force loop)
   } balance_weight = BalanceWeight::particles;
   BondParameters bonds; ///< parallel bonds (none unless classes are given)
+  /// Sinks: a free sphere whose centre is in one no longer counts for the rebuild criterion and
+  /// is removed from the run at the next neighbour-list rebuild (whatever triggers it), counted
+  /// per sink (DemSolver::sunk). Each sink is the intersection of half-spaces {x : (x - point) .
+  /// normal < 0}: e.g. "fallen through a sieve". Particles that can no longer matter then stop
+  /// driving the rebuilds (a falling sphere crosses the skin in a few steps) and costing force
+  /// work. Until it leaves, a sunk sphere moves on with stale lists (its contacts may be missed:
+  /// place sinks where nothing that matters is touched). It leaves through a non-periodic face of
+  /// the box, so a domain periodic in all three directions takes no sinks; every sink needs at
+  /// least one half-space with a finite non-zero normal (the constructor checks both).
+  struct HalfSpace
+  {
+    Vec3 point, normal;
+  };
+  std::vector<std::vector<HalfSpace>> sinks;
 };
 
 /// Global diagnostics (collective to compute).
@@ -115,6 +130,8 @@ public:
   SolverStats stats();
   std::int64_t rebuilds() const { return rebuilds_; }
   std::int64_t dropped() const { return dropped_; } ///< removed free spheres + clumps
+  /// Free spheres removed by the sinks so far, per sink (global; included in dropped()).
+  const std::vector<std::int64_t>& sunk() const { return sunk_; }
   std::int64_t rebalances() const { return rebalances_; }
   /// The ghost exchange (its traffic counters and peers, for the scaling benchmarks).
   const Halo& halo() const { return halo_; }
@@ -127,6 +144,23 @@ public:
   /// its own (bitwise rank-independent) geometry, so the same bonds form at any rank count.
   /// New bonds are stress free. Returns the number formed now per class (global).
   std::vector<std::int64_t> form_bonds(bool reform_broken = false);
+  /// Decides whether a pair within the formation distance bonds: (gid a, gid b (a < b), bond
+  /// class, surface gap [m]). Called once per candidate pair by form_bonds(reform, accept).
+  using BondFilter = std::function<bool(std::int64_t, std::int64_t, int, double)>;
+  /// form_bonds restricted to the pairs `accept` admits (it must decide from its arguments only,
+  /// so that the same bonds form at any rank count).
+  std::vector<std::int64_t> form_bonds(bool reform_broken, const BondFilter& accept);
+  /// A listed pair, seen by the rank that owns its lower-gid member (local_pairs).
+  struct PairGap
+  {
+    std::int64_t a = 0, b = 0;       ///< global ids, a < b
+    int material_a = 0, material_b = 0;
+    double R_a = 0, R_b = 0;         ///< radii [m]
+    double gap = 0;                  ///< |x_b - x_a| - R_a - R_b [m] (negative: overlap)
+  };
+  /// The listed pairs with gap < max_gap whose lower-gid member this rank owns (not collective;
+  /// pairs beyond contact + skin are listed only if bonded).
+  std::vector<PairGap> local_pairs(double max_gap) const;
   /// Collective: formed, intact and broken bonds per class.
   BondCounts bond_counts() const;
   /// The bonds (intact and broken-in-range) whose lower-gid member this rank owns.
@@ -175,6 +209,9 @@ private:
   HistoryRecords pending_pairs_, pending_walls_;
   ObserverList observers_; ///< in the order added (fixed: part of the case); not copied
   std::int64_t step_ = 0, rebuilds_ = 0, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
+  std::vector<std::int64_t> sunk_; ///< per sink, global (SolverParameters::sinks)
+  /// Index of the sink holding x, or -1.
+  int sink_of(const Vec3& x) const;
   bool restarted_ = false, set_up_ = false;
   // local tallies of the last force evaluation
   std::int64_t local_contacts_ = 0, local_wall_contacts_ = 0;
