@@ -873,9 +873,8 @@ void DemSolver::build_mesh_candidates(Wall& w)
     h[k] = e / dims[k];
   }
   const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
-  std::vector<std::vector<std::int32_t>> cells(n_cells);
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-  {
+  // Cells touched by triangle t's box expanded by the reach.
+  const auto cell_range = [&](std::size_t t, int c0[3], int c1[3]) {
     Vec3 lo = m.vertices[m.triangles[t][0]], hi = lo;
     for (int c = 1; c < 3; ++c)
       for (int k = 0; k < 3; ++k)
@@ -883,16 +882,36 @@ void DemSolver::build_mesh_candidates(Wall& w)
         lo[k] = std::min(lo[k], m.vertices[m.triangles[t][c]][k]);
         hi[k] = std::max(hi[k], m.vertices[m.triangles[t][c]][k]);
       }
-    int c0[3], c1[3];
     for (int k = 0; k < 3; ++k)
     {
       c0[k] = std::clamp(static_cast<int>((lo[k] - reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
       c1[k] = std::clamp(static_cast<int>((hi[k] + reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
     }
+  };
+  const auto for_cells = [&](const int c0[3], const int c1[3], auto&& f) {
     for (int z = c0[2]; z <= c1[2]; ++z)
       for (int y = c0[1]; y <= c1[1]; ++y)
         for (int x = c0[0]; x <= c1[0]; ++x)
-          cells[(std::size_t(z) * dims[1] + y) * dims[0] + x].push_back(static_cast<std::int32_t>(t));
+          f((std::size_t(z) * dims[1] + y) * dims[0] + x);
+  };
+  // Triangles per cell in compressed rows (a count pass, then a fill pass in triangle order),
+  // in storage kept between calls: a moving mesh rebuilds its candidates inside the time loop.
+  MeshBins& bins = mesh_bins_;
+  bins.start.assign(n_cells + 1, 0);
+  int c0[3], c1[3];
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    cell_range(t, c0, c1);
+    for_cells(c0, c1, [&](std::size_t cell) { ++bins.start[cell + 1]; });
+  }
+  for (std::size_t cell = 0; cell < n_cells; ++cell)
+    bins.start[cell + 1] += bins.start[cell];
+  bins.tri.resize(bins.start[n_cells]);
+  bins.cursor.assign(bins.start.begin(), bins.start.end() - 1);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    cell_range(t, c0, c1);
+    for_cells(c0, c1, [&](std::size_t cell) { bins.tri[bins.cursor[cell]++] = static_cast<std::int32_t>(t); });
   }
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
@@ -902,9 +921,10 @@ void DemSolver::build_mesh_candidates(Wall& w)
       int c[3];
       for (int k = 0; k < 3; ++k)
         c[k] = std::clamp(static_cast<int>((x[k] - bb.lo[k]) / h[k]), 0, dims[k] - 1);
-      for (std::int32_t t : cells[(std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0]])
-        if (m.closest_on_triangle(x, t).distance < p_.radius[i] + params_.skin)
-          w.cand_tri.push_back(t);
+      const std::size_t cell = (std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0];
+      for (std::uint32_t e = bins.start[cell]; e < bins.start[cell + 1]; ++e)
+        if (m.closest_on_triangle(x, bins.tri[e]).distance < p_.radius[i] + params_.skin)
+          w.cand_tri.push_back(bins.tri[e]);
     }
     w.cand_start[i + 1] = static_cast<std::uint32_t>(w.cand_tri.size());
   }

@@ -205,6 +205,14 @@ private:
   Halo halo_;
   NeighborList nlist_;
   std::vector<Vec3> x_ref_;
+  /// Scratch of build_mesh_candidates(): a mesh's triangles binned on a uniform grid, compressed
+  /// rows (start per cell, triangle indices; cursor for the fill), reused between calls.
+  struct MeshBins
+  {
+    std::vector<std::uint32_t> start, cursor;
+    std::vector<std::int32_t> tri;
+  };
+  MeshBins mesh_bins_;
   std::vector<std::uint16_t> contacts_of_; ///< per owned particle, for cost-weighted balancing
   HistoryRecords pending_pairs_, pending_walls_;
   ObserverList observers_; ///< in the order added (fixed: part of the case); not copied
