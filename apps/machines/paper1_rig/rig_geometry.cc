@@ -1,4 +1,5 @@
 #include "machines/paper1_rig/rig_geometry.h"
+#include "util/angles.h"
 
 #include "util/input_error.h"
 
@@ -13,11 +14,8 @@ namespace tuberflow::apps
 {
 namespace
 {
-constexpr double pi = 3.14159265358979323846;
-double rad(double deg)
-{
-  return deg * pi / 180.0;
-}
+using util::pi;
+using util::rad;
 } // namespace
 
 RigLayout rig_layout(const Paper1RigSpec& r)

@@ -1,4 +1,6 @@
 #include "machines/paper2_agglomerate/agglomerate_geometry.h"
+#include "util/text.h"
+#include "util/angles.h"
 
 #include "util/input_error.h"
 
@@ -14,16 +16,11 @@ namespace tuberflow::apps
 {
 namespace
 {
-constexpr double pi = 3.14159265358979323846;
+using util::pi;
 /// Room around the trough in the simulation box (particles leaving the box are removed) [m].
 constexpr double domain_margin = 0.05;
 
-std::string num(double v)
-{
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
+using util::num;
 } // namespace
 
 dem::Box agglomerate_domain(const Paper2AgglomerateSpec& a)

@@ -1,4 +1,5 @@
 #include "machines/paper2_agglomerate/agglomerate_spec.h"
+#include "util/text.h"
 
 #include <sstream>
 
@@ -8,12 +9,7 @@ using prm::ParameterHandler;
 namespace Patterns = prm::Patterns;
 namespace
 {
-std::string num(double v)
-{
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
+using util::num;
 
 /// The trough, the fill and the materials.
 void declare_fill(ParameterHandler& prm)

@@ -1,4 +1,5 @@
 #include "machines/paper2_separator/separator_geometry.h"
+#include "util/angles.h"
 
 #include "util/input_error.h"
 
@@ -9,12 +10,9 @@ namespace tuberflow::apps
 {
 namespace
 {
-constexpr double pi = 3.14159265358979323846;
+using util::pi;
 constexpr double standard_gravity = 9.81; ///< [m/s^2]
-double rad(double deg)
-{
-  return deg * pi / 180.0;
-}
+using util::rad;
 /// Free space kept around the machine inside the simulation box [m].
 constexpr double domain_margin = 0.1;
 } // namespace

@@ -1,4 +1,5 @@
 #include "machines/paper2_separator/separator_spec.h"
+#include "util/angles.h"
 
 #include <cmath>
 
@@ -8,11 +9,7 @@ using prm::ParameterHandler;
 namespace Patterns = prm::Patterns;
 namespace
 {
-constexpr double pi = 3.14159265358979323846;
-double rad(double deg)
-{
-  return deg * pi / 180.0;
-}
+using util::rad;
 
 /// The lift chain, the overburden and its blades.
 void declare_geometry(ParameterHandler& prm)

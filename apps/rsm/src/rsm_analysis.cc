@@ -1,4 +1,5 @@
 #include "rsm/rsm_analysis.h"
+#include "util/text.h"
 
 #include "util/input_error.h"
 
@@ -32,12 +33,7 @@ Eigen::VectorXd RsmAnalysis::optimum_real() const
 
 namespace
 {
-std::string num(double x)
-{
-  std::ostringstream o;
-  o << x;
-  return o.str();
-}
+using util::num;
 
 void check_names(const CsvTable& t, const std::vector<std::string>& names,
                  const std::string& option)

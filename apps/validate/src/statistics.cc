@@ -1,4 +1,5 @@
 #include "validate/statistics.h"
+#include "util/angles.h"
 
 #include <boost/math/special_functions/gamma.hpp>
 
@@ -11,7 +12,7 @@ namespace tuberflow::validate::stats
 namespace
 {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr double pi = 3.14159265358979323846;
+using util::pi;
 /// Below this lambda the first Kolmogorov series is used; both are accurate around it.
 constexpr double kolmogorov_switch = 1.18;
 /// Terms of the Kolmogorov series (each converges to double precision in far fewer).

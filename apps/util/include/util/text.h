@@ -11,6 +11,12 @@ std::string trim(const std::string& s);
 /// v with `digits` significant digits (ostream's default float format), for progress lines.
 std::string significant(double v, int digits);
 
+/// v as an ostream writes it by default (6 significant digits), for messages.
+inline std::string num(double v)
+{
+  return significant(v, 6);
+}
+
 /// Shortest text that reads back as exactly v ("0.1", "1e-05", "83.125"; "nan", "inf", "-inf").
 std::string shortest(double v);
 
