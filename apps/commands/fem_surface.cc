@@ -6,6 +6,7 @@
 // loaded from the FEM plugin, as a coupled run loads it.
 #include "commands/commands.h"
 
+#include "coupling/coupling_parameters.h"
 #include "coupling/fem_plugin_loader.h"
 #include "coupling/surface_wall.h"
 
@@ -14,7 +15,6 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 
 namespace tuberflow::apps
 {
@@ -28,25 +28,7 @@ const char* const usage =
 
 std::set<int> parse_ids(const std::string& text)
 {
-  std::set<int> ids;
-  std::istringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-  {
-    std::size_t used = 0;
-    long id = -1;
-    try
-    {
-      id = std::stol(item, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used == 0 || item.find_first_not_of(" \t", used) != std::string::npos || id < 0 || id > 255)
-      throw InputError("fem-surface: --boundary-ids '" + text +
-                       "': expected comma-separated integers in [0, 255]");
-    ids.insert(static_cast<int>(id));
-  }
+  std::set<int> ids = coupling::parse_boundary_ids(text, "fem-surface: --boundary-ids");
   if (ids.empty())
     throw InputError("fem-surface: --boundary-ids is empty (expected integers in [0, 255])");
   return ids;

@@ -37,15 +37,21 @@ std::string trim(const std::string& s)
   return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
 }
 
-long long parse_integer(const std::string& key, const std::string& text)
+/// `text` as a whole integer; errors are headed by `name` (the key's full path).
+long long parse_integer_named(const std::string& name, const std::string& text)
 {
   const std::string t = trim(text);
   errno = 0;
   char* end = nullptr;
   const long long v = std::strtoll(t.c_str(), &end, 10);
   if (t.empty() || *end != '\0' || errno == ERANGE)
-    fail(key, "'" + t + "'", "is not an integer");
+    throw std::invalid_argument(name + " = '" + t + "' is not an integer");
   return v;
+}
+
+long long parse_integer(const std::string& key, const std::string& text)
+{
+  return parse_integer_named(key_name(key), text);
 }
 
 double parse_double(const std::string& key, const std::string& text)
@@ -128,6 +134,22 @@ std::size_t coupled_wall_index(const CouplingParameters& p, const std::vector<de
   return walls.size(); // not reached
 }
 
+std::set<int> parse_boundary_ids(const std::string& text, const std::string& name)
+{
+  std::set<int> ids;
+  std::istringstream in(text);
+  for (std::string item; std::getline(in, item, ',');)
+  {
+    const long long id = parse_integer_named(name, item);
+    if (id < 0 || id > max_boundary_id) // deal.II's types::boundary_id is 8 bits in the FEM part
+      throw std::invalid_argument(name + " = " + std::to_string(id) +
+                                  " is outside the allowed range [0, " +
+                                  std::to_string(max_boundary_id) + "]");
+    ids.insert(static_cast<int>(id));
+  }
+  return ids;
+}
+
 CouplingParameters from_entries(const std::map<std::string, std::string>& e,
                                 const std::string& base)
 {
@@ -153,14 +175,7 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e,
   p.part_file = trim(e.at("part file"));
   if (!p.part_file.empty() && p.part_file[0] != '/' && !base.empty())
     p.part_file = base + "/" + p.part_file;
-  std::istringstream ids(e.at("boundary ids"));
-  for (std::string item; std::getline(ids, item, ',');)
-  {
-    const long long id = parse_integer("boundary ids", item);
-    if (id < 0 || id > 255) // deal.II's types::boundary_id is 8 bits in the FEM part
-      fail("boundary ids", std::to_string(id), "is outside the allowed range [0, 255]");
-    p.boundary_ids.insert(static_cast<int>(id));
-  }
+  p.boundary_ids = parse_boundary_ids(e.at("boundary ids"), key_name("boundary ids"));
   p.ratio = parse_integer("ratio", e.at("ratio"));
   if (auto it = e.find("scheme"); it != e.end())
   {

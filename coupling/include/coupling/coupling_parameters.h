@@ -72,6 +72,13 @@ void validate_against_walls(const CouplingParameters& p, const std::vector<dem::
 /// Index of the coupled wall in `walls` (after validate_against_walls).
 std::size_t coupled_wall_index(const CouplingParameters& p, const std::vector<dem::Wall>& walls);
 
+/// Largest FEM boundary id (deal.II's types::boundary_id of the FEM part is 8 bits).
+constexpr int max_boundary_id = 255;
+/// Comma-separated boundary ids in [0, max_boundary_id]; `name` (e.g. "Coupling/boundary ids")
+/// heads the std::invalid_argument messages. Blanks around items are allowed; empty text gives
+/// an empty set.
+std::set<int> parse_boundary_ids(const std::string& text, const std::string& name);
+
 /// Reads the section from key -> text entries (keys as above; unknown keys and missing required
 /// ones are errors), resolves `part file` relative to `base_directory` (unless absolute) and
 /// validates. Integers must be written as integers ("20", not "20.0").
