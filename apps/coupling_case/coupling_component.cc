@@ -10,6 +10,7 @@
 #include "coupling/fem_plugin_loader.h"
 #include "coupling/surface_wall.h"
 
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -84,6 +85,7 @@ public:
   void prepare(CaseRun& run, double time_step) override;
   void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
   void attach(CaseRun& run) override;
+  void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;
   void report(const CaseRun& run) const override;
 
@@ -95,6 +97,8 @@ private:
   std::unique_ptr<coupling::FemPart> fem_;
   std::unique_ptr<coupling::CouplingObserver> observer_;
   std::size_t wall_ = 0;
+  coupling::FemEnergies final_energies_;          ///< at the end (finish(): collective)
+  std::array<double, 3> final_reaction_{};        ///< support reaction at the end [N]
 };
 
 void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
@@ -207,6 +211,14 @@ void CouplingComponent::attach(CaseRun& run)
                                                     fem_output_interval_));
 }
 
+void CouplingComponent::finish(CaseRun& run)
+{
+  (void)run;
+  // Collective for a distributed (iterative) FEM part, so here and not in the rank-0 summary().
+  final_energies_ = fem_->energies();
+  final_reaction_ = fem_->support_reaction();
+}
+
 void CouplingComponent::summary(const CaseRun& run, util::Json& j) const
 {
   (void)run;
@@ -220,11 +232,9 @@ void CouplingComponent::summary(const CaseRun& run, util::Json& j) const
   k["fem_surface_nodes"] = fem_->surface().n_nodes();
   for (const auto& [name, value] : observer_->summary().entries())
     k[name] = value;
-  const coupling::FemEnergies e = fem_->energies();
-  k["fem_kinetic_J"] = e.kinetic;
-  k["fem_strain_J"] = e.strain;
-  const auto reaction = fem_->support_reaction();
-  k["fem_support_reaction_N"] = {reaction[0], reaction[1], reaction[2]};
+  k["fem_kinetic_J"] = final_energies_.kinetic;
+  k["fem_strain_J"] = final_energies_.strain;
+  k["fem_support_reaction_N"] = {final_reaction_[0], final_reaction_[1], final_reaction_[2]};
   j["coupling"] = k;
 }
 
