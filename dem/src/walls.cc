@@ -347,14 +347,17 @@ void Wall::move_to(double t)
     belt->moving = t >= belt->start_time;
   }
   update_bounds();
-  if (is_mesh() && !mesh().externally_driven)
+  if (is_mesh() && !mesh().externally_driven && !(static_mesh() && static_mesh_placed_))
   {
+    // x_k = R X_k + c and the rigid velocity v_c + omega x (x_k - c) of the vertices. The
+    // conveyor's surface velocity is not part of it: the contact adds it (wall_forces()).
     auto& m = mesh();
     for (std::size_t k = 0; k < m.vertices.size(); ++k)
     {
       m.vertices[k] = pose_.to_world(m.body_vertices[k]);
-      m.vertex_velocities[k] = motion_.velocity(pose_, m.vertices[k]);
+      m.vertex_velocities[k] = pose_.velocity(m.vertices[k]);
     }
+    static_mesh_placed_ = static_mesh();
   }
 }
 
@@ -439,8 +442,8 @@ std::vector<Vec3> Wall::reduce_vertex_forces(MPI_Comm comm) const
 
 double Wall::max_displacement_since_reference() const
 {
-  if (!is_mesh())
-    return 0.0;
+  if (!is_mesh() || static_mesh())
+    return 0.0; // a static mesh never leaves its reference
   const auto& m = mesh();
   double d2 = 0;
   for (std::size_t k = 0; k < m.vertices.size(); ++k)

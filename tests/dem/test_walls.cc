@@ -138,6 +138,26 @@ TEST(Walls, ConveyorSurfaceVelocityBringsSphereToRollingAtTwoSevenths)
   EXPECT_NEAR(solver->particles().v[0].x / (2.0 / 7.0), 1.0, 0.02) << "v = 2/7 u (2 %)";
 }
 
+TEST(Walls, MeshConveyorSurfaceVelocityCountsOnce)
+{
+  // The same 2/7 law on a static triangle mesh with a surface velocity: the contact adds the
+  // surface velocity to the vertices' rigid velocity once (counted twice, the sphere would end
+  // at 4/7 u).
+  Kinematics belt;
+  belt.surface_velocity = {1.0, 0, 0};
+  MeshGeometry m;
+  m.body_vertices = {{-1, -0.5, 0}, {3, -0.5, 0}, {3, 0.5, 0}, {-1, 0.5, 0}};
+  m.triangles = {{0, 1, 2}, {0, 2, 3}};
+  m.vertices = m.body_vertices;
+  System s = ball_and_wall(m, 0.3, 0.5, belt);
+  s.domain = {{-1, -1, -1}, {3, 1, 1}, {false, false, false}};
+  s.sphere(1, 0, R, {0, 0, R});
+  auto solver = s.build();
+  for (int k = 0; k < 40000; ++k)
+    solver->step();
+  EXPECT_NEAR(solver->particles().v[0].x / (2.0 / 7.0), 1.0, 0.02) << "v = 2/7 u (2 %)";
+}
+
 TEST(Walls, RodBeltCarriesASphereUpAnInclineAtTheBeltSpeed)
 {
   // A sphere between two rods of a belt inclined at 15 deg (below the angle at which it would roll

@@ -216,5 +216,8 @@ private:
   void update_bounds();
   std::vector<Vec3> ref_vertices_;
   Pose ref_pose_;
+  /// A static (Motion type fixed) mesh's vertices are placed once: its pose never changes.
+  bool static_mesh_placed_ = false;
+  bool static_mesh() const { return motion_.type == Kinematics::Type::fixed && !mesh().externally_driven; }
 };
 } // namespace tuberflow::dem
