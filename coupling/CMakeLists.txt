@@ -35,7 +35,7 @@ if(TARGET tuberflow_fem)
     src/fem_surface_builder.cc)
   target_include_directories(tuberflow_coupling_fem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(tuberflow_coupling_fem tuberflow_fem)
+  target_link_libraries(tuberflow_coupling_fem tuberflow_fem Eigen3::Eigen)
   set_target_properties(tuberflow_coupling_fem PROPERTIES POSITION_INDEPENDENT_CODE ON)
   DEAL_II_SETUP_TARGET(tuberflow_coupling_fem)
   target_compile_options(tuberflow_coupling_fem PRIVATE ${TUBERFLOW_WARNINGS})

@@ -236,7 +236,7 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
   const auto t0 = clock::now();
   fem_.set_surface_forces(load);
   fem_.advance();
-  fem_.surface_state(u_, v_);
+  fem_.surface_displacement(u_);
   current_.fem_seconds += seconds_since(t0);
   current_.fem_iterations += fem_.statistics().iterations;
   const auto t1 = clock::now();
@@ -334,8 +334,10 @@ void CouplingObserver::finish_window(dem::DemSolver& solver)
   current_.max_deformation = max_deformation_next_;
   if (record_energies)
   {
-    const FemEnergies e = fem_.energies();
+    const auto t0 = clock::now();
+    const FemEnergies e = fem_.energies(); // FEM work (two matrix products for a full model)
     current_.fem_kinetic = e.kinetic, current_.fem_strain = e.strain;
+    current_.fem_seconds += seconds_since(t0);
   }
   current_.dem_seconds = seconds_since(window_start_) - current_.fem_seconds -
                          current_.map_seconds - current_.exchange_seconds;

@@ -23,6 +23,8 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Eigen/Core>
+
 #include <filesystem>
 #include <type_traits>
 
@@ -48,6 +50,7 @@ public:
   double time() const override { return state_.time; }
   double time_step() const override { return dt_; }
   void surface_state(std::vector<double>& u, std::vector<double>& v) const override;
+  void surface_displacement(std::vector<double>& u) const override;
   void set_surface_forces(const std::vector<double>& f) override;
   void advance() override;
   void save_state() override;
@@ -114,7 +117,9 @@ private:
   std::unique_ptr<Tria> triangulation_;
   std::unique_ptr<fem::ReplicatedElasticSolver> full_; ///< under the modal model only
   std::unique_ptr<Solver> solver_;
-  fem::ModalModel::Matrix surface_rows_; ///< modal: the rows of T at the surface dofs
+  /// Modal: the rows of T at the surface dofs, row-major (Eigen's vectorised products: the
+  /// surface state and the load projection are the modal step's largest costs).
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> surface_rows_;
   std::unique_ptr<fem::TimeIntegratorT<Solver>> integrator_; ///< null for the static scheme
   SurfaceDofs surface_;
   std::array<std::vector<types::global_dof_index>, 3> reaction_dofs_; ///< owned, per component
@@ -147,7 +152,11 @@ IntegratedFemPart<Solver>::IntegratedFemPart(PartSetup setup, const MPI_Comm com
                            mesh_comm());
   if constexpr (is_modal<Solver>)
   {
-    surface_rows_ = solver_->rows(surface_.dofs);
+    const fem::ModalModel::Matrix rows = solver_->rows(surface_.dofs);
+    surface_rows_.resize(rows.m(), rows.n());
+    for (unsigned int r = 0; r < rows.m(); ++r)
+      for (unsigned int c = 0; c < rows.n(); ++c)
+        surface_rows_(r, c) = rows(r, c);
     statistics_.dofs = solver_->size();
   }
   else
@@ -350,9 +359,9 @@ std::vector<double> IntegratedFemPart<Solver>::surface_values(const Vector& x) c
   std::vector<double> out(dofs.size(), 0.0);
   if constexpr (is_modal<Solver>)
   {
-    Vector values(dofs.size());
-    surface_rows_.vmult(values, x);
-    std::copy(values.begin(), values.end(), out.begin());
+    // u_surface = T_surface z
+    Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size())) =
+      surface_rows_ * Eigen::Map<const Eigen::VectorXd>(x.begin(), static_cast<Eigen::Index>(x.size()));
   }
   else if constexpr (is_replicated<Solver>)
   {
@@ -376,6 +385,12 @@ void IntegratedFemPart<Solver>::surface_state(std::vector<double>& u, std::vecto
 {
   u = surface_values(state_.u);
   v = surface_values(state_.v);
+}
+
+template <class Solver>
+void IntegratedFemPart<Solver>::surface_displacement(std::vector<double>& u) const
+{
+  u = surface_values(state_.u);
 }
 
 template <class Solver>
@@ -413,10 +428,12 @@ void IntegratedFemPart<Solver>::apply_surface_forces()
   f_surface_ = 0.0;
   if constexpr (is_modal<Solver>)
   {
-    // f_r = T_surface^T f
-    Vector f(surface_forces_.size());
-    std::copy(surface_forces_.begin(), surface_forces_.end(), f.begin());
-    surface_rows_.Tvmult(f_surface_, f);
+    // f_r = T_surface^T f = sum_k f_k (row k of T_surface), over the loaded surface dofs only
+    // (the contacts touch a few nodes), in ascending k.
+    Eigen::Map<Eigen::VectorXd> f_r(f_surface_.begin(), static_cast<Eigen::Index>(f_surface_.size()));
+    for (std::size_t k = 0; k < surface_forces_.size(); ++k)
+      if (surface_forces_[k] != 0.0)
+        f_r += surface_forces_[k] * surface_rows_.row(static_cast<Eigen::Index>(k)).transpose();
   }
   else
     scatter_surface_forces(surface_forces_, f_surface_);

@@ -90,6 +90,13 @@ public:
         u[3 * k + d] = u_[dof], v[3 * k + d] = v_[dof];
       }
   }
+  void surface_displacement(std::vector<double>& u) const override
+  {
+    u.resize(3 * s_.n_nodes());
+    for (std::size_t k = 0; k < s_.n_nodes(); ++k)
+      for (int d = 0; d < 3; ++d)
+        u[3 * k + d] = u_[o_.rigid ? d : 3 * k + d];
+  }
   void set_surface_forces(const std::vector<double>& f) override
   {
     if (f.size() != f_.size())

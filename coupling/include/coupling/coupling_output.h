@@ -23,7 +23,7 @@ struct WindowRecord
       0; ///< mean number of contacts on the coupled wall per DEM step of the window (global) [-]
   int coupling_iterations = 1;           ///< fixed-point iterations (1: explicit scheme)
   unsigned long long fem_iterations = 0; ///< linear/Newton iterations of the window's FEM step(s)
-  double fem_seconds = 0;                ///< wall time of FEM advance + surface state [s]
+  double fem_seconds = 0;                ///< wall time of FEM advance + surface state + energies [s]
   double dem_seconds =
       0; ///< wall time of the DEM substeps (incl. iterations), without the coupling's own work [s]
   double map_seconds = 0;       ///< contact forces -> nodal loads [s]

@@ -94,6 +94,9 @@ public:
 
   /// Displacement u and velocity v of every surface node at time() (3 per node, xyz) [m], [m/s].
   virtual void surface_state(std::vector<double>& u, std::vector<double>& v) const = 0;
+  /// Displacement u alone (3 per node) [m]: what every window needs (the DEM takes the
+  /// velocity of the linear interpolation in time, not the FEM's).
+  virtual void surface_displacement(std::vector<double>& u) const = 0;
   /// Consistent nodal forces on the surface nodes (3 per node) [N], applied as a constant load
   /// over the following advance() calls until replaced.
   virtual void set_surface_forces(const std::vector<double>& f) = 0;
