@@ -89,6 +89,14 @@ def flagged_settings(stage):
     return {(f["setting"], f["observable"]) for f in stage["comparison"]["flagged"]}
 
 
+def error_bars(values, sigmas):
+    """Asymmetric bars [lower, upper]: for a series of non-negative values (throughput, angular
+    speeds) the lower bar stops at zero, where the quantity's range ends."""
+    if all(v >= 0 for v in values):
+        return [[min(s, v) for v, s in zip(values, sigmas)], list(sigmas)]
+    return [list(sigmas), list(sigmas)]
+
+
 def plot_measured_vs_simulated(report, out):
     stages = plotted_stages(report)
     keys = []
@@ -107,12 +115,16 @@ def plot_measured_vs_simulated(report, out):
             rs = [r for r in stage["comparison"]["residuals"] if term_key(r) == key]
             color = stage_style(si, len(stages)) if len(stages) == 2 else FIRST
             if first:
-                ax.errorbar([r["setting"] for r in rs], [r["measured"] for r in rs],
-                            yerr=[r["measured_sigma"] for r in rs], fmt="o", color=MEASURED,
+                measured = [r["measured"] for r in rs]
+                ax.errorbar([r["setting"] for r in rs], measured,
+                            yerr=error_bars(measured, [r["measured_sigma"] for r in rs]),
+                            fmt="o", color=MEASURED,
                             ms=4, capsize=2, label="measured")
                 first = False
-            ax.errorbar([r["setting"] + dx for r in rs], [r["simulated"] for r in rs],
-                        yerr=[r["simulated_sigma"] for r in rs], fmt="s", color=color, ms=4,
+            simulated = [r["simulated"] for r in rs]
+            ax.errorbar([r["setting"] + dx for r in rs], simulated,
+                        yerr=error_bars(simulated, [r["simulated_sigma"] for r in rs]),
+                        fmt="s", color=color, ms=4,
                         capsize=2, mfc="none", label=f"simulated: {stage['name']}")
         # mark settings flagged in the last stage
         flags = flagged_settings(stages[-1])

@@ -158,9 +158,11 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
 {
   const Comparison& c0 = d.baseline;
   const std::string base = "chi2/dof " + fmt(c0.chi2_per_dof()) + " (p = " + fmt(c0.p_value) + ")";
+  // The threshold applies to the criterion the candidates are ranked by (BIC or AIC).
+  const std::string crit = d.ranking == Criterion::bic ? "BIC" : "AIC";
   for (auto& c : d.candidates)
-    c.explains =
-        c.delta_bic <= -o.significant_delta_bic && c.confirmed_p_value >= o.compare.fail_p_value;
+    c.explains = c.criterion(d.ranking) <= -o.significant_delta_bic &&
+                 c.confirmed_p_value >= o.compare.fail_p_value;
   if (c0.p_value >= o.compare.pass_p_value)
   {
     d.verdict = Verdict::nothing_missing;
@@ -177,12 +179,13 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
   const CandidateResult& best = d.candidates.front();
   const std::string best_text =
       best.effect.name + " (chi2/dof " + fmt(best.confirmed.chi2_per_dof()) +
-      ", p = " + fmt(best.confirmed_p_value) + ", dBIC = " + fmt(best.delta_bic) + ")";
+      ", p = " + fmt(best.confirmed_p_value) + ", d" + crit + " = " +
+      fmt(best.criterion(d.ranking)) + ")";
   if (!best.explains)
   {
     d.verdict = Verdict::no_candidate;
-    if (best.delta_bic > -o.significant_delta_bic)
-      d.message = "no candidate explains the residual: none lowers BIC by " +
+    if (best.criterion(d.ranking) > -o.significant_delta_bic)
+      d.message = "no candidate explains the residual: none lowers " + crit + " by " +
                   fmt(o.significant_delta_bic) + " or more; best " + best_text + "; baseline " +
                   base;
     else
@@ -198,7 +201,7 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
     {
       d.verdict = Verdict::ambiguous;
       d.message = "ambiguous: " + best.effect.name + " and " + second.effect.name +
-                  " explain the residual equally well (criterion within " +
+                  " explain the residual equally well (" + crit + " within " +
                   fmt(o.ambiguity_delta_bic) +
                   "); more or other settings are needed to tell them apart; baseline " + base;
       return;

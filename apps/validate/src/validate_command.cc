@@ -59,7 +59,8 @@ const char* usage_text =
     "below\n"
     "  --pass-p 0.05           the model passes when the chi^2 p-value is at least this\n"
     "  --fail-p 0.01           a fit still fails when its chi^2 p-value is below this\n"
-    "  --delta-bic 10          minimum BIC decrease for an effect to explain the residual\n"
+    "  --delta-bic 10          minimum decrease of the criterion (BIC, or AIC with --criterion aic)\n"
+    "                          for an effect to explain the residual\n"
     "  --ambiguity 2           candidates closer than this in BIC (AIC) are indistinguishable\n"
     "  --criterion bic|aic     ranking criterion (default bic)\n"
     "  --sample-error 0        relative error of one measured sample (compare: widens the "
@@ -442,6 +443,32 @@ std::string ranking_table(const Diagnosis& d)
   return s.str();
 }
 
+/// "key = value +- error", and where the fit stopped at a bound of the catalogue's range, which
+/// one: the data may want a value outside it (the error is then not a confidence interval).
+std::string parameter_text(const CalibratedParameter& p)
+{
+  std::string t = p.key + " = " + fmt(p.value, 4) + " +- " + fmt(p.standard_error, 2);
+  if (p.at_bound)
+    t += std::string(" (at its ") + (std::abs(p.value - p.lower) <= std::abs(p.value - p.upper)
+                                         ? "lower bound " + fmt(p.lower)
+                                         : "upper bound " + fmt(p.upper)) +
+         ")";
+  return t;
+}
+
+/// The runners-up that also meet the "explains" thresholds by themselves: the verdict names the
+/// best, but the data do not rule these out (collinear signatures; apps/validate/README.md).
+std::string also_explained(const Diagnosis& d)
+{
+  std::string t;
+  for (std::size_t i = 1; i < d.candidates.size(); ++i)
+    if (d.candidates[i].explains)
+      t += (t.empty() ? "" : ", ") + d.candidates[i].effect.name + " (d" +
+           (d.ranking == Criterion::bic ? "BIC " : "AIC ") +
+           fmt(d.candidates[i].criterion(d.ranking)) + ")";
+  return t.empty() ? t : "; also explained by " + t + ", which these data do not rule out";
+}
+
 std::string comparison_line(const std::string& what, const Comparison& c)
 {
   return what + ": chi2 = " + fmt(c.chi2, 5) + " for " + std::to_string(c.terms) +
@@ -541,7 +568,7 @@ int calibrate_cmd(Session& s)
   std::ostringstream sum;
   sum << "calibrated " << e.name << ":";
   for (const auto& p : cal.parameters)
-    sum << " " << p.key << " = " << fmt(p.value, 4) << " +- " << fmt(p.standard_error, 2);
+    sum << " " << parameter_text(p);
   sum << "; chi2/dof before " << fmt(c0.chi2_per_dof()) << " after "
       << fmt(cal.final.chi2_per_dof()) << " (p = " << fmt(cal.final.p_value)
       << (ok ? ")" : ", still fails)");
@@ -597,9 +624,9 @@ int loop_cmd(Session& s)
   {
     std::string values;
     for (const auto& p : cal.parameters)
-      values += (values.empty() ? "" : ", ") + p.key + " = " + fmt(p.value, 4) + " +- " +
-                fmt(p.standard_error, 2);
-    in.summary = "effect found: " + best.name + ", " + numbers + " (" + values + ")";
+      values += (values.empty() ? "" : ", ") + parameter_text(p);
+    in.summary = "effect found: " + best.name + ", " + numbers + " (" + values + ")" +
+                 also_explained(d);
   }
   else if (d.verdict == Verdict::ambiguous)
     in.summary = "ambiguous: " + best.name + " or " + d.candidates[1].effect.name +

@@ -18,7 +18,8 @@
 //     on the confirmed chi^2_c (and, for information, the linear prediction).
 // Candidates are ranked by the confirmed criterion. Verdicts:
 //   nothing_missing  the baseline passes: p(chi^2_0, N) >= pass_p_value;
-//   effect_found     the best candidate lowers BIC by >= significant_delta_bic AND its confirmed
+//   effect_found     the best candidate lowers the ranking criterion (BIC, or AIC with
+//                    ranking = aic) by >= significant_delta_bic AND its confirmed
 //                    chi^2 is acceptable, p(chi^2_c, N - k) >= fail_p_value;
 //   ambiguous        as effect_found, but the runner-up also qualifies and its criterion is within
 //                    ambiguity_delta_bic of the best: the data cannot tell them apart;
@@ -40,8 +41,9 @@ enum class Criterion
 struct DiagnoseOptions
 {
   CompareOptions compare;
-  /// Minimum BIC decrease for "explains": 10 is "very strong" evidence on Jeffreys' scale as
-  /// adapted by Kass & Raftery (1995, J. Am. Stat. Assoc. 90:773, section 3.2).
+  /// Minimum decrease of the ranking criterion for "explains": for BIC, 10 is "very strong"
+  /// evidence on Jeffreys' scale as adapted by Kass & Raftery (1995, J. Am. Stat. Assoc. 90:773,
+  /// section 3.2); the same threshold is applied to AIC with ranking = aic.
   double significant_delta_bic = 10.0;
   /// Candidates closer than this in the criterion are indistinguishable (Kass & Raftery: a BIC
   /// difference below 2 is "not worth more than a bare mention").
