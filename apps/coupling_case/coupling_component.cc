@@ -42,6 +42,8 @@ public:
     // The FEM part has already taken its first step (the window opened in setup()), so its
     // first record is the first window's end.
     observer_.on_window = [this](const coupling::WindowRecord& r) { on_window(r); };
+    // FEM energies only for the windows that get a row of coupling.csv.
+    observer_.energies_due = [this](double t) { return series_.due(t); };
   }
 
   void finish(CaseRun& run) override
@@ -50,6 +52,7 @@ public:
     if (observer_.windows() > 0 && last_fem_time_ < observer_.last_window().time)
       fem_.write_output(); // the last window's end
     observer_.on_window = nullptr;
+    observer_.energies_due = nullptr;
     file_.commit();
   }
 

@@ -249,6 +249,7 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
     x1_[k] = X_[k] + u;
     vel_[k] = (1.0 / T) * (x1_[k] - x0_[k]);
   }
+  ++vel_version_;
   max_deflection_next_ = std::sqrt(d2);
   max_deformation_next_ = max_rigid_fit_deviation(X_, x1_);
   current_.exchange_seconds += seconds_since(t1);
@@ -267,7 +268,13 @@ void CouplingObserver::set_surface(dem::DemSolver& solver)
     for (std::size_t k = 0; k < X_.size(); ++k)
       m.vertices[k] = x0_[k] + theta * (x1_[k] - x0_[k]);
   }
-  m.vertex_velocities = vel_;
+  // Every trial of the iterated scheme follows an advance_fem(), so a scratch solver reassigned
+  // from the real one (with older velocities) always sees a new version.
+  if (&m != vel_applied_to_ || vel_version_ != vel_version_applied_)
+  {
+    m.vertex_velocities = vel_;
+    vel_applied_to_ = &m, vel_version_applied_ = vel_version_;
+  }
   current_.exchange_seconds += seconds_since(t0);
 }
 
@@ -332,7 +339,7 @@ void CouplingObserver::finish_window(dem::DemSolver& solver)
   current_.impulse_on_particles = on_particles_;
   current_.max_deflection = max_deflection_next_;
   current_.max_deformation = max_deformation_next_;
-  if (record_energies)
+  if (energies_due ? energies_due(solver.time()) : record_energies)
   {
     const auto t0 = clock::now();
     const FemEnergies e = fem_.energies(); // FEM work (two matrix products for a full model)

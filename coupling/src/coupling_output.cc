@@ -31,16 +31,16 @@ void write_series_row(std::ostream& out, const WindowRecord& r)
 
 void SeriesWriter::add(const WindowRecord& r)
 {
-  if (!out_)
+  if (!due(r.time))
     return;
-  if (!any_)
-    write_series_header(*out_);
-  if (!any_ || r.time >= last_ + interval_)
+  if (out_)
   {
+    if (!any_)
+      write_series_header(*out_);
     write_series_row(*out_, r);
-    last_ = r.time;
-    any_ = true;
   }
+  last_ = r.time;
+  any_ = true;
 }
 
 void CouplingSummary::add(const WindowRecord& r)

@@ -97,6 +97,13 @@ private:
   void dof_external_load(double t, const std::vector<double>& surface_forces, FullVector& f) const;
   void scatter_surface_forces(const std::vector<double>& forces, FullVector& f) const;
   fem::DirichletValues dirichlet_values(double t) const;
+  fem::DirichletValues nodal_dirichlet_values(const DirichletMaps& maps) const;
+  /// The last maps and their nodal values: a clamp at rest (or a finished pre-stretch ramp) gives
+  /// the same maps every step, and evaluating them at every Dirichlet node was a tenth of the
+  /// modal step.
+  mutable DirichletMaps cached_maps_;
+  mutable fem::DirichletValues cached_values_;
+  mutable bool has_cached_values_ = false;
   /// f(t) = f_gravity + r(t) f_traction (0 for t > 0 after Time/Release loads) + surface load.
   void external_load(double t, Vector& f) const;
   /// Values of `x` at the surface dofs, identical on every rank.
@@ -310,6 +317,25 @@ fem::DirichletValues IntegratedFemPart<Solver>::dirichlet_values(const double t)
   const DirichletMaps maps = setup_.options.boundary_motion
                                ? rigid_motion_maps(bc, setup_.options.boundary_motion(t))
                                : part_dirichlet_maps(bc, t);
+  const auto same = [](const DirichletMaps& a, const DirichletMaps& b) {
+    if (a.size() != b.size())
+      return false;
+    for (auto i = a.begin(), j = b.begin(); i != a.end(); ++i, ++j)
+      if (i->first != j->first || i->second.G != j->second.G || i->second.h != j->second.h)
+        return false;
+    return true;
+  };
+  if (has_cached_values_ && same(maps, cached_maps_))
+    return cached_values_; // the same maps give the same values, bit for bit
+  cached_values_ = nodal_dirichlet_values(maps);
+  cached_maps_ = maps;
+  has_cached_values_ = true;
+  return cached_values_;
+}
+
+template <class Solver>
+fem::DirichletValues IntegratedFemPart<Solver>::nodal_dirichlet_values(const DirichletMaps& maps) const
+{
   fem::DirichletValues values;
   if constexpr (is_replicated<Solver>)
   {

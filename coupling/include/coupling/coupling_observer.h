@@ -108,8 +108,12 @@ public:
   /// Called (on every rank) when a window is complete, e.g. with SeriesWriter::add. It runs inside
   /// after_forces() of the window's last step (particle velocities half a step behind).
   std::function<void(const WindowRecord&)> on_window;
-  /// Fill WindowRecord::fem_kinetic / fem_strain (costs FemPart::energies() once per window).
+  /// Fill WindowRecord::fem_kinetic / fem_strain (costs FemPart::energies() once per window:
+  /// for a full model two sparse products, a third of a direct belt window) ...
   bool record_energies = false;
+  /// ... or, when set, at the windows ending at a time t [s] for which it returns true (the
+  /// rows of the coupling series); collective: the same answer on every rank.
+  std::function<bool(double t)> energies_due;
 
   long long windows() const { return completed_; }
   const WindowRecord& last_window() const { return record_; }
@@ -154,6 +158,10 @@ private:
   long long completed_ = 0; ///< windows completed
 
   std::vector<dem::Vec3> X_, x0_, x1_, xs_, vel_;
+  /// vel_ is constant over a window: it is copied into a solver's mesh once per change (version
+  /// counted in advance_fem), not every DEM step; which mesh got which version.
+  long long vel_version_ = 0, vel_version_applied_ = -1;
+  const dem::MeshGeometry* vel_applied_to_ = nullptr;
   std::vector<double> u_, v_;
   std::vector<fixed128> reduce_buffer_;
   std::vector<double> window_load_;   ///< H of the last completed window [N]

@@ -47,6 +47,9 @@ class SeriesWriter
 {
 public:
   SeriesWriter(std::ostream* out, double interval) : out_(out), interval_(interval) {}
+  /// Whether a window ending at `time` [s] gets a row: the same answer on every rank (the
+  /// writing rank and the others count rows alike), so a collective FEM query may depend on it.
+  bool due(double time) const { return !any_ || time >= last_ + interval_; }
   void add(const WindowRecord& r);
 
 private:
