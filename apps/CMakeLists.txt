@@ -26,9 +26,11 @@ add_library(tuberflow_cases STATIC
   case/output_spec.cc
   case/progress.cc
   case/section.cc
+  case/series_file.cc
   case/simulation_spec.cc
   case/solver_spec.cc
   case/standard_outputs.cc
+  case/stop_signal.cc
   case/wall_spec.cc
   ${CMAKE_CURRENT_BINARY_DIR}/components.cc)
 target_include_directories(tuberflow_cases PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

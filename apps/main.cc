@@ -52,7 +52,8 @@ void usage(std::ostream& out)
   out << "usage: tuberflow COMMAND [ARGS]   (tuberflow COMMAND --help for details)\n\ncommands:\n";
   for (const auto& [name, e] : commands())
     out << "  " << name << std::string(14 - name.size(), ' ') << e.help << "\n";
-  out << "\nexit codes: 0 success, 1 failure, 2 bad input\n";
+  out << "\nexit codes: 0 success, 1 failure, 2 bad input, 3 stopped by a signal (outputs and a\n"
+         "checkpoint written; tuberflow run --help)\n";
 }
 } // namespace
 

@@ -69,6 +69,9 @@ public:
   virtual void attach(CaseRun& run) { (void)run; }
   /// Collective: after the last step (final measurements, own output files).
   virtual void finish(CaseRun& run) { (void)run; }
+  /// Why a case with this component cannot continue from a checkpoint (`run --restart`), or
+  /// nullptr if it can. A run stopped by a signal writes no checkpoint then (case_run.h).
+  virtual const char* restart_refusal() const { return nullptr; }
   /// Rank 0: its keys of summary.json.
   virtual void summary(const CaseRun& run, util::Json& j) const { (void)run, (void)j; }
   /// Rank 0, after summary.json is written: plots, the closing lines on standard output.

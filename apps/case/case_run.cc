@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 namespace tuberflow::apps
 {
@@ -27,6 +28,18 @@ void prepare_output_dir(const std::string& dir, bool snapshots, MPI_Comm comm)
       std::filesystem::create_directories(dir + "/snapshots");
   }
   MPI_Barrier(comm);
+}
+
+/// `a` as one word of a POSIX shell command line.
+std::string shell_word(const std::string& a)
+{
+  if (!a.empty() && a.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-+=.,/:@%") == std::string::npos)
+    return a;
+  std::string q = "'";
+  for (char ch : a)
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
 }
 
 template <class F>
@@ -59,6 +72,16 @@ CaseRun::CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm)
 
 CaseRun::~CaseRun() = default;
 
+const char* CaseRun::restart_refusal() const
+{
+  if (const char* why = setup_.machine->restart_refusal())
+    return why;
+  for (const auto& component : setup_.components)
+    if (const char* why = component->restart_refusal())
+      return why;
+  return nullptr;
+}
+
 void CaseRun::build_solver()
 {
   Machine& machine = *setup_.machine;
@@ -75,8 +98,8 @@ void CaseRun::build_solver()
   for_each_component(setup_, [&](CaseComponent& c) { c.add_walls(setup_, walls); });
   if (!options_.restart.empty() && !std::ifstream(options_.restart).good())
     throw InputError("--restart " + options_.restart + ": checkpoint file not found");
-  if (!options_.restart.empty() && machine.restart_refusal())
-    throw InputError(std::string("--restart: ") + machine.restart_refusal());
+  if (!options_.restart.empty() && restart_refusal())
+    throw InputError(std::string("--restart: ") + restart_refusal());
   solver_ = std::make_unique<dem::DemSolver>(comm_, sp, setup_.domain, make_material_table(setup_),
                                              std::move(walls));
   load_initial_state(state);
@@ -111,17 +134,22 @@ RunResult CaseRun::run()
   prepare_output_dir(dir_, setup_.output.snapshot_interval > 0, comm_);
   if (talk())
     setup_.machine->announce(*this);
+  StopSignals signals; // until the end of run(): a later signal is raised again then
+  signals_ = &signals;
   for (auto& phase : observers_)
     for (auto& o : phase)
       o->start(*this);
   loop();
   finish_and_write();
+  signals_ = nullptr;
   RunResult r;
   r.case_name = setup_.name;
   r.output_dir = dir_;
   r.wall_time = timing_.wall_time;
   r.steps = solver_->step_count();
   r.machine = setup_.machine;
+  r.interrupted = interrupted_;
+  r.checkpoint = stop_checkpoint_;
   if (!options_.keep_output)
   {
     MPI_Barrier(comm_);
@@ -143,12 +171,22 @@ void CaseRun::loop()
       timed_start = MPI_Wtime();
       timing_.particles = solver_->stats().particles;
     }
+    check_stop_signal();
     solver_->step();
   }
   MPI_Barrier(comm_);
   timing_.timed_loop = MPI_Wtime() - timed_start;
   timing_.timed_steps = solver_->step_count() - std::max(timed_from, first_step_);
   timing_.wall_time = progress_.elapsed();
+}
+
+void CaseRun::check_stop_signal()
+{
+  // Before the steps that end on a multiple of stop_check_steps: a stopped run ends there.
+  // (A signal during the run's very last step just lets it finish: nothing is left to continue.)
+  const long long next = solver_->step_count() + 1;
+  if (signals_ && next % stop_check_steps == 0 && signals_->agreed(comm_) && next < last_step_)
+    interrupted_ = stop_ = true; // the step about to be taken is the last one
 }
 
 void CaseRun::finish_and_write()
@@ -158,17 +196,59 @@ void CaseRun::finish_and_write()
       o->finish(*this);
   for_each_component(setup_, [&](CaseComponent& c) { c.finish(*this); });
   const StateFile state = setup_.machine->state_file();
-  if (state.always || setup_.output.final_checkpoint)
+  if (interrupted_)
+  {
+    // Not the final state file (an incomplete state under that name would pass for a finished
+    // run's), but a numbered checkpoint to continue from, if the case can be continued.
+    if (!restart_refusal())
+    {
+      stop_checkpoint_ = dir_ + "/checkpoint_" + std::to_string(solver_->step_count()) + ".h5";
+      dem::write_checkpoint(*solver_, stop_checkpoint_);
+    }
+  }
+  else if (state.always || setup_.output.final_checkpoint)
     dem::write_checkpoint(*solver_, dir_ + "/" + state.name);
   if (rank_ != 0)
     return;
+  write_summary();
+  for_each_component(setup_, [&](CaseComponent& c) { c.report(*this); });
+  if (interrupted_)
+    tell_how_to_continue();
+}
+
+void CaseRun::write_summary()
+{
   util::Json j = util::Json::object();
   j["case"] = setup_.name;
   j["ranks"] = ranks_;
   j["time_step_s"] = time_step();
+  j["interrupted"] = interrupted_;
+  if (interrupted_)
+  {
+    j["stop_signal"] = signals_->name();
+    j["stop_step"] = solver_->step_count();
+    j["stop_time_s"] = solver_->time();
+    j["stop_checkpoint"] = stop_checkpoint_.empty() ? util::Json() : util::Json(stop_checkpoint_);
+  }
   for_each_component(setup_, [&](CaseComponent& c) { c.summary(*this, j); });
   util::write_json(dir_ + "/summary.json", j);
-  for_each_component(setup_, [&](CaseComponent& c) { c.report(*this); });
+}
+
+void CaseRun::tell_how_to_continue() const
+{
+  std::cerr << "tuberflow: stopped by " << signals_->name() << " at step " << solver_->step_count()
+            << " (t = " << solver_->time() << " s); outputs written to " << dir_
+            << ", summary.json marked interrupted\n";
+  if (stop_checkpoint_.empty())
+  {
+    std::cerr << "tuberflow: no checkpoint: " << restart_refusal() << std::endl;
+    return;
+  }
+  std::cerr << "tuberflow: checkpoint " << stop_checkpoint_ << "; continue with:\n  tuberflow run "
+            << shell_word(options_.case_file) << " --output " << shell_word(dir_);
+  for (const auto& o : options_.overrides)
+    std::cerr << " --set " << shell_word(o);
+  std::cerr << " --restart " << shell_word(stop_checkpoint_) << std::endl;
 }
 
 RunResult run_case(const RunOptions& options, MPI_Comm comm)

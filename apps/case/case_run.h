@@ -6,6 +6,14 @@
 // (DemSolver::step() until Simulation/end time or a stop request), writes the periodic
 // checkpoints and the final state file, and writes summary.json from the components' keys.
 //
+// A stop signal (SIGTERM, SIGINT, SIGUSR1; stop_signal.h), checked by all ranks together every
+// stop_check_steps steps, makes the step after the check the last one: every observer writes its
+// final rows and closes its files, the components finish, and instead of the final state file the
+// runner writes DIR/checkpoint_<step>.h5 (unless a component refuses restarts: then none), marks
+// summary.json "interrupted": true (with stop_signal, stop_step, stop_time_s, stop_checkpoint),
+// prints on rank 0 (standard error) where the checkpoint is and the command that continues the
+// run, and returns RunResult::interrupted (the commands exit with exit_interrupted, 3).
+//
 // Observers are added by phase and called in phase order, within a phase in the order added
 // (components attach in their registration order), so the order is part of the case and results
 // stay bitwise reproducible at any rank count:
@@ -15,6 +23,7 @@
 //   output   time series, snapshots, progress lines; the runner's checkpoint writer comes last
 #include "case/case_setup.h"
 #include "case/progress.h"
+#include "case/stop_signal.h"
 
 #include "dem/solver.h"
 #include "dem/step_observer.h"
@@ -46,6 +55,10 @@ struct RunResult
   std::string case_name, output_dir;
   double wall_time = 0; ///< [s]
   long long steps = 0;
+  /// Stopped by a signal before its end (the commands exit with exit_interrupted), and the
+  /// checkpoint it wrote then ("" if the case cannot be restarted).
+  bool interrupted = false;
+  std::string checkpoint;
   /// The case's machine after the run, for commands that read its results (e.g. `sweep`,
   /// paper1_rig/rig_machine.h).
   std::shared_ptr<const Machine> machine;
@@ -139,6 +152,10 @@ public:
   /// after the current step.
   void request_stop() { stop_ = true; }
   bool stop_requested() const { return stop_; }
+  /// A stop signal ends the run (decided on every rank at the same step; see the top).
+  bool interrupted() const { return interrupted_; }
+  /// Why the case cannot continue from a checkpoint (the first component's reason), or nullptr.
+  const char* restart_refusal() const;
   /// The current step is the last one (a stop was requested, or the last step is reached).
   bool at_end() const { return stop_ || solver_->step_count() >= last_step_; }
 
@@ -146,7 +163,10 @@ private:
   void build_solver();
   void load_initial_state(InitialState& state);
   void loop();
+  void check_stop_signal();
   void finish_and_write();
+  void write_summary();
+  void tell_how_to_continue() const;
 
   CaseSetup setup_;
   RunOptions options_;
@@ -156,7 +176,9 @@ private:
   std::string dir_;
   std::unique_ptr<dem::DemSolver> solver_;
   long long first_step_ = 0, last_step_ = std::numeric_limits<long long>::max();
-  bool stop_ = false;
+  bool stop_ = false, interrupted_ = false;
+  StopSignals* signals_ = nullptr; ///< during run()
+  std::string stop_checkpoint_;    ///< written when interrupted ("" if refused)
   LoopTiming timing_;
   InitialCounts initial_;
   std::vector<std::unique_ptr<RunObserver>> observers_[4];

@@ -16,8 +16,8 @@ void declare_batch(prm::ParameterHandler& prm, const CaseNames& names, const std
   prm.declare_entry("type", "lattice", Patterns::Selection("lattice|data file"),
                     "lattice: jittered lattice in a box region; data file: LAMMPS/LIGGGHTS "
                     "read_data file (Atoms: id type diameter density x y z).");
-  prm.declare_entry("material", names.materials.empty() ? "" : names.materials[0],
-                    Patterns::Selection(selection(names.materials)), "Particle material.");
+  prm.declare_entry("material", "", RequiredSelection(selection(names.materials)),
+                    "Particle material, one of Materials/names (required).");
   prm.declare_entry("shape", "sphere", Patterns::Selection("sphere|tuber"),
                     "sphere; tuber: Paper 1 six-sphere rigid clumps (Table 1), scaled per tuber by "
                     "its mass (Eq. 1), centres on a lattice in the region, random orientations");
@@ -78,7 +78,7 @@ InsertionSpec parse_batch(Section& s, const std::string& case_dir, const std::st
 {
   InsertionSpec ins;
   ins.name = name;
-  ins.material = s.text("material");
+  ins.material = s.required_text("material", "Materials/names");
   ins.shape =
       s.text("shape") == "tuber" ? InsertionSpec::Shape::tuber : InsertionSpec::Shape::sphere;
   if (ins.shape == InsertionSpec::Shape::tuber)
@@ -100,20 +100,21 @@ InsertionSpec parse_batch(Section& s, const std::string& case_dir, const std::st
   return ins;
 }
 
-int material_of(const std::vector<dem::Material>& materials, const std::string& name, int fallback)
+/// The index of the batch's material (no fallback: Insertion/<batch>/material is required).
+int material_of(const std::vector<dem::Material>& materials, const InsertionSpec& ins)
 {
-  int mat = fallback;
   for (std::size_t m = 0; m < materials.size(); ++m)
-    if (materials[m].name == name)
-      mat = static_cast<int>(m);
-  return mat;
+    if (materials[m].name == ins.material)
+      return static_cast<int>(m);
+  throw InputError("Insertion/" + ins.name + "/material = '" + ins.material +
+                   "' is not one of Materials/names");
 }
 
 /// The spheres of one sphere batch, ids from next_id.
 dem::ParticleStore sphere_batch(const InsertionSpec& ins,
                                 const std::vector<dem::Material>& materials, dem::GlobalId next_id)
 {
-  const int mat = material_of(materials, ins.material, -1);
+  const int mat = material_of(materials, ins);
   try
   {
     if (ins.type == InsertionSpec::Type::data_file)
@@ -154,7 +155,7 @@ void tuber_batch(const InsertionSpec& ins, const std::vector<dem::Material>& mat
                  dem::BodyStore& bodies, dem::ParticleStore& members, dem::GlobalId& next_clump,
                  dem::GlobalId& next_sphere)
 {
-  const int mat = material_of(materials, ins.material, 0);
+  const int mat = material_of(materials, ins);
   dem::TuberModel model = ins.tuber;
   model.density = materials[mat].density;
   dem::ClumpShape mean;

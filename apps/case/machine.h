@@ -4,8 +4,7 @@
 // A case enables at most one machine (its section's `enable` key); a case without one is a plain
 // DEM case (GenericCase, generic_case.h), which is also what most machines build on. Besides the
 // hooks of every component (case_component.h) a machine decides the run's shape: its initial
-// state, whether Simulation/end time ends it, whether it can continue from a checkpoint, its
-// final state file and the lines that open the run.
+// state, whether Simulation/end time ends it, its final state file and the lines that open the run.
 #include "case/case_component.h"
 
 #include "dem/bodies.h"
@@ -44,8 +43,6 @@ public:
   /// Whether the run ends at Simulation/end time; otherwise the machine stops it itself
   /// (CaseRun::request_stop, e.g. after its last stage).
   virtual bool stops_at_end_time() const { return true; }
-  /// Why the case cannot continue from a checkpoint (`run --restart`), or nullptr if it can.
-  virtual const char* restart_refusal() const { return nullptr; }
   virtual StateFile state_file() const { return {}; }
   /// Rank 0 (unless quiet), before the first step: the lines that open the run.
   virtual void announce(const CaseRun& run) const = 0;

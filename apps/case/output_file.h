@@ -1,6 +1,7 @@
 #pragma once
-// A text output file written under a temporary name (NAME.part) and renamed when complete, so a
-// crash never leaves a half-written file under its final name. Only the writing rank opens it,
+// A text output file written whole (at the end) under a temporary name (NAME.part) and renamed
+// when complete, so a crash never leaves a half-written file under its final name. Time series,
+// written while the run goes, are SeriesFile (series_file.h). Only the writing rank opens it,
 // in the observer's start() (the output directory exists from then on).
 #include "dem/output.h"
 

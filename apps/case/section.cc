@@ -137,6 +137,19 @@ double Section::in_range(const std::string& key, double lo, double hi, bool lo_o
   return check(key, prm_.get(key), prm_.get_double(key), lo, hi, lo_open, hi_open);
 }
 
+bool RequiredSelection::match(const std::string& v) const
+{
+  return one_line(v).empty() || selection_.match(v);
+}
+
+std::string Section::required_text(const std::string& key, const std::string& allowed)
+{
+  const std::string t = one_line(prm_.get(key));
+  if (t.empty())
+    throw InputError(path(key) + " is not set; it is required, one of " + allowed);
+  return t;
+}
+
 double Section::required_in_range(const std::string& key, double lo, double hi, bool lo_open,
                                   bool hi_open)
 {

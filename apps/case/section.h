@@ -20,6 +20,24 @@ void declare_vec(prm::ParameterHandler& prm, const std::string& key, const std::
 /// "a|b|c" for a Selection pattern of names ("(none defined)" for none).
 std::string selection(const std::vector<std::string>& names);
 
+/// A Selection that must be given: its default is "" (not set, an error when read with
+/// Section::required_text), any other value must be one of the options (the reader's message
+/// names the Selection as for an ordinary one). For keys with no physical default (materials).
+class RequiredSelection : public prm::Pattern
+{
+public:
+  explicit RequiredSelection(const std::string& options) : selection_(options) {}
+  bool match(const std::string& v) const override;
+  std::string description() const override { return selection_.description(); }
+  std::unique_ptr<prm::Pattern> clone() const override
+  {
+    return std::make_unique<RequiredSelection>(*this);
+  }
+
+private:
+  prm::Patterns::Selection selection_;
+};
+
 /// Applies "a/b/key=value" overrides to prm (entering subsections a, b). With skip_undefined,
 /// keys not (yet) declared are ignored; otherwise they are an InputError.
 void apply_overrides(prm::ParameterHandler& prm, const std::vector<std::string>& overrides,
@@ -51,6 +69,9 @@ public:
   double positive(const std::string& key) { return in_range(key, 0, inf, true, true); }
   /// Value must lie in the interval from lo to hi; *_open excludes that end.
   double in_range(const std::string& key, double lo, double hi, bool lo_open, bool hi_open);
+  /// A RequiredSelection entry: InputError "PATH/key is not set; it is required, one of
+  /// `allowed`" when empty.
+  std::string required_text(const std::string& key, const std::string& allowed);
   /// As in_range for a free-text entry that must be given (empty = not set).
   double required_in_range(const std::string& key, double lo, double hi, bool lo_open,
                            bool hi_open);

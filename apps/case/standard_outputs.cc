@@ -5,8 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <iterator>
+#include <regex>
+#include <sstream>
 
 namespace tuberflow::apps
 {
@@ -32,19 +37,40 @@ TimeSeriesCsv::TimeSeriesCsv(CaseRun& run, std::function<std::string()> progress
 
 void TimeSeriesCsv::start(CaseRun& run)
 {
-  file_.open();
-  std::ostream& out = file_.out();
-  if (file_.active())
+  std::ostringstream h;
+  h << "step,time_s,particles,contacts,wall_contacts,kinetic_translational_J,"
+       "kinetic_rotational_J,max_overlap_ratio";
+  for (const auto& w : run.solver().walls())
+    h << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
+  for (const auto& b : run.solver().parameters().bonds.classes)
+    h << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
+  const std::string header = h.str();
+  // A restart into the directory of the run it continues continues its series: the rows before
+  // the checkpoint's step S and the one at S if it is on the interval grid (the rows an
+  // uninterrupted run has); a stopped run's extra last row at S (off the grid) and anything the
+  // stopped run wrote after S go.
+  const long long S = run.first_step();
+  bool have_S = false;
+  const long long kept = run.options().restart.empty()
+                             ? -1
+                             : file_.resume(header,
+                                            [&](const std::string& line)
+                                            {
+                                              const long long step = std::atoll(line.c_str());
+                                              have_S = have_S || (step == S && S % every_ == 0);
+                                              return step < S || (step == S && S % every_ == 0);
+                                            });
+  if (kept < 0)
   {
-    out << "step,time_s,particles,contacts,wall_contacts,kinetic_translational_J,"
-           "kinetic_rotational_J,max_overlap_ratio";
-    for (const auto& w : run.solver().walls())
-      out << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
-    for (const auto& b : run.solver().parameters().bonds.classes)
-      out << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
-    out << "\n";
+    file_.open();
+    file_.out() << header << "\n";
+    file_.end_row();
   }
-  row(run.solver().stats());
+  // The start row (stats() is collective: rank 0, which holds the file, decides for all).
+  int start_row = kept < 0 || (!have_S && S % every_ == 0);
+  MPI_Bcast(&start_row, 1, MPI_INT, 0, run.comm());
+  if (start_row)
+    row(run.solver().stats());
 }
 
 void TimeSeriesCsv::row(const dem::SolverStats& st)
@@ -61,6 +87,7 @@ void TimeSeriesCsv::row(const dem::SolverStats& st)
   for (std::size_t k = 0; k < st.bonds.intact.size(); ++k)
     out << "," << st.bonds.intact[k] << "," << st.bonds.broken[k];
   out << "\n";
+  file_.end_row();
 }
 
 void TimeSeriesCsv::end_of_step(dem::DemSolver& solver)
@@ -86,6 +113,49 @@ Snapshots::Snapshots(CaseRun& run)
     : run_(run), every_(steps_per(run.setup().output.snapshot_interval, run.time_step())),
       xdmf_(run.output_dir() + "/particles.xdmf")
 {
+}
+
+void Snapshots::start(CaseRun& run)
+{
+  std::array<int, 2> resumed = {-1, 0};
+  if (!run.options().restart.empty() && run.rank() == 0)
+    resumed = resume();
+  MPI_Bcast(resumed.data(), 2, MPI_INT, 0, run.comm());
+  const long long S = run.first_step();
+  if (resumed[0] >= 0)
+    index_ = resumed[0];
+  if (resumed[0] < 0 || (every_ > 0 && S % every_ == 0 && !resumed[1]))
+    write();
+}
+
+std::array<int, 2> Snapshots::resume()
+{
+  std::ifstream in(run_.output_dir() + "/particles.xdmf");
+  if (!in)
+    return {-1, 0};
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // The entries as dem::XdmfIndex::write() lays them out: time, count, file of the positions.
+  static const std::regex entry(
+      "<Time Value=\"([^\"]+)\"/>\\s*<Topology TopologyType=\"Polyvertex\" NumberOfElements="
+      "\"([0-9]+)\"/>\\s*<Geometry[^>]*><DataItem[^>]*>([^:<]+):/position");
+  const double dt = run_.time_step(), t_S = run_.solver().time();
+  const long long S = run_.first_step();
+  const bool S_on_grid = every_ > 0 && S % every_ == 0;
+  // The index holds exact times (step x time step): a quarter step tells them apart.
+  const double tol = 0.25 * dt;
+  std::array<int, 2> kept = {0, 0};
+  for (std::sregex_iterator m(text.begin(), text.end(), entry), end; m != end; ++m)
+  {
+    const double t = std::stod((*m)[1]);
+    const bool at_S = std::abs(t - t_S) <= tol;
+    if (!(t < t_S - tol || (at_S && S_on_grid)))
+      continue;
+    xdmf_.add(t, (*m)[3], std::stol((*m)[2]));
+    ++kept[0];
+    kept[1] = kept[1] || at_S;
+  }
+  xdmf_.write();
+  return kept;
 }
 
 void Snapshots::end_of_step(dem::DemSolver& solver)

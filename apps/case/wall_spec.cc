@@ -17,8 +17,8 @@ void declare_wall(prm::ParameterHandler& prm, const CaseNames& names, const std:
                     "(centre, normal, u axis, half widths); cylinder: solid finite cylinder "
                     "(centre, axis, radius, half length); box: lower/upper corner, inside; "
                     "mesh: STL file (ASCII or binary), scale.");
-  prm.declare_entry("material", names.materials.empty() ? "" : names.materials[0],
-                    Patterns::Selection(selection(names.materials)), "Wall material.");
+  prm.declare_entry("material", "", RequiredSelection(selection(names.materials)),
+                    "Wall material, one of Materials/names (required).");
   declare_vec(prm, "point", "0, 0, 0", "plane: a point on the plane [m]");
   declare_vec(prm, "normal", "0, 0, 1", "plane/plate: normal (towards the particles for a plane)");
   declare_vec(prm, "centre", "0, 0, 0", "plate/cylinder: centre [m]");
@@ -108,7 +108,7 @@ std::vector<WallSpec> WallSpec::parse_parameters(Section& s, const std::string& 
     s.enter(w);
     WallSpec ws;
     ws.name = w;
-    ws.material = s.text("material");
+    ws.material = s.required_text("material", "Materials/names");
     parse_geometry(s, case_dir, ws);
     ws.motion = MotionSpec::parse_parameters(s);
     walls.push_back(std::move(ws));

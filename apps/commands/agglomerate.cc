@@ -46,7 +46,6 @@ int agglomerate_command(const Args& args, MPI_Comm comm)
   o.require_machine = "Paper2 agglomerate";
   o.require_message = "Paper2 agglomerate/enable = false in " + c.case_file +
                       ": `tuberflow agglomerate` needs the Paper2 agglomerate section enabled";
-  run_case(o, comm);
-  return 0;
+  return run_case(o, comm).interrupted ? exit_interrupted : 0;
 }
 } // namespace tuberflow::apps

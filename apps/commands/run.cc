@@ -16,7 +16,9 @@ const char* run_usage =
     "DIR/particles.xdmf + DIR/snapshots/*.h5 (ParaView), DIR/checkpoint.h5 (restart).\n"
     "A case that enables a machine writes that machine's outputs (tuberflow agglomerate --help,\n"
     "tuberflow separator --help). DIR defaults to output/<case name>. --restart continues from a\n"
-    "checkpoint.\n";
+    "checkpoint (into the same DIR: the time series continues).\n"
+    "Exit codes: 0 done, 1 failure, 2 bad input (nothing written), 3 stopped by SIGTERM, SIGINT\n"
+    "or SIGUSR1: outputs and DIR/checkpoint_<step>.h5 written, the command to continue printed.\n";
 } // namespace
 
 int run_command(const Args& args, MPI_Comm comm)
@@ -47,7 +49,6 @@ int run_command(const Args& args, MPI_Comm comm)
     return 0;
   }
   o.case_file = c.case_file, o.output_dir = c.output_dir, o.overrides = c.overrides;
-  run_case(o, comm);
-  return 0;
+  return run_case(o, comm).interrupted ? exit_interrupted : 0;
 }
 } // namespace tuberflow::apps

@@ -28,7 +28,6 @@ int separator_command(const Args& args, MPI_Comm comm)
   o.require_message =
       "Paper2 separator/enable = false: `tuberflow separator` needs the separator section "
       "(see inputs/paper2/separator.prm)";
-  run_case(o, comm);
-  return 0;
+  return run_case(o, comm).interrupted ? exit_interrupted : 0;
 }
 } // namespace tuberflow::apps

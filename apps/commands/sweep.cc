@@ -145,7 +145,8 @@ void write_table(const std::string& out_dir, const std::vector<std::string>& row
     std::ofstream out(out_dir + "/sweep.csv.part");
     out << csv_header << "\n";
     for (const auto& r : rows)
-      out << r << "\n";
+      if (!r.empty()) // a case a signal stopped has no row
+        out << r << "\n";
   }
   dem::commit_file(out_dir + "/sweep.csv");
   std::cout << "wrote " << out_dir << "/sweep.csv" << std::endl;
@@ -179,6 +180,7 @@ int sweep_command(const Args& args, MPI_Comm comm)
   MPI_Barrier(comm);
   // Each group runs files group, group + n_groups, ...; its root keeps the rows.
   std::vector<std::string> rows(n_files);
+  int stopped = 0; // this group was stopped by a signal
   for (int k = group; k < n_files; k += n_groups)
   {
     RunOptions o;
@@ -187,6 +189,11 @@ int sweep_command(const Args& args, MPI_Comm comm)
     o.overrides = opt.overrides;
     o.quiet = true;
     const RunResult r = run_case(o, sub);
+    if (r.interrupted) // no row of an unfinished case; the files after it are not started
+    {
+      stopped = 1;
+      break;
+    }
     rows[k] = csv_row(r);
     const RigResult& rig = rig_of(r, r.case_name).result();
     if (sub_rank == 0)
@@ -199,6 +206,10 @@ int sweep_command(const Args& args, MPI_Comm comm)
   const std::vector<std::string> ordered = gather_rows(rows, sub_rank == 0, comm);
   if (rank == 0)
     write_table(opt.out_dir, ordered);
-  return 0;
+  int any_stopped = 0;
+  MPI_Allreduce(&stopped, &any_stopped, 1, MPI_INT, MPI_MAX, comm);
+  if (any_stopped && rank == 0)
+    std::cerr << "sweep stopped by a signal: sweep.csv holds the finished cases only" << std::endl;
+  return any_stopped ? exit_interrupted : 0;
 }
 } // namespace tuberflow::apps

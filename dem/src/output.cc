@@ -3,6 +3,7 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -178,7 +179,11 @@ void XdmfIndex::write() const
          "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const auto& e : entries_)
     {
-      x << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << e.time << "\"/>\n"
+      // The shortest text that reads back as the same double (a restart continuing the index
+      // tells the snapshots before it apart by their times).
+      char t[32];
+      *std::to_chars(t, t + sizeof t - 1, e.time).ptr = '\0';
+      x << "   <Grid Name=\"t\" GridType=\"Uniform\">\n    <Time Value=\"" << t << "\"/>\n"
         << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << e.n << "\"/>\n"
         << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << e.n
         << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << e.file

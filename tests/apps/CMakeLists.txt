@@ -208,3 +208,23 @@ if(TARGET tuberflow_fem_plugin)
                      --set "Insertion/tubers/lower corner=0.01, -0.1, -0.04" --set "Insertion/tubers/upper corner=0.19, 0.1, 0.05")
   coupling_bad_input(restart "--restart: a coupled case" --restart ${DATA}/coupled_belt.prm)
 endif()
+
+# Nothing lost when a run is stopped (issue 17; tests/apps/stop_signal.sh): SIGTERM to tuberflow
+# at 1 rank and SIGTERM or SIGUSR1 to mpirun at 2 ranks -> exit 3 (mpirun's 1 after a SIGTERM), checkpoint, series up to the stop, summary marked
+# interrupted, and the printed command continues to the uninterrupted run's final state, series
+# and summary; kill -9 -> every series row written is complete; a batch without a material -> exit
+# 2 naming the key, nothing written.
+set(STOP ${CMAKE_CURRENT_SOURCE_DIR}/stop_signal.sh)
+add_test(NAME reliability_sigterm COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_term "${MPI_CMD}" 1)
+add_test(NAME reliability_sigterm_mpirun_np2 COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_term2 "${MPI_CMD}" 2 TERM)
+add_test(NAME reliability_sigusr1_mpirun_np2 COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_usr1 "${MPI_CMD}" 2 USR1)
+add_test(NAME reliability_kill9 COMMAND bash ${STOP} kill ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_kill "${MPI_CMD}" 1)
+set_tests_properties(reliability_sigterm reliability_kill9 PROPERTIES LABELS "reliability;apps")
+set_tests_properties(reliability_sigterm_mpirun_np2 reliability_sigusr1_mpirun_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
+add_test(NAME reliability_insertion_material_required
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/bad_no_material
+                 "Insertion/grains/material is not set; it is required" ${BASE} --set "Insertion/grains/material=")
+add_test(NAME reliability_wall_material_required
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/bad_no_wall_material
+                 "Walls/floor/material is not set; it is required" ${BASE} --set "Walls/floor/material=")
+set_tests_properties(reliability_insertion_material_required reliability_wall_material_required PROPERTIES LABELS "reliability;apps")

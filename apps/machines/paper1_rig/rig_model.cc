@@ -2,6 +2,7 @@
 
 #include "case/case_run.h"
 #include "machines/paper1_rig/rig_machine.h"
+#include "util/command.h"
 
 #include <unistd.h>
 
@@ -164,7 +165,10 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
       o.keep_output = false;
       o.output_dir = scratch + "/run_" + std::to_string((*counter)++);
       o.overrides = setting_overrides(s, overrides);
-      out.push_back(model_output(run_case(o, comm)));
+      const RunResult r = run_case(o, comm);
+      if (r.interrupted) // a partial run is no model output: the evaluation ends here
+        throw RunInterrupted("a model run was stopped by a signal; no result of it is used");
+      out.push_back(model_output(r));
     }
     return out;
   };

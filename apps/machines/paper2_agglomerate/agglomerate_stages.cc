@@ -70,6 +70,7 @@ void AgglomerateStages::start(CaseRun& run)
     for (const auto& b : run.solver().parameters().bonds.classes)
       csv_.out() << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
     csv_.out() << "\n";
+    csv_.end_row();
   }
   measure();
   row(true);
@@ -103,6 +104,7 @@ void AgglomerateStages::row(bool force)
     for (std::size_t k = 0; k < st_.bonds.intact.size(); ++k)
       out << "," << st_.bonds.intact[k] << "," << st_.bonds.broken[k];
     out << "\n";
+    csv_.end_row();
   }
   progress_line(force);
 }
@@ -308,6 +310,6 @@ void AgglomerateStages::finish(CaseRun& run)
   r_.final_q99 = height_quantile(run.solver(), soil_, a_.soil_radius, r_.final_top, bed_quantile);
   r_.final_stats = st_;
   r_.final_plane_force = F_plane_;
-  csv_.commit();
+  csv_.close();
 }
 } // namespace tuberflow::apps

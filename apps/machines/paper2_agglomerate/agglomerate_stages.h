@@ -22,7 +22,7 @@
 // (Wall::driven_velocity); after the step the plane force is summed exactly (Wall::force_fixed,
 // rank-independent) and low-pass filtered, F_f <- F_f + (dt / max(tau, dt)) (F - F_f).
 #include "case/case_run.h"
-#include "case/output_file.h"
+#include "case/series_file.h"
 #include "machines/paper2_agglomerate/agglomerate_spec.h"
 #include "machines/paper2_agglomerate/compaction_rule.h"
 
@@ -105,7 +105,7 @@ private:
   dem::ServoController servo_;
   double filter_weight_;
   long long n_settle_, n_hold_, n_compress_max_, n_relax_, n_bonded_relax_, ts_every_;
-  OutputFile csv_;
+  SeriesFile csv_;
   Stage stage_ = Stage::settle;
   long long k_ = 0; ///< steps in the current stage
   long long last_row_ =

@@ -64,6 +64,7 @@ void SeparatorTimeSeries::start(CaseRun& run)
     for (const auto& n : start_.bonds.names)
       csv_.out() << ",bonds_" << n << "_intact,bonds_" << n << "_broken";
     csv_.out() << ",kinetic_energy_J\n";
+    csv_.end_row();
   }
   row();
 }
@@ -81,6 +82,7 @@ void SeparatorTimeSeries::row()
   for (std::size_t q = 0; q < st.bonds.intact.size(); ++q)
     out << "," << st.bonds.intact[q] << "," << st.bonds.broken[q] - start_.bonds.broken[q];
   out << "," << st.kinetic_translational + st.kinetic_rotational << "\n";
+  csv_.end_row();
 }
 
 void SeparatorTimeSeries::end_of_step(dem::DemSolver& solver)

@@ -5,7 +5,7 @@
 // writes DIR/separator_timeseries.csv (Figure 9: soil on the device, removed, collected, lost,
 // potatoes, bonds intact and broken on the device per class, kinetic energy) and the progress line.
 #include "case/case_run.h"
-#include "case/output_file.h"
+#include "case/series_file.h"
 #include "machines/paper2_separator/soil_tracker.h"
 
 #include "dem/bonds.h"
@@ -55,7 +55,7 @@ public:
                       double interval);
   void start(CaseRun& run) override;
   void end_of_step(dem::DemSolver& solver) override;
-  void finish(CaseRun& run) override { (void)run, csv_.commit(); }
+  void finish(CaseRun& run) override { (void)run, csv_.close(); }
 
 private:
   void row();
@@ -63,6 +63,6 @@ private:
   const SeparatorSensors& sensors_;
   const SeparatorStart& start_;
   long long every_;
-  OutputFile csv_;
+  SeriesFile csv_;
 };
 } // namespace tuberflow::apps

@@ -1,5 +1,6 @@
 #include "validate/distributed_model.h"
 
+#include "util/command.h"
 #include "util/input_error.h"
 
 #include <functional>
@@ -15,7 +16,8 @@ enum ErrorCode : int
 {
   ok = 0,
   runtime_failure = 1,
-  input_failure = 2
+  input_failure = 2,
+  interrupted = 3 ///< a model run stopped by a signal (util/command.h RunInterrupted)
 };
 
 void put(std::string& b, const void* p, std::size_t n)
@@ -138,6 +140,10 @@ static void collective_try(MPI_Comm comm, int rank, int size, const std::functio
   {
     code = input_failure, message = e.what();
   }
+  catch (const apps::RunInterrupted& e)
+  {
+    code = interrupted, message = e.what();
+  }
   catch (const std::exception& e)
   {
     code = runtime_failure, message = e.what();
@@ -152,6 +158,8 @@ static void collective_try(MPI_Comm comm, int rank, int size, const std::functio
     cleanup();
   if (code == input_failure)
     throw InputError(message);
+  if (code == interrupted)
+    throw apps::RunInterrupted(message);
   throw std::runtime_error(message);
 }
 

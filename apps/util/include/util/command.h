@@ -3,7 +3,8 @@
 // one (apps/rsm, apps/validate).
 //
 // Exit codes: 0 success, 1 runtime failure (solver diverged, I/O error, failed comparison),
-// 2 bad input (unknown key, value out of range, missing file, malformed data). Subcommands signal
+// 2 bad input (unknown key, value out of range, missing file, malformed data), 3 stopped by a
+// signal (SIGTERM, SIGINT, SIGUSR1; apps/case/stop_signal.h) after writing what the run had. Subcommands signal
 // bad input by throwing tuberflow::InputError (or any std::invalid_argument), --help by throwing
 // HelpRequested with the usage text.
 #include "util/input_error.h"
@@ -31,6 +32,13 @@ struct HelpRequested : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped by a signal where the caller cannot go on with a partial result (thrown on every
+/// rank together): rank 0 prints the message, the exit code is 3.
+struct RunInterrupted : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs a subcommand with the exit-code conventions above: --help prints and returns 0, bad
 /// input (std::invalid_argument) prints "input error: ..." on rank 0 and returns 2, any other
 /// exception aborts all ranks with code 1. Shared by main() and test drivers.
@@ -47,6 +55,12 @@ inline int run_with_exit_codes(const std::function<int()>& command, MPI_Comm com
     if (rank == 0)
       std::cout << h.what();
     return 0;
+  }
+  catch (const RunInterrupted& e)
+  {
+    if (rank == 0)
+      std::cerr << "stopped: " << e.what() << std::endl;
+    return 3;
   }
   catch (const std::invalid_argument& e)
   {
