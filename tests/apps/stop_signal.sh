@@ -18,7 +18,8 @@ mode=$1 exe=$2 case=$3 work=$4 mpiexec=$5 ranks=${6:-1} sig=${7:-TERM}
 series_steps=20 # Output/time series interval / time step (5e-5 s)
 interval=0.001  # [s]
 snapshots=0.005 # [s] = 100 steps
-end=0.05        # [s] = 1,000 steps
+end=0.05        # [s] = 1,000 steps at 1 rank; 4,000 at more (mpirun forwards a signal to the
+[ "$ranks" -gt 1 ] && end=0.2 # ranks some hundred steps of this case later)
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 launch() { # launch DIR ARGS...: the run in the background; $pid is the signalled process
@@ -54,6 +55,7 @@ PY
 stopped=$work/stopped
 launch "$stopped" --set "Output/progress interval=0" # a progress line per row
 wait_rows "$stopped" 5 || fail "the run ended or did not write 5 rows: $(cat "$stopped.err")"
+kill -0 "$pid" 2>/dev/null || fail "the run ended before the signal"
 if [ "$mode" = kill ]; then
   kill -KILL "$pid"
   wait "$pid"
@@ -77,7 +79,7 @@ cat "$stopped.err"
 expected=3
 [ "$ranks" -gt 1 ] && [ "$sig" != USR1 ] && expected=1 # mpirun reports its own end
 [ $rc -eq $expected ] || fail "exit code $rc, expected $expected"
-grep -q "stopped by SIG$sig at step" "$stopped.err" || fail "no stop message"
+grep -q "stopped by SIG$sig at step" "$stopped.err" || fail "no stop message (did the run end before the signal took effect? $(tail -n 1 "$stopped.out"))"
 cmd=$(grep -A1 "continue with:" "$stopped.err" | tail -n 1 | sed 's/^ *//')
 [ -n "$cmd" ] || fail "no command to continue"
 step=$(python3 -c "import json; print(json.load(open('$stopped/summary.json'))['stop_step'])")
