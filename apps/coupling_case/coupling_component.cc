@@ -2,7 +2,7 @@
 
 #include "case/case_run.h"
 #include "case/case_setup.h"
-#include "case/output_file.h"
+#include "case/series_file.h"
 #include "util/input_error.h"
 
 #include "coupling/coupling_observer.h"
@@ -53,13 +53,14 @@ public:
       fem_.write_output(); // the last window's end
     observer_.on_window = nullptr;
     observer_.energies_due = nullptr;
-    file_.commit();
+    file_.close();
   }
 
 private:
   void on_window(const coupling::WindowRecord& r)
   {
     series_.add(r);
+    file_.end_row(); // a row (with the header before the first) reaches the file as written
     if (fem_interval_ > 0 && r.time >= next_fem_time_)
     {
       fem_.write_output();
@@ -70,7 +71,7 @@ private:
 
   coupling::CouplingObserver& observer_;
   coupling::FemPart& fem_;
-  OutputFile file_;
+  SeriesFile file_; ///< under its final name, row by row: a killed run keeps its rows
   coupling::SeriesWriter series_;
   double fem_interval_;
   double next_fem_time_ = 0, last_fem_time_ = 0;
@@ -91,8 +92,12 @@ public:
   void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;
   void report(const CaseRun& run) const override;
+  const char* restart_refusal() const override { return refusal; }
 
 private:
+  static constexpr const char* refusal =
+    "a coupled case (Coupling/enable = true) cannot be restarted yet (the coupling's window "
+    "state and the FEM part are not part of a checkpoint); rerun the case from the start";
   bool enabled_ = false;
   std::map<std::string, std::string> entries_;
   double fem_output_interval_ = 0;
@@ -174,8 +179,7 @@ void CouplingComponent::configure(CaseSetup& c)
 void CouplingComponent::prepare(CaseRun& run, const double time_step)
 {
   if (!run.options().restart.empty())
-    throw InputError("--restart: a coupled case (Coupling/enable = true) cannot be restarted yet "
-                     "(the coupling's window state is not checkpointed)");
+    throw InputError(std::string("--restart: ") + refusal); // before the FEM part is loaded
   coupling::FemPartOptions o;
   o.part_file = params_.part_file;
   o.coupled_boundary_ids = params_.boundary_ids;
