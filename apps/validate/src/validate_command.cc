@@ -372,6 +372,7 @@ struct Session
   int rank = 0, size = 1;
   MeasurementSet data;
   std::unique_ptr<DistributedModel> model;
+  EffectCatalogue catalogue; ///< the model's, with the baselines of --set (with_fixed_baselines)
   ModelCallback callback;
 
   Comparison run(const Overrides& overrides, std::size_t fitted)
@@ -523,7 +524,7 @@ int diagnose_cmd(Session& s)
   const Comparison c0 = s.run({}, 0);
   s.print(comparison_line("baseline", c0));
   const Diagnosis d =
-      diagnose(s.data, s.callback, s.model->catalogue(), c0, s.o.diagnose, s.o.fixed);
+      diagnose(s.data, s.callback, s.catalogue, c0, s.o.diagnose, s.o.fixed);
   s.print(ranking_table(d));
   in.stages.push_back({"baseline", s.o.fixed, c0});
   if (!d.candidates.empty() && d.verdict != Verdict::nothing_missing)
@@ -544,7 +545,7 @@ int diagnose_cmd(Session& s)
 int calibrate_cmd(Session& s)
 {
   ReportInput in = s.report_input();
-  const Effect& e = find_effect(s.model->catalogue(), s.o.effect);
+  const Effect& e = find_effect(s.catalogue, s.o.effect);
   std::vector<double> initial = probe_values(e);
   for (const auto& [key, v] : s.o.initial)
   {
@@ -583,7 +584,7 @@ int loop_cmd(Session& s)
   const Comparison c0 = s.run({}, 0);
   s.print(comparison_line("baseline", c0));
   in.stages.push_back({"baseline", s.o.fixed, c0});
-  Diagnosis d = diagnose(s.data, s.callback, s.model->catalogue(), c0, s.o.diagnose, s.o.fixed);
+  Diagnosis d = diagnose(s.data, s.callback, s.catalogue, c0, s.o.diagnose, s.o.fixed);
   s.print(ranking_table(d));
   in.diagnosis = &d;
   if (d.verdict == Verdict::nothing_missing || d.candidates.empty())
@@ -704,7 +705,8 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   MPI_Comm_size(comm, &s.size);
   s.data = read_measurements(o.data);
   s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
-  check_catalogue(s.model->catalogue());
+  s.catalogue = with_fixed_baselines(s.model->catalogue(), o.fixed);
+  check_catalogue(s.catalogue);
   s.callback = s.model->callback();
   if (o.sub == "compare")
     return compare_cmd(s);

@@ -43,6 +43,22 @@ std::vector<Setting> MeasurementSet::setting_list() const
   return s;
 }
 
+EffectCatalogue with_fixed_baselines(EffectCatalogue catalogue, const Overrides& fixed)
+{
+  for (auto& e : catalogue)
+    for (auto& p : e.parameters)
+      for (const auto& [key, value] : fixed) // the last --set of a key wins, as in the runs
+        if (key == p.key)
+        {
+          if (!(p.lower <= value && value <= p.upper))
+            throw InputError("--set " + key + "=" + format_number(value) + ": outside the range [" +
+                             format_number(p.lower) + ", " + format_number(p.upper) +
+                             "] of effect '" + e.name + "' (its baseline)");
+          p.baseline = value;
+        }
+  return catalogue;
+}
+
 void check_catalogue(const EffectCatalogue& catalogue)
 {
   std::set<std::string> names;

@@ -85,6 +85,10 @@ using EffectCatalogue = std::vector<Effect>;
 
 /// Checks bounds, steps and unique names; throws tuberflow::InputError naming the effect.
 void check_catalogue(const EffectCatalogue& catalogue);
+/// The catalogue as the baseline model sees it: a fixed override of a catalogue key (`--set`)
+/// is that parameter's baseline (the baseline runs use it, so its signature starts there, not at
+/// the base file's value). Throws InputError when the value lies outside the parameter's bounds.
+EffectCatalogue with_fixed_baselines(EffectCatalogue catalogue, const Overrides& fixed);
 /// The effect of that name; throws InputError listing the catalogue when there is none.
 const Effect& find_effect(const EffectCatalogue& catalogue, const std::string& name);
 
