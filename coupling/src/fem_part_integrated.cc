@@ -96,7 +96,8 @@ private:
   /// Full-dof external load at t with the given surface forces (the support reaction).
   void dof_external_load(double t, const std::vector<double>& surface_forces, FullVector& f) const;
   void scatter_surface_forces(const std::vector<double>& forces, FullVector& f) const;
-  fem::DirichletValues dirichlet_values(double t) const;
+  /// The values stay valid until the next call.
+  const fem::DirichletValues& dirichlet_values(double t) const;
   fem::DirichletValues nodal_dirichlet_values(const DirichletMaps& maps) const;
   /// The last maps and their nodal values: a clamp at rest (or a finished pre-stretch ramp) gives
   /// the same maps every step, and evaluating them at every Dirichlet node was a tenth of the
@@ -284,7 +285,7 @@ void IntegratedFemPart<Solver>::set_initial_state()
       f = f_gravity_;
       f.add(1.0, f_traction_);
     }
-    const fem::DirichletValues dirichlet = dirichlet_values(0.0);
+    const fem::DirichletValues& dirichlet = dirichlet_values(0.0);
     if (solver_->model() == fem::MaterialModel::linear)
       solver_->solve(0.0, 1.0, f, dirichlet, state_.u);
     else
@@ -311,7 +312,7 @@ void IntegratedFemPart<Solver>::set_initial_state()
 }
 
 template <class Solver>
-fem::DirichletValues IntegratedFemPart<Solver>::dirichlet_values(const double t) const
+const fem::DirichletValues& IntegratedFemPart<Solver>::dirichlet_values(const double t) const
 {
   const fem::BoundaryParameters& bc = setup_.parameters.boundary;
   const DirichletMaps maps = setup_.options.boundary_motion
@@ -470,7 +471,7 @@ void IntegratedFemPart<Solver>::advance()
 {
   Timer timer;
   const double t_n = state_.time, t_np1 = t_n + dt_;
-  const fem::DirichletValues dirichlet = dirichlet_values(t_np1);
+  const fem::DirichletValues& dirichlet = dirichlet_values(t_np1); // no copy per step
   previous_ = state_;
   has_previous_ = true;
   step_surface_forces_ = surface_forces_;
