@@ -18,8 +18,9 @@ mode=$1 exe=$2 case=$3 work=$4 mpiexec=$5 ranks=${6:-1} sig=${7:-TERM}
 series_steps=20 # Output/time series interval / time step (5e-5 s)
 interval=0.001  # [s]
 snapshots=0.005 # [s] = 100 steps
-end=0.05        # [s] = 1,000 steps at 1 rank; 4,000 at more (mpirun forwards a signal to the
-[ "$ranks" -gt 1 ] && end=0.2 # ranks some hundred steps of this case later)
+end=0.05        # [s] = 1,000 steps at 1 rank; 20,000 at more: mpirun forwards a signal to the
+[ "$ranks" -gt 1 ] && end=1.0 # ranks late, by more than 3,000 steps of this case (1.3 s) when
+                              # other tests share the cores (measured in CI; 4,000 were too few)
 rm -rf "$work" && mkdir -p "$work"
 fail() { echo "FAIL: $*"; exit 1; }
 launch() { # launch DIR ARGS...: the run in the background; $pid is the signalled process
