@@ -136,6 +136,12 @@ bad_input(bond_unknown_material "Bonds/soil materials = 'clay': 'clay' is not on
 # Paper 2 separator (apps/machines/paper2_separator/, `tuberflow separator`): geometry units and the
 # checkpoint import; a tiny agglomerate (fixture) run through a short device at 1, 2 and 3 ranks
 # (identical counts, conservation of soil and bonds); bad input.
+# The Paper 1 rig's geometry (the belt slip of the validation workflow's worked example).
+add_executable(rig_geometry_tests test_rig_belt.cc ${CMAKE_SOURCE_DIR}/tests/dem/test_main.cc)
+target_link_libraries(rig_geometry_tests PRIVATE tuberflow_cases GTest::gtest)
+target_compile_options(rig_geometry_tests PRIVATE ${TUBERFLOW_WARNINGS})
+gtest_discover_tests(rig_geometry_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 add_executable(paper2_separator_tests test_paper2_separator.cc ${CMAKE_SOURCE_DIR}/tests/dem/test_main.cc)
 target_link_libraries(paper2_separator_tests PRIVATE tuberflow_cases GTest::gtest)
 target_compile_options(paper2_separator_tests PRIVATE ${TUBERFLOW_WARNINGS})

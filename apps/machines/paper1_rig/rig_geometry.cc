@@ -58,7 +58,8 @@ RigWalls rig_walls(const Paper1RigSpec& r, int belt_material, int plate_material
   belt.path.c2 = g.head_axis;
   belt.path.plane_normal = {0, -1, 0}; // upper strand on the +up side: (0,-1,0) x along = up
   belt.path.radius = r.sprocket_radius;
-  belt.path.speed = r.belt_speed;
+  // rod speed along the path, v_rod = (1 - s) v_B: slip s of the belt on its drive
+  belt.path.speed = (1 - r.belt_slip) * r.belt_speed;
   belt.rod_radius = rod_r;
   belt.half_width = 0.5 * r.belt_width;
   belt.n_rods = std::max(3, static_cast<int>(std::lround(belt.path.length() / r.rod_pitch)));

@@ -166,6 +166,7 @@ void Paper1Rig::summary(const CaseRun& run, util::Json& j) const
   GenericCase::summary(run, j);
   const RigResult& r = result_;
   j["rig"] = {{"belt_speed_m_per_min", 60.0 * spec_.belt_speed},
+              {"belt_slip", spec_.belt_slip},
               {"head_angle_deg", spec_.head_angle_deg},
               {"base_height_mm", 1000.0 * spec_.base_height},
               {"potato_set", spec_.potato_set},

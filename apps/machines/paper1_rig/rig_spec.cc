@@ -66,6 +66,10 @@ void Paper1RigSpec::declare_parameters(ParameterHandler& prm)
                     "rig sets the domain itself and needs no Walls or Insertion entries.");
   prm.declare_entry("belt speed", "0.333333333333", Patterns::Double(0.01, 5),
                     "v_B: belt speed [m/s] (Table 2: 20 and 60 m/min = 0.333 and 1 m/s).");
+  prm.declare_entry("belt slip", "0", Patterns::Double(0, 0.9),
+                    "s: slip of the belt on its drive [-]: the rods run at (1 - s) v_B, slower "
+                    "than the nominal belt speed (a worn drive, a wet belt; not in Paper 1, "
+                    "which gives the nominal speed only). 0: no slip.");
   prm.declare_entry("head angle", "20", Patterns::Double(0, 45),
                     "alpha_B: inclination of the conveyor head [deg] (Table 2: 20 to 27.5 deg).");
   prm.declare_entry("base height", "1.05", Patterns::Double(0.3, 3),
@@ -108,6 +112,7 @@ Paper1RigSpec Paper1RigSpec::parse_parameters(Section& s)
   s.enter("Paper1 rig");
   r.enabled = s.boolean("enable");
   r.belt_speed = s.real("belt speed");
+  r.belt_slip = s.real("belt slip");
   r.head_angle_deg = s.real("head angle");
   r.base_height = s.real("base height");
   r.potato_set = s.text("potato set");

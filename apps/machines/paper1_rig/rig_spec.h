@@ -16,6 +16,7 @@ struct Paper1RigSpec
   bool enabled = false;
   // --- the setting (Table 2) ---
   double belt_speed = 1.0 / 3.0; ///< v_B [m/s] (20 m/min)
+  double belt_slip = 0;          ///< s: the rods run at (1 - s) v_B [-] (0: no slip)
   double head_angle_deg = 20;    ///< alpha_B, inclination of the conveyor [deg]
   double base_height = 1.05;     ///< H_B: height of the discharge sprocket axis above the floor [m]
   std::string potato_set = "1";  ///< label of the potato set (Table 2), for tables and plots
