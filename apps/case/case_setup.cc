@@ -150,6 +150,19 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   return c;
 }
 
+std::string case_key_value(const std::string& prm_file, const std::vector<std::string>& overrides,
+                           const std::string& key)
+{
+  if (!std::ifstream(prm_file).good())
+    throw InputError("case file '" + prm_file + "' does not exist");
+  ParameterHandler prm;
+  parse(prm, prm_file, overrides, make_case_components());
+  if (const std::string* v = prm.find(key))
+    return *v;
+  throw InputError("'" + key + "' is not a key of the case " + prm_file +
+                   " ('tuberflow run --print-parameters " + prm_file + "' lists them)");
+}
+
 void print_parameters(const std::string& prm_file, std::ostream& out)
 {
   const Components components = make_case_components();

@@ -69,6 +69,12 @@ struct CaseSetup
 /// the allowed range (or the file and line).
 CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>& overrides);
 
+/// The value of one key of a case ("Section/Sub/key") as the case reads it: from the file, the
+/// included files and the overrides, or the declared default. Throws InputError naming the key
+/// when the case declares no such key (the message lists the keys of its nearest section).
+std::string case_key_value(const std::string& prm_file, const std::vector<std::string>& overrides,
+                           const std::string& key);
+
 /// Writes every declared key with its documentation (for `tuberflow run --print-parameters`).
 void print_parameters(const std::string& prm_file, std::ostream& out);
 

@@ -310,6 +310,26 @@ const ParameterHandler::Entry& ParameterHandler::entry(const std::string& name) 
 }
 
 std::string ParameterHandler::get(const std::string& name) const { return entry(name).value; }
+
+const std::string* ParameterHandler::find(const std::string& path) const
+{
+  std::vector<std::string> parts;
+  std::string::size_type start = 0;
+  for (std::string::size_type slash; (slash = path.find('/', start)) != std::string::npos;
+       start = slash + 1)
+    parts.push_back(normalise(path.substr(start, slash - start)));
+  const std::string key = normalise(path.substr(start));
+  const Section* s = &root_;
+  for (const auto& p : parts)
+  {
+    const auto it = s->subsections.find(p);
+    if (it == s->subsections.end())
+      return nullptr;
+    s = &it->second;
+  }
+  const auto it = s->entries.find(key);
+  return it == s->entries.end() ? nullptr : &it->second.value;
+}
 double ParameterHandler::get_double(const std::string& name) const
 {
   double v = 0;

@@ -142,6 +142,9 @@ public:
   double get_double(const std::string& name) const;
   long long get_integer(const std::string& name) const;
   bool get_bool(const std::string& name) const;
+  /// The value of a declared key by its full path from the top ("Section/Sub/key"), whatever the
+  /// current subsection; nullptr when no such key is declared. Does not create subsections.
+  const std::string* find(const std::string& path) const;
 
   void clear();
   void print_parameters(std::ostream& out, OutputStyle style = PRM) const;
