@@ -24,7 +24,8 @@ endfunction()
 
 validation_suite(validate_unit_tests unit
   test_statistics.cc test_measurement_csv.cc test_compare.cc test_calibrate.cc test_synthesize.cc
-  test_prm_fragment.cc test_driver.cc test_sparse_samples.cc test_verdict.cc test_main_mpi.cc)
+  test_prm_fragment.cc test_driver.cc test_sparse_samples.cc test_verdict.cc test_catalogue_file.cc
+  test_main_mpi.cc)
 validation_suite(validate_validation_tests validation test_hidden_effects.cc test_main_mpi.cc)
 
 # The driver with the analytic model, for command-line tests (exit codes, files, MPI groups).
@@ -53,8 +54,28 @@ validate_bad_input(unknown_effect "no effect 'rolling' in the catalogue"
                    calibrate ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --effect rolling)
 validate_bad_input(missing_setting_variable "has no variable 'head_angle_deg', which the model needs"
                    compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/speed_only.csv --set "Analytic model/seed=2")
+validate_bad_input(missing_catalogue "no_such.prm: no such file"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --catalogue ${VALIDATION_WORK}/no_such.prm)
+validate_bad_input(short_candidate "expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got 3)"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/crowding,0")
+validate_bad_input(candidate_key_unknown "key 'Analytic model/crowd': not a parameter of the analytic model"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/crowd,0,1,0.1")
+validate_bad_input(duplicate_candidate "effect 'mass_spread': the name appears twice"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "mass_spread,Analytic model/crowding,0,1,0.1")
 validate_bad_input(unknown_override "not a parameter of the analytic model"
                    synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --hidden "No/such=1")
+
+# A candidate declared on the command line or in a file is found and recovered (no rebuild).
+add_test(NAME validate_declared_candidate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/declared_candidate.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/declared_candidate)
+set_tests_properties(validate_declared_candidate PROPERTIES LABELS "validation")
+
+# Two hidden effects: both found by re-diagnosing, calibrated jointly, recovered within 20 %.
+add_test(NAME validate_two_hidden_effects
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_effects.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/two_effects)
+set_tests_properties(validate_two_hidden_effects PROPERTIES LABELS "validation")
 
 # The settings spread over MPI sub-communicators give the numbers of one rank (needs the MPI
 # launcher of the parent project, TUBERFLOW_MPIEXEC, or finds mpiexec itself).
@@ -80,6 +101,28 @@ if(TARGET tuberflow)
                        PROCESSORS 2 TIMEOUT 900)
 endif()
 
+# Candidates of the rig: it has none built in; a declared one must be a numeric key of the case
+# that no setting column sets, with bounds the case accepts.
+if(TARGET tuberflow)
+  set(RIG_INPUTS ${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/validation)
+  function(rig_candidate_bad_input name expected)
+    add_test(NAME validate_rig_bad_input_${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh $<TARGET_FILE:tuberflow>
+                     ${VALIDATION_WORK}/rig_bad_${name} "${expected}" validate diagnose
+                     ${RIG_INPUTS}/base.prm --data ${RIG_INPUTS}/measurements.csv ${ARGN})
+    set_tests_properties(validate_rig_bad_input_${name} PROPERTIES LABELS "unit")
+  endfunction()
+  rig_candidate_bad_input(no_candidates "no candidate effects; this model has none built in")
+  rig_candidate_bad_input(setting_key "set by the data's setting column belt_speed_m_per_min"
+                          --candidate "v,Paper1 rig/belt speed,0.1,1,0.1")
+  rig_candidate_bad_input(selection_key "is not a number (only numeric keys"
+                          --candidate "law,Materials/potato/impact law,0,1,0.1")
+  rig_candidate_bad_input(not_a_key "'Paper1 rig/tuber lenght' is not a key of the case"
+                          --candidate "l,Paper1 rig/tuber lenght,0.07,0.09,0.006")
+  rig_candidate_bad_input(bound_rejected "Interactions/potato-steel/friction = -0.5 is outside the allowed range"
+                          --candidate "mu,Interactions/potato-steel/friction,-0.5,0.5,0.2")
+endif()
+
 # More of the workflow on the DEM rig (tests/validation/rig_case.sh, apps/validate/README.md
 # section 7, "Tests on the DEM rig"), on tests/validation/data/rig_full.prm: data made with
 # independent tests (every repetition its own DEM run), then `validate loop` with forward
@@ -93,13 +136,15 @@ endif()
 #    by 0.4 in BIC), and the out-of-catalogue belt_slip (shorter tubers mimic it).
 #    ctest lists them as "Not Run (Disabled)"; run one by hand:
 #    bash tests/validation/rig_case.sh "mpirun --allow-run-as-root" build/apps/tuberflow \
-#         tests/validation/data/rig_full.prm /tmp/rig_friction friction
+#         tests/validation/data/rig_full.prm /tmp/rig_friction friction \
+#         inputs/validation/catalogue.prm
 if(TARGET tuberflow)
   foreach(case null elongation friction plate_angle belt_slip)
     add_test(NAME validation_rig_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rig_case.sh "${VALIDATE_MPI}"
                      $<TARGET_FILE:tuberflow> ${CMAKE_CURRENT_SOURCE_DIR}/data/rig_full.prm
-                     ${VALIDATION_WORK}/rig_${case} ${case})
+                     ${VALIDATION_WORK}/rig_${case} ${case}
+                     ${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/validation/catalogue.prm)
     set_tests_properties(validation_rig_${case} PROPERTIES LABELS "validation;mpi"
                          PROCESSORS 2 TIMEOUT 900)
   endforeach()

@@ -179,6 +179,19 @@ Model make_model(const std::string& prm_path)
   m.evaluate = [base](const std::vector<Setting>& s, const Overrides& o)
   { return evaluate(base, s, o); };
   m.catalogue = catalogue();
+  m.base_value = [base](const std::string& key)
+  {
+    const auto it = base.find(key);
+    if (it == base.end())
+      throw InputError("not a parameter of the analytic model");
+    return it->second;
+  };
+  m.check_value = [base](const std::string& key, double v)
+  {
+    if (!base.count(key))
+      throw InputError("not a parameter of the analytic model");
+    check(key, v, "the analytic model");
+  };
   return m;
 }
 

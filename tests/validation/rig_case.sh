@@ -1,7 +1,8 @@
 #!/bin/bash
 # The validation workflow on the DEM rig itself (the reduced rig of inputs/validation/base.prm):
 # synthetic data with (or without) a hidden effect, then `validate loop` on the baseline.
-#   rig_case.sh "MPIEXEC" TUBERFLOW BASE_PRM WORK_DIR CASE
+#   rig_case.sh "MPIEXEC" TUBERFLOW BASE_PRM WORK_DIR CASE CATALOGUE
+# CATALOGUE: the candidate effects (inputs/validation/catalogue.prm).
 # BASE_PRM is tests/validation/data/rig_full.prm: the reduced rig with Table 1's rolling
 # resistance (0.055), so that the throughput (7-40 % at these settings) can move both ways.
 # CASE (apps/validate/README.md section 7, "Tests on the DEM rig"):
@@ -13,6 +14,8 @@
 #   plate_angle  not in the catalogue: the impact plate is mounted at 30 deg instead of the
 #                model's 45 deg (Paper1 rig/plate angle = 30; at 55 deg the baseline still
 #                passed, p = 0.995: omega is too noisy at 4 settings)
+#   plate_angle_declared  the plate_angle data, with the plate angle declared as a candidate
+#                (--candidate, no rebuild: apps/validate/README.md, "Adding an effect")
 #   belt_slip    not in the catalogue: the belt runs 30 % slower than its nominal 60 m/min
 #                (Paper1 rig/belt speed = 0.7 m/s at every setting; at 20 % slip the baseline
 #                still passed, p = 0.057)
@@ -24,13 +27,16 @@
 # the verdict is nothing_missing. For plate_angle and belt_slip: the verdict is no_candidate
 # (no effect named).
 set -euo pipefail
-mpiexec=$1; exe=$2; base_prm=$3; work=$4; case=$5
-effect=""; key=""; hidden=""
+mpiexec=$1; exe=$2; base_prm=$3; work=$4; case=$5; catalogue=$6
+effect=""; key=""; hidden=""; extra=()
 case "$case" in
   elongation) effect=tuber_elongation; key="Paper1 rig/tuber length"; hidden=0.082 ;;
   friction)   effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2 ;;
   null)       ;;
   plate_angle) key="Paper1 rig/plate angle"; hidden=30 ;;
+  plate_angle_declared)
+    effect=plate_angle; key="Paper1 rig/plate angle"; hidden=30
+    extra=(--candidate "plate_angle,Paper1 rig/plate angle,20,60,10") ;;
   belt_slip)  key="Paper1 rig/belt speed"; hidden=0.7 ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
@@ -49,7 +55,7 @@ $mpiexec -np 2 "$exe" validate synth "$base_prm" --settings "$work/settings.csv"
     --seed 99 --groups 2 --output "$work/m.csv"
 set +e
 $mpiexec -np 2 "$exe" validate loop "$base_prm" --data "$work/m.csv" --output "$work/report" \
-    --groups 2 --no-plots --forward-differences
+    --catalogue "$catalogue" "${extra[@]}" --groups 2 --no-plots --forward-differences
 code=$?
 set -e
 echo "loop exit code $code"

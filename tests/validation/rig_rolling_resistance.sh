@@ -22,7 +22,7 @@ $mpiexec -np 2 "$exe" validate synth "$inputs/base.prm" --settings "$work/settin
     --seed 99 --groups 2 --output "$work/m.csv"
 set +e
 $mpiexec -np 2 "$exe" validate loop "$inputs/base.prm" --data "$work/m.csv" --output "$work/report" \
-    --groups 2 --no-plots --forward-differences
+    --catalogue "$inputs/catalogue.prm" --groups 2 --no-plots --forward-differences
 code=$?
 set -e
 echo "loop exit code $code"

@@ -3,6 +3,7 @@
 // chi^2/dof to the noise level and recovers the hidden parameter within its uncertainty; without
 // one nothing is reported missing; with an effect the catalogue lacks, no candidate is named.
 #include "validate/calibrate.h"
+#include "validate/catalogue_file.h"
 #include "validate/compare.h"
 #include "validate/diagnose.h"
 #include "test_helpers.h"
@@ -43,13 +44,14 @@ DiagnoseOptions options()
   return o;
 }
 
-Outcome run_workflow(const MeasurementSet& data)
+Outcome run_workflow(const MeasurementSet& data,
+                     const EffectCatalogue& catalogue = analytic::catalogue())
 {
   const ModelCallback model = baseline_model();
   const DiagnoseOptions opt = options();
   Outcome out;
   out.baseline = compare(data, model(data.setting_list(), {}), opt.compare);
-  out.diagnosis = diagnose(data, model, analytic::catalogue(), out.baseline, opt);
+  out.diagnosis = diagnose(data, model, catalogue, out.baseline, opt);
   std::cout << "baseline chi2 = " << out.baseline.chi2 << " / " << out.baseline.terms
             << " terms (chi2/dof " << out.baseline.chi2_per_dof()
             << ", p = " << out.baseline.p_value << ")\n";
@@ -145,6 +147,84 @@ TEST(ValidationOutOfCatalogue, CrowdingIsNotAttributedToACandidate)
   EXPECT_NE(out.diagnosis.message.find("no candidate explains the residual"), std::string::npos);
   // even the calibrated best candidate leaves a significant residual
   EXPECT_LT(out.calibration.final.p_value, options().compare.fail_p_value);
+}
+
+// The same data, with crowding declared as a candidate the way a user adds one without
+// rebuilding (validate --candidate; catalogue_file.h): now it is found and recovered.
+TEST(ValidationDeclaredCandidate, CrowdingDeclaredOnTheCommandLineIsFoundAndRecovered)
+{
+  const double hidden = 0.5;
+  const Model model = analytic::make_model(std::string(TUBERFLOW_VALIDATION_TEST_DATA) + "/analytic.prm");
+  EffectCatalogue catalogue = analytic::catalogue();
+  for (Effect& e : resolve({parse_candidate("crowding," + analytic::crowding_key + ",-1,2,0.1")}, model))
+    catalogue.push_back(std::move(e));
+  ASSERT_EQ(catalogue.back().parameters.front().baseline, 0.0) << "analytic.prm leaves crowding off";
+  const Outcome out = run_workflow(synthetic_data({{analytic::crowding_key, hidden}}, 16), catalogue);
+  expect_found(out, "crowding", {hidden});
+}
+
+namespace
+{
+/// The share of fresh data sets (measurement noise and model realisation drawn anew) with a
+/// hidden rolling resistance `hidden` on which the baseline fails the chi^2 test.
+double baseline_failure_rate(double hidden, int trials)
+{
+  const ModelCallback model = baseline_model();
+  const DiagnoseOptions opt = options();
+  std::vector<std::string> variables;
+  const auto settings = paper1_settings(&variables);
+  const auto base = analytic::default_parameters();
+  int failed = 0;
+  for (int t = 0; t < trials; ++t)
+  {
+    NoiseSpec noise;
+    noise.seed = 500 + t;
+    noise.sample_relative_error = video_error;
+    noise.realisation_overrides = {{analytic::seed_key, 2000.0 + t}};
+    const MeasurementSet data = synthesize([&](const std::vector<Setting>& s, const Overrides& o)
+                                           { return analytic::evaluate(base, s, o); },
+                                           {{analytic::rolling_key, hidden}}, settings, variables, noise);
+    const Comparison c = compare(data, model(data.setting_list(), {}), opt.compare);
+    failed += !(c.p_value >= opt.compare.pass_p_value);
+  }
+  return double(failed) / trials;
+}
+} // namespace
+
+// Power: on data without an effect the verdict is "nothing missing" and states, per candidate, the
+// smallest change the data would have caught with 80 % probability. Checked by simulation: data
+// sets with rolling resistance at exactly that change (fresh measurement noise and a fresh model
+// realisation each) must fail the baseline at about that rate.
+TEST(ValidationPower, StatedDetectableChangeIsCaughtAtTheStatedRate)
+{
+  const ModelCallback model = baseline_model();
+  const DiagnoseOptions opt = options();
+  const MeasurementSet null_data = synthetic_data({}, 15);
+  const Comparison c0 = compare(null_data, model(null_data.setting_list(), {}), opt.compare);
+  const Diagnosis d = diagnose(null_data, model, analytic::catalogue(), c0, opt);
+  ASSERT_EQ(d.verdict, Verdict::nothing_missing) << d.message;
+  EXPECT_NE(d.message.find("smallest changes these data detect (80 % power): "), std::string::npos)
+      << d.message;
+  const CandidateResult* rolling = nullptr;
+  for (const auto& c : d.candidates)
+    if (c.effect.name == "rolling_resistance")
+      rolling = &c;
+  ASSERT_NE(rolling, nullptr);
+  const double delta = rolling->detectable_change.at(0);
+  std::cout << d.message << "\nrolling resistance detectable at " << delta << "\n";
+  ASSERT_GT(delta, 0.0);
+
+  // at delta the baseline must fail in about 80 % of fresh data sets; at delta / 2 in far fewer
+  // (the statement is not grossly conservative either)
+  const double at_delta = baseline_failure_rate(delta, 200), at_half = baseline_failure_rate(delta / 2, 200);
+  std::cout << "baseline failed in " << at_delta << " of the data sets at the detectable change, "
+            << at_half << " at half of it\n";
+  // binomial standard error at 0.8 over 200 trials: 0.028. Measured 0.915: the linear
+  // signature of one data set underestimates the mean chi^2 shift of fresh ones by about 13 %
+  // (their stated errors vary), so the stated change is a little conservative.
+  EXPECT_GE(at_delta, 0.75);
+  EXPECT_LE(at_delta, 0.97);
+  EXPECT_LE(at_half, 0.6);
 }
 
 // Coverage study (not run by ctest, ~40 s): over many seeds, how often is each hidden effect found,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 using namespace tuberflow::validate::stats;
 
@@ -34,6 +35,29 @@ TEST(UnitStatistics, GammaQAndChi2CriticalAreConsistent)
   EXPECT_NEAR(chi2_critical(0.01, 10), 23.209251158954356, 1e-9);
   for (double dof : {1.0, 5.0, 60.0})
     EXPECT_NEAR(chi2_p_value(chi2_critical(0.2, dof), dof), 0.2, 1e-12);
+}
+
+TEST(UnitStatistics, NoncentralityForPowerMatchesTheNormalCaseAndSimulation)
+{
+  // one dof: X = (Z + sqrt(lambda))^2, power 0.8 at alpha 0.05 needs sqrt(lambda) = z_0.975 + z_0.8
+  EXPECT_NEAR(noncentrality_for_power(1, 0.05, 0.8), std::pow(1.959964 + 0.841621, 2), 1e-4);
+  EXPECT_EQ(noncentrality_for_power(5, 0.05, 0.05), 0.0);
+  // 12 dof: shift every normalised residual by sqrt(lambda / 12) and count rejections
+  const double dof = 12, lambda = noncentrality_for_power(dof, 0.05, 0.8);
+  const double crit = chi2_critical(0.05, dof), shift = std::sqrt(lambda / dof);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> z;
+  const int trials = 20000;
+  int rejected = 0;
+  for (int t = 0; t < trials; ++t)
+  {
+    double chi2 = 0;
+    for (int i = 0; i < dof; ++i)
+      chi2 += std::pow(z(rng) + shift, 2);
+    rejected += chi2 > crit;
+  }
+  // binomial standard error of the rate at 0.8: 0.0028; 4 of them
+  EXPECT_NEAR(double(rejected) / trials, 0.8, 0.012);
 }
 
 TEST(UnitStatistics, KolmogorovDistributionMatchesKnownValues)

@@ -3,8 +3,9 @@
 // (belt_speed_m_per_min, head_angle_deg, base_height_mm, tuber_count, mean_tuber_mass_g) becomes
 // a run of the base .prm with those Paper1 rig keys set; the run gives the scalar
 // relative_throughput [%] (with its binomial standard error) and the samples omega_after_impact
-// [rad/s]. The catalogue lists the physical effects a user may switch on, each a .prm key with
-// its value in the base file as the baseline.
+// [rad/s]. The rig brings no candidate effects of its own: they are declared as data
+// (inputs/validation/catalogue.prm, --candidate; validate/catalogue_file.h); any numeric key of
+// the case can be one, with its value in the base file as the baseline.
 #include "validate/validation.h"
 
 #include <string>
@@ -12,6 +13,6 @@
 namespace tuberflow::apps
 {
 /// ModelFactory for `tuberflow validate`: reads and checks the base case (InputError if it does
-/// not enable the rig), builds the catalogue, and returns a callback running on `comm`.
+/// not enable the rig) and returns a callback running on `comm`.
 validate::Model rig_model(const std::string& base_prm, MPI_Comm comm);
 } // namespace tuberflow::apps

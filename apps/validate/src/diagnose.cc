@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace tuberflow::validate
@@ -154,6 +155,28 @@ Overrides CandidateResult::overrides(const std::vector<double>& values) const
   return o;
 }
 
+namespace
+{
+/// "; these data would detect (80 % power): a +-0.02, b +-0.3 (beyond its range 0.2)".
+std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
+{
+  std::string t;
+  for (const CandidateResult& c : d.candidates)
+    for (std::size_t j = 0; j < c.detectable_change.size(); ++j)
+    {
+      const EffectParameter& p = c.effect.parameters[j];
+      const double delta = c.detectable_change[j];
+      t += (t.empty() ? "" : ", ") + c.effect.name +
+           (c.detectable_change.size() > 1 ? "[" + p.key + "]" : "") + " +-" + fmt(delta, 2);
+      if (!(delta <= p.upper - p.lower))
+        t += " (more than its range " + fmt(p.upper - p.lower, 2) + ")";
+    }
+  if (t.empty())
+    return t;
+  return "; smallest changes these data detect (" + fmt(100 * o.power, 2) + " % power): " + t;
+}
+} // namespace
+
 void decide(Diagnosis& d, const DiagnoseOptions& o)
 {
   const Comparison& c0 = d.baseline;
@@ -167,7 +190,8 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
   {
     d.verdict = Verdict::nothing_missing;
     d.message =
-        "nothing is missing: the baseline passes, " + base + " >= " + fmt(o.compare.pass_p_value);
+        "nothing is missing: the baseline passes, " + base + " >= " + fmt(o.compare.pass_p_value) +
+        detectable_text(d, o);
     return;
   }
   if (d.candidates.empty())
@@ -224,6 +248,17 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
     d.candidates.push_back(evaluate_candidate(data, model, e, baseline, options, fixed));
     d.model_runs += d.candidates.back().model_runs;
   }
+  const double lambda =
+      stats::noncentrality_for_power(baseline.dof(), options.compare.pass_p_value, options.power);
+  for (CandidateResult& c : d.candidates)
+    for (const auto& column : c.signature)
+    {
+      double norm2 = 0;
+      for (double x : column)
+        norm2 += x * x;
+      c.detectable_change.push_back(norm2 > 0 ? std::sqrt(lambda / norm2)
+                                              : std::numeric_limits<double>::infinity());
+    }
   std::stable_sort(d.candidates.begin(), d.candidates.end(),
                    [&](const CandidateResult& a, const CandidateResult& b)
                    { return a.criterion(options.ranking) < b.criterion(options.ranking); });

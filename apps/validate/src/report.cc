@@ -23,6 +23,47 @@ namespace fs = std::filesystem;
 
 namespace
 {
+/// The correlation matrix of a covariance (null where a variance is not positive).
+Json correlation_json(const std::vector<std::vector<double>>& cov)
+{
+  Json m = Json::array();
+  for (std::size_t i = 0; i < cov.size(); ++i)
+  {
+    Json row = Json::array();
+    for (std::size_t j = 0; j < cov.size(); ++j)
+    {
+      const double r = cov[i][j] / std::sqrt(cov[i][i] * cov[j][j]);
+      row.push_back(std::isfinite(r) ? Json(r) : Json());
+    }
+    m.push_back(row);
+  }
+  return m;
+}
+
+/// Numbers with the non-finite ones (an infinite detectable change) as JSON null.
+Json finite_or_null(const std::vector<double>& v)
+{
+  Json a = Json::array();
+  for (double x : v)
+    a.push_back(std::isfinite(x) ? Json(x) : Json());
+  return a;
+}
+
+/// The candidates as the run used them: where each was declared, its parameters' baselines and
+/// ranges (a reader of the report can repeat the diagnosis without the catalogue file).
+Json catalogue_json(const EffectCatalogue& catalogue)
+{
+  Json effects = Json::array();
+  for (const Effect& e : catalogue)
+  {
+    Json parameters = Json::array();
+    for (const EffectParameter& p : e.parameters)
+      parameters.push_back(Json{{"key", p.key}, {"baseline", p.baseline}, {"lower", p.lower}, {"upper", p.upper}, {"probe_step", p.probe_step}});
+    effects.push_back(Json{{"name", e.name}, {"description", e.description}, {"origin", e.origin.empty() ? std::string("built into the model") : e.origin}, {"parameters", parameters}});
+  }
+  return effects;
+}
+
 Json overrides_json(const Overrides& o)
 {
   Json j = Json::array();
@@ -92,7 +133,7 @@ Json to_json(const Diagnosis& d)
       sig.push_back(Json(col));
     for (const auto& col : c.response)
       resp.push_back(Json(col));
-    cands.push_back(Json{{"rank", rank++}, {"name", c.effect.name}, {"description", c.effect.description}, {"k", c.k}, {"parameters", params}, {"linear_chi2", c.linear_chi2}, {"linear_explained_share", c.linear_explained_share}, {"linear_delta_aic", c.linear_delta_aic}, {"linear_delta_bic", c.linear_delta_bic}, {"confirmed_chi2", c.confirmed_chi2}, {"confirmed_dof", c.confirmed.dof()}, {"confirmed_chi2_per_dof", c.confirmed.chi2_per_dof()}, {"confirmed_p_value", c.confirmed_p_value}, {"explained_share", c.explained_share}, {"delta_aic", c.delta_aic}, {"delta_bic", c.delta_bic}, {"explains", c.explains}, {"confirm_runs", c.confirm_runs}, {"model_runs", c.model_runs}, {"confirmed", comparison_summary(c.confirmed)}, {"signature", sig}, {"response", resp}});
+    cands.push_back(Json{{"rank", rank++}, {"name", c.effect.name}, {"description", c.effect.description}, {"k", c.k}, {"parameters", params}, {"linear_chi2", c.linear_chi2}, {"linear_explained_share", c.linear_explained_share}, {"linear_delta_aic", c.linear_delta_aic}, {"linear_delta_bic", c.linear_delta_bic}, {"confirmed_chi2", c.confirmed_chi2}, {"confirmed_dof", c.confirmed.dof()}, {"confirmed_chi2_per_dof", c.confirmed.chi2_per_dof()}, {"confirmed_p_value", c.confirmed_p_value}, {"explained_share", c.explained_share}, {"delta_aic", c.delta_aic}, {"delta_bic", c.delta_bic}, {"explains", c.explains}, {"detectable_change", finite_or_null(c.detectable_change)}, {"confirm_runs", c.confirm_runs}, {"model_runs", c.model_runs}, {"confirmed", comparison_summary(c.confirmed)}, {"signature", sig}, {"response", resp}});
   }
   return Json{{"verdict", to_string(d.verdict)}, {"message", d.message}, {"ranking", d.ranking == Criterion::bic ? "bic" : "aic"}, {"baseline_chi2", d.baseline.chi2}, {"terms", d.baseline.terms}, {"model_runs", d.model_runs}, {"candidates", cands}};
 }
@@ -108,14 +149,14 @@ Json to_json(const Calibration& c)
   Json hist = Json::array();
   for (const auto& h : c.history)
     hist.push_back(Json{{"iteration", h.iteration}, {"chi2", h.chi2}, {"lambda", h.lambda}, {"values", Json(h.values)}, {"model_runs", h.model_runs}});
-  return Json{{"effect", c.effect}, {"method", to_string(c.method)}, {"converged", c.converged}, {"stop_reason", c.stop_reason}, {"chi2", c.final.chi2}, {"dof", c.final.dof()}, {"chi2_per_dof", c.final.chi2_per_dof()}, {"p_value", c.final.p_value}, {"initial_chi2", c.initial.chi2}, {"error_scale", c.error_scale}, {"parameters", params}, {"covariance", cov}, {"history", hist}, {"model_runs", c.model_runs}};
+  return Json{{"effect", c.effect}, {"method", to_string(c.method)}, {"converged", c.converged}, {"stop_reason", c.stop_reason}, {"chi2", c.final.chi2}, {"dof", c.final.dof()}, {"chi2_per_dof", c.final.chi2_per_dof()}, {"p_value", c.final.p_value}, {"initial_chi2", c.initial.chi2}, {"error_scale", c.error_scale}, {"parameters", params}, {"covariance", cov}, {"correlation", correlation_json(c.covariance)}, {"history", hist}, {"model_runs", c.model_runs}};
 }
 
 Json report_json(const ReportInput& in)
 {
   const MeasurementSet& data = *in.data;
   const CompareOptions& co = in.options.compare;
-  Json thresholds = Json{{"residual_threshold", co.residual_threshold}, {"ks_p_threshold", co.ks_p_threshold}, {"pass_p_value", co.pass_p_value}, {"fail_p_value", co.fail_p_value}, {"sample_relative_error", co.sample_relative_error}, {"compare_sample_std", co.compare_sample_std}, {"significant_delta_bic", in.options.significant_delta_bic}, {"ambiguity_delta_bic", in.options.ambiguity_delta_bic}};
+  Json thresholds = Json{{"residual_threshold", co.residual_threshold}, {"ks_p_threshold", co.ks_p_threshold}, {"pass_p_value", co.pass_p_value}, {"fail_p_value", co.fail_p_value}, {"sample_relative_error", co.sample_relative_error}, {"compare_sample_std", co.compare_sample_std}, {"significant_delta_bic", in.options.significant_delta_bic}, {"ambiguity_delta_bic", in.options.ambiguity_delta_bic}, {"power", in.options.power}};
   Json settings = Json::array();
   for (std::size_t i = 0; i < data.settings.size(); ++i)
   {
@@ -135,7 +176,13 @@ Json report_json(const ReportInput& in)
         Json{{"stage", s.name}, {"chi2", s.comparison.chi2}, {"terms", s.comparison.terms}, {"fitted_parameters", s.comparison.fitted_parameters}, {"dof", s.comparison.dof()}, {"chi2_per_dof", s.comparison.chi2_per_dof()}, {"p_value", s.comparison.p_value}, {"chi2_per_dof_at_pass_p", stats::chi2_critical(co.pass_p_value, s.comparison.dof()) / s.comparison.dof()}, {"chi2_per_dof_at_fail_p", stats::chi2_critical(co.fail_p_value, s.comparison.dof()) / s.comparison.dof()}});
   }
   Json j = Json{{"schema", "tuberflow-validation-report/1"}, {"command", in.command}, {"data", in.data_path}, {"model", in.model_path}, {"fixed_overrides", overrides_json(in.fixed)}, {"ranks", in.ranks}, {"groups", in.groups}, {"model_runs", in.model_runs}, {"verdict", in.verdict}, {"summary", in.summary}, {"thresholds", thresholds}, {"setting_variables", Json(data.variables)}, {"observables", observables}, {"settings", settings}, {"stages", stages}, {"error_history", history}};
+  j["catalogue"] = in.catalogue ? catalogue_json(*in.catalogue) : Json::array();
   j["diagnosis"] = in.diagnosis ? to_json(*in.diagnosis) : Json();
+  Json further = Json::array();
+  for (const Diagnosis* d : in.further_diagnoses)
+    further.push_back(to_json(*d));
+  j["further_diagnoses"] = further;
+  j["accepted_effects"] = Json(in.accepted_effects);
   j["calibration"] = in.calibration ? to_json(*in.calibration) : Json();
   return j;
 }

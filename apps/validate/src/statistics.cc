@@ -1,6 +1,7 @@
 #include "validate/statistics.h"
 #include "util/angles.h"
 
+#include <boost/math/distributions/non_central_chi_squared.hpp>
 #include <boost/math/special_functions/gamma.hpp>
 
 #include <algorithm>
@@ -90,6 +91,17 @@ double chi2_p_value(double chi2, double dof)
   if (!(dof > 0))
     return nan;
   return gamma_q(dof / 2, std::max(chi2, 0.0) / 2);
+}
+
+double noncentrality_for_power(double dof, double alpha, double power)
+{
+  if (!(dof > 0) || !(alpha > 0 && alpha < 1) || !(power > 0 && power < 1))
+    return nan;
+  if (power <= alpha)
+    return 0;
+  // lambda with P(X(dof, lambda) <= x_crit) = 1 - power
+  return boost::math::non_central_chi_squared_distribution<double>::find_non_centrality(
+      dof, chi2_critical(alpha, dof), 1 - power);
 }
 
 double chi2_critical(double p, double dof)

@@ -1,6 +1,7 @@
 #include "validate/validate_command.h"
 
 #include "validate/calibrate.h"
+#include "validate/catalogue_file.h"
 #include "util/command.h"
 #include "util/text.h"
 #include "validate/compare.h"
@@ -44,6 +45,14 @@ const char* usage_text =
     "->\n"
     "                                                    rerun -> report, with a one-line verdict\n"
     "\n"
+    "candidate effects (diagnose, calibrate, loop; apps/validate/README.md, \"Adding an effect\"):\n"
+    "  --catalogue FILE        the candidates declared in FILE (inputs/validation/catalogue.prm "
+    "for\n"
+    "                          the rig), instead of the model's built-in ones (the rig has none)\n"
+    "  --candidate NAME,KEY,LOWER,UPPER,STEP   one more candidate: any numeric key of the base "
+    "case,\n"
+    "                          its base value the baseline (repeatable)\n"
+    "\n"
     "common:\n"
     "  --set KEY=V             override of the base model in every run (repeatable; KEY = "
     "a/b/key)\n"
@@ -63,6 +72,12 @@ const char* usage_text =
     "                          for an effect to explain the residual\n"
     "  --ambiguity 2           candidates closer than this in BIC (AIC) are indistinguishable\n"
     "  --criterion bic|aic     ranking criterion (default bic)\n"
+    "  --max-effects 3         loop: after an effect is found and calibrated, diagnose again while "
+    "the\n"
+    "                          model fails, accept up to this many, calibrate them jointly\n"
+    "  --power 0.8             a nothing-missing verdict states the smallest change of each "
+    "candidate\n"
+    "                          that the baseline's chi^2 test would catch with this probability\n"
     "  --sample-error 0        relative error of one measured sample (compare: widens the "
     "simulated\n"
     "                          spread; synth: the noise added; default 0.05 for synth)\n"
@@ -84,7 +99,9 @@ const char* usage_text =
 
 struct Options
 {
-  std::string sub, prm, data, output, settings, effect, python, plot_script;
+  std::string sub, prm, data, output, settings, effect, python, plot_script, catalogue;
+  std::vector<DeclaredEffect> candidates; ///< --candidate, in order
+  int max_effects = 3;                    ///< loop: effects accepted at most (--max-effects)
   Overrides fixed, hidden, initial;
   int groups = 1;
   bool plots = true;
@@ -138,6 +155,10 @@ bool common_option(Options& o, const std::string& a, const Value& value)
     o.settings = value();
   else if (a == "--effect")
     o.effect = value();
+  else if (a == "--catalogue")
+    o.catalogue = value();
+  else if (a == "--candidate")
+    o.candidates.push_back(parse_candidate(value()));
   else if (a == "--set")
     o.fixed.push_back(parse_override(value()));
   else if (a == "--hidden")
@@ -173,6 +194,10 @@ bool threshold_option(Options& o, const std::string& a, const Value& value)
     o.diagnose.significant_delta_bic = positive(a, value());
   else if (a == "--ambiguity")
     o.diagnose.ambiguity_delta_bic = positive(a, value());
+  else if (a == "--max-effects")
+    o.max_effects = whole(a, value(), 1);
+  else if (a == "--power")
+    o.diagnose.power = probability(a, value());
   else if (a == "--criterion")
   {
     const std::string c = value();
@@ -364,6 +389,25 @@ void on_rank0(MPI_Comm comm, const std::function<void()>& fn)
   throw std::runtime_error(message);
 }
 
+/// The candidates: those of --catalogue FILE (else the model's built-in ones) and of --candidate.
+/// diagnose, calibrate and loop need at least one.
+EffectCatalogue candidate_effects(const Options& o, const Model& model)
+{
+  std::vector<DeclaredEffect> declared;
+  if (!o.catalogue.empty())
+    declared = read_catalogue_file(o.catalogue);
+  declared.insert(declared.end(), o.candidates.begin(), o.candidates.end());
+  EffectCatalogue c = o.catalogue.empty() ? model.catalogue : EffectCatalogue{};
+  for (Effect& e : resolve(declared, model))
+    c.push_back(std::move(e));
+  if (c.empty() && o.sub != "compare")
+    throw InputError("validate " + o.sub +
+                     ": no candidate effects; this model has none built in: declare them with "
+                     "--catalogue FILE (the rig's: inputs/validation/catalogue.prm) or --candidate "
+                     "NAME,KEY,LOWER,UPPER,STEP");
+  return c;
+}
+
 /// Common state of the data-driven subcommands.
 struct Session
 {
@@ -390,6 +434,7 @@ struct Session
     in.data = &data;
     in.options = o.diagnose;
     in.fixed = o.fixed;
+    in.catalogue = &catalogue;
     in.ranks = size;
     in.groups = o.groups;
     return in;
@@ -578,6 +623,158 @@ int calibrate_cmd(Session& s)
   return ok ? 0 : 1;
 }
 
+/// The candidates of the first diagnosis updated with the calibration of the best: the verdict
+/// rules are then applied to the calibrated (best confirmed) chi^2.
+void adopt_calibration(Diagnosis& d, const Comparison& c0, const Calibration& cal,
+                       const DiagnoseOptions& options)
+{
+  CandidateResult& b = d.candidates.front();
+  // (chi^2 differences over the terms both runs have: see chi2_change)
+  if (chi2_change(b.confirmed, cal.final) < 0)
+  {
+    const double N = static_cast<double>(c0.terms), k = static_cast<double>(b.k);
+    const double change = chi2_change(c0, cal.final);
+    b.confirmed_values = cal.values();
+    b.confirmed_chi2 = cal.final.chi2;
+    b.confirmed_p_value = cal.final.p_value;
+    b.explained_share = -change / c0.chi2;
+    b.delta_aic = change + 2 * k;
+    b.delta_bic = change + k * std::log(N);
+    b.confirmed = cal.final;
+  }
+  decide(d, options);
+}
+
+/// The accepted effects as one effect: their parameters in order, calibrated jointly.
+Effect joint_effect(const std::vector<Effect>& effects)
+{
+  Effect j;
+  for (const Effect& e : effects)
+  {
+    j.name += (j.name.empty() ? "" : "+") + e.name;
+    j.description += (j.description.empty() ? "" : "; ") + e.description;
+    j.parameters.insert(j.parameters.end(), e.parameters.begin(), e.parameters.end());
+  }
+  return j;
+}
+
+/// "; correlation of the estimates -0.42" (two parameters) or the largest |correlation| of more.
+std::string correlation_text(const Calibration& cal)
+{
+  const std::size_t k = cal.parameters.size();
+  if (k < 2 || cal.covariance.size() != k)
+    return "";
+  double worst = 0;
+  std::size_t wi = 0, wj = 1;
+  for (std::size_t i = 0; i < k; ++i)
+    for (std::size_t j = i + 1; j < k; ++j)
+    {
+      const double r = cal.covariance[i][j] / std::sqrt(cal.covariance[i][i] * cal.covariance[j][j]);
+      if (std::isfinite(r) && std::abs(r) >= std::abs(worst))
+        worst = r, wi = i, wj = j;
+    }
+  if (k == 2)
+    return "; correlation of the estimates " + fmt(worst, 2);
+  return "; largest correlation of the estimates " + fmt(worst, 2) + " (" + cal.parameters[wi].key +
+         ", " + cal.parameters[wj].key + ")";
+}
+
+/// Whether the best candidate of d lowers the ranking criterion by the significance threshold
+/// (the first half of "explains"; the second, an acceptable fit, is judged on the joint fit).
+bool significant(const Diagnosis& d, const DiagnoseOptions& o)
+{
+  return !d.candidates.empty() &&
+         d.candidates.front().criterion(d.ranking) <= -o.significant_delta_bic;
+}
+
+/// "; next: ambiguous between a and b (...)" when the runner-up of d is as good as its best.
+std::string ambiguity(const Diagnosis& d, const DiagnoseOptions& o)
+{
+  if (d.candidates.size() < 2)
+    return "";
+  const CandidateResult &a = d.candidates[0], &b = d.candidates[1];
+  if (b.criterion(d.ranking) <= -o.significant_delta_bic &&
+      b.criterion(d.ranking) - a.criterion(d.ranking) < o.ambiguity_delta_bic)
+    return "; the next effect is ambiguous: " + a.effect.name + " or " + b.effect.name + " (d" +
+           (d.ranking == Criterion::bic ? "BIC " : "AIC ") + fmt(a.criterion(d.ranking)) +
+           " and " + fmt(b.criterion(d.ranking)) + "), more or other settings are needed";
+  return "";
+}
+
+/// "; the budget of N effects (--max-effects) is spent while the model still fails ..."
+std::string budget_spent(int max_effects, const Comparison& c)
+{
+  return "; the budget of " + std::to_string(max_effects) +
+         (max_effects == 1 ? " effect" : " effects") +
+         " (--max-effects) is spent while the model still fails the pass test (p = " +
+         fmt(c.p_value) + ")";
+}
+
+/// After the first effect: while the calibrated model still fails the pass test and the budget
+/// (--max-effects) allows, diagnose the rest of the catalogue against it (its parameters fixed
+/// at their calibrated values), accept the best if it is significant and not ambiguous, and
+/// calibrate all accepted effects jointly. Returns why it stopped ("" when the model passes).
+std::string further_effects(Session& s, std::vector<Effect>& accepted, Calibration& joint,
+                            std::vector<Diagnosis>& further, ReportInput& in)
+{
+  const DiagnoseOptions& o = s.o.diagnose;
+  while (joint.final.p_value < o.compare.pass_p_value)
+  {
+    if (static_cast<int>(accepted.size()) >= s.o.max_effects)
+      return budget_spent(s.o.max_effects, joint.final);
+    EffectCatalogue rest;
+    for (const Effect& e : s.catalogue)
+      if (std::none_of(accepted.begin(), accepted.end(),
+                       [&](const Effect& a) { return a.name == e.name; }))
+        rest.push_back(e);
+    if (rest.empty())
+      return "; every candidate is accepted";
+    const Overrides fixed = with(s.o.fixed, joint.overrides());
+    further.push_back(diagnose(s.data, s.callback, rest, joint.final, o, fixed));
+    const Diagnosis& d = further.back();
+    s.print(ranking_table(d));
+    if (!significant(d, o))
+      return "; no further candidate lowers " +
+             std::string(d.ranking == Criterion::bic ? "BIC" : "AIC") + " by " +
+             fmt(o.significant_delta_bic) + " against the calibrated model";
+    if (const std::string amb = ambiguity(d, o); !amb.empty())
+      return amb;
+    const CandidateResult& next = d.candidates.front();
+    in.stages.push_back({"+" + next.effect.name + " (diagnosed)",
+                         with(fixed, next.overrides(next.confirmed_values)), next.confirmed});
+    std::vector<double> initial = joint.values();
+    initial.insert(initial.end(), next.confirmed_values.begin(), next.confirmed_values.end());
+    accepted.push_back(next.effect);
+    joint = calibrate(s.data, s.callback, joint_effect(accepted), initial, s.o.calibrate,
+                      s.o.fixed);
+    s.print("calibrated jointly: " + joint_effect(accepted).name + ", chi2/dof " +
+            fmt(joint.final.chi2_per_dof()) + " (p = " + fmt(joint.final.p_value) + ")");
+    in.stages.push_back({"calibrated jointly", with(s.o.fixed, joint.overrides()), joint.final});
+  }
+  return "";
+}
+
+/// The verdict of a loop that accepted the effects of `accepted` (calibrated: `joint`).
+std::string accepted_summary(const Session& s, const Diagnosis& d, const Comparison& c0,
+                             const std::vector<Effect>& accepted, const Calibration& joint,
+                             const std::string& stop)
+{
+  std::string values, names;
+  for (const auto& p : joint.parameters)
+    values += (values.empty() ? "" : ", ") + parameter_text(p);
+  for (const Effect& e : accepted)
+    names += (names.empty() ? "" : ", ") + e.name;
+  const std::string numbers =
+      "chi2/dof before " + fmt(c0.chi2_per_dof()) + " after " + fmt(joint.final.chi2_per_dof());
+  if (joint.final.p_value < s.o.diagnose.compare.fail_p_value)
+    return "no candidate explains the residual: the best" +
+           std::string(accepted.size() > 1 ? " set, " : ", ") + names + ", leaves " + numbers +
+           " (p = " + fmt(joint.final.p_value) + ")" + trend_hint(joint.final, s.data) + stop;
+  return (accepted.size() == 1 ? "effect found: " : "effects found: ") + names + ", " + numbers +
+         " (" + values + correlation_text(joint) + ")" +
+         (accepted.size() == 1 ? also_explained(d) : "") + stop;
+}
+
 int loop_cmd(Session& s)
 {
   ReportInput in = s.report_input();
@@ -602,43 +799,41 @@ int loop_cmd(Session& s)
                                     s.o.calibrate, s.o.fixed);
   in.stages.push_back({"calibrated", with(s.o.fixed, cal.overrides()), cal.final});
   in.calibration = &cal;
-
-  // the verdict on the calibrated (best confirmed) chi^2 of the best candidate
-  CandidateResult& b = d.candidates.front();
-  // (chi^2 differences over the terms both runs have: see chi2_change)
-  if (chi2_change(b.confirmed, cal.final) < 0)
+  adopt_calibration(d, c0, cal, s.o.diagnose);
+  // a significant best that leaves a failing fit may be the first of several effects
+  const bool more = d.verdict == Verdict::no_candidate && significant(d, s.o.diagnose) &&
+                    s.o.max_effects > 1;
+  if (d.verdict == Verdict::ambiguous || (d.verdict == Verdict::no_candidate && !more))
   {
-    const double N = static_cast<double>(c0.terms), k = static_cast<double>(b.k);
-    const double change = chi2_change(c0, cal.final);
-    b.confirmed_values = cal.values();
-    b.confirmed_chi2 = cal.final.chi2;
-    b.confirmed_p_value = cal.final.p_value;
-    b.explained_share = -change / c0.chi2;
-    b.delta_aic = change + 2 * k;
-    b.delta_bic = change + k * std::log(N);
-    b.confirmed = cal.final;
+    const std::string numbers =
+        "chi2/dof before " + fmt(c0.chi2_per_dof()) + " after " + fmt(cal.final.chi2_per_dof());
+    in.verdict = to_string(d.verdict);
+    if (d.verdict == Verdict::ambiguous)
+      in.summary = "ambiguous: " + best.name + " or " + d.candidates[1].effect.name +
+                   " explain the residual equally well; " + numbers + " with " + best.name +
+                   " calibrated";
+    else
+      in.summary = "no candidate explains the residual: the best, " + best.name + ", leaves " +
+                   numbers + " (p = " + fmt(cal.final.p_value) + ")" +
+                   trend_hint(cal.final, s.data) +
+                   (significant(d, s.o.diagnose) ? budget_spent(s.o.max_effects, cal.final) : "");
+    s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
+    return 1;
   }
-  decide(d, s.o.diagnose);
-  const std::string numbers =
-      "chi2/dof before " + fmt(c0.chi2_per_dof()) + " after " + fmt(cal.final.chi2_per_dof());
-  if (d.verdict == Verdict::effect_found)
-  {
-    std::string values;
-    for (const auto& p : cal.parameters)
-      values += (values.empty() ? "" : ", ") + parameter_text(p);
-    in.summary = "effect found: " + best.name + ", " + numbers + " (" + values + ")" +
-                 also_explained(d);
-  }
-  else if (d.verdict == Verdict::ambiguous)
-    in.summary = "ambiguous: " + best.name + " or " + d.candidates[1].effect.name +
-                 " explain the residual equally well; " + numbers + " with " + best.name +
-                 " calibrated";
-  else
-    in.summary = "no candidate explains the residual: the best, " + best.name + ", leaves " +
-                 numbers + " (p = " + fmt(cal.final.p_value) + ")" + trend_hint(cal.final, s.data);
-  in.verdict = to_string(d.verdict);
-  s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
-  return d.verdict == Verdict::effect_found ? 0 : 1;
+  std::vector<Effect> accepted = {best};
+  Calibration joint = cal;
+  std::vector<Diagnosis> further;
+  const std::string stop = further_effects(s, accepted, joint, further, in);
+  for (const Diagnosis& f : further)
+    in.further_diagnoses.push_back(&f);
+  for (const Effect& e : accepted)
+    in.accepted_effects.push_back(e.name);
+  in.calibration = &joint;
+  const bool found = joint.final.p_value >= s.o.diagnose.compare.fail_p_value;
+  in.verdict = to_string(found ? Verdict::effect_found : Verdict::no_candidate);
+  in.summary = accepted_summary(s, d, c0, accepted, joint, stop);
+  s.write(in, {{"calibrated.prm", fragment(joint, s.o, in.verdict)}});
+  return found ? 0 : 1;
 }
 
 int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
@@ -705,7 +900,7 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   MPI_Comm_size(comm, &s.size);
   s.data = read_measurements(o.data);
   s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
-  s.catalogue = with_fixed_baselines(s.model->catalogue(), o.fixed);
+  s.catalogue = with_fixed_baselines(candidate_effects(o, s.model->model()), o.fixed);
   check_catalogue(s.catalogue);
   s.callback = s.model->callback();
   if (o.sub == "compare")

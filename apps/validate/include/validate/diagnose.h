@@ -17,7 +17,8 @@
 //       dBIC = chi^2_c - chi^2_0 + k ln N       (Schwarz 1978)
 //     on the confirmed chi^2_c (and, for information, the linear prediction).
 // Candidates are ranked by the confirmed criterion. Verdicts:
-//   nothing_missing  the baseline passes: p(chi^2_0, N) >= pass_p_value;
+//   nothing_missing  the baseline passes: p(chi^2_0, N) >= pass_p_value; the message states the
+//                    smallest change of each candidate these data would have detected (power);
 //   effect_found     the best candidate lowers the ranking criterion (BIC, or AIC with
 //                    ranking = aic) by >= significant_delta_bic AND its confirmed
 //                    chi^2 is acceptable, p(chi^2_c, N - k) >= fail_p_value;
@@ -56,6 +57,9 @@ struct DiagnoseOptions
   /// 1-sigma scale of a one-parameter fit).
   double linearisation_tolerance = 1.0;
   Criterion ranking = Criterion::bic;
+  /// Power of the detectable changes (CandidateResult::detectable_change): the probability that
+  /// the baseline would fail the chi^2 test (p < pass_p_value) had the parameter been off by it.
+  double power = 0.8;
 };
 
 struct CandidateResult
@@ -74,6 +78,12 @@ struct CandidateResult
   int confirm_runs = 0; ///< reruns after the linear fit (1 + backtracking + refinements)
   int model_runs = 0;
   bool explains = false; ///< meets the effect_found thresholds by itself
+  /// Per parameter: the smallest change from the baseline [the parameter's unit] that these data
+  /// would detect with DiagnoseOptions::power, linearised: sqrt(lambda) / |J_j|, with lambda the
+  /// non-centrality at that power (stats::noncentrality_for_power) and J_j the signature column.
+  /// Infinite when the signature is zero. A signature made mostly of model noise makes it look
+  /// smaller than it is.
+  std::vector<double> detectable_change;
 
   double criterion(Criterion c) const { return c == Criterion::bic ? delta_bic : delta_aic; }
   Overrides overrides(const std::vector<double>& values) const;

@@ -31,8 +31,12 @@ struct ReportInput
   const MeasurementSet* data = nullptr;
   DiagnoseOptions options;   ///< thresholds (its compare member for compare-only runs)
   Overrides fixed;           ///< --set overrides of every run
+  const EffectCatalogue* catalogue = nullptr; ///< the candidates (diagnose, calibrate, loop)
   std::vector<Stage> stages; ///< in order; the error history
   const Diagnosis* diagnosis = nullptr;
+  /// loop: the diagnoses after the first effect was accepted (against the calibrated model)
+  std::vector<const Diagnosis*> further_diagnoses;
+  std::vector<std::string> accepted_effects; ///< loop: in order of acceptance
   const Calibration* calibration = nullptr;
   std::string verdict, summary;
   int model_runs = 0, ranks = 1, groups = 1;

@@ -41,6 +41,14 @@ double chi2_p_value(double chi2, double dof);
 /// by bisection (relative accuracy 1e-12). E.g. chi2_critical(0.05, 1) = 3.841.
 double chi2_critical(double p, double dof);
 
+/// Power of the chi^2 goodness-of-fit test: the non-centrality lambda at which a chi^2 with dof
+/// degrees of freedom and non-centrality lambda (the sum of the squared mean shifts of the
+/// normalised residuals) exceeds chi2_critical(alpha, dof) with probability `power`. 0 when the
+/// central distribution already does (power <= alpha). Boost.Math's non-central chi^2
+/// (find_non_centrality). E.g. dof 1, alpha 0.05, power 0.8: (z_0.975 + z_0.8)^2 =
+/// (1.95996 + 0.84162)^2 = 7.849, as the non-central chi^2 with one dof is (Z + sqrt(lambda))^2.
+double noncentrality_for_power(double dof, double alpha, double power);
+
 /// Kolmogorov's limiting distribution, Q_KS(lambda) = P(sqrt(n) D > lambda)
 ///   = 2 sum_{j>=1} (-1)^(j-1) exp(-2 j^2 lambda^2)                          (lambda >= 1.18)
 ///   = 1 - sqrt(2 pi)/lambda sum_{j>=1} exp(-(2j-1)^2 pi^2 / (8 lambda^2))   (lambda < 1.18)

@@ -79,6 +79,8 @@ struct Effect
   std::string name;        ///< short identifier ("rolling_resistance")
   std::string description; ///< one line for the report
   std::vector<EffectParameter> parameters;
+  std::string origin; ///< where it was declared ("FILE: Candidate effects/NAME", "--candidate
+                      ///< ..."); empty: built into the model
 };
 
 using EffectCatalogue = std::vector<Effect>;
@@ -130,11 +132,19 @@ struct MeasurementSet
   std::vector<Setting> setting_list() const;
 };
 
-/// A model ready for validation: the callback and the candidate effects it can switch on.
+/// A model ready for validation: the callback, the candidate effects it brings along (may be
+/// empty: candidates can be declared in a catalogue file or with --candidate, catalogue_file.h),
+/// and what declaring a candidate needs to know of it.
 struct Model
 {
   ModelCallback evaluate;
   EffectCatalogue catalogue;
+  /// The base model's value of a numeric key (a declared candidate's baseline); throws
+  /// InputError when the model has no such key or its value is not a number.
+  std::function<double(const std::string& key)> base_value;
+  /// Throws InputError (the model's own message) when the model rejects this value of the key;
+  /// checks what can be checked without running the model.
+  std::function<void(const std::string& key, double value)> check_value;
 };
 
 /// Builds a model from a base .prm file for the given communicator. The validation driver may
