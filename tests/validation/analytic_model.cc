@@ -159,16 +159,16 @@ EffectCatalogue catalogue()
   return {
       {"rolling_resistance",
        "rolling resistance of tubers on steel (constant directional torque)",
-       {{rolling_key, 0.0, 0.0, 0.2, 0.01}}},
+       {{rolling_key, 0.0, 0.0, 0.2, 0.01}}, ""},
       {"velocity_dependent_restitution",
        "restitution falling with impact speed, e(v) = e0 (1 - s (v - 3 m/s))",
-       {{restitution_key, 0.0, 0.0, 0.2, 0.01}}},
+       {{restitution_key, 0.0, 0.0, 0.2, 0.01}}, ""},
       {"mass_spread",
        "spread of tuber mass and size (relative standard deviation)",
-       {{spread_key, 0.0, 0.0, 0.6, 0.05}}},
+       {{spread_key, 0.0, 0.0, 0.6, 0.05}}, ""},
       {"belt_compliance",
        "compliant belt (FEM): compliance and damping ratio",
-       {{compliance_key, 0.0, 0.0, 1.0, 0.05}, {damping_key, 0.0, 0.0, 1.0, 0.05}}},
+       {{compliance_key, 0.0, 0.0, 1.0, 0.05}, {damping_key, 0.0, 0.0, 1.0, 0.05}}, ""},
   };
 }
 

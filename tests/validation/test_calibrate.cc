@@ -22,7 +22,7 @@ struct LinearCase
   std::vector<double> sigma = {0.2, 0.3, 0.2, 0.4, 0.3, 0.2};
   MeasurementSet data;
   ModelCallback model;
-  Effect effect{"line", "a + b x", {{"Line/a", 0, -10, 10, 0.5}, {"Line/b", 0, -10, 10, 0.5}}};
+  Effect effect{"line", "a + b x", {{"Line/a", 0, -10, 10, 0.5}, {"Line/b", 0, -10, 10, 0.5}}, ""};
 
   LinearCase()
   {

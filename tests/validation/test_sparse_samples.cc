@@ -29,7 +29,7 @@ struct SparseCase
   static constexpr double truth = 0.3, vanishes_above = 0.35;
   MeasurementSet data;
   ModelCallback model;
-  Effect effect{"shift", "moves y and omega", {{"Shift/theta", 0.0, 0.0, 1.0, 0.5}}};
+  Effect effect{"shift", "moves y and omega", {{"Shift/theta", 0.0, 0.0, 1.0, 0.5}}, ""};
 
   static double theta_of(const Overrides& o)
   {
@@ -150,7 +150,7 @@ TEST(UnitSparseSamples, JacobianDropsATermThatAProbeRunLacks)
   EXPECT_EQ(P.dropped_terms(), 2u);
   // where every probe run has the terms, nothing is dropped
   const Comparison c1 = P.evaluate({0.1}, 0);
-  EffectProblem Q(sc.data, sc.model, {"shift", "", {{"Shift/theta", 0.0, 0.0, 1.0, 0.1}}}, opt);
+  EffectProblem Q(sc.data, sc.model, {"shift", "", {{"Shift/theta", 0.0, 0.0, 1.0, 0.1}}, ""}, opt);
   Q.jacobian({0.1}, c1, true);
   EXPECT_EQ(Q.dropped_terms(), 0u);
 }

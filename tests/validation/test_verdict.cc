@@ -46,8 +46,8 @@ TEST(ValidationCatalogue, FixedOverrideOfACatalogueKeyIsItsBaseline)
 {
   // `--set` of a catalogue key: the baseline runs use that value, so the candidate's signature
   // (theta_0 + probe step) and its "effect off" value must start there, not at the base file's.
-  EffectCatalogue c = {{"rolling", "", {{"A/rolling friction", 0.05, 0.0, 0.3, 0.05}}},
-                       {"friction", "", {{"A/friction", 0.4, 0.1, 0.5, 0.2}}}};
+  EffectCatalogue c = {{"rolling", "", {{"A/rolling friction", 0.05, 0.0, 0.3, 0.05}}, ""},
+                       {"friction", "", {{"A/friction", 0.4, 0.1, 0.5, 0.2}}, ""}};
   const EffectCatalogue fixed =
       with_fixed_baselines(c, {{"A/rolling friction", 0.2}, {"B/other", 1.0}});
   EXPECT_EQ(fixed[0].parameters[0].baseline, 0.2);

@@ -44,6 +44,25 @@ double share(double chi2_0, double chi2)
   return std::abs(s) < round_off ? 0 : s;
 }
 
+/// Cosines between the candidates' linear_change vectors (0 where one is zero or the terms differ).
+std::vector<std::vector<double>> signature_correlation(const std::vector<CandidateResult>& c)
+{
+  std::vector<std::vector<double>> r(c.size(), std::vector<double>(c.size(), 0.0));
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = 0; j < c.size(); ++j)
+    {
+      const auto &a = c[i].linear_change, &b = c[j].linear_change;
+      if (a.size() != b.size())
+        continue;
+      double ab = 0, aa = 0, bb = 0;
+      for (std::size_t t = 0; t < a.size(); ++t)
+        ab += a[t] * b[t], aa += a[t] * a[t], bb += b[t] * b[t];
+      if (aa > 0 && bb > 0)
+        r[i][j] = ab / std::sqrt(aa * bb);
+    }
+  return r;
+}
+
 std::vector<std::vector<double>> columns(const Eigen::MatrixXd& M)
 {
   std::vector<std::vector<double>> c(static_cast<std::size_t>(M.cols()));
@@ -75,6 +94,9 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   double chi2_lin = 0;
   const auto d = bounded_least_squares(J0, r0, minus(lo, theta0), minus(hi, theta0), &chi2_lin);
   res.linear_values = add(theta0, d, 1);
+  const Eigen::VectorXd predicted_change = J0 * to_eigen(d);
+  res.linear_change.assign(predicted_change.data(),
+                           predicted_change.data() + predicted_change.size());
   res.linear_chi2 = chi2_lin;
   res.linear_explained_share = share(c0.chi2, chi2_lin);
   res.linear_delta_aic = chi2_lin - c0.chi2 + 2 * k;
@@ -224,9 +246,13 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
         second.criterion(d.ranking) - best.criterion(d.ranking) < o.ambiguity_delta_bic)
     {
       d.verdict = Verdict::ambiguous;
+      const double corr =
+          d.signature_correlation.size() > 1 ? d.signature_correlation[0][1] : 0.0;
       d.message = "ambiguous: " + best.effect.name + " and " + second.effect.name +
-                  " explain the residual equally well (" + crit + " within " +
-                  fmt(o.ambiguity_delta_bic) +
+                  " explain the residual equally well (" + crit + " " +
+                  fmt(best.criterion(d.ranking)) + " and " + fmt(second.criterion(d.ranking)) +
+                  ", within " + fmt(o.ambiguity_delta_bic) + "; signature correlation " +
+                  fmt(corr, 2) +
                   "); more or other settings are needed to tell them apart; baseline " + base;
       return;
     }
@@ -262,6 +288,7 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
   std::stable_sort(d.candidates.begin(), d.candidates.end(),
                    [&](const CandidateResult& a, const CandidateResult& b)
                    { return a.criterion(options.ranking) < b.criterion(options.ranking); });
+  d.signature_correlation = signature_correlation(d.candidates);
   decide(d, options);
   return d;
 }

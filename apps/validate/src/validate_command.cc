@@ -511,7 +511,11 @@ std::string also_explained(const Diagnosis& d)
     if (d.candidates[i].explains)
       t += (t.empty() ? "" : ", ") + d.candidates[i].effect.name + " (d" +
            (d.ranking == Criterion::bic ? "BIC " : "AIC ") +
-           fmt(d.candidates[i].criterion(d.ranking)) + ")";
+           fmt(d.candidates[i].criterion(d.ranking)) +
+           (d.signature_correlation.size() > i
+                ? ", signature correlation " + fmt(d.signature_correlation[0][i], 2)
+                : std::string()) +
+           ")";
   return t.empty() ? t : "; also explained by " + t + ", which these data do not rule out";
 }
 

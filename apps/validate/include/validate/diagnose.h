@@ -70,6 +70,9 @@ struct CandidateResult
   /// (d sim_i / d theta_j, the unit of the observable per unit of the parameter), [j][i].
   std::vector<std::vector<double>> signature, response;
   std::vector<double> linear_values;
+  /// J_0 (linear_values - baseline): the change of the normalised residual vector that the
+  /// linearised fit predicts, i.e. what this candidate would explain (its direction in data space).
+  std::vector<double> linear_change;
   double linear_chi2 = 0, linear_explained_share = 0, linear_delta_aic = 0, linear_delta_bic = 0;
   std::vector<double> confirmed_values;
   double confirmed_chi2 = 0, confirmed_p_value = 0, explained_share = 0, delta_aic = 0,
@@ -106,6 +109,10 @@ struct Diagnosis
   std::string message;
   int model_runs = 0;
   Criterion ranking = Criterion::bic;
+  /// [i][j]: the cosine between the linear_change of candidates i and j (ranked order). Near +-1:
+  /// the data see the two effects as the same change (collinear signatures), so they cannot
+  /// tell them apart; 0 when a candidate's fit predicts no change.
+  std::vector<std::vector<double>> signature_correlation;
 };
 
 /// baseline: the comparison of the baseline model (effect parameters at their baseline values,
