@@ -13,6 +13,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 add_library(tuberflow_validate STATIC
   src/validation.cc
   src/catalogue_file.cc
+  src/nuisance.cc
   src/statistics.cc
   src/measurement_csv.cc
   src/compare.cc

@@ -77,6 +77,16 @@ add_test(NAME validate_two_hidden_effects
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/two_effects)
 set_tests_properties(validate_two_hidden_effects PROPERTIES LABELS "validation")
 
+# A measurement bias fitted as a nuisance is not named a physical effect (and does not bias one).
+add_test(NAME validate_nuisance_bias
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/nuisance.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/nuisance)
+set_tests_properties(validate_nuisance_bias PROPERTIES LABELS "validation")
+validate_bad_input(nuisance_not_a_bias "is not a nuisance key (Nuisance/<observable>/scale bias)"
+                   loop ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --nuisance "b,Analytic model/crowding,0,1,0.1")
+validate_bad_input(nuisance_unknown_observable "the model has no observable 'omega'"
+                   loop ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --nuisance "b,Nuisance/omega/scale bias,-0.1,0.1,0.05")
+
 # The settings spread over MPI sub-communicators give the numbers of one rank (needs the MPI
 # launcher of the parent project, TUBERFLOW_MPIEXEC, or finds mpiexec itself).
 if(NOT TUBERFLOW_MPIEXEC)

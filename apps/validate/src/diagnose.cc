@@ -79,7 +79,9 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   CandidateResult res;
   res.effect = effect;
   res.k = P.size();
-  const double N = static_cast<double>(c0.terms), k = static_cast<double>(res.k);
+  // the criteria count the effect's own parameters; its nuisances were fitted in c0 too
+  const double N = static_cast<double>(c0.terms),
+               k = static_cast<double>(res.k - effect.nuisance_parameters);
   const auto lo = P.lower(), hi = P.upper();
   const std::vector<double> theta0 = P.baseline();
 
@@ -184,15 +186,19 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
 {
   std::string t;
   for (const CandidateResult& c : d.candidates)
-    for (std::size_t j = 0; j < c.detectable_change.size(); ++j)
+  {
+    // the effect's own parameters; its nuisances (--nuisance) are not a physical change
+    const std::size_t own = c.effect.parameters.size() - c.effect.nuisance_parameters;
+    for (std::size_t j = 0; j < own && j < c.detectable_change.size(); ++j)
     {
       const EffectParameter& p = c.effect.parameters[j];
       const double delta = c.detectable_change[j];
       t += (t.empty() ? "" : ", ") + c.effect.name +
-           (c.detectable_change.size() > 1 ? "[" + p.key + "]" : "") + " +-" + fmt(delta, 2);
+           (own > 1 ? "[" + p.key + "]" : "") + " +-" + fmt(delta, 2);
       if (!(delta <= p.upper - p.lower))
         t += " (more than its range " + fmt(p.upper - p.lower, 2) + ")";
     }
+  }
   if (t.empty())
     return t;
   return "; smallest changes these data detect (" + fmt(100 * o.power, 2) + " % power): " + t;

@@ -8,6 +8,7 @@
 #include "validate/diagnose.h"
 #include "validate/distributed_model.h"
 #include "validate/measurement_csv.h"
+#include "validate/nuisance.h"
 #include "validate/prm_fragment.h"
 #include "validate/report.h"
 #include "validate/synthesize.h"
@@ -52,6 +53,10 @@ const char* usage_text =
     "  --candidate NAME,KEY,LOWER,UPPER,STEP   one more candidate: any numeric key of the base "
     "case,\n"
     "                          its base value the baseline (repeatable)\n"
+    "  --nuisance NAME,Nuisance/OBS/scale bias,LOWER,UPPER,STEP   a measurement bias (observable "
+    "OBS\n"
+    "                          scaled by 1 + b), fitted in the baseline and along with every\n"
+    "                          candidate (diagnose, loop; repeatable)\n"
     "\n"
     "common:\n"
     "  --set KEY=V             override of the base model in every run (repeatable; KEY = "
@@ -102,6 +107,7 @@ struct Options
   std::string sub, prm, data, output, settings, effect, python, plot_script, catalogue;
   std::vector<DeclaredEffect> candidates; ///< --candidate, in order
   int max_effects = 3;                    ///< loop: effects accepted at most (--max-effects)
+  std::vector<DeclaredEffect> nuisances;  ///< --nuisance: fitted along with every candidate
   Overrides fixed, hidden, initial;
   int groups = 1;
   bool plots = true;
@@ -159,6 +165,15 @@ bool common_option(Options& o, const std::string& a, const Value& value)
     o.catalogue = value();
   else if (a == "--candidate")
     o.candidates.push_back(parse_candidate(value()));
+  else if (a == "--nuisance")
+  {
+    DeclaredEffect n = parse_candidate(value());
+    if (!is_nuisance_key(n.parameters.front().key))
+      throw InputError("--nuisance " + n.origin.substr(12) + ": '" + n.parameters.front().key +
+                       "' is not a nuisance key (Nuisance/<observable>/scale bias); a model key "
+                       "is a candidate (--candidate)");
+    o.nuisances.push_back(n);
+  }
   else if (a == "--set")
     o.fixed.push_back(parse_override(value()));
   else if (a == "--hidden")
@@ -339,9 +354,16 @@ std::string fmt(double v, int prec = 3)
 std::vector<double> probe_values(const Effect& e)
 {
   std::vector<double> v;
-  for (const auto& p : e.parameters)
-    v.push_back(p.baseline + p.probe_step <= p.upper ? p.baseline + p.probe_step
-                                                     : p.baseline - p.probe_step);
+  const std::size_t own = e.parameters.size() - e.nuisance_parameters;
+  for (std::size_t j = 0; j < e.parameters.size(); ++j)
+  {
+    const EffectParameter& p = e.parameters[j];
+    if (j >= own) // a nuisance stays at its fitted value
+      v.push_back(p.baseline);
+    else
+      v.push_back(p.baseline + p.probe_step <= p.upper ? p.baseline + p.probe_step
+                                                       : p.baseline - p.probe_step);
+  }
   return v;
 }
 
@@ -408,6 +430,23 @@ EffectCatalogue candidate_effects(const Options& o, const Model& model)
   return c;
 }
 
+/// The --nuisance parameters as one effect (baselines 0: no bias); none for calibrate/compare.
+Effect nuisance_effect(const Options& o, const Model& model)
+{
+  Effect n;
+  if (o.nuisances.empty())
+    return n;
+  if (o.sub != "diagnose" && o.sub != "loop")
+    throw InputError("--nuisance applies to diagnose and loop, not to " + o.sub);
+  n.name = "measurement_bias";
+  n.description = "systematic errors of the measurement (--nuisance)";
+  for (const Effect& e : resolve(o.nuisances, model))
+    n.parameters.insert(n.parameters.end(), e.parameters.begin(), e.parameters.end());
+  n.nuisance_parameters = n.parameters.size();
+  check_catalogue({n});
+  return n;
+}
+
 /// Common state of the data-driven subcommands.
 struct Session
 {
@@ -417,6 +456,7 @@ struct Session
   MeasurementSet data;
   std::unique_ptr<DistributedModel> model;
   EffectCatalogue catalogue; ///< the model's, with the baselines of --set (with_fixed_baselines)
+  Effect nuisance;           ///< the --nuisance parameters as one effect (none: no parameters)
   ModelCallback callback;
 
   Comparison run(const Overrides& overrides, std::size_t fitted)
@@ -567,15 +607,71 @@ int compare_cmd(Session& s)
   return c.passes ? 0 : 1;
 }
 
+/// Where a diagnosis starts: the base model's comparison, or with --nuisance the base model with
+/// its measurement biases fitted (a stage of its own), and the candidates with the nuisance
+/// parameters appended, starting at those fitted values (so every candidate is judged with the
+/// biases refitted, not mistaken for them).
+struct Start
+{
+  Comparison c0;
+  EffectCatalogue catalogue;
+  std::unique_ptr<Calibration> nuisance; ///< the baseline's bias fit (--nuisance only)
+};
+
+Start start(Session& s, ReportInput& in)
+{
+  Start st;
+  st.c0 = s.run({}, 0);
+  s.print(comparison_line("baseline", st.c0));
+  in.stages.push_back({"baseline", s.o.fixed, st.c0});
+  st.catalogue = s.catalogue;
+  const Effect& n = s.nuisance;
+  if (n.parameters.empty())
+    return st;
+  std::vector<double> zero;
+  for (const auto& p : n.parameters)
+    zero.push_back(p.baseline);
+  st.nuisance = std::make_unique<Calibration>(
+      calibrate(s.data, s.callback, n, zero, s.o.calibrate, s.o.fixed));
+  st.c0 = st.nuisance->final;
+  s.print(comparison_line("baseline with the measurement bias fitted", st.c0));
+  in.stages.push_back(
+      {"baseline + measurement bias", with(s.o.fixed, st.nuisance->overrides()), st.c0});
+  const std::vector<double> fitted = st.nuisance->values();
+  for (Effect& e : st.catalogue)
+  {
+    for (std::size_t j = 0; j < n.parameters.size(); ++j)
+    {
+      EffectParameter p = n.parameters[j];
+      p.baseline = fitted[j];
+      e.parameters.push_back(p);
+    }
+    e.nuisance_parameters = n.parameters.size();
+  }
+  return st;
+}
+
+/// The nothing-missing verdict after a bias fit names the bias: the data need no physics the
+/// baseline lacks once the measurement's systematic error is allowed for.
+std::string nuisance_note(const Start& st)
+{
+  if (!st.nuisance)
+    return "";
+  std::string t;
+  for (const auto& p : st.nuisance->parameters)
+    t += (t.empty() ? "" : ", ") + parameter_text(p);
+  return " (with the measurement bias fitted: " + t + "; not a physical effect)";
+}
+
 int diagnose_cmd(Session& s)
 {
   ReportInput in = s.report_input();
-  const Comparison c0 = s.run({}, 0);
-  s.print(comparison_line("baseline", c0));
-  const Diagnosis d =
-      diagnose(s.data, s.callback, s.catalogue, c0, s.o.diagnose, s.o.fixed);
+  Start st = start(s, in);
+  const Comparison& c0 = st.c0;
+  Diagnosis d = diagnose(s.data, s.callback, st.catalogue, c0, s.o.diagnose, s.o.fixed);
+  if (d.verdict == Verdict::nothing_missing)
+    d.message += nuisance_note(st);
   s.print(ranking_table(d));
-  in.stages.push_back({"baseline", s.o.fixed, c0});
   if (!d.candidates.empty() && d.verdict != Verdict::nothing_missing)
   {
     const CandidateResult& b = d.candidates.front();
@@ -636,7 +732,8 @@ void adopt_calibration(Diagnosis& d, const Comparison& c0, const Calibration& ca
   // (chi^2 differences over the terms both runs have: see chi2_change)
   if (chi2_change(b.confirmed, cal.final) < 0)
   {
-    const double N = static_cast<double>(c0.terms), k = static_cast<double>(b.k);
+    const double N = static_cast<double>(c0.terms),
+                 k = static_cast<double>(b.k - b.effect.nuisance_parameters);
     const double change = chi2_change(c0, cal.final);
     b.confirmed_values = cal.values();
     b.confirmed_chi2 = cal.final.chi2;
@@ -649,17 +746,40 @@ void adopt_calibration(Diagnosis& d, const Comparison& c0, const Calibration& ca
   decide(d, options);
 }
 
-/// The accepted effects as one effect: their parameters in order, calibrated jointly.
+/// The accepted effects as one effect, calibrated jointly: their own parameters in order, then
+/// the nuisance parameters they share (--nuisance) once.
 Effect joint_effect(const std::vector<Effect>& effects)
 {
   Effect j;
+  std::vector<EffectParameter> nuisance;
   for (const Effect& e : effects)
   {
     j.name += (j.name.empty() ? "" : "+") + e.name;
     j.description += (j.description.empty() ? "" : "; ") + e.description;
-    j.parameters.insert(j.parameters.end(), e.parameters.begin(), e.parameters.end());
+    const std::size_t own = e.parameters.size() - e.nuisance_parameters;
+    j.parameters.insert(j.parameters.end(), e.parameters.begin(), e.parameters.begin() + own);
+    if (nuisance.empty())
+      nuisance.assign(e.parameters.begin() + own, e.parameters.end());
   }
+  j.parameters.insert(j.parameters.end(), nuisance.begin(), nuisance.end());
+  j.nuisance_parameters = nuisance.size();
   return j;
+}
+
+/// Starting values of `joint` by key: the latest estimate of each (values of `next`, a newly
+/// accepted candidate, over those of the previous joint calibration).
+std::vector<double> joint_initial(const Effect& joint, const Calibration& previous,
+                                  const CandidateResult& next)
+{
+  std::map<std::string, double> v;
+  for (const auto& p : previous.parameters)
+    v[p.key] = p.value;
+  for (std::size_t j = 0; j < next.effect.parameters.size(); ++j)
+    v[next.effect.parameters[j].key] = next.confirmed_values[j];
+  std::vector<double> initial;
+  for (const auto& p : joint.parameters)
+    initial.push_back(v.at(p.key));
+  return initial;
 }
 
 /// "; correlation of the estimates -0.42" (two parameters) or the largest |correlation| of more.
@@ -718,7 +838,8 @@ std::string budget_spent(int max_effects, const Comparison& c)
 /// (--max-effects) allows, diagnose the rest of the catalogue against it (its parameters fixed
 /// at their calibrated values), accept the best if it is significant and not ambiguous, and
 /// calibrate all accepted effects jointly. Returns why it stopped ("" when the model passes).
-std::string further_effects(Session& s, std::vector<Effect>& accepted, Calibration& joint,
+std::string further_effects(Session& s, const EffectCatalogue& catalogue,
+                            std::vector<Effect>& accepted, Calibration& joint,
                             std::vector<Diagnosis>& further, ReportInput& in)
 {
   const DiagnoseOptions& o = s.o.diagnose;
@@ -727,10 +848,17 @@ std::string further_effects(Session& s, std::vector<Effect>& accepted, Calibrati
     if (static_cast<int>(accepted.size()) >= s.o.max_effects)
       return budget_spent(s.o.max_effects, joint.final);
     EffectCatalogue rest;
-    for (const Effect& e : s.catalogue)
+    for (Effect e : catalogue)
       if (std::none_of(accepted.begin(), accepted.end(),
                        [&](const Effect& a) { return a.name == e.name; }))
-        rest.push_back(e);
+      {
+        // shared (nuisance) parameters start where the joint calibration left them
+        for (auto& p : e.parameters)
+          for (const auto& c : joint.parameters)
+            if (c.key == p.key)
+              p.baseline = c.value;
+        rest.push_back(std::move(e));
+      }
     if (rest.empty())
       return "; every candidate is accepted";
     const Overrides fixed = with(s.o.fixed, joint.overrides());
@@ -746,16 +874,22 @@ std::string further_effects(Session& s, std::vector<Effect>& accepted, Calibrati
     const CandidateResult& next = d.candidates.front();
     in.stages.push_back({"+" + next.effect.name + " (diagnosed)",
                          with(fixed, next.overrides(next.confirmed_values)), next.confirmed});
-    std::vector<double> initial = joint.values();
-    initial.insert(initial.end(), next.confirmed_values.begin(), next.confirmed_values.end());
     accepted.push_back(next.effect);
-    joint = calibrate(s.data, s.callback, joint_effect(accepted), initial, s.o.calibrate,
+    const Effect j = joint_effect(accepted);
+    joint = calibrate(s.data, s.callback, j, joint_initial(j, joint, next), s.o.calibrate,
                       s.o.fixed);
     s.print("calibrated jointly: " + joint_effect(accepted).name + ", chi2/dof " +
             fmt(joint.final.chi2_per_dof()) + " (p = " + fmt(joint.final.p_value) + ")");
     in.stages.push_back({"calibrated jointly", with(s.o.fixed, joint.overrides()), joint.final});
   }
   return "";
+}
+
+/// An effect whose every parameter is a nuisance key (a bias of the measurement, nuisance.h).
+bool is_nuisance(const Effect& e)
+{
+  return std::all_of(e.parameters.begin(), e.parameters.end(),
+                     [](const EffectParameter& p) { return is_nuisance_key(p.key); });
 }
 
 /// The verdict of a loop that accepted the effects of `accepted` (calibrated: `joint`).
@@ -766,15 +900,24 @@ std::string accepted_summary(const Session& s, const Diagnosis& d, const Compari
   std::string values, names;
   for (const auto& p : joint.parameters)
     values += (values.empty() ? "" : ", ") + parameter_text(p);
+  bool all_nuisance = true;
   for (const Effect& e : accepted)
-    names += (names.empty() ? "" : ", ") + e.name;
+  {
+    const bool nuisance = is_nuisance(e);
+    all_nuisance = all_nuisance && nuisance;
+    names += (names.empty() ? "" : ", ") + e.name +
+             (nuisance && accepted.size() > 1 ? " (a measurement bias)" : "");
+  }
   const std::string numbers =
       "chi2/dof before " + fmt(c0.chi2_per_dof()) + " after " + fmt(joint.final.chi2_per_dof());
   if (joint.final.p_value < s.o.diagnose.compare.fail_p_value)
     return "no candidate explains the residual: the best" +
            std::string(accepted.size() > 1 ? " set, " : ", ") + names + ", leaves " + numbers +
            " (p = " + fmt(joint.final.p_value) + ")" + trend_hint(joint.final, s.data) + stop;
-  return (accepted.size() == 1 ? "effect found: " : "effects found: ") + names + ", " + numbers +
+  const std::string found =
+      all_nuisance ? "measurement bias found, not a physical effect: "
+                   : (accepted.size() == 1 ? "effect found: " : "effects found: ");
+  return found + names + ", " + numbers +
          " (" + values + correlation_text(joint) + ")" +
          (accepted.size() == 1 ? also_explained(d) : "") + stop;
 }
@@ -782,16 +925,15 @@ std::string accepted_summary(const Session& s, const Diagnosis& d, const Compari
 int loop_cmd(Session& s)
 {
   ReportInput in = s.report_input();
-  const Comparison c0 = s.run({}, 0);
-  s.print(comparison_line("baseline", c0));
-  in.stages.push_back({"baseline", s.o.fixed, c0});
-  Diagnosis d = diagnose(s.data, s.callback, s.catalogue, c0, s.o.diagnose, s.o.fixed);
+  const Start st = start(s, in);
+  const Comparison& c0 = st.c0;
+  Diagnosis d = diagnose(s.data, s.callback, st.catalogue, c0, s.o.diagnose, s.o.fixed);
   s.print(ranking_table(d));
   in.diagnosis = &d;
   if (d.verdict == Verdict::nothing_missing || d.candidates.empty())
   {
     in.verdict = to_string(d.verdict);
-    in.summary = d.message;
+    in.summary = d.message + (d.verdict == Verdict::nothing_missing ? nuisance_note(st) : "");
     s.write(in);
     return d.verdict == Verdict::nothing_missing ? 0 : 1;
   }
@@ -827,7 +969,7 @@ int loop_cmd(Session& s)
   std::vector<Effect> accepted = {best};
   Calibration joint = cal;
   std::vector<Diagnosis> further;
-  const std::string stop = further_effects(s, accepted, joint, further, in);
+  const std::string stop = further_effects(s, st.catalogue, accepted, joint, further, in);
   for (const Diagnosis& f : further)
     in.further_diagnoses.push_back(&f);
   for (const Effect& e : accepted)
@@ -846,7 +988,8 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
   std::vector<Setting> settings = read_settings(o.settings, &variables);
   DistributedModel model(factory, o.prm, comm, o.groups);
   const MeasurementSet data =
-      synthesize(model.callback(), with(o.fixed, o.hidden), settings, variables, o.noise);
+      synthesize(with_nuisance(model.callback()), with(o.fixed, o.hidden), settings, variables,
+                 o.noise);
   const std::string rep = o.noise.repetitions_column;
   std::string hidden;
   for (const auto& [k, v] : o.hidden)
@@ -904,9 +1047,11 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   MPI_Comm_size(comm, &s.size);
   s.data = read_measurements(o.data);
   s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
-  s.catalogue = with_fixed_baselines(candidate_effects(o, s.model->model()), o.fixed);
+  s.catalogue =
+      with_fixed_baselines(candidate_effects(o, with_nuisance_keys(s.model->model())), o.fixed);
   check_catalogue(s.catalogue);
-  s.callback = s.model->callback();
+  s.nuisance = nuisance_effect(o, with_nuisance_keys(s.model->model()));
+  s.callback = with_nuisance(s.model->callback());
   if (o.sub == "compare")
     return compare_cmd(s);
   if (o.sub == "diagnose")

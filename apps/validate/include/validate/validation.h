@@ -81,6 +81,10 @@ struct Effect
   std::vector<EffectParameter> parameters;
   std::string origin; ///< where it was declared ("FILE: Candidate effects/NAME", "--candidate
                       ///< ..."); empty: built into the model
+  /// Of the parameters, the trailing ones that are nuisances fitted along with every candidate
+  /// (--nuisance): the baseline they are compared with was fitted with them too, so the
+  /// information criteria do not count them.
+  std::size_t nuisance_parameters = 0;
 };
 
 using EffectCatalogue = std::vector<Effect>;
