@@ -167,9 +167,11 @@ bool common_option(Options& o, const std::string& a, const Value& value)
     o.candidates.push_back(parse_candidate(value()));
   else if (a == "--nuisance")
   {
-    DeclaredEffect n = parse_candidate(value());
+    const std::string text = value();
+    DeclaredEffect n = parse_candidate(text);
+    n.origin = "--nuisance " + text;
     if (!is_nuisance_key(n.parameters.front().key))
-      throw InputError("--nuisance " + n.origin.substr(12) + ": '" + n.parameters.front().key +
+      throw InputError(n.origin + ": '" + n.parameters.front().key +
                        "' is not a nuisance key (Nuisance/<observable>/scale bias); a model key "
                        "is a candidate (--candidate)");
     o.nuisances.push_back(n);
