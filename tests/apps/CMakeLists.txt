@@ -222,11 +222,14 @@ endif()
 # 2 naming the key, nothing written.
 set(STOP ${CMAKE_CURRENT_SOURCE_DIR}/stop_signal.sh)
 add_test(NAME reliability_sigterm COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_term "${MPI_CMD}" 1)
-add_test(NAME reliability_sigterm_mpirun_np2 COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_term2 "${MPI_CMD}" 2 TERM)
+# SIGTERM at 2 ranks goes to one rank, not through mpirun: Open MPI's forwarding of a SIGTERM races
+# with its SIGKILL of the ranks (in CI the ranks were killed 1.3 s after the signal without having
+# seen it, twice), which would test mpirun, not the stop. SIGUSR1 goes through mpirun.
+add_test(NAME reliability_sigterm_one_rank_np2 COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_term2 "${MPI_CMD}" 2 TERM rank)
 add_test(NAME reliability_sigusr1_mpirun_np2 COMMAND bash ${STOP} term ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_usr1 "${MPI_CMD}" 2 USR1)
 add_test(NAME reliability_kill9 COMMAND bash ${STOP} kill ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_kill "${MPI_CMD}" 1)
 set_tests_properties(reliability_sigterm reliability_kill9 PROPERTIES LABELS "reliability;apps")
-set_tests_properties(reliability_sigterm_mpirun_np2 reliability_sigusr1_mpirun_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
+set_tests_properties(reliability_sigterm_one_rank_np2 reliability_sigusr1_mpirun_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
 add_test(NAME reliability_insertion_material_required
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/bad_no_material
                  "Insertion/grains/material is not set; it is required" ${BASE} --set "Insertion/grains/material=")

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# usage: stop_signal.sh MODE TUBERFLOW CASE.prm WORKDIR "MPIEXEC..." [RANKS [SIGNAL]]
+# usage: stop_signal.sh MODE TUBERFLOW CASE.prm WORKDIR "MPIEXEC..." [RANKS [SIGNAL [TARGET]]]
 # A run stopped while it goes (issue 17). The run writes a time-series row every 20 steps; the
 # signal is sent once timeseries.csv holds at least 5 rows (not after a fixed sleep).
 #   MODE term  SIGNAL (default TERM) to the process (RANKS = 1: tuberflow itself; RANKS > 1:
-#              mpirun, which forwards it to every rank): exit code 3 (mpirun's own code after a
+#              TARGET mpirun (default), which forwards it to every rank, or TARGET rank: one of
+#              the ranks only, as a batch system signals the tasks themselves; the others must
+#              learn of it at the collective check): exit code 3 (mpirun's own code after a
 #              SIGTERM or SIGINT to it: Open MPI ends with 1 then), the message with the command to continue,
 #              the checkpoint, the time series up to the stop step, summary.json interrupted at
 #              that step; then the printed command continues the run in the same directory, and
@@ -14,7 +16,7 @@
 #   MODE kill  SIGKILL: the time series keeps every row written (at most one interval behind the
 #              state reached) and every line is complete (the same number of fields as the header).
 set -uo pipefail
-mode=$1 exe=$2 case=$3 work=$4 mpiexec=$5 ranks=${6:-1} sig=${7:-TERM}
+mode=$1 exe=$2 case=$3 work=$4 mpiexec=$5 ranks=${6:-1} sig=${7:-TERM} target=${8:-mpirun}
 series_steps=20 # Output/time series interval / time step (5e-5 s)
 interval=0.001  # [s]
 snapshots=0.005 # [s] = 100 steps
@@ -73,12 +75,19 @@ if [ "$mode" = kill ]; then
   echo "PASS: kill -9 left $n complete rows (last at step $last)"
   exit 0
 fi
-kill -"$sig" "$pid"
+expected=3
+if [ "$ranks" -gt 1 ] && [ "$target" = rank ]; then
+  # mpirun starts the ranks as its children; signal the last of them only
+  victim=$(pgrep -P "$pid" -x tuberflow | tail -n 1)
+  [ -n "$victim" ] || fail "no rank process under mpirun $pid"
+  kill -"$sig" "$victim"
+else
+  kill -"$sig" "$pid"
+  [ "$ranks" -gt 1 ] && [ "$sig" != USR1 ] && expected=1 # mpirun reports its own end
+fi
 wait "$pid"
 rc=$?
 cat "$stopped.err"
-expected=3
-[ "$ranks" -gt 1 ] && [ "$sig" != USR1 ] && expected=1 # mpirun reports its own end
 [ $rc -eq $expected ] || fail "exit code $rc, expected $expected"
 grep -q "stopped by SIG$sig at step" "$stopped.err" || fail "no stop message (did the run end before the signal took effect? $(tail -n 1 "$stopped.out"))"
 cmd=$(grep -A1 "continue with:" "$stopped.err" | tail -n 1 | sed 's/^ *//')
