@@ -96,9 +96,7 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   double chi2_lin = 0;
   const auto d = bounded_least_squares(J0, r0, minus(lo, theta0), minus(hi, theta0), &chi2_lin);
   res.linear_values = add(theta0, d, 1);
-  const Eigen::VectorXd predicted_change = J0 * to_eigen(d);
-  res.linear_change.assign(predicted_change.data(),
-                           predicted_change.data() + predicted_change.size());
+  res.linear_change = columns(J0 * to_eigen(d)).front();
   res.linear_chi2 = chi2_lin;
   res.linear_explained_share = share(c0.chi2, chi2_lin);
   res.linear_delta_aic = chi2_lin - c0.chi2 + 2 * k;
