@@ -69,6 +69,12 @@ std::string input_error(F f)
   return "";
 }
 
+/// The message contains the part (the message is shown when it does not).
+void expect_contains(const std::string& message, const std::string& part)
+{
+  EXPECT_NE(message.find(part), std::string::npos) << "message: " << message << "\nlacks: " << part;
+}
+
 /// Resolves a catalogue that differs from good_catalogue by one replaced line.
 std::string error_of_variant(const std::string& from, const std::string& to)
 {
@@ -107,39 +113,28 @@ TEST(ValidationCatalogueFile, EffectsAreReadAsWrittenWithTheBaseModelsValues)
 TEST(ValidationCatalogueFile, BadDeclarationsNameTheFileTheEffectAndTheKey)
 {
   // a misspelt key: the parser's message with file and line
-  EXPECT_NE(error_of_variant("set probe steps  = 0.05\n", "set probe step = 0.05\n")
-                .find("No entry with name <probe step>"),
-            std::string::npos);
+  expect_contains(error_of_variant("set probe steps  = 0.05\n", "set probe step = 0.05\n"),
+                  "No entry with name <probe step>");
   // a required key left out
-  EXPECT_NE(error_of_variant("    set description  = fraction of the tubers whose spin is sampled\n", "")
-                .find("Candidate effects/sampling/description is not set"),
-            std::string::npos);
+  expect_contains(error_of_variant("    set description  = fraction of the tubers whose spin is sampled\n", ""),
+                  "Candidate effects/sampling/description is not set");
   // lists of unequal length
-  EXPECT_NE(error_of_variant("set upper bounds = 1, 0.8", "set upper bounds = 1")
-                .find("Candidate effects/belt/upper bounds = 1: 1 values for 2 keys"),
-            std::string::npos);
-  EXPECT_NE(error_of_variant("set lower bounds = 0.1", "set lower bounds = low")
-                .find("'low' is not a finite number"),
-            std::string::npos);
+  expect_contains(error_of_variant("set upper bounds = 1, 0.8", "set upper bounds = 1"),
+                  "Candidate effects/belt/upper bounds = 1: 1 values for 2 keys");
+  expect_contains(error_of_variant("set lower bounds = 0.1", "set lower bounds = low"),
+                  "'low' is not a finite number");
   // a key the model does not have, and a bound the model rejects
-  const std::string unknown =
-      error_of_variant("Analytic model/sample fraction", "Analytic model/sample fractoin");
-  EXPECT_NE(unknown.find("effect 'sampling', key 'Analytic model/sample fractoin': not a parameter"),
-            std::string::npos)
-      << unknown;
-  EXPECT_NE(error_of_variant("set upper bounds = 0.9", "set upper bounds = 20")
-                .find("sample fraction = 20 must lie in (0, 10]"),
-            std::string::npos);
+  expect_contains(error_of_variant("Analytic model/sample fraction", "Analytic model/sample fractoin"),
+                  "effect 'sampling', key 'Analytic model/sample fractoin': not a parameter");
+  expect_contains(error_of_variant("set upper bounds = 0.9", "set upper bounds = 20"),
+                  "sample fraction = 20 must lie in (0, 10]");
   // the baseline (analytic.prm: 0.25) outside the bounds
-  EXPECT_NE(error_of_variant("set lower bounds = 0.1", "set lower bounds = 0.3")
-                .find("the base case's value 0.25 (the baseline) lies outside the bounds [0.3, 0.9]"),
-            std::string::npos);
-  EXPECT_NE(error_of_variant("set names = sampling, belt", "set names = sampling, belt-2")
-                .find("'belt-2' is not a name"),
-            std::string::npos);
-  EXPECT_NE(input_error([] { read_catalogue_file(work_dir + "/no_such_catalogue.prm"); })
-                .find("no_such_catalogue.prm: no such file"),
-            std::string::npos);
+  expect_contains(error_of_variant("set lower bounds = 0.1", "set lower bounds = 0.3"),
+                  "the base case's value 0.25 (the baseline) lies outside the bounds [0.3, 0.9]");
+  expect_contains(error_of_variant("set names = sampling, belt", "set names = sampling, belt-2"),
+                  "'belt-2' is not a name");
+  expect_contains(input_error([] { read_catalogue_file(work_dir + "/no_such_catalogue.prm"); }),
+                  "no_such_catalogue.prm: no such file");
 }
 
 TEST(ValidationCatalogueFile, CandidateOptionIsOneParameterEffect)
@@ -151,14 +146,11 @@ TEST(ValidationCatalogueFile, CandidateOptionIsOneParameterEffect)
   EXPECT_EQ(d.parameters[0].lower, 0.0);
   EXPECT_EQ(d.parameters[0].upper, 0.5);
   EXPECT_EQ(d.parameters[0].probe_step, 0.05);
-  EXPECT_NE(input_error([] { parse_candidate("a,Walls/belt/compliance,0,1"); })
-                .find("expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got 4)"),
-            std::string::npos);
-  EXPECT_NE(input_error([] { parse_candidate("a,Walls/belt/compliance,0,one,0.1"); })
-                .find("UPPER 'one' is not a finite number"),
-            std::string::npos);
+  expect_contains(input_error([] { parse_candidate("a,Walls/belt/compliance,0,1"); }),
+                  "expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got 4)");
+  expect_contains(input_error([] { parse_candidate("a,Walls/belt/compliance,0,one,0.1"); }),
+                  "UPPER 'one' is not a finite number");
   // upper below lower is caught when resolved
-  EXPECT_NE(input_error([] { resolve({parse_candidate("a,Walls/belt/compliance,0.5,0.2,0.1")}, analytic_model()); })
-                .find("lower bound 0.5 must be below the upper bound 0.2"),
-            std::string::npos);
+  expect_contains(input_error([] { resolve({parse_candidate("a,Walls/belt/compliance,0.5,0.2,0.1")}, analytic_model()); }),
+                  "lower bound 0.5 must be below the upper bound 0.2");
 }

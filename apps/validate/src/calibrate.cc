@@ -268,6 +268,19 @@ std::vector<double> Calibration::values() const
   return v;
 }
 
+std::vector<std::vector<double>> Calibration::correlation() const
+{
+  const std::size_t k = covariance.size();
+  std::vector<std::vector<double>> r(k, std::vector<double>(k));
+  for (std::size_t i = 0; i < k; ++i)
+    for (std::size_t j = 0; j < k; ++j)
+    {
+      const double v = covariance[i][i] * covariance[j][j];
+      r[i][j] = v > 0 ? covariance[i][j] / std::sqrt(v) : std::numeric_limits<double>::quiet_NaN();
+    }
+  return r;
+}
+
 Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, const Effect& effect,
                       const std::vector<double>& initial, const CalibrateOptions& options,
                       const Overrides& fixed)

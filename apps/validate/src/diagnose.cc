@@ -179,7 +179,8 @@ Overrides CandidateResult::overrides(const std::vector<double>& values) const
 
 namespace
 {
-/// "; these data would detect (80 % power): a +-0.02, b +-0.3 (beyond its range 0.2)".
+/// "; smallest changes these data detect (80 % power): a +-0.02, b +-0.3 (more than its range
+/// 0.2)", over the candidates' own parameters.
 std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
 {
   std::string t;

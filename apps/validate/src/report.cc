@@ -23,30 +23,22 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// The correlation matrix of a covariance (null where a variance is not positive).
-Json correlation_json(const std::vector<std::vector<double>>& cov)
-{
-  Json m = Json::array();
-  for (std::size_t i = 0; i < cov.size(); ++i)
-  {
-    Json row = Json::array();
-    for (std::size_t j = 0; j < cov.size(); ++j)
-    {
-      const double r = cov[i][j] / std::sqrt(cov[i][i] * cov[j][j]);
-      row.push_back(std::isfinite(r) ? Json(r) : Json());
-    }
-    m.push_back(row);
-  }
-  return m;
-}
-
-/// Numbers with the non-finite ones (an infinite detectable change) as JSON null.
+/// Numbers with the non-finite ones (an infinite detectable change, an undefined correlation)
+/// as JSON null.
 Json finite_or_null(const std::vector<double>& v)
 {
   Json a = Json::array();
   for (double x : v)
     a.push_back(std::isfinite(x) ? Json(x) : Json());
   return a;
+}
+
+Json correlation_json(const std::vector<std::vector<double>>& r)
+{
+  Json m = Json::array();
+  for (const auto& row : r)
+    m.push_back(finite_or_null(row));
+  return m;
 }
 
 /// The candidates as the run used them: where each was declared, its parameters' baselines and
@@ -152,7 +144,7 @@ Json to_json(const Calibration& c)
   Json hist = Json::array();
   for (const auto& h : c.history)
     hist.push_back(Json{{"iteration", h.iteration}, {"chi2", h.chi2}, {"lambda", h.lambda}, {"values", Json(h.values)}, {"model_runs", h.model_runs}});
-  return Json{{"effect", c.effect}, {"method", to_string(c.method)}, {"converged", c.converged}, {"stop_reason", c.stop_reason}, {"chi2", c.final.chi2}, {"dof", c.final.dof()}, {"chi2_per_dof", c.final.chi2_per_dof()}, {"p_value", c.final.p_value}, {"initial_chi2", c.initial.chi2}, {"error_scale", c.error_scale}, {"parameters", params}, {"covariance", cov}, {"correlation", correlation_json(c.covariance)}, {"history", hist}, {"model_runs", c.model_runs}};
+  return Json{{"effect", c.effect}, {"method", to_string(c.method)}, {"converged", c.converged}, {"stop_reason", c.stop_reason}, {"chi2", c.final.chi2}, {"dof", c.final.dof()}, {"chi2_per_dof", c.final.chi2_per_dof()}, {"p_value", c.final.p_value}, {"initial_chi2", c.initial.chi2}, {"error_scale", c.error_scale}, {"parameters", params}, {"covariance", cov}, {"correlation", correlation_json(c.correlation())}, {"history", hist}, {"model_runs", c.model_runs}};
 }
 
 Json report_json(const ReportInput& in)

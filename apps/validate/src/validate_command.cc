@@ -791,15 +791,13 @@ std::string correlation_text(const Calibration& cal)
   const std::size_t k = cal.parameters.size();
   if (k < 2 || cal.covariance.size() != k)
     return "";
+  const auto r = cal.correlation();
   double worst = 0;
   std::size_t wi = 0, wj = 1;
   for (std::size_t i = 0; i < k; ++i)
     for (std::size_t j = i + 1; j < k; ++j)
-    {
-      const double r = cal.covariance[i][j] / std::sqrt(cal.covariance[i][i] * cal.covariance[j][j]);
-      if (std::isfinite(r) && std::abs(r) >= std::abs(worst))
-        worst = r, wi = i, wj = j;
-    }
+      if (std::isfinite(r[i][j]) && std::abs(r[i][j]) >= std::abs(worst))
+        worst = r[i][j], wi = i, wj = j;
   if (k == 2)
     return "; correlation of the estimates " + fmt(worst, 2);
   return "; largest correlation of the estimates " + fmt(worst, 2) + " (" + cal.parameters[wi].key +
@@ -814,7 +812,8 @@ bool significant(const Diagnosis& d, const DiagnoseOptions& o)
          d.candidates.front().criterion(d.ranking) <= -o.significant_delta_bic;
 }
 
-/// "; next: ambiguous between a and b (...)" when the runner-up of d is as good as its best.
+/// "; the next effect is ambiguous: a or b (dBIC ...)" when the runner-up of d is significant too
+/// and within the ambiguity limit of the best; "" otherwise.
 std::string ambiguity(const Diagnosis& d, const DiagnoseOptions& o)
 {
   if (d.candidates.size() < 2)
@@ -881,7 +880,7 @@ std::string further_effects(Session& s, const EffectCatalogue& catalogue,
     const Effect j = joint_effect(accepted);
     joint = calibrate(s.data, s.callback, j, joint_initial(j, joint, next), s.o.calibrate,
                       s.o.fixed);
-    s.print("calibrated jointly: " + joint_effect(accepted).name + ", chi2/dof " +
+    s.print("calibrated jointly: " + j.name + ", chi2/dof " +
             fmt(joint.final.chi2_per_dof()) + " (p = " + fmt(joint.final.p_value) + ")");
     in.stages.push_back({"calibrated jointly", with(s.o.fixed, joint.overrides()), joint.final});
   }
@@ -1050,10 +1049,10 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   MPI_Comm_size(comm, &s.size);
   s.data = read_measurements(o.data);
   s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
-  s.catalogue =
-      with_fixed_baselines(candidate_effects(o, with_nuisance_keys(s.model->model())), o.fixed);
+  const Model declarable = with_nuisance_keys(s.model->model());
+  s.catalogue = with_fixed_baselines(candidate_effects(o, declarable), o.fixed);
   check_catalogue(s.catalogue);
-  s.nuisance = nuisance_effect(o, with_nuisance_keys(s.model->model()));
+  s.nuisance = nuisance_effect(o, declarable);
   s.callback = with_nuisance(s.model->callback());
   if (o.sub == "compare")
     return compare_cmd(s);

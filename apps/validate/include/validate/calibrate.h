@@ -97,6 +97,8 @@ struct Calibration
 
   Overrides overrides() const;
   std::vector<double> values() const;
+  /// cov_ij / sqrt(cov_ii cov_jj); NaN where a variance is not positive (not identifiable).
+  std::vector<std::vector<double>> correlation() const;
 };
 
 /// Calibrates the parameters of effect from initial (clamped to the bounds); fixed overrides

@@ -24,8 +24,8 @@ public:
   DistributedModel(const DistributedModel&) = delete;
   DistributedModel& operator=(const DistributedModel&) = delete;
 
-  const EffectCatalogue& catalogue() const { return model_.catalogue; }
-  /// The model of this rank's group (base values and value checks of declared candidates).
+  /// The model of this rank's group: its built-in candidates, and the base values and value
+  /// checks of declared ones.
   const Model& model() const { return model_; }
   /// The distributed callback; valid while this object lives. A failure of the model on any
   /// rank is rethrown on every rank with the message of the lowest failing rank (InputError
