@@ -19,6 +19,7 @@ add_library(tuberflow_validate STATIC
   src/compare.cc
   src/effect_problem.cc
   src/diagnose.cc
+  src/design.cc
   src/calibrate.cc
   src/synthesize.cc
   src/prm_fragment.cc

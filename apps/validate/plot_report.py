@@ -12,6 +12,8 @@ writes next to it:
                              observable (KS p-values in the titles)
   candidates.png             the candidate effects: share of chi^2 explained and Delta BIC
   error_history.png          chi^2/dof per stage with the acceptance limits
+  design.png                 validate design: the expected chi^2 gain of every grid setting alone,
+                             per ordered pair (truth, rival), the proposed settings marked
   report.html                self-contained page (the PNGs embedded) with the failure table
 Every file is written under a temporary name and renamed. Needs matplotlib (Debian:
 python3-matplotlib; call /usr/bin/python3, a pyenv python may lack it).
@@ -300,6 +302,43 @@ def plot_candidates(report, out):
     return save(fig, os.path.join(out, "candidates.png"))
 
 
+def plot_design(report, out):
+    des = report.get("design")
+    if not des or not des["grid"]:
+        return None
+    grid = des["grid"]
+    order = {p["grid_index"]: i + 1 for i, p in enumerate(des["proposed"])}
+    pairs = [(g["truth"], g["rival"]) for g in grid[0]["gain_alone"]]
+    fig, ax = plt.subplots(figsize=(11, 0.32 * len(grid) * max(1, len(pairs) / 2) + 2.2))
+    h = 0.8 / len(pairs)
+    colors = [FIRST, LAST, MIDDLE, "tab:green", "tab:purple", "tab:brown"]
+    for k, (t, w) in enumerate(pairs):
+        y = [i - 0.4 + h * (k + 0.5) for i in range(len(grid))]
+        ax.barh(y, [max(g["gain_alone"][k]["gain"], 1e-3) for g in grid], height=h,
+                color=colors[k % len(colors)], label=f"{t} true: chi^2 rise of {w}")
+    # only the variables that vary over the grid tell the settings apart
+    varying = [k for k in grid[0]["values"] if len({g["values"][k] for g in grid}) > 1]
+    labels = []
+    for i, g in enumerate(grid):
+        mark = f"[{order[i]}] " if i in order else ""
+        labels.append(mark + ", ".join(f"{k}={g['values'][k]:g}" for k in varying))
+    ax.set_yticks(range(len(grid)))
+    ax.set_yticklabels(labels, fontsize=7)
+    for tick, i in zip(ax.get_yticklabels(), range(len(grid))):
+        if i in order:
+            tick.set_fontweight("bold")
+    thr = report["thresholds"]["significant_delta_bic"]
+    ax.axvline(thr, color="grey", ls="--", lw=1, label=f"{fmt(thr)} (significant Delta BIC)")
+    ax.set_xscale("log")
+    ax.set_xlabel("expected chi^2 gain of the setting alone, the rival refitted (log)")
+    ax.invert_yaxis()
+    ax.legend(fontsize=7, loc="lower right")
+    ax.grid(axis="x", alpha=0.3)
+    ax.set_title("grid settings ([n] = proposed, in the order chosen)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, os.path.join(out, "design.png"))
+
+
 def plot_error_history(report, out):
     hist = report["error_history"]
     if not hist:
@@ -420,6 +459,18 @@ def write_html(report, out, images):
                              f"[{esc(p['lower'])}, {esc(p['upper'])}]", esc(p["at_bound"])]
                             for p in cal["parameters"]]))
 
+    des = report.get("design")
+    if des:
+        parts.append("<h2>Proposed settings (validate design)</h2>")
+        parts.append(f"<p>grid <code>{esc(des['grid_file'])}</code>, {len(des['grid'])} settings; "
+                     "cumulative expected chi^2 rise of the wrong candidate after refitting it to "
+                     "all data (noise floor: what model noise alone would add)</p>")
+        parts.append(table(["#", "setting", "cumulative gain per (truth: rival)"],
+                           [[i + 1, esc(p["label"]), "<br>".join(
+                               f"{esc(g['truth'])}: {esc(g['rival'])} +{esc(g['gain'])} "
+                               f"(noise floor {esc(g['noise_floor'])})" for g in p["cumulative_gain"])]
+                            for i, p in enumerate(des["proposed"])]))
+
     parts.append("<h2>Plots</h2>")
     parts.extend(image(out, name, alt) for name, alt in images)
 
@@ -464,6 +515,9 @@ def main():
     name = plot_candidates(report, out)
     if name:
         images.append((name, "candidate ranking"))
+    name = plot_design(report, out)
+    if name:
+        images.append((name, "expected gain of every grid setting (validate design)"))
     write_html(report, out, images)
 
 

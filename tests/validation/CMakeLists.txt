@@ -87,6 +87,21 @@ validate_bad_input(nuisance_not_a_bias "is not a nuisance key (Nuisance/<observa
 validate_bad_input(nuisance_unknown_observable "the model has no observable 'omega'"
                    loop ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --nuisance "b,Nuisance/omega/scale bias,-0.1,0.1,0.05")
 
+validate_bad_input(design_without_grid "validate design needs --grid G.csv"
+                   design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv)
+validate_bad_input(design_one_effect "--effects: name at least two candidates"
+                   design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATE_DATA}/design_grid.csv --effects mass_spread)
+validate_bad_input(design_unknown_effect "no effect 'rolling' in the catalogue"
+                   design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATE_DATA}/design_grid.csv --effects mass_spread,rolling)
+validate_bad_input(grid_outside_design "--grid and --effects apply to validate design, not to diagnose"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATE_DATA}/design_grid.csv)
+file(WRITE ${VALIDATION_WORK}/grid_without_mass.csv
+     "belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count\n20,20,1050,136\n")
+validate_bad_input(design_grid_lacks_variable "grid_without_mass.csv: no column 'mean_tuber_mass_g', a setting variable of the data"
+                   design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATION_WORK}/grid_without_mass.csv)
+validate_bad_input(design_missing_grid_file "no_such_grid.csv"
+                   design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATION_WORK}/no_such_grid.csv)
+
 # The settings spread over MPI sub-communicators give the numbers of one rank (needs the MPI
 # launcher of the parent project, TUBERFLOW_MPIEXEC, or finds mpiexec itself).
 if(NOT TUBERFLOW_MPIEXEC)
@@ -97,6 +112,13 @@ add_test(NAME validate_mpi_groups_match_one_rank
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_groups.sh "${VALIDATE_MPI}" ${VALIDATE_EXE}
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/mpi_groups)
 set_tests_properties(validate_mpi_groups_match_one_rank PROPERTIES LABELS "validation;mpi" PROCESSORS 2)
+
+# validate design: the proposed settings separate two candidates that the data cannot; the same
+# design on 1, 2 (2 groups) and 3 ranks.
+add_test(NAME validate_design_separates
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/design.sh "${VALIDATE_MPI}" ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/design)
+set_tests_properties(validate_design_separates PROPERTIES LABELS "validation;mpi" PROCESSORS 2)
 
 # The workflow on the DEM rig itself (the reduced rig of inputs/validation/base.prm): synthetic
 # data with a hidden rolling resistance on 4 settings, then `validate loop`; the hidden effect must

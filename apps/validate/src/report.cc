@@ -147,6 +147,37 @@ Json to_json(const Calibration& c)
   return Json{{"effect", c.effect}, {"method", to_string(c.method)}, {"converged", c.converged}, {"stop_reason", c.stop_reason}, {"chi2", c.final.chi2}, {"dof", c.final.dof()}, {"chi2_per_dof", c.final.chi2_per_dof()}, {"p_value", c.final.p_value}, {"initial_chi2", c.initial.chi2}, {"error_scale", c.error_scale}, {"parameters", params}, {"covariance", cov}, {"correlation", correlation_json(c.correlation())}, {"history", hist}, {"model_runs", c.model_runs}};
 }
 
+namespace
+{
+Json gains_json(const std::vector<PairGain>& gains)
+{
+  Json a = Json::array();
+  for (const auto& g : gains)
+    a.push_back(Json{{"truth", g.truth}, {"rival", g.rival}, {"gain", g.gain}, {"noise_floor", g.noise_floor}});
+  return a;
+}
+
+Json setting_json(const Setting& s)
+{
+  Json v = Json::object();
+  for (const auto& [k, x] : s.variables)
+    v[k] = x;
+  return v;
+}
+} // namespace
+
+Json to_json(const Design& d)
+{
+  Json hyp = Json::array(), grid = Json::array(), proposed = Json::array();
+  for (const auto& h : d.hypotheses)
+    hyp.push_back(Json{{"effect", h.effect.name}, {"values", Json(h.values)}, {"criterion", h.criterion}});
+  for (const auto& g : d.grid)
+    grid.push_back(Json{{"line", g.line}, {"label", g.setting.label()}, {"values", setting_json(g.setting)}, {"gain_alone", gains_json(g.alone)}, {"worst_gain_alone", g.worst_gain_alone}});
+  for (const auto& p : d.proposed)
+    proposed.push_back(Json{{"grid_index", p.grid_index}, {"label", d.grid[p.grid_index].setting.label()}, {"cumulative_gain", gains_json(p.cumulative)}, {"worst_gain", p.worst_gain}});
+  return Json{{"hypotheses", hyp}, {"grid", grid}, {"proposed", proposed}, {"model_runs", d.model_runs}};
+}
+
 Json report_json(const ReportInput& in)
 {
   const MeasurementSet& data = *in.data;
@@ -179,6 +210,9 @@ Json report_json(const ReportInput& in)
   j["further_diagnoses"] = further;
   j["accepted_effects"] = Json(in.accepted_effects);
   j["calibration"] = in.calibration ? to_json(*in.calibration) : Json();
+  j["design"] = in.design ? to_json(*in.design) : Json();
+  if (in.design)
+    j["design"]["grid_file"] = in.grid_path;
   return j;
 }
 

@@ -31,14 +31,6 @@ std::uint64_t observable_seed(std::uint64_t h, std::uint64_t stream, const std::
   return h;
 }
 
-int whole_number(const Setting& s, const std::string& column, const char* what)
-{
-  const double v = s.get(column);
-  if (!(v >= 1) || v != std::floor(v))
-    throw InputError("setting (" + s.label() + "): " + column + " = " + format_number(v) +
-                     " is not a whole number >= 1 (" + what + ")");
-  return static_cast<int>(v);
-}
 /// The value of scalar observable `name` in one run (it must have it, as the first run has).
 double run_value(const ModelOutput& out, const std::string& name)
 {
@@ -55,6 +47,34 @@ std::vector<double> run_samples(const ModelOutput& out, const std::string& name)
   return it == out.samples.end() ? std::vector<double>{} : it->second;
 }
 } // namespace
+
+int whole_number(const Setting& s, const std::string& column, const char* what)
+{
+  const double v = s.get(column);
+  if (!(v >= 1) || v != std::floor(v))
+    throw InputError("setting (" + s.label() + "): " + column + " = " + format_number(v) +
+                     " is not a whole number >= 1 (" + what + ")");
+  return static_cast<int>(v);
+}
+
+int tests_per_setting(const Setting& s, const NoiseSpec& noise)
+{
+  return s.has(noise.repetitions_column)
+             ? whole_number(s, noise.repetitions_column, "repetitions per setting")
+             : noise.repetitions;
+}
+
+bool is_binomial(const NoiseSpec& noise, const std::string& observable)
+{
+  return std::find(noise.binomial_observables.begin(), noise.binomial_observables.end(),
+                   observable) != noise.binomial_observables.end();
+}
+
+double binomial_standard_error(double retained, double trials)
+{
+  const double q = (retained + 0.5) / (trials + 1);
+  return 100 * std::sqrt(q * (1 - q) / trials);
+}
 
 namespace
 {
@@ -74,9 +94,7 @@ std::vector<int> test_counts(const std::vector<Setting>& settings, const NoiseSp
 {
   std::vector<int> tests(settings.size());
   for (std::size_t i = 0; i < settings.size(); ++i)
-    tests[i] = settings[i].has(noise.repetitions_column)
-                   ? whole_number(settings[i], noise.repetitions_column, "repetitions per setting")
-                   : noise.repetitions;
+    tests[i] = tests_per_setting(settings[i], noise);
   return tests;
 }
 
@@ -151,8 +169,7 @@ MeanMeasurement binomial_mean(const SettingDraw& d, const std::string& name, dou
       retained += rng.binomial(N, p);
   }
   m.value = 100 * retained / trials;
-  const double q = (retained + 0.5) / (trials + 1);
-  m.uncertainty = 100 * std::sqrt(q * (1 - q) / trials);
+  m.uncertainty = binomial_standard_error(retained, trials);
   return m;
 }
 
@@ -229,11 +246,8 @@ MeasuredSetting measure_setting(const SettingDraw& d, MeasurementSet& data)
   const ModelOutput& out = d.runs[0][d.index];
   for (const auto& [name, x] : out.scalars)
   {
-    const bool binomial =
-        std::find(d.noise.binomial_observables.begin(), d.noise.binomial_observables.end(), name) !=
-        d.noise.binomial_observables.end();
     data.observables[name] = Kind::mean;
-    ms.means[name] = binomial ? binomial_mean(d, name, x.value) : scalar_mean(d, name, x.value);
+    ms.means[name] = is_binomial(d.noise, name) ? binomial_mean(d, name, x.value) : scalar_mean(d, name, x.value);
   }
   for (const auto& [name, pool] : out.samples)
   {

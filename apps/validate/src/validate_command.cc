@@ -5,6 +5,7 @@
 #include "util/command.h"
 #include "util/text.h"
 #include "validate/compare.h"
+#include "validate/design.h"
 #include "validate/diagnose.h"
 #include "validate/distributed_model.h"
 #include "validate/measurement_csv.h"
@@ -46,8 +47,12 @@ const char* usage_text =
     "                                                    compare -> diagnose -> calibrate the best "
     "->\n"
     "                                                    rerun -> report, with a one-line verdict\n"
+    "  design    BASE.prm --data M.csv --catalogue C.prm --grid G.csv [--effects A,B,...]\n"
+    "            [--proposals 3] [noise] [--output DIR]  the settings of G.csv (a settings file)\n"
+    "                                                    that would tell the top candidates apart;\n"
+    "                                                    DIR/proposed_settings.csv\n"
     "\n"
-    "candidate effects (diagnose, calibrate, loop; apps/validate/README.md, \"Adding an effect\"):\n"
+    "candidate effects (diagnose, calibrate, loop, design; apps/validate/README.md, \"Adding an effect\"):\n"
     "  --catalogue FILE        the candidates declared in FILE (inputs/validation/catalogue.prm "
     "for\n"
     "                          the rig), instead of the model's built-in ones (the rig has none)\n"
@@ -92,7 +97,13 @@ const char* usage_text =
     "  --max-iterations 25     Levenberg-Marquardt iterations (Nelder-Mead: --max-evaluations "
     "200)\n"
     "  --forward-differences   one run per parameter and Jacobian instead of two\n"
-    "synth noise:\n"
+    "design:\n"
+    "  --grid G.csv            feasible settings (columns as --settings of synth; repetitions and\n"
+    "                          tuber_count set the planned measurement's noise, as in synth)\n"
+    "  --effects A,B[,...]     the candidates to tell apart (default: the two ranked best)\n"
+    "  --proposals 3           settings to propose (greedily, each raising the smallest expected\n"
+    "                          chi^2 gain over the ordered pairs most)\n"
+    "synth and design noise (design: --sample-error is compare's, the analysis's own):\n"
     "  --seed 1  --repetitions 5  --repetitions-column repetitions  --tubers-column tuber_count\n"
     "  --binomial relative_throughput[,NAME...]  --scalar-error 0.02  --samples-per-test 10\n"
     "  --realisation KEY=V     override for the synthetic truth only (e.g. a fresh random seed)\n"
@@ -105,7 +116,9 @@ const char* usage_text =
 
 struct Options
 {
-  std::string sub, prm, data, output, settings, effect, python, plot_script, catalogue;
+  std::string sub, prm, data, output, settings, effect, python, plot_script, catalogue, grid;
+  std::vector<std::string> effects; ///< design: --effects
+  std::size_t proposals = 3;        ///< design: --proposals
   std::vector<DeclaredEffect> candidates; ///< --candidate, in order
   int max_effects = 3;                    ///< loop: effects accepted at most (--max-effects)
   std::vector<DeclaredEffect> nuisances;  ///< --nuisance: fitted along with every candidate
@@ -164,6 +177,19 @@ bool common_option(Options& o, const std::string& a, const Value& value)
     o.effect = value();
   else if (a == "--catalogue")
     o.catalogue = value();
+  else if (a == "--grid")
+    o.grid = value();
+  else if (a == "--effects")
+  {
+    std::istringstream list(value());
+    for (std::string name; std::getline(list, name, ',');)
+      if (!name.empty())
+        o.effects.push_back(name);
+    if (o.effects.size() < 2)
+      throw InputError("--effects: name at least two candidates, separated by commas");
+  }
+  else if (a == "--proposals")
+    o.proposals = static_cast<std::size_t>(whole(a, value(), 1));
   else if (a == "--candidate")
     o.candidates.push_back(parse_candidate(value()));
   else if (a == "--nuisance")
@@ -296,6 +322,11 @@ void finish(Options& o)
   }
   else if (o.data.empty())
     throw InputError("validate " + o.sub + " needs --data M.csv");
+  if (o.sub == "design" && o.grid.empty())
+    throw InputError("validate design needs --grid G.csv (the feasible settings, a settings file "
+                     "as for synth)");
+  if (o.sub != "design" && (!o.grid.empty() || !o.effects.empty()))
+    throw InputError("--grid and --effects apply to validate design, not to " + o.sub);
   if (o.sub == "calibrate" && o.effect.empty())
     throw InputError("validate calibrate needs --effect NAME (one of the model's catalogue)");
   if (o.output.empty())
@@ -310,7 +341,8 @@ void finish(Options& o)
 
 Options parse(const apps::Args& args)
 {
-  static const std::set<std::string> subs = {"compare", "diagnose", "calibrate", "synth", "loop"};
+  static const std::set<std::string> subs = {"compare", "diagnose", "calibrate", "synth", "loop",
+                                             "design"};
   Options o;
   if (args.empty())
     throw InputError(std::string("validate: no subcommand given\n") + usage_text);
@@ -318,7 +350,7 @@ Options parse(const apps::Args& args)
     throw apps::HelpRequested(usage_text);
   if (!subs.count(args[0]))
     throw InputError("validate: unknown subcommand '" + args[0] +
-                     "' (compare, diagnose, calibrate, synth, loop)\n" + usage_text);
+                     "' (compare, diagnose, calibrate, synth, loop, design)\n" + usage_text);
   o.sub = args[0];
   for (std::size_t i = 1; i < args.size(); ++i)
   {
@@ -439,8 +471,8 @@ Effect nuisance_effect(const Options& o, const Model& model)
   Effect n;
   if (o.nuisances.empty())
     return n;
-  if (o.sub != "diagnose" && o.sub != "loop")
-    throw InputError("--nuisance applies to diagnose and loop, not to " + o.sub);
+  if (o.sub != "diagnose" && o.sub != "loop" && o.sub != "design")
+    throw InputError("--nuisance applies to diagnose, loop and design, not to " + o.sub);
   n.name = "measurement_bias";
   n.description = "systematic errors of the measurement (--nuisance)";
   for (const Effect& e : resolve(o.nuisances, model))
@@ -496,12 +528,17 @@ struct Session
                f.extra = extra;
                write_report(o.output, report_json(in), f);
                // the report path, then the one-line verdict as the very last line
+               std::vector<std::string> more;
+               if (o.plots)
+                 more.push_back("report.json");
+               for (const auto& [name, text] : extra)
+                 more.push_back(name);
                std::cout << "report: " << o.output << (o.plots ? "/report.html" : "/report.json")
-                         << (o.plots ? " (and report.json" : " (") << (extra.empty() ? "" : ", ");
-               for (auto it = extra.begin(); it != extra.end(); ++it)
-                 std::cout << (it == extra.begin() ? "" : ", ") << it->first;
-               std::cout << (o.plots || !extra.empty() ? "; " : "") << in.model_runs
-                         << " model runs)" << std::endl;
+                         << " (";
+               for (const auto& name : more)
+                 std::cout << (&name == &more.front() ? "and " : ", ") << name;
+               std::cout << (more.empty() ? "" : "; ") << in.model_runs << " model runs)"
+                         << std::endl;
                std::cout << in.summary << std::endl;
              });
   }
@@ -984,6 +1021,142 @@ int loop_cmd(Session& s)
   return found ? 0 : 1;
 }
 
+/// The hypotheses to tell apart: those of --effects, else the two ranked best, at the values the
+/// diagnosis fitted.
+std::vector<Hypothesis> design_hypotheses(const Options& o, const Diagnosis& d)
+{
+  std::vector<Hypothesis> h;
+  auto add = [&](const CandidateResult& c)
+  { h.push_back({c.effect, c.confirmed_values, c.criterion(d.ranking)}); };
+  if (o.effects.empty())
+  {
+    if (d.candidates.size() < 2)
+      throw InputError("validate design: needs two candidate effects, the catalogue has " +
+                       std::to_string(d.candidates.size()));
+    add(d.candidates[0]);
+    add(d.candidates[1]);
+    return h;
+  }
+  EffectCatalogue names;
+  for (const auto& c : d.candidates)
+    names.push_back(c.effect);
+  for (const std::string& name : o.effects)
+  {
+    const Effect& e = find_effect(names, name); // InputError listing the catalogue
+    for (const auto& c : d.candidates)
+      if (c.effect.name == e.name)
+        add(c);
+  }
+  for (std::size_t i = 0; i < h.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (h[i].effect.name == h[j].effect.name)
+        throw InputError("--effects: '" + h[i].effect.name + "' is named twice");
+  return h;
+}
+
+/// The chosen grid rows in the grid file's columns, in the order chosen.
+std::string proposed_csv(const Design& des, const std::vector<std::string>& variables,
+                         const Options& o)
+{
+  std::ostringstream s;
+  s << "# settings proposed by tuberflow validate design " << o.prm << " --data " << o.data
+    << " --grid " << o.grid << "\n# to tell apart:";
+  for (const auto& h : des.hypotheses)
+    s << " " << h.effect.name;
+  s << "; in the order chosen (apps/validate/README.md, \"Which settings to measure next\")\n";
+  for (std::size_t i = 0; i < variables.size(); ++i)
+    s << (i ? "," : "") << variables[i];
+  s << "\n";
+  for (const auto& p : des.proposed)
+  {
+    const Setting& g = des.grid[p.grid_index].setting;
+    for (std::size_t i = 0; i < variables.size(); ++i)
+      s << (i ? "," : "") << format_number(g.get(variables[i]));
+    s << "\n";
+  }
+  return s.str();
+}
+
+/// The BIC (AIC) difference in the truth's favour on the present data: criterion(W) - criterion(T).
+double present_gap(const Design& des, const PairGain& g)
+{
+  double t = 0, w = 0;
+  for (const auto& h : des.hypotheses)
+  {
+    if (h.effect.name == g.truth)
+      t = h.criterion;
+    if (h.effect.name == g.rival)
+      w = h.criterion;
+  }
+  return w - t;
+}
+
+std::string gains_text(const std::vector<PairGain>& gains)
+{
+  std::string t;
+  for (const auto& g : gains)
+    t += (t.empty() ? "" : ", ") + g.truth + " true: " + g.rival + " +" + fmt(g.gain) +
+         " (noise floor " + fmt(g.noise_floor, 2) + ")";
+  return t;
+}
+
+std::string design_summary(const Session& s, const Design& des, Criterion c)
+{
+  const std::string what = c == Criterion::bic ? "BIC" : "AIC";
+  std::string names;
+  for (const auto& h : des.hypotheses)
+    names += (names.empty() ? "" : (&h == &des.hypotheses.back() ? " and " : ", ")) + h.effect.name;
+  std::string t = "design: measure at " + std::to_string(des.proposed.size()) + " setting" +
+                  (des.proposed.size() == 1 ? "" : "s") + " (" + s.o.output +
+                  "/proposed_settings.csv) to tell " + names + " apart: the " + what +
+                  " difference in the true one's favour would be";
+  const auto& last = des.proposed.back().cumulative;
+  for (std::size_t i = 0; i < last.size(); ++i)
+    t += std::string(i ? "," : "") + " " + fmt(present_gap(des, last[i]) + last[i].gain) + " if " +
+         last[i].truth + " is true" +
+         (des.hypotheses.size() > 2 ? " (against " + last[i].rival + ")" : "") + " (now " +
+         fmt(present_gap(des, last[i])) + ")";
+  return t;
+}
+
+int design_cmd(Session& s)
+{
+  // the grid is checked before the diagnosis spends its model runs
+  std::vector<std::string> variables;
+  const std::vector<Setting> grid = read_settings(s.o.grid, &variables);
+  for (const std::string& v : s.data.variables)
+    if (std::find(variables.begin(), variables.end(), v) == variables.end())
+      throw InputError(s.o.grid + ": no column '" + v + "', a setting variable of the data (" +
+                       s.o.data + ")");
+  ReportInput in = s.report_input();
+  Start st = start(s, in);
+  Diagnosis d = diagnose(s.data, s.callback, st.catalogue, st.c0, s.o.diagnose, s.o.fixed);
+  s.print(ranking_table(d));
+  DesignOptions opt;
+  opt.proposals = s.o.proposals;
+  opt.compare = s.o.diagnose.compare;
+  opt.noise = s.o.noise;
+  // the expected data must carry the error the analysis will allow for, not synth's default
+  opt.noise.sample_relative_error = opt.compare.sample_relative_error;
+  const Design des =
+      propose_design(s.data, s.callback, design_hypotheses(s.o, d), grid, opt, s.o.fixed);
+  std::ostringstream t;
+  t << "grid: " << grid.size() << " settings (" << s.o.grid
+    << "); proposed, in the order chosen, with the expected chi^2 rise of the wrong candidate "
+       "after refitting it to all data:\n";
+  for (std::size_t i = 0; i < des.proposed.size(); ++i)
+    t << "  " << i + 1 << ". " << des.grid[des.proposed[i].grid_index].setting.label() << ": "
+      << gains_text(des.proposed[i].cumulative) << "\n";
+  s.print(t.str());
+  in.diagnosis = &d;
+  in.design = &des;
+  in.grid_path = s.o.grid;
+  in.verdict = "design";
+  in.summary = design_summary(s, des, d.ranking);
+  s.write(in, {{"proposed_settings.csv", proposed_csv(des, variables, s.o)}});
+  return 0;
+}
+
 int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
 {
   std::vector<std::string> variables;
@@ -1060,6 +1233,8 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
     return diagnose_cmd(s);
   if (o.sub == "calibrate")
     return calibrate_cmd(s);
+  if (o.sub == "design")
+    return design_cmd(s);
   return loop_cmd(s);
 }
 } // namespace tuberflow::validate

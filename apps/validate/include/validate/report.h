@@ -5,6 +5,7 @@
 // error (e.g. plotting fails) leaves no half-finished report.
 #include "validate/calibrate.h"
 #include "validate/compare.h"
+#include "validate/design.h"
 #include "validate/diagnose.h"
 #include "validate/validation.h"
 #include "util/json.h"
@@ -38,6 +39,8 @@ struct ReportInput
   std::vector<const Diagnosis*> further_diagnoses;
   std::vector<std::string> accepted_effects; ///< loop: in order of acceptance
   const Calibration* calibration = nullptr;
+  const Design* design = nullptr; ///< design: the proposal
+  std::string grid_path;          ///< design: the grid file
   std::string verdict, summary;
   int model_runs = 0, ranks = 1, groups = 1;
 };
@@ -45,6 +48,7 @@ struct ReportInput
 Json to_json(const Comparison& c, const MeasurementSet& data);
 Json to_json(const Diagnosis& d);
 Json to_json(const Calibration& c);
+Json to_json(const Design& d);
 Json report_json(const ReportInput& in);
 
 struct ReportFiles

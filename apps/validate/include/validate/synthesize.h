@@ -62,6 +62,17 @@ struct NoiseSpec
   std::string independent_tests_key;
 };
 
+/// The value of a setting column that must be a whole number >= 1 (tests, tubers); throws
+/// InputError naming the setting, the column and `what` it counts.
+int whole_number(const Setting& s, const std::string& column, const char* what);
+/// Tests of a setting: its repetitions column, else noise.repetitions.
+int tests_per_setting(const Setting& s, const NoiseSpec& noise);
+/// Whether the observable is a binomial percentage (noise.binomial_observables).
+bool is_binomial(const NoiseSpec& noise, const std::string& observable);
+/// The binomial standard error [%] of `retained` of `trials` tubers, 100 sqrt(q (1 - q) / trials)
+/// with q = (retained + 1/2) / (trials + 1), so that 0 % and 100 % keep a non-zero error.
+double binomial_standard_error(double retained, double trials);
+
 /// The synthetic data set: variables = the given setting variables in order, without the
 /// repetitions column (which becomes the n column of the means).
 MeasurementSet synthesize(const ModelCallback& model, const Overrides& hidden,
