@@ -14,6 +14,7 @@ add_library(tuberflow_validate STATIC
   src/validation.cc
   src/catalogue_file.cc
   src/nuisance.cc
+  src/realisations.cc
   src/statistics.cc
   src/measurement_csv.cc
   src/compare.cc

@@ -312,6 +312,31 @@ double chi2_change(const Comparison& from, const Comparison& to, std::size_t* co
   return b - a;
 }
 
+std::vector<ErrorBudget> error_budget(const Comparison& c)
+{
+  std::map<std::pair<std::string, Statistic>, ErrorBudget> per;
+  std::map<std::pair<std::string, Statistic>, double> total;
+  for (const auto& r : c.residuals)
+  {
+    ErrorBudget& b = per[{r.observable, r.statistic}];
+    b.observable = r.observable;
+    b.statistic = r.statistic;
+    ++b.terms;
+    b.rms_measured_sigma += r.measured_sigma * r.measured_sigma;
+    b.rms_simulated_sigma += r.simulated_sigma * r.simulated_sigma;
+    total[{r.observable, r.statistic}] += r.sigma * r.sigma;
+  }
+  std::vector<ErrorBudget> out;
+  for (auto& [key, b] : per)
+  {
+    b.model_share = total[key] > 0 ? b.rms_simulated_sigma / total[key] : 0.0;
+    b.rms_measured_sigma = std::sqrt(b.rms_measured_sigma / static_cast<double>(b.terms));
+    b.rms_simulated_sigma = std::sqrt(b.rms_simulated_sigma / static_cast<double>(b.terms));
+    out.push_back(b);
+  }
+  return out;
+}
+
 std::vector<double> residual_vector(const Comparison& c)
 {
   std::vector<double> r;

@@ -105,6 +105,10 @@ Json to_json(const Comparison& c, const MeasurementSet& data)
   for (const auto& t : residual_trends(c, data))
     trends.push_back(Json{{"observable", t.observable}, {"statistic", to_string(t.statistic)}, {"variable", t.variable}, {"correlation", t.correlation}, {"points", t.points}});
   j["residual_trends"] = trends;
+  Json budget = Json::array();
+  for (const auto& b : error_budget(c))
+    budget.push_back(Json{{"observable", b.observable}, {"statistic", to_string(b.statistic)}, {"terms", b.terms}, {"rms_measured_sigma", b.rms_measured_sigma}, {"rms_simulated_sigma", b.rms_simulated_sigma}, {"model_share", b.model_share}});
+  j["error_budget"] = budget;
   return j;
 }
 
@@ -211,6 +215,7 @@ Json report_json(const ReportInput& in)
   j["accepted_effects"] = Json(in.accepted_effects);
   j["calibration"] = in.calibration ? to_json(*in.calibration) : Json();
   j["design"] = in.design ? to_json(*in.design) : Json();
+  j["realisations"] = Json{{"count", in.realisations.count}, {"key", in.realisations.key}, {"start", in.realisations.start}};
   if (in.design)
     j["design"]["grid_file"] = in.grid_path;
   return j;

@@ -11,6 +11,7 @@
 #include "validate/measurement_csv.h"
 #include "validate/nuisance.h"
 #include "validate/prm_fragment.h"
+#include "validate/realisations.h"
 #include "validate/report.h"
 #include "validate/synthesize.h"
 
@@ -63,6 +64,11 @@ const char* usage_text =
     "OBS\n"
     "                          scaled by 1 + b), fitted in the baseline and along with every\n"
     "                          candidate (diagnose, loop; repeatable)\n"
+    "\n"
+    "model noise (every subcommand but synth; apps/validate/README.md, \"Model noise\"):\n"
+    "  --realisations R,KEY    every model evaluation is R runs with KEY (a seed) = V0 .. V0+R-1,\n"
+    "                          averaged (common random numbers: the same seeds for baseline and\n"
+    "                          candidates); V0 = the base case's value of KEY or its --set value\n"
     "\n"
     "common:\n"
     "  --set KEY=V             override of the base model in every run (repeatable; KEY = "
@@ -119,6 +125,7 @@ struct Options
   std::string sub, prm, data, output, settings, effect, python, plot_script, catalogue, grid;
   std::vector<std::string> effects; ///< design: --effects
   std::size_t proposals = 3;        ///< design: --proposals
+  RealisationSpec realisations;     ///< --realisations R,KEY (count 1: none)
   std::vector<DeclaredEffect> candidates; ///< --candidate, in order
   int max_effects = 3;                    ///< loop: effects accepted at most (--max-effects)
   std::vector<DeclaredEffect> nuisances;  ///< --nuisance: fitted along with every candidate
@@ -179,6 +186,8 @@ bool common_option(Options& o, const std::string& a, const Value& value)
     o.catalogue = value();
   else if (a == "--grid")
     o.grid = value();
+  else if (a == "--realisations")
+    o.realisations = parse_realisations(value());
   else if (a == "--effects")
   {
     std::istringstream list(value());
@@ -325,6 +334,9 @@ void finish(Options& o)
   if (o.sub == "design" && o.grid.empty())
     throw InputError("validate design needs --grid G.csv (the feasible settings, a settings file "
                      "as for synth)");
+  if (o.sub == "synth" && o.realisations.count > 1)
+    throw InputError("--realisations applies to the model in compare, diagnose, calibrate, loop "
+                     "and design; synth's truth has --independent-tests");
   if (o.sub != "design" && (!o.grid.empty() || !o.effects.empty()))
     throw InputError("--grid and --effects apply to validate design, not to " + o.sub);
   if (o.sub == "calibrate" && o.effect.empty())
@@ -492,6 +504,7 @@ struct Session
   std::unique_ptr<DistributedModel> model;
   EffectCatalogue catalogue; ///< the model's, with the baselines of --set (with_fixed_baselines)
   Effect nuisance;           ///< the --nuisance parameters as one effect (none: no parameters)
+  RealisationSpec realisations; ///< --realisations, with its start value
   ModelCallback callback;
 
   Comparison run(const Overrides& overrides, std::size_t fitted)
@@ -512,6 +525,7 @@ struct Session
     in.catalogue = &catalogue;
     in.ranks = size;
     in.groups = o.groups;
+    in.realisations = realisations;
     return in;
   }
 
@@ -606,6 +620,18 @@ std::string comparison_line(const std::string& what, const Comparison& c)
          std::to_string(c.flags.size()) + " flagged\n";
 }
 
+/// "error budget (rms sigma, measurement | model): relative_throughput 3.4 | 7.2 (model 82 %)..."
+std::string budget_line(const Comparison& c)
+{
+  std::string t;
+  for (const auto& b : error_budget(c))
+    t += (t.empty() ? "" : "; ") + b.observable +
+         (b.statistic == Statistic::value ? "" : std::string(" ") + to_string(b.statistic)) + " " +
+         fmt(b.rms_measured_sigma) + " | " + fmt(b.rms_simulated_sigma) + " (model " +
+         fmt(100 * b.model_share, 2) + " %)";
+  return t.empty() ? t : "error budget (rms sigma, measurement | model): " + t + "\n";
+}
+
 /// "; strongest residual trend: OBS against VAR (corr +0.96)" for a residual nothing explains.
 std::string trend_hint(const Comparison& c, const MeasurementSet& data)
 {
@@ -642,7 +668,7 @@ int compare_cmd(Session& s)
   in.summary = std::string(c.passes ? "the model passes" : "the model fails") + ": chi2/dof " +
                fmt(c.chi2_per_dof()) + " (p = " + fmt(c.p_value) + "), " +
                std::to_string(c.flags.size()) + " flagged setting/observable pairs";
-  s.print(comparison_line("baseline", c));
+  s.print(comparison_line("baseline", c) + budget_line(c));
   s.write(in);
   return c.passes ? 0 : 1;
 }
@@ -662,7 +688,7 @@ Start start(Session& s, ReportInput& in)
 {
   Start st;
   st.c0 = s.run({}, 0);
-  s.print(comparison_line("baseline", st.c0));
+  s.print(comparison_line("baseline", st.c0) + budget_line(st.c0));
   in.stages.push_back({"baseline", s.o.fixed, st.c0});
   st.catalogue = s.catalogue;
   const Effect& n = s.nuisance;
@@ -1203,6 +1229,40 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
            });
   return 0;
 }
+
+/// The --realisations spec with its start value: the --set value of the key (taken out of the
+/// fixed overrides, the realisations own the key) or the base case's. The key must not be a
+/// candidate's parameter.
+RealisationSpec realisations(Session& s, const Model& declarable)
+{
+  RealisationSpec spec = s.o.realisations;
+  if (spec.count <= 1)
+    return spec;
+  for (const Effect& e : s.catalogue)
+    for (const auto& p : e.parameters)
+      if (p.key == spec.key)
+        throw InputError(spec.origin + ": '" + spec.key + "' is a parameter of candidate '" +
+                         e.name + "'; the realisation key must be a seed");
+  auto it = std::find_if(s.o.fixed.begin(), s.o.fixed.end(),
+                         [&](const Override& kv) { return kv.first == spec.key; });
+  if (it != s.o.fixed.end())
+  {
+    spec.start = it->second;
+    s.o.fixed.erase(std::remove_if(s.o.fixed.begin(), s.o.fixed.end(),
+                                   [&](const Override& kv) { return kv.first == spec.key; }),
+                    s.o.fixed.end());
+  }
+  else
+    try
+    {
+      spec.start = declarable.base_value(spec.key);
+    }
+    catch (const InputError& e)
+    {
+      throw InputError(spec.origin + ": key '" + spec.key + "': " + e.what());
+    }
+  return spec;
+}
 } // namespace
 
 const char* validate_usage()
@@ -1226,7 +1286,8 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   s.catalogue = with_fixed_baselines(candidate_effects(o, declarable), o.fixed);
   check_catalogue(s.catalogue);
   s.nuisance = nuisance_effect(o, declarable);
-  s.callback = with_nuisance(s.model->callback());
+  s.realisations = realisations(s, declarable);
+  s.callback = with_nuisance(with_realisations(s.model->callback(), s.realisations));
   if (o.sub == "compare")
     return compare_cmd(s);
   if (o.sub == "diagnose")

@@ -129,6 +129,19 @@ struct ResidualTrend
 /// variable (at least 3 points, spread in both), strongest |correlation| first.
 std::vector<ResidualTrend> residual_trends(const Comparison& c, const MeasurementSet& data);
 
+/// The error budget of one statistic of one observable over its terms: the root-mean-square
+/// measured and simulated sigma, and the model's share of the combined variance,
+/// sum se_sim^2 / sum sigma^2. A share above 1/2 means the model's own scatter, not the
+/// measurement, limits what the data can tell (more realisations per setting lower it).
+struct ErrorBudget
+{
+  std::string observable;
+  Statistic statistic = Statistic::value;
+  std::size_t terms = 0;
+  double rms_measured_sigma = 0, rms_simulated_sigma = 0, model_share = 0;
+};
+std::vector<ErrorBudget> error_budget(const Comparison& c);
+
 /// The normalised residuals r in term order (stable for a given data set and term set).
 std::vector<double> residual_vector(const Comparison& c);
 

@@ -7,6 +7,7 @@
 #include "validate/compare.h"
 #include "validate/design.h"
 #include "validate/diagnose.h"
+#include "validate/realisations.h"
 #include "validate/validation.h"
 #include "util/json.h"
 
@@ -41,6 +42,7 @@ struct ReportInput
   const Calibration* calibration = nullptr;
   const Design* design = nullptr; ///< design: the proposal
   std::string grid_path;          ///< design: the grid file
+  RealisationSpec realisations;   ///< model runs per evaluation (--realisations)
   std::string verdict, summary;
   int model_runs = 0, ranks = 1, groups = 1;
 };
