@@ -159,11 +159,13 @@ PairProblem pair_problem(const MeasurementSet& data, const ModelCallback& model,
   return p;
 }
 
+/// The smallest gain over the pairs beyond its noise floor: what the settings would show even if
+/// the model's noise did not cancel between the two hypotheses' runs.
 double worst(const std::vector<PairGain>& g)
 {
   double w = std::numeric_limits<double>::infinity();
   for (const auto& x : g)
-    w = std::min(w, x.gain);
+    w = std::min(w, x.gain - x.noise_floor);
   return w;
 }
 

@@ -1141,7 +1141,8 @@ std::string design_summary(const Session& s, const Design& des, Criterion c)
     t += std::string(i ? "," : "") + " " + fmt(present_gap(des, last[i]) + last[i].gain) + " if " +
          last[i].truth + " is true" +
          (des.hypotheses.size() > 2 ? " (against " + last[i].rival + ")" : "") + " (now " +
-         fmt(present_gap(des, last[i])) + ")";
+         fmt(present_gap(des, last[i])) + "; model noise alone could add " +
+         fmt(last[i].noise_floor, 2) + ")";
   return t;
 }
 

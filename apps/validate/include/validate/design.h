@@ -19,8 +19,9 @@
 //     so g is the expected rise of the BIC difference in T's favour (the non-centrality of the
 //     chi^2 difference); the refit keeps a difference that W can absorb by moving its parameters
 //     from counting.
-// The settings are chosen greedily, one at a time, each maximising the smallest gain over all
-// ordered pairs (the hypothesis that is hardest to rule out decides). The result lists them with
+// The settings are chosen greedily, one at a time, each maximising the smallest excess of the gain
+// over its noise floor (below) over all ordered pairs: the hypothesis that is hardest to rule out
+// decides, and a setting whose gain could be the model's noise does not. The result lists them with
 // the cumulative gains, and every grid setting with its gain alone.
 //
 // Model noise: a model whose noise is not common across parameter values (the DEM rig: a
@@ -69,14 +70,14 @@ struct GridPoint
   Setting setting;                 ///< as in the grid file (with its repetitions column)
   std::size_t line = 0;            ///< its row in the grid file (1 = first data row)
   std::vector<PairGain> alone;     ///< the gains of this setting alone, per ordered pair
-  double worst_gain_alone = 0;     ///< min over pairs
+  double worst_gain_alone = 0;     ///< min over pairs of gain - noise floor
 };
 
 struct ProposedSetting
 {
   std::size_t grid_index = 0;
   std::vector<PairGain> cumulative; ///< gains of the proposed settings up to this one
-  double worst_gain = 0;            ///< min over pairs of cumulative
+  double worst_gain = 0;            ///< min over pairs of cumulative gain - noise floor
 };
 
 struct Design
