@@ -103,6 +103,13 @@ validate_bad_input(design_grid_lacks_variable "grid_without_mass.csv: no column 
 validate_bad_input(design_missing_grid_file "no_such_grid.csv"
                    design ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --grid ${VALIDATION_WORK}/no_such_grid.csv)
 
+validate_bad_input(realisations_of_a_candidate "'Interactions/potato-steel/rolling friction' is a parameter of candidate 'rolling_resistance'"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --realisations "2,Interactions/potato-steel/rolling friction")
+validate_bad_input(realisations_unknown_key "--realisations 2,Analytic model/sed: key 'Analytic model/sed'"
+                   compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --realisations "2,Analytic model/sed")
+validate_bad_input(realisations_in_synth "synth's truth has --independent-tests"
+                   synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --realisations "2,Analytic model/seed")
+
 # The settings spread over MPI sub-communicators give the numbers of one rank (needs the MPI
 # launcher of the parent project, TUBERFLOW_MPIEXEC, or finds mpiexec itself).
 if(NOT TUBERFLOW_MPIEXEC)
