@@ -170,16 +170,23 @@ endif()
 #  - validation_rig_null: data from the baseline itself -> nothing_missing.
 #  - validation_rig_plate_angle: the plate at 30 deg instead of 45 (not in the catalogue) ->
 #    no_candidate.
-#  - DISABLED (they fail honestly; the README gives their numbers and why): the hidden effects
-#    friction (found and ranked first, chi2/dof 9.94 -> 0.64, but 0.241 +- 0.021 recovered for
-#    0.2: 20.5 %, just outside 20 %) and elongation (rolling resistance mimics it: ranked first
-#    by 0.4 in BIC), and the out-of-catalogue belt_slip (shorter tubers mimic it).
+#  - validation_rig_friction_realisations, validation_rig_elongation_realisations: the data of
+#    the friction and elongation cases, the model averaged over 2 placement seeds per evaluation
+#    (--realisations 2,Paper1 rig/seed, common random numbers): friction 0.2031 +- 0.017 for 0.2,
+#    elongation 0.0815 for 0.082 (ranked first by 2.8 in BIC over rolling resistance, which the
+#    verdict names as not ruled out). About 2-3.5 minutes each.
+#  - DISABLED (they fail honestly; the README gives their numbers and why): the same hidden
+#    effects with one model run per setting, friction (found and ranked first, chi2/dof 9.94 ->
+#    0.64, but 0.241 +- 0.021 recovered for 0.2: 20.5 %, just outside 20 %) and elongation
+#    (rolling resistance mimics it: ranked first by 0.4 in BIC), and the out-of-catalogue
+#    belt_slip (shorter tubers mimic it).
 #    ctest lists them as "Not Run (Disabled)"; run one by hand:
 #    bash tests/validation/rig_case.sh "mpirun --allow-run-as-root" build/apps/tuberflow \
 #         tests/validation/data/rig_full.prm /tmp/rig_friction friction \
 #         inputs/validation/catalogue.prm
 if(TARGET tuberflow)
-  foreach(case null elongation friction plate_angle belt_slip)
+  foreach(case null elongation friction plate_angle belt_slip friction_realisations
+               elongation_realisations)
     add_test(NAME validation_rig_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rig_case.sh "${VALIDATE_MPI}"
                      $<TARGET_FILE:tuberflow> ${CMAKE_CURRENT_SOURCE_DIR}/data/rig_full.prm

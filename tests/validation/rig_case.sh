@@ -10,6 +10,9 @@
 #   friction     hidden lower tuber-steel friction, Interactions/potato-steel/friction = 0.2
 #                (base 0.43; a wet, polished belt: well below Table 1's 0.38-0.475. At 0.30 the
 #                baseline still passed at these 4 settings: p = 0.034)
+#   friction_realisations, elongation_realisations   the same data, the model averaged over 2
+#                placement seeds per evaluation (--realisations 2,Paper1 rig/seed): model noise
+#                below measurement noise (apps/validate/README.md, "Model noise")
 #   null         no hidden effect: the data are the baseline model's own (another realisation)
 #   plate_angle  not in the catalogue: the impact plate is mounted at 30 deg instead of the
 #                model's 45 deg (Paper1 rig/plate angle = 30; at 55 deg the baseline still
@@ -32,6 +35,12 @@ effect=""; key=""; hidden=""; extra=()
 case "$case" in
   elongation) effect=tuber_elongation; key="Paper1 rig/tuber length"; hidden=0.082 ;;
   friction)   effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2 ;;
+  elongation_realisations)
+    effect=tuber_elongation; key="Paper1 rig/tuber length"; hidden=0.082
+    extra=(--realisations "2,Paper1 rig/seed") ;;
+  friction_realisations)
+    effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2
+    extra=(--realisations "2,Paper1 rig/seed") ;;
   null)       ;;
   plate_angle) key="Paper1 rig/plate angle"; hidden=30 ;;
   plate_angle_declared)
