@@ -439,12 +439,14 @@ def write_html(report, out, images):
         parts.append(f"<p>{esc(diag['message'])}</p>")
         parts.append(table(
             ["rank", "effect", "k", "parameters (confirmed)", "share explained", "linear share",
-             "chi^2 confirmed", "chi^2/dof", "p-value", "Delta AIC", "Delta BIC", "explains"],
+             "chi^2 confirmed", "chi^2/dof", "p-value", "Delta AIC", "Delta BIC", "explains",
+             "terms left out of the signature"],
             [[c["rank"], esc(c["name"]) + "<br><small>" + esc(c["description"]) + "</small>", c["k"],
               "<br>".join(f"{esc(p['key'])} = {esc(p['confirmed_value'])}" for p in c["parameters"]),
               esc(100 * c["explained_share"]) + " %", esc(100 * c["linear_explained_share"]) + " %",
               esc(c["confirmed_chi2"]), esc(c["confirmed_chi2_per_dof"]), esc(c["confirmed_p_value"]),
-              esc(c["delta_aic"]), esc(c["delta_bic"]), esc(c["explains"])] for c in diag["candidates"]]))
+              esc(c["delta_aic"]), esc(c["delta_bic"]), esc(c["explains"]),
+              c.get("signature_dropped_terms", 0)] for c in diag["candidates"]]))
 
     cal = report.get("calibration")
     if cal:

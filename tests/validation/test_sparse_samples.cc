@@ -166,6 +166,8 @@ TEST(UnitSparseSamples, DiagnoseAndCalibrateWorkThroughEmptyLists)
   ASSERT_EQ(d.candidates.size(), 1u);
   EXPECT_EQ(d.verdict, Verdict::effect_found) << d.message;
   EXPECT_NEAR(d.candidates[0].confirmed_values[0], SparseCase::truth, 1e-6);
+  // the probe to 0.5 lacks the two omega terms of x = 5: the diagnosis says they were left out
+  EXPECT_EQ(d.candidates[0].signature_dropped_terms, 2u);
 
   CalibrateOptions copt;
   for (const auto method : {CalibrationMethod::levenberg_marquardt, CalibrationMethod::nelder_mead})

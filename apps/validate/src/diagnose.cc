@@ -88,6 +88,7 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   // 1. signature
   Eigen::MatrixXd response;
   const Eigen::MatrixXd J0 = P.jacobian(theta0, c0, false, &response);
+  res.signature_dropped_terms = P.dropped_terms();
   res.signature = columns(J0);
   res.response = columns(response);
 

@@ -578,6 +578,10 @@ std::string ranking_table(const Diagnosis& d)
       << fmt(c.delta_bic) << ", at";
     for (std::size_t j = 0; j < c.confirmed_values.size(); ++j)
       s << " " << c.effect.parameters[j].key << " = " << fmt(c.confirmed_values[j], 4);
+    if (c.signature_dropped_terms > 0)
+      s << " (" << c.signature_dropped_terms << " term"
+        << (c.signature_dropped_terms == 1 ? "" : "s")
+        << " left out of its signature: a probe run had too few samples there)";
     s << "\n";
   }
   return s.str();

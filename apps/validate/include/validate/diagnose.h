@@ -78,6 +78,9 @@ struct CandidateResult
   double confirmed_chi2 = 0, confirmed_p_value = 0, explained_share = 0, delta_aic = 0,
          delta_bic = 0;
   Comparison confirmed;
+  /// Terms of the baseline comparison left out of the signature (zero rows of J_0) because a
+  /// probe run lacked them (a sample list below the minimum there; EffectProblem::jacobian).
+  std::size_t signature_dropped_terms = 0;
   int confirm_runs = 0; ///< reruns after the linear fit (1 + backtracking + refinements)
   int model_runs = 0;
   bool explains = false; ///< meets the effect_found thresholds by itself
