@@ -41,6 +41,8 @@ file(WRITE ${VALIDATION_WORK}/negative_uncertainty.csv
      "belt_speed_m_per_min,observable,value,uncertainty,n,kind\n20,relative_throughput,50,1,5,mean\n20,omega,1,,1,sample\n20,omega,2,,1,sample\n60,relative_throughput,70,-2,5,mean\n")
 file(WRITE ${VALIDATION_WORK}/small.csv
      "belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count,mean_tuber_mass_g,observable,value,uncertainty,n,kind\n20,20,1050,136,147,relative_throughput,65,1.8,5,mean\n")
+file(WRITE ${VALIDATION_WORK}/small_days.csv
+     "belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count,mean_tuber_mass_g,day,observable,value,uncertainty,n,kind\n20,20,1050,136,147,1,relative_throughput,65,1.8,5,mean\n60,20,1050,136,147,2,relative_throughput,85,1.8,5,mean\n")
 file(WRITE ${VALIDATION_WORK}/speed_only.csv
      "belt_speed_m_per_min,observable,value,uncertainty,n,kind\n20,relative_throughput,65,1.8,5,mean\n")
 function(validate_bad_input name expected)
@@ -77,6 +79,22 @@ add_test(NAME validate_two_hidden_effects
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_effects.sh ${VALIDATE_EXE}
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/two_effects)
 set_tests_properties(validate_two_hidden_effects PROPERTIES LABELS "validation")
+
+# Per-day offsets of the measurement, fitted as one bias per day: not named physics, not hiding it.
+add_test(NAME validate_day_offsets
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/day_offsets.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/day_offsets)
+set_tests_properties(validate_day_offsets PROPERTIES LABELS "validation")
+validate_bad_input(day_offset_outside_synth "--day-offset and --outliers make synthetic data (synth), not diagnose"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --day-offset "relative_throughput,0.05")
+validate_bad_input(day_offset_format "--day-offset 'relative_throughput': expected OBS,SD"
+                   synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --day-offset relative_throughput)
+validate_bad_input(day_offset_without_day "needs a day column 'day' in the settings"
+                   synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --day-offset "relative_throughput,0.05")
+validate_bad_input(nuisance_day_absent "no setting of the data is on day 7"
+                   loop ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small_days.csv --nuisance "d7,Nuisance/relative_throughput/scale bias on day 7,-0.2,0.2,0.05")
+validate_bad_input(outliers_format "--outliers '0.1': expected FRACTION,FACTOR"
+                   synth ${VALIDATE_DATA}/analytic.prm --settings ${VALIDATE_DATA}/paper1_settings.csv --outliers 0.1)
 
 # A measurement bias fitted as a nuisance is not named a physical effect (and does not bias one).
 add_test(NAME validate_nuisance_bias

@@ -4,6 +4,7 @@
 #include "util/input_error.h"
 #include "validate/distributed_model.h"
 #include "validate/random.h"
+#include "validate/statistics.h"
 #include "test_helpers.h"
 
 #include <gtest/gtest.h>
@@ -224,4 +225,82 @@ TEST(UnitSynthesize, IndependentTestsAreOneModelRunEach)
   noise.realisation_overrides.clear();
   EXPECT_THROW(synthesize(model, {}, {a, b}, {"tuber_count", "repetitions", "x"}, noise),
                tuberflow::InputError);
+}
+
+TEST(UnitSynthesize, DayOffsetsAreSharedWithinADayAndHaveTheirSpread)
+{
+  // a noiseless scalar (relative error 1e-12): the measured value is x (1 + delta_day) exactly
+  const ModelCallback model = [](const std::vector<Setting>& st, const Overrides&)
+  {
+    std::vector<ModelOutput> o(st.size());
+    for (auto& x : o)
+      x.scalars["mass_flow"] = {2.0, 0.0};
+    return o;
+  };
+  NoiseSpec n;
+  n.binomial_observables.clear();
+  n.scalar_relative_error = 1e-12;
+  n.day_offsets["mass_flow"] = 0.1;
+  std::vector<Setting> settings;
+  const int days = 1000;
+  for (int d = 0; d < days; ++d)
+    for (int k = 0; k < 2; ++k) // two settings per day
+    {
+      Setting s;
+      s.variables = {{"x", double(k)}, {"day", double(d)}};
+      settings.push_back(s);
+    }
+  const auto m = synthesize(model, {}, settings, {"x", "day"}, n);
+  ASSERT_EQ(m.settings.size(), settings.size());
+  std::vector<double> delta;
+  for (std::size_t i = 0; i < m.settings.size(); i += 2)
+  {
+    const double a = m.settings[i].means.at("mass_flow").value;
+    const double b = m.settings[i + 1].means.at("mass_flow").value;
+    EXPECT_NEAR(a, b, 1e-9); // the same day, the same offset
+    delta.push_back(a / 2.0 - 1);
+    EXPECT_NEAR(delta.back(), day_offset(n, "mass_flow", m.settings[i].setting.get("day")), 1e-9);
+  }
+  // the sd of 1000 normal draws is within 10 % of sigma (relative standard error 2.2 %)
+  EXPECT_NEAR(stats::sample_std(delta), 0.1, 0.01);
+  EXPECT_NEAR(stats::mean(delta), 0.0, 4 * 0.1 / std::sqrt(double(days)));
+  // a day offset needs the day column
+  Setting no_day;
+  no_day.variables = {{"x", 0.0}};
+  EXPECT_THROW(synthesize(model, {}, {no_day}, {"x"}, n), tuberflow::InputError);
+}
+
+TEST(UnitSynthesize, OutliersAreTheStatedFractionOfTheSamples)
+{
+  const ModelCallback model = [](const std::vector<Setting>& st, const Overrides&)
+  {
+    std::vector<ModelOutput> o(st.size());
+    for (auto& x : o)
+      x.samples["omega"] = std::vector<double>(50, 10.0);
+    return o;
+  };
+  NoiseSpec n;
+  n.binomial_observables.clear();
+  n.sample_relative_error = 0;
+  n.outlier_fraction = 0.05;
+  n.outlier_factor = 2;
+  std::vector<Setting> settings;
+  for (int i = 0; i < 400; ++i)
+  {
+    Setting s;
+    s.variables = {{"x", double(i)}};
+    settings.push_back(s);
+  }
+  const auto m = synthesize(model, {}, settings, {"x"}, n);
+  std::size_t total = 0, outliers = 0;
+  for (const auto& ms : m.settings)
+    for (double x : ms.samples.at("omega"))
+    {
+      ++total;
+      ASSERT_TRUE(x == 10.0 || x == 20.0) << x;
+      outliers += x == 20.0;
+    }
+  // 20,000 samples: the count is binomial, sd sqrt(N f (1 - f)) = 30.8; within 4 sd
+  const double N = double(total), f = 0.05;
+  EXPECT_NEAR(double(outliers), N * f, 4 * std::sqrt(N * f * (1 - f)));
 }

@@ -13,7 +13,8 @@ namespace tuberflow::validate
 namespace
 {
 /// Stream tags, so that the streams of different observables never coincide.
-constexpr std::uint64_t binomial_stream = 1, scalar_stream = 2, sample_stream = 3;
+constexpr std::uint64_t binomial_stream = 1, scalar_stream = 2, sample_stream = 3,
+                        day_stream = 4, outlier_stream = 5;
 
 std::uint64_t setting_seed(std::uint64_t seed, const Setting& s)
 {
@@ -47,6 +48,16 @@ std::vector<double> run_samples(const ModelOutput& out, const std::string& name)
   return it == out.samples.end() ? std::vector<double>{} : it->second;
 }
 } // namespace
+
+double day_offset(const NoiseSpec& noise, const std::string& observable, double day)
+{
+  const auto it = noise.day_offsets.find(observable);
+  if (it == noise.day_offsets.end())
+    return 0.0;
+  const std::uint64_t h = hash_combine(mix64(noise.seed), hash_double(day));
+  Random rng(observable_seed(h, day_stream, observable));
+  return it->second * rng.normal();
+}
 
 int whole_number(const Setting& s, const std::string& column, const char* what)
 {
@@ -237,6 +248,36 @@ std::vector<double> filmed_samples(const SettingDraw& d, const std::string& name
   return list;
 }
 
+/// 1 + delta_d: the offset of observable `name` on the setting's day (1 without day offsets).
+double day_factor(const SettingDraw& d, const std::string& name)
+{
+  const auto it = d.noise.day_offsets.find(name);
+  if (it == d.noise.day_offsets.end())
+    return 1.0;
+  if (!d.setting.has(d.noise.day_column))
+    throw InputError("synth: a day offset of '" + name + "' needs a day column '" +
+                     d.noise.day_column + "' in the settings (setting " + d.setting.label() + ")");
+  return 1 + day_offset(d.noise, name, d.setting.get(d.noise.day_column));
+}
+
+/// The systematic errors of the measurement on one setting: its day's offsets and the outliers.
+void add_systematic_errors(const SettingDraw& d, MeasuredSetting& ms)
+{
+  for (auto& [name, m] : ms.means)
+    m.value *= day_factor(d, name);
+  for (auto& [name, list] : ms.samples)
+  {
+    const double f = day_factor(d, name);
+    Random rng(observable_seed(d.seed, outlier_stream, name));
+    for (double& x : list)
+    {
+      x *= f;
+      if (d.noise.outlier_fraction > 0 && rng.uniform() < d.noise.outlier_fraction)
+        x *= d.noise.outlier_factor;
+    }
+  }
+}
+
 /// The measurements of one setting (observables registered in `data`).
 MeasuredSetting measure_setting(const SettingDraw& d, MeasurementSet& data)
 {
@@ -258,6 +299,7 @@ MeasuredSetting measure_setting(const SettingDraw& d, MeasurementSet& data)
     if (!list.empty())
       ms.samples[name] = std::move(list);
   }
+  add_systematic_errors(d, ms);
   return ms;
 }
 } // namespace
@@ -270,6 +312,11 @@ MeasurementSet synthesize(const ModelCallback& model, const Overrides& hidden,
     throw InputError("synth: repetitions and samples per test must be >= 1");
   if (noise.sample_relative_error < 0 || noise.scalar_relative_error < 0)
     throw InputError("synth: relative errors must be >= 0");
+  if (!(noise.outlier_fraction >= 0 && noise.outlier_fraction <= 1))
+    throw InputError("synth: the outlier fraction must lie in [0, 1]");
+  for (const auto& [name, sd] : noise.day_offsets)
+    if (!(sd >= 0 && sd < 1))
+      throw InputError("synth: the day offset of '" + name + "' must lie in [0, 1)");
   Overrides all = hidden;
   all.insert(all.end(), noise.realisation_overrides.begin(), noise.realisation_overrides.end());
   const bool independent = !noise.independent_tests_key.empty();

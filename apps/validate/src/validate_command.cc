@@ -63,7 +63,8 @@ const char* usage_text =
     "  --nuisance NAME,Nuisance/OBS/scale bias,LOWER,UPPER,STEP   a measurement bias (observable "
     "OBS\n"
     "                          scaled by 1 + b), fitted in the baseline and along with every\n"
-    "                          candidate (diagnose, loop; repeatable)\n"
+    "                          candidate (diagnose, loop, design; repeatable); the key\n"
+    "                          'Nuisance/OBS/scale bias on day D' is the bias of day D only\n"
     "\n"
     "model noise (every subcommand but synth; apps/validate/README.md, \"Model noise\"):\n"
     "  --realisations R,KEY    every model evaluation is R runs with KEY (a seed) = V0 .. V0+R-1,\n"
@@ -115,6 +116,11 @@ const char* usage_text =
     "  --realisation KEY=V     override for the synthetic truth only (e.g. a fresh random seed)\n"
     "  --independent-tests KEY every test is its own model run with KEY = V + r (V from\n"
     "                          --realisation KEY=V; for a chaotic model such as the DEM rig)\n"
+    "  --day-offset OBS,SD     synth: every value of OBS on one day times (1 + d), d ~ N(0, SD^2)\n"
+    "                          per day (repeatable); the day is the settings' day column\n"
+    "  --day-column day        the day of a test: a column of the measurement, never passed to\n"
+    "                          the model (all subcommands)\n"
+    "  --outliers F,FACTOR     synth: each filmed sample with probability F times FACTOR\n"
     "\n"
     "exit codes: 0 the model passes (compare), nothing missing or an effect found (diagnose, "
     "loop),\n"
@@ -307,6 +313,32 @@ bool calibrate_or_synth_option(Options& o, const std::string& a, const Value& va
     o.noise.independent_tests_key = value();
   else if (a == "--samples-per-test")
     o.noise.samples_per_test = whole(a, value(), 1);
+  else if (a == "--day-column")
+    o.noise.day_column = value();
+  else if (a == "--day-offset")
+  {
+    const std::string text = value();
+    const auto comma = text.rfind(',');
+    double sd = 0;
+    if (comma == std::string::npos || comma == 0 || !util::parse_finite(text.substr(comma + 1), sd) ||
+        !(sd >= 0 && sd < 1))
+      throw InputError("--day-offset '" + text +
+                       "': expected OBS,SD (SD the relative standard deviation, in [0, 1))");
+    o.noise.day_offsets[text.substr(0, comma)] = sd;
+  }
+  else if (a == "--outliers")
+  {
+    const std::string text = value();
+    const auto comma = text.find(',');
+    double f = 0, factor = 0;
+    if (comma == std::string::npos || !util::parse_finite(text.substr(0, comma), f) ||
+        !util::parse_finite(text.substr(comma + 1), factor) || !(f >= 0 && f <= 1) ||
+        !(factor > 0))
+      throw InputError("--outliers '" + text +
+                       "': expected FRACTION,FACTOR (FRACTION in [0, 1], FACTOR > 0)");
+    o.noise.outlier_fraction = f;
+    o.noise.outlier_factor = factor;
+  }
   else
     return false;
   return true;
@@ -334,6 +366,9 @@ void finish(Options& o)
   if (o.sub == "design" && o.grid.empty())
     throw InputError("validate design needs --grid G.csv (the feasible settings, a settings file "
                      "as for synth)");
+  if (o.sub != "synth" && (!o.noise.day_offsets.empty() || o.noise.outlier_fraction > 0))
+    throw InputError("--day-offset and --outliers make synthetic data (synth), not " + o.sub +
+                     "; fit a day's bias with --nuisance NAME,Nuisance/OBS/scale bias on day D,...");
   if (o.sub == "synth" && o.realisations.count > 1)
     throw InputError("--realisations applies to the model in compare, diagnose, calibrate, loop "
                      "and design; synth's truth has --independent-tests");
@@ -1194,7 +1229,9 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
   std::vector<Setting> settings = read_settings(o.settings, &variables);
   DistributedModel model(factory, o.prm, comm, o.groups);
   const MeasurementSet data =
-      synthesize(with_nuisance(model.callback()), with(o.fixed, o.hidden), settings, variables,
+      synthesize(with_nuisance(without_variables(model.callback(), {o.noise.day_column}),
+                               o.noise.day_column),
+                 with(o.fixed, o.hidden), settings, variables,
                  o.noise);
   const std::string rep = o.noise.repetitions_column;
   std::string hidden;
@@ -1202,6 +1239,18 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
     hidden += (hidden.empty() ? "" : ", ") + k + " = " + format_number(v);
   if (hidden.empty())
     hidden = "none (baseline model)";
+  // the drawn day offsets are part of the hidden truth: the header records them
+  std::string days;
+  for (const auto& [obs, sd] : o.noise.day_offsets)
+  {
+    std::set<double> seen;
+    for (const Setting& st : settings)
+      if (st.has(o.noise.day_column))
+        seen.insert(st.get(o.noise.day_column));
+    for (double day : seen)
+      days += (days.empty() ? "" : ", ") + obs + " on day " + format_number(day) + ": " +
+              format_number(day_offset(o.noise, obs, day));
+  }
   std::string real;
   for (const auto& [k, v] : o.noise.realisation_overrides)
     real += (real.empty() ? "" : ", ") + k + " = " + format_number(v);
@@ -1213,6 +1262,11 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
                  {"synthetic measurements: tuberflow validate synth " + o.prm + " --settings " +
                       o.settings,
                   "hidden effect: " + hidden + (real.empty() ? "" : "; truth realisation: " + real),
+                  "day offsets (relative): " + (days.empty() ? std::string("none") : days) +
+                      (o.noise.outlier_fraction > 0
+                           ? "; outliers: " + format_number(o.noise.outlier_fraction) +
+                                 " of the samples times " + format_number(o.noise.outlier_factor)
+                           : std::string()),
                   "noise: seed " + std::to_string(o.noise.seed) + ", " +
                       std::to_string(o.noise.samples_per_test) +
                       " samples per test, relative sample error " +
@@ -1292,7 +1346,11 @@ int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& fac
   check_catalogue(s.catalogue);
   s.nuisance = nuisance_effect(o, declarable);
   s.realisations = realisations(s, declarable);
-  s.callback = with_nuisance(with_realisations(s.model->callback(), s.realisations));
+  // the day of a test is the measurement's, not the model's: the model never sees it
+  s.callback = with_nuisance(
+      with_realisations(without_variables(s.model->callback(), {o.noise.day_column}),
+                        s.realisations),
+      o.noise.day_column);
   if (o.sub == "compare")
     return compare_cmd(s);
   if (o.sub == "diagnose")

@@ -32,9 +32,22 @@
 //    tubers, drawn without replacement from its run; a setting where fewer than 2 tubers were
 //    filmed in all gets no samples of that observable (as a setting Paper 1 did not film).
 // Costs R model runs per setting instead of one.
+//
+// Systematic errors on top (apps/validate/README.md, "Measurement bias: nuisance parameters"):
+//  - a per-day offset of an observable (day_offsets: observable -> relative sd s): every value of
+//    it measured on day d (the setting's day_column value) is multiplied by (1 + delta_d),
+//    delta_d ~ N(0, s^2) drawn once per day (mix(seed, day, observable)), samples and means alike,
+//    the stated uncertainty unchanged (the experimenter does not know the offset). A video scale
+//    bias is --hidden "Nuisance/OBS/scale bias=b" (nuisance.h).
+//  - outliers of sampled observables: each filmed sample is with probability outlier_fraction a
+//    gross error, its value times outlier_factor (e.g. 2: a half turn of the tuber counted as a
+//    full one in the video).
+// The day column is a measurement variable, not a model one: it is kept in the data (residual
+// trends against it show day offsets) and never passed to the model (measurement_variables()).
 #include "validate/validation.h"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -60,7 +73,16 @@ struct NoiseSpec
   /// If non-empty: every test is an independent model run with this key = K0 + r (see above);
   /// the key must be one of realisation_overrides.
   std::string independent_tests_key;
+  /// Per-day offsets, observable -> relative sd; the day of a setting is its day_column value.
+  std::map<std::string, double> day_offsets;
+  std::string day_column = "day";
+  /// Probability that a filmed sample is an outlier, and its factor (see above).
+  double outlier_fraction = 0;
+  double outlier_factor = 2;
 };
+
+/// delta_d of observable on day `day` (0 without a day offset of it): the drawn offset.
+double day_offset(const NoiseSpec& noise, const std::string& observable, double day);
 
 /// The value of a setting column that must be a whole number >= 1 (tests, tubers); throws
 /// InputError naming the setting, the column and `what` it counts.
