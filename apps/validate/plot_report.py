@@ -316,6 +316,9 @@ def plot_design(report, out):
         y = [i - 0.4 + h * (k + 0.5) for i in range(len(grid))]
         ax.barh(y, [max(g["gain_alone"][k]["gain"], 1e-3) for g in grid], height=h,
                 color=colors[k % len(colors)], label=f"{t} true: chi^2 rise of {w}")
+        # the noise floor: what the model's own noise alone could add (design.h)
+        ax.plot([max(g["gain_alone"][k]["noise_floor"], 1e-3) for g in grid], y, "|", color="black",
+                markersize=7, label="noise floor" if k == 0 else None)
     # only the variables that vary over the grid tell the settings apart
     varying = [k for k in grid[0]["values"] if len({g["values"][k] for g in grid}) > 1]
     labels = []
