@@ -1,7 +1,7 @@
-// Several realisations per setting (realisations.h) and the design's expected measurement
-// (design.h): the stated standard error of an average over R seeds matches the scatter of such
-// averages over independent seed blocks; the expected data carry the planned measurement's
-// uncertainty and the model's distribution.
+// Several realisations per setting (realisations.h) and the design (design.h): the stated
+// standard error of an average over R seeds matches the scatter of such averages over
+// independent seed blocks; the expected data carry the planned measurement's uncertainty and the
+// model's distribution; the gain is the rival's refitted chi^2 (closed form on a linear model).
 #include "analytic_model.h"
 #include "util/input_error.h"
 #include "validate/design.h"
@@ -136,4 +136,70 @@ TEST(UnitDesign, ExpectedMeasurementHasThePlannedUncertainty)
     mean_sq += x * x / 400;
   const double s_model = stats::sample_std(out.samples["omega"]);
   EXPECT_NEAR(stats::sample_std(w), std::sqrt(s_model * s_model + 0.0025 * mean_sq), 1e-9);
+}
+
+TEST(UnitDesign, GainIsTheRivalsRefittedChi2OnALinearModel)
+{
+  // y = 1 + a x + b x^2 (no model noise); candidate A moves a, B moves b. The data: y(1) = 1.5
+  // +- 0.1, where A (a = 0.5) and B (b = 0.5) agree. At x = 2 they part (A: 2, B: 3); at x = 1
+  // they agree, so a setting there gains nothing. For truth T and rival W, W refitted linearly to
+  // the datum and T's expected y(2) (sigma = e |y_T| / sqrt(R)) leaves
+  //   g = |r|^2 - (J^T r)^2 / (J^T J),  r = (0, (y_W - y_T) / sigma),  J = (1 / u, x^k / sigma),
+  // the closed form of a one-parameter least-squares fit (k = 1 for a, 2 for b).
+  const ModelCallback model = [](const std::vector<Setting>& st, const Overrides& o)
+  {
+    double a = 0, b = 0;
+    for (const auto& [k, v] : o)
+    {
+      if (k == "A/a")
+        a = v;
+      else if (k == "B/b")
+        b = v;
+    }
+    std::vector<ModelOutput> out(st.size());
+    for (std::size_t i = 0; i < st.size(); ++i)
+    {
+      const double x = st[i].get("x");
+      out[i].scalars["y"] = {1 + a * x + b * x * x, 0.0};
+    }
+    return out;
+  };
+  MeasurementSet data;
+  data.source = "toy";
+  data.variables = {"x"};
+  data.observables["y"] = Kind::mean;
+  MeasuredSetting ms;
+  ms.setting.variables = {{"x", 1.0}};
+  const double u = 0.1;
+  ms.means["y"] = {1.5, u, 5, 2};
+  data.settings.push_back(ms);
+  const Effect A{"A", "", {{"A/a", 0.0, -10.0, 10.0, 0.1}}, ""};
+  const Effect B{"B", "", {{"B/b", 0.0, -10.0, 10.0, 0.1}}, ""};
+  const std::vector<Hypothesis> h = {{A, {0.5}, 0.0}, {B, {0.5}, 0.0}};
+  std::vector<Setting> grid(2);
+  grid[0].variables = {{"x", 1.0}, {"repetitions", 4}};
+  grid[1].variables = {{"x", 2.0}, {"repetitions", 4}};
+  DesignOptions opt;
+  opt.proposals = 1;
+  opt.noise.binomial_observables.clear();
+  opt.noise.scalar_relative_error = 0.05;
+  const Design d = propose_design(data, model, h, grid, opt);
+  auto closed_form = [&](double y_truth, double y_rival, int power)
+  {
+    const double sigma = 0.05 * y_truth / 2;
+    const double r2 = (y_rival - y_truth) / sigma, j1 = 1 / u, j2 = std::pow(2.0, power) / sigma;
+    return r2 * r2 - (j2 * r2) * (j2 * r2) / (j1 * j1 + j2 * j2);
+  };
+  ASSERT_EQ(d.proposed.size(), 1u);
+  EXPECT_EQ(d.proposed[0].grid_index, 1u); // x = 2, where the candidates part
+  for (const PairGain& g : d.grid[1].alone)
+  {
+    const double expected =
+        g.truth == "A" ? closed_form(2.0, 3.0, 2) : closed_form(3.0, 2.0, 1);
+    EXPECT_NEAR(g.gain, expected, 1e-6 * expected) << g.truth << " true";
+    EXPECT_EQ(g.noise_floor, 0.0);
+  }
+  for (const PairGain& g : d.grid[0].alone) // x = 1: both predict 1.5
+    EXPECT_NEAR(g.gain, 0.0, 1e-9);
+  EXPECT_EQ(d.model_runs, 2 + 2 * (1 + 1));
 }
