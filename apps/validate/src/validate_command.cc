@@ -1207,6 +1207,23 @@ int design_cmd(Session& s)
   const Design des =
       propose_design(s.data, s.callback, design_hypotheses(s.o, d), grid, opt, s.o.fixed);
   std::ostringstream t;
+  t << "to tell apart on the present data:";
+  for (const auto& h : des.hypotheses)
+    t << (&h == &des.hypotheses.front() ? " " : ", ") << h.effect.name << " (d"
+      << (d.ranking == Criterion::bic ? "BIC " : "AIC ") << fmt(h.criterion) << ")";
+  if (des.hypotheses.size() == 2 && !d.signature_correlation.empty())
+  {
+    std::size_t i = 0, j = 0;
+    for (std::size_t c = 0; c < d.candidates.size(); ++c)
+    {
+      if (d.candidates[c].effect.name == des.hypotheses[0].effect.name)
+        i = c;
+      if (d.candidates[c].effect.name == des.hypotheses[1].effect.name)
+        j = c;
+    }
+    t << ", signature correlation " << fmt(d.signature_correlation[i][j], 2);
+  }
+  t << "\n";
   t << "grid: " << grid.size() << " settings (" << s.o.grid
     << "); proposed, in the order chosen, with the expected chi^2 rise of the wrong candidate "
        "after refitting it to all data:\n";
