@@ -71,6 +71,19 @@ std::vector<std::vector<double>> columns(const Eigen::MatrixXd& M)
   return c;
 }
 
+/// Step 1: the signature J_0 at the baseline (forward differences), with its physical response
+/// and the terms a probe run lacked recorded in res.
+Eigen::MatrixXd signature(EffectProblem& P, const std::vector<double>& theta0, const Comparison& c0,
+                          CandidateResult& res)
+{
+  Eigen::MatrixXd response;
+  Eigen::MatrixXd J0 = P.jacobian(theta0, c0, false, &response);
+  res.signature_dropped_terms = P.dropped_terms();
+  res.signature = columns(J0);
+  res.response = columns(response);
+  return J0;
+}
+
 CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallback& model,
                                    const Effect& effect, const Comparison& c0,
                                    const DiagnoseOptions& o, const Overrides& fixed)
@@ -85,12 +98,7 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   const auto lo = P.lower(), hi = P.upper();
   const std::vector<double> theta0 = P.baseline();
 
-  // 1. signature
-  Eigen::MatrixXd response;
-  const Eigen::MatrixXd J0 = P.jacobian(theta0, c0, false, &response);
-  res.signature_dropped_terms = P.dropped_terms();
-  res.signature = columns(J0);
-  res.response = columns(response);
+  const Eigen::MatrixXd J0 = signature(P, theta0, c0, res); // 1.
 
   // 2. linearised bounded weighted least squares
   const Eigen::VectorXd r0 = to_eigen(residual_vector(c0));
