@@ -51,6 +51,23 @@ void for_each_component(CaseSetup& c, F f)
 }
 } // namespace
 
+/// With sinks, a signal ends the run at the first step after it that rebuilds (see case_run.h):
+/// after_forces comes after the step's rebuild decision and before every end_of_step.
+class CaseRun::StopAfterRebuild : public RunObserver
+{
+public:
+  explicit StopAfterRebuild(CaseRun& run) : run_(run) {}
+  void after_forces(dem::DemSolver& s) override
+  {
+    if (run_.stop_at_rebuild_ && s.last_rebuild_step() == s.step_count() &&
+        s.step_count() < run_.last_step_)
+      run_.interrupted_ = run_.stop_ = true;
+  }
+
+private:
+  CaseRun& run_;
+};
+
 CaseRun::CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm)
     : setup_(std::move(setup)), options_(options), comm_(comm),
       progress_(setup_.output.progress_interval),
@@ -62,12 +79,34 @@ CaseRun::CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm)
   // Observers are in place before setup(), which calls after_forces() for the initial forces.
   for_each_component(setup_, [&](CaseComponent& c) { c.attach(*this); });
   add_observer(Phase::output, std::make_unique<Checkpoints>(*this));
+  if (!setup_.solver.sinks.empty())
+    add_observer(Phase::drive, std::make_unique<StopAfterRebuild>(*this));
   for (auto& phase : observers_)
     for (auto& o : phase)
       solver_->add_observer(*o);
   solver_->setup();
   first_step_ = solver_->step_count();
   for_each_component(setup_, [&](CaseComponent& c) { c.check_state(*this); });
+  if (!options_.restart.empty())
+    try
+    {
+      for (auto& phase : observers_)
+        for (auto& o : phase)
+          o->restore_state(options_.restart);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError(std::string("--restart: ") + e.what());
+    }
+}
+
+void CaseRun::write_checkpoint(const std::string& filename) const
+{
+  std::vector<dem::CheckpointTable> tables;
+  for (const auto& phase : observers_)
+    for (const auto& o : phase)
+      o->save_state(tables);
+  dem::write_checkpoint(*solver_, filename, tables);
 }
 
 CaseRun::~CaseRun() = default;
@@ -185,8 +224,13 @@ void CaseRun::check_stop_signal()
   // Before the steps that end on a multiple of stop_check_steps: a stopped run ends there.
   // (A signal during the run's very last step just lets it finish: nothing is left to continue.)
   const long long next = solver_->step_count() + 1;
-  if (signals_ && next % stop_check_steps == 0 && signals_->agreed(comm_) && next < last_step_)
+  if (stop_at_rebuild_ || !signals_ || next % stop_check_steps != 0 || next >= last_step_ ||
+      !signals_->agreed(comm_))
+    return;
+  if (setup_.solver.sinks.empty())
     interrupted_ = stop_ = true; // the step about to be taken is the last one
+  else
+    stop_at_rebuild_ = true; // the first step from here that rebuilds is (StopAfterRebuild)
 }
 
 void CaseRun::finish_and_write()
@@ -203,11 +247,11 @@ void CaseRun::finish_and_write()
     if (!restart_refusal())
     {
       stop_checkpoint_ = dir_ + "/checkpoint_" + std::to_string(solver_->step_count()) + ".h5";
-      dem::write_checkpoint(*solver_, stop_checkpoint_);
+      write_checkpoint(stop_checkpoint_);
     }
   }
   else if (state.always || setup_.output.final_checkpoint)
-    dem::write_checkpoint(*solver_, dir_ + "/" + state.name);
+    write_checkpoint(dir_ + "/" + state.name);
   if (rank_ != 0)
     return;
   write_summary();

@@ -12,7 +12,11 @@
 // runner writes DIR/checkpoint_<step>.h5 (unless a component refuses restarts: then none), marks
 // summary.json "interrupted": true (with stop_signal, stop_step, stop_time_s, stop_checkpoint),
 // prints on rank 0 (standard error) where the checkpoint is and the command that continues the
-// run, and returns RunResult::interrupted (the commands exit with exit_interrupted, 3).
+// run, and returns RunResult::interrupted (the commands exit with exit_interrupted, 3). With DEM
+// sinks (whose spheres leave the run at a neighbour-list rebuild, and a continuation rebuilds at
+// its start) the last step is the first one after the check that rebuilds, so that the continued
+// run stays bitwise the uninterrupted one; the periodic checkpoints rebuild after they are written
+// for the same reason (DemSolver::rebuild_now).
 //
 // Observers are added by phase and called in phase order, within a phase in the order added
 // (components attach in their registration order), so the order is part of the case and results
@@ -25,6 +29,7 @@
 #include "case/progress.h"
 #include "case/stop_signal.h"
 
+#include "dem/output.h"
 #include "dem/solver.h"
 #include "dem/step_observer.h"
 
@@ -80,6 +85,13 @@ public:
   virtual void start(CaseRun& run) { (void)run; }
   /// Collective, after the last step (final rows, closing the files).
   virtual void finish(CaseRun& run) { (void)run; }
+  /// The observer's state a continuation needs beyond the solver's (recorded events), appended
+  /// as named tables of every checkpoint (dem::CheckpointTable; the same tables on every rank).
+  virtual void save_state(std::vector<dem::CheckpointTable>& tables) const { (void)tables; }
+  /// Collective, on `run --restart`, after the components' check_state() and before start():
+  /// restores what save_state() wrote (dem::read_checkpoint_table gives the rows of all ranks).
+  /// Throws std::invalid_argument if the checkpoint lacks it (an InputError for the user).
+  virtual void restore_state(const std::string& checkpoint) { (void)checkpoint; }
 };
 
 /// The initial state as built (before it is distributed over the ranks).
@@ -156,6 +168,8 @@ public:
   bool interrupted() const { return interrupted_; }
   /// Why the case cannot continue from a checkpoint (the first component's reason), or nullptr.
   const char* restart_refusal() const;
+  /// Collective: writes a checkpoint of the solver and of every observer's saved state.
+  void write_checkpoint(const std::string& filename) const;
   /// The current step is the last one (a stop was requested, or the last step is reached).
   bool at_end() const { return stop_ || solver_->step_count() >= last_step_; }
 
@@ -164,6 +178,8 @@ private:
   void load_initial_state(InitialState& state);
   void loop();
   void check_stop_signal();
+  class StopAfterRebuild;
+  friend class StopAfterRebuild;
   void finish_and_write();
   void write_summary();
   void tell_how_to_continue() const;
@@ -177,6 +193,7 @@ private:
   std::unique_ptr<dem::DemSolver> solver_;
   long long first_step_ = 0, last_step_ = std::numeric_limits<long long>::max();
   bool stop_ = false, interrupted_ = false;
+  bool stop_at_rebuild_ = false; ///< a signal is agreed; the run ends after the next rebuild (sinks)
   StopSignals* signals_ = nullptr; ///< during run()
   std::string stop_checkpoint_;    ///< written when interrupted ("" if refused)
   LoopTiming timing_;

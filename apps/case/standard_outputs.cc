@@ -220,6 +220,10 @@ void Checkpoints::end_of_step(dem::DemSolver& solver)
 {
   const long long s = solver.step_count();
   if (every_ > 0 && s % every_ == 0 && s != run_.last_step())
-    dem::write_checkpoint(solver, run_.output_dir() + "/checkpoint_" + std::to_string(s) + ".h5");
+  {
+    run_.write_checkpoint(run_.output_dir() + "/checkpoint_" + std::to_string(s) + ".h5");
+    if (!solver.parameters().sinks.empty())
+      solver.rebuild_now(); // as a continuation from it does (DemSolver::rebuild_now)
+  }
 }
 } // namespace tuberflow::apps

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -67,6 +68,7 @@ public:
       throw std::runtime_error(std::string("HDF5 write of dataset ") + name + " failed");
   }
 
+  void group(const char* name) { H5Gclose(H5Gcreate2(file_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); }
   void attribute(const char* name, double value) { attr(name, &value, H5T_NATIVE_DOUBLE); }
   void attribute(const char* name, long long value) { attr(name, &value, H5T_NATIVE_LLONG); }
 
@@ -82,56 +84,87 @@ private:
   hid_t file_;
 };
 
-/// Serial reader (every rank reads what it needs).
+/// Serial reader (every rank reads what it needs). A missing, truncated or corrupt file throws
+/// std::invalid_argument naming the file and what could not be read (never a crash, and no HDF5
+/// error stack on the terminal).
 class H5In
 {
 public:
-  explicit H5In(const std::string& filename)
+  explicit H5In(const std::string& filename) : filename_(filename)
   {
     struct stat st;
     if (stat(filename.c_str(), &st) != 0)
       throw std::invalid_argument("checkpoint file '" + filename + "' does not exist");
+    file_size_ = static_cast<unsigned long long>(st.st_size);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are checked and reported here
     file_ = H5Fopen(filename.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
     if (file_ < 0)
-      throw std::invalid_argument("'" + filename + "' is not an HDF5 file");
+      throw std::invalid_argument("'" + filename + "' is not an HDF5 file (or it is truncated)");
   }
   ~H5In() { H5Fclose(file_); }
+  H5In(const H5In&) = delete;
+  H5In& operator=(const H5In&) = delete;
 
   template <class T>
   std::vector<T> read(const char* name, hid_t type, int& cols)
   {
+    if (!has(name))
+      throw std::invalid_argument("checkpoint '" + filename_ + "' lacks dataset " + name);
     hid_t dset = H5Dopen2(file_, name, H5P_DEFAULT);
     if (dset < 0)
-      throw std::invalid_argument(std::string("checkpoint lacks dataset ") + name);
+      corrupt(name);
     hid_t space = H5Dget_space(dset);
     hsize_t dims[2] = {0, 1};
-    H5Sget_simple_extent_dims(space, dims, nullptr);
+    const int rank = space < 0 ? -1 : H5Sget_simple_extent_ndims(space);
+    // A dataset cannot hold more values than the file has bytes (no compression is used).
+    if (rank < 1 || rank > 2 || H5Sget_simple_extent_dims(space, dims, nullptr) < 0 ||
+        dims[1] > 64 || dims[0] > file_size_ / sizeof(T) / std::max<hsize_t>(1, dims[1]))
+    {
+      H5Sclose(space), H5Dclose(dset);
+      corrupt(name);
+    }
+    if (rank == 1)
+      dims[1] = 1;
     cols = static_cast<int>(dims[1]);
     std::vector<T> out(dims[0] * dims[1]);
-    if (!out.empty())
-      H5Dread(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
+    const herr_t err = out.empty() ? 0 : H5Dread(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data());
     H5Sclose(space), H5Dclose(dset);
+    if (err < 0)
+      corrupt(name);
     return out;
   }
   double attribute_double(const char* name)
   {
     double v = 0;
-    hid_t a = H5Aopen(file_, name, H5P_DEFAULT);
-    H5Aread(a, H5T_NATIVE_DOUBLE, &v);
-    H5Aclose(a);
+    attr(name, H5T_NATIVE_DOUBLE, &v);
     return v;
   }
   bool has(const char* name) const { return H5Lexists(file_, name, H5P_DEFAULT) > 0; }
   long long attribute_ll(const char* name)
   {
     long long v = 0;
-    hid_t a = H5Aopen(file_, name, H5P_DEFAULT);
-    H5Aread(a, H5T_NATIVE_LLONG, &v);
-    H5Aclose(a);
+    attr(name, H5T_NATIVE_LLONG, &v);
     return v;
   }
 
 private:
+  [[noreturn]] void corrupt(const char* name) const
+  {
+    throw std::invalid_argument("checkpoint '" + filename_ + "': dataset " + name +
+                                " cannot be read (the file is truncated or corrupt)");
+  }
+  void attr(const char* name, hid_t type, void* value) const
+  {
+    const hid_t a = H5Aexists(file_, name) > 0 ? H5Aopen(file_, name, H5P_DEFAULT) : -1;
+    const herr_t err = a < 0 ? -1 : H5Aread(a, type, value);
+    if (a >= 0)
+      H5Aclose(a);
+    if (err < 0)
+      throw std::invalid_argument("checkpoint '" + filename_ + "' lacks attribute " + name +
+                                  " or cannot read it (the file is truncated, corrupt or not a checkpoint)");
+  }
+  std::string filename_;
+  unsigned long long file_size_ = 0;
   hid_t file_;
 };
 
@@ -208,7 +241,8 @@ void XdmfIndex::write() const
   commit_file(filename_);
 }
 
-void write_checkpoint(const DemSolver& s, const std::string& filename)
+void write_checkpoint(const DemSolver& s, const std::string& filename,
+                      const std::vector<CheckpointTable>& extra)
 {
   const ParticleStore& p = s.particles();
   const std::size_t n = p.n_owned;
@@ -264,6 +298,13 @@ void write_checkpoint(const DemSolver& s, const std::string& filename)
     out.attribute("dropped", static_cast<long long>(s.dropped()));
     out.write("bond_counters", bond_counters.data(), rank == 0 ? bonds.formed.size() : 0, 2, H5T_NATIVE_LLONG);
     out.attribute("history_width", static_cast<long long>(pairs.width));
+    const std::vector<std::int64_t>& sunk = s.sunk();
+    out.write("sunk", sunk.data(), rank == 0 ? sunk.size() : 0, 1, H5T_NATIVE_INT64);
+    if (!extra.empty())
+      out.group("state");
+    for (const CheckpointTable& t : extra)
+      out.write(("state/" + t.name).c_str(), t.rows.data(), t.rows.size() / std::max(1, t.cols),
+                std::max(1, t.cols), H5T_NATIVE_DOUBLE);
   }
   barrier_and_commit(filename, s.comm());
 }
@@ -304,12 +345,72 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
   const auto b_F = in.read<double>("body_force", H5T_NATIVE_DOUBLE, c);
   const auto b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
   const auto b_flags = in.read<std::uint32_t>("body_flags", H5T_NATIVE_UINT32, c);
+  // A corrupt file may hold datasets of inconsistent lengths: checked before any is indexed.
+  auto rows = [&](std::size_t n, int cols, std::initializer_list<std::pair<const char*, std::size_t>> sets) {
+    for (const auto& [name, size] : sets)
+      if (size != n * static_cast<std::size_t>(cols))
+        throw std::invalid_argument("checkpoint '" + filename + "': dataset " + name + " holds " +
+                                    std::to_string(size) + " values, " + std::to_string(n) + " x " +
+                                    std::to_string(cols) + " expected (the file is corrupt)");
+  };
+  const std::size_t np = id.size(), nb = b_id.size();
+  rows(np, 1, {{"material", mat.size()}, {"radius", radius.size()}, {"mass", mass.size()},
+               {"inv_mass", inv_mass.size()}, {"inv_inertia", inv_inertia.size()}, {"clump", clump.size()}});
+  rows(np, 3, {{"position", x.size()}, {"velocity", v.size()}, {"angular_velocity", w.size()},
+               {"force", f.size()}, {"torque", t.size()}, {"body_offset", offset.size()}});
+  rows(nb, 1, {{"body_mass", b_mass.size()}, {"body_flags", b_flags.size()}});
+  rows(nb, 3, {{"body_inertia", b_I.size()}, {"body_position", b_X.size()}, {"body_velocity", b_V.size()},
+               {"body_angular_momentum", b_L.size()}, {"body_force", b_F.size()}, {"body_torque", b_T.size()}});
+  rows(nb, 4, {{"body_orientation", b_q.size()}});
   const long long width = in.attribute_ll("history_width");
   if (width != s.history_width())
     throw std::invalid_argument("checkpoint '" + filename + "' holds " + std::to_string(width) +
                                 " history values per contact, the input's contact model and bonds need " +
                                 std::to_string(s.history_width()) +
                                 " (Contact model or Bonds/enable differ from the run that wrote it)");
+  // ... and values no run can have (a changed byte): every rank checks all, so all throw alike.
+  auto values = [&](const char* what, long long gid, std::initializer_list<double> positive,
+                    std::initializer_list<double> finite) {
+    bool ok = true;
+    for (const double a : positive)
+      ok = ok && std::isfinite(a) && a > 0;
+    for (const double a : finite)
+      ok = ok && std::isfinite(a);
+    if (!ok)
+      throw std::invalid_argument("checkpoint '" + filename + "': " + what + " " + std::to_string(gid) +
+                                  " has a non-finite, or a non-positive size or mass (the file is corrupt)");
+  };
+  for (std::size_t i = 0; i < np; ++i)
+    values("particle", id[i], {radius[i], mass[i]},
+           {inv_mass[i], inv_inertia[i], x[3 * i], x[3 * i + 1], x[3 * i + 2], v[3 * i], v[3 * i + 1],
+            v[3 * i + 2], w[3 * i], w[3 * i + 1], w[3 * i + 2], f[3 * i], f[3 * i + 1], f[3 * i + 2],
+            t[3 * i], t[3 * i + 1], t[3 * i + 2], offset[3 * i], offset[3 * i + 1], offset[3 * i + 2]});
+  for (std::size_t k = 0; k < nb; ++k)
+    values("clump", b_id[k], {b_mass[k]},
+           {b_I[3 * k], b_I[3 * k + 1], b_I[3 * k + 2], b_X[3 * k], b_X[3 * k + 1], b_X[3 * k + 2],
+            b_V[3 * k], b_V[3 * k + 1], b_V[3 * k + 2], b_q[4 * k], b_q[4 * k + 1], b_q[4 * k + 2],
+            b_q[4 * k + 3], b_L[3 * k], b_L[3 * k + 1], b_L[3 * k + 2], b_F[3 * k], b_F[3 * k + 1],
+            b_F[3 * k + 2], b_T[3 * k], b_T[3 * k + 1], b_T[3 * k + 2]});
+  // Positions within a box length of the domain (a run's are, up to a skin; Domain::wrap and the
+  // cell lists assume it).
+  const Box& box = s.domain().box();
+  auto near_box = [&](const char* what, long long gid, const double* X) {
+    for (int d = 0; d < 3; ++d)
+    {
+      const double L = box.hi[d] - box.lo[d];
+      if (!(X[d] >= box.lo[d] - L && X[d] <= box.hi[d] + L))
+        throw std::invalid_argument("checkpoint '" + filename + "': " + what + " " + std::to_string(gid) +
+                                    " lies far outside the domain (the file is corrupt or of another case)");
+    }
+  };
+  for (std::size_t i = 0; i < np; ++i)
+    near_box("particle", id[i], &x[3 * i]);
+  for (std::size_t k = 0; k < nb; ++k)
+    near_box("clump", b_id[k], &b_X[3 * k]);
+  const long long step = in.attribute_ll("step"), dropped = in.attribute_ll("dropped");
+  if (step < 0 || dropped < 0 || static_cast<double>(step) > 1e15)
+    throw std::invalid_argument("checkpoint '" + filename + "': step " + std::to_string(step) + " or removed count " +
+                                std::to_string(dropped) + " out of range (the file is corrupt)");
   const double dt = in.attribute_double("time_step");
   if (options.check_time_step && dt != s.parameters().time_step)
     throw std::invalid_argument("checkpoint '" + filename + "' was written with time step " +
@@ -366,6 +467,11 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
     const auto o = in.read<long long>(owner, H5T_NATIVE_LLONG, cc);
     const auto k = in.read<long long>(key, H5T_NATIVE_LLONG, cc);
     const auto d = in.read<double>(data, H5T_NATIVE_DOUBLE, cw);
+    rows(o.size(), 1, {{key, k.size()}});
+    rows(o.size(), cw, {{data, d.size()}});
+    if (!o.empty() && cw < record_width)
+      throw std::invalid_argument("checkpoint '" + filename + "': dataset " + data + " has " +
+                                  std::to_string(cw) + " columns, " + std::to_string(record_width) + " expected");
     for (std::size_t i = 0; i < o.size(); ++i)
       if (std::binary_search(kept.begin(), kept.end(), static_cast<GlobalId>(o[i])))
         r.push_back(o[i], k[i], d.data() + i * cw);
@@ -375,7 +481,7 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
   HistoryRecords walls = records("wall_owner", "wall_key", "wall_data", s.wall_history_width());
   if (options.drop_wall_history)
     walls.clear();
-  s.restore(options.reset_time ? 0 : in.attribute_ll("step"), options.reset_time ? 0 : in.attribute_ll("dropped"),
+  s.restore(options.reset_time ? 0 : step, options.reset_time ? 0 : dropped,
             std::move(p), std::move(bodies), std::move(pairs), std::move(walls));
   if (s.parameters().bonds.enabled())
   {
@@ -388,6 +494,27 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
     }
     s.restore_bond_counters(formed, broken);
   }
+  if (!options.reset_time && in.has("sunk"))
+  {
+    const auto sunk = in.read<long long>("sunk", H5T_NATIVE_LLONG, c);
+    s.restore_sunk(std::vector<std::int64_t>(sunk.begin(), sunk.end()));
+  }
+}
+
+CheckpointTable read_checkpoint_table(const std::string& filename, const std::string& name, int cols)
+{
+  H5In in(filename);
+  const std::string path = "state/" + name;
+  if (!in.has("state") || !in.has(path.c_str()))
+    throw std::invalid_argument("checkpoint '" + filename + "' lacks the state '" + name +
+                                "' of this case (it was written by another case or an older tuberflow)");
+  CheckpointTable t;
+  t.name = name;
+  t.rows = in.read<double>(path.c_str(), H5T_NATIVE_DOUBLE, t.cols);
+  if (t.cols != cols)
+    throw std::invalid_argument("checkpoint '" + filename + "': state '" + name + "' has " +
+                                std::to_string(t.cols) + " columns, this case needs " + std::to_string(cols));
+  return t;
 }
 
 StateTable read_state(const std::string& filename)

@@ -5,13 +5,28 @@
 
 namespace tuberflow::dem
 {
+std::vector<double> event_rows(const std::vector<BodyEvent>& events)
+{
+  std::vector<double> rows;
+  rows.reserve(3 * events.size());
+  for (const auto& e : events)
+    rows.insert(rows.end(), {static_cast<double>(e.body), e.time, e.value}); // ids < 2^53
+  return rows;
+}
+
+std::vector<BodyEvent> events_from_rows(const std::vector<double>& rows)
+{
+  std::vector<BodyEvent> out;
+  for (std::size_t k = 0; k + 2 < rows.size(); k += 3)
+    out.push_back({static_cast<GlobalId>(rows[k]), rows[k + 1], rows[k + 2]});
+  return out;
+}
+
 std::vector<BodyEvent> gather_events(const std::vector<BodyEvent>& local, MPI_Comm comm)
 {
   int n_ranks = 1;
   MPI_Comm_size(comm, &n_ranks);
-  std::vector<double> buf;
-  for (const auto& e : local)
-    buf.insert(buf.end(), {static_cast<double>(e.body), e.time, e.value}); // ids < 2^53
+  const std::vector<double> buf = event_rows(local);
   int n = static_cast<int>(buf.size());
   std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
@@ -19,9 +34,7 @@ std::vector<BodyEvent> gather_events(const std::vector<BodyEvent>& local, MPI_Co
     offsets[r] = offsets[r - 1] + counts[r - 1];
   std::vector<double> all(static_cast<std::size_t>(offsets.back() + counts.back()));
   MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm);
-  std::vector<BodyEvent> out;
-  for (std::size_t k = 0; k + 2 < all.size(); k += 3)
-    out.push_back({static_cast<GlobalId>(all[k]), all[k + 1], all[k + 2]});
+  std::vector<BodyEvent> out = events_from_rows(all);
   std::sort(out.begin(), out.end(), [](const BodyEvent& a, const BodyEvent& b) { return a.body < b.body; });
   return out;
 }

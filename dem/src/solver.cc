@@ -799,6 +799,7 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
   contacts_of_.assign(p_.n_owned, 0);
   ++rebuilds_;
+  last_rebuild_step_ = step_;
 }
 
 int DemSolver::sink_of(const Vec3& x) const
@@ -1227,5 +1228,13 @@ void DemSolver::restore_bond_counters(const std::vector<std::int64_t>& formed,
   bonds_broken_.assign(nc, 0);
   if (rank_ == 0) // break events are summed over ranks: the restored total counts once
     bonds_broken_ = broken;
+}
+
+void DemSolver::restore_sunk(const std::vector<std::int64_t>& sunk)
+{
+  if (sunk.size() != params_.sinks.size())
+    throw std::invalid_argument("the checkpoint counts removed spheres for " + std::to_string(sunk.size()) +
+                                " sinks, the input defines " + std::to_string(params_.sinks.size()));
+  sunk_ = sunk; // global totals on every rank
 }
 } // namespace tuberflow::dem

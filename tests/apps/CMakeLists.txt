@@ -105,7 +105,19 @@ bad_input(rig_unknown_material "Paper1 rig/tuber material = 'clay' is not one of
           ${DATA}/rig_small.prm --set "Paper1 rig/tuber material=clay")
 bad_input(rig_head_angle "Paper1 rig/head angle=50: The string <50> does not match the given pattern <[Double 0...45 (inclusive)]>"
           ${DATA}/rig_small.prm --set "Paper1 rig/head angle=50")
-bad_input(rig_restart "cannot be restarted" ${DATA}/rig_small.prm --restart ${DATA}/rig_small.prm)
+bad_input(rig_restart_not_hdf5 "is not an HDF5 file" ${DATA}/rig_small.prm --restart ${DATA}/rig_small.prm)
+# A cut or changed checkpoint given to --restart: exit 2 naming the file, nothing written; never a
+# crash or a hang (corrupt_checkpoint.sh).
+add_test(NAME bad_input_corrupt_checkpoint
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/corrupt_checkpoint.sh ${EXE} ${BASE} ${WORK}/corrupt_checkpoint)
+set_tests_properties(bad_input_corrupt_checkpoint PROPERTIES LABELS "regression" TIMEOUT 300)
+# The rig continued from a checkpoint (its sensors' events in it) on another rank count: the
+# summary (T_rel, omega samples, counts), timeseries.csv and omega_samples.csv of an uninterrupted
+# run (restart_machine.sh). The checkpoint at t = 2 s holds retention and impact events.
+add_test(NAME restart_rig_summary
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_machine.sh ${MPI_CMD} ${EXE} run ${DATA}/rig_small.prm
+                 ${WORK}/restart_rig 2.0 timeseries.csv,omega_samples.csv)
+set_tests_properties(restart_rig_summary PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
 bad_input(rig_overfull "layers on the fill region" ${DATA}/rig_small.prm --set "Paper1 rig/tuber count=500")
 add_test(NAME bad_input_sweep_needs_rig
          COMMAND bash -c "rm -rf ${WORK}/bad_sweep; ${EXE} sweep ${DATA}/rig_small.prm ${BASE} --output ${WORK}/bad_sweep 2>&1 | grep -F 'sweep runs Paper 1 rig cases' && test \${PIPESTATUS[0]} -eq 2 && test ! -e ${WORK}/bad_sweep")
@@ -163,6 +175,18 @@ add_test(NAME mpi_paper2_separator_sinks_ranks_invariants
                  ${P2_AGG}/checkpoint.h5 ${WORK}/paper2_separator_sinks ${CMAKE_CURRENT_SOURCE_DIR}/paper2_separator_invariants.txt)
 set_tests_properties(mpi_paper2_separator_sinks_ranks_invariants PROPERTIES LABELS "mpi;regression" PROCESSORS 2
                      FIXTURES_REQUIRED paper2_agglomerate)
+# The separator continued from a checkpoint on another rank count (its start counts, removed soil
+# and collection time in it): the uninterrupted run's summary and separator_timeseries.csv; with
+# sinks from a periodic checkpoint and from a stop by SIGUSR1 (the run stops after a rebuild).
+function(separator_restart_test name case mode)
+  add_test(NAME ${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_machine.sh ${MPI_CMD} ${EXE} separator ${DATA}/${case}.prm
+                   ${WORK}/${name} ${mode} separator_timeseries.csv --set "Paper2 separator/agglomerate file=${P2_AGG}/checkpoint.h5")
+  set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" PROCESSORS 2 FIXTURES_REQUIRED paper2_agglomerate)
+endfunction()
+separator_restart_test(restart_separator_summary paper2_tiny_separator 0.5)
+separator_restart_test(restart_separator_sinks_summary paper2_tiny_separator_sinks 0.5)
+separator_restart_test(restart_separator_sinks_signal paper2_tiny_separator_sinks signal)
 function(separator_bad_input name expected)
   add_test(NAME bad_input_separator_${name}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} separator ${WORK}/bad_sep_${name}

@@ -110,13 +110,6 @@ InitialState Paper1Rig::initial_state(const CaseSetup& c)
   return s;
 }
 
-const char* Paper1Rig::restart_refusal() const
-{
-  return "cases with Paper1 rig/enable = true cannot be restarted (the sensors' recorded events "
-         "are not part of "
-         "a checkpoint); rerun the case from the start";
-}
-
 void Paper1Rig::attach(CaseRun& run)
 {
   GenericCase::attach(run);

@@ -42,7 +42,6 @@ public:
   void configure(CaseSetup& c) override;
   void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
   InitialState initial_state(const CaseSetup& c) override;
-  const char* restart_refusal() const override;
   void attach(CaseRun& run) override;
   void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;

@@ -27,6 +27,24 @@ void RigSensors::end_of_step(dem::DemSolver& solver)
   }
 }
 
+void RigSensors::save_state(std::vector<dem::CheckpointTable>& tables) const
+{
+  tables.push_back({"rig_retention", 3, dem::event_rows(retention_.local_events())});
+  tables.push_back({"rig_impact_spin", 3, dem::event_rows(spin_.local_events())});
+}
+
+void RigSensors::restore_state(const std::string& checkpoint)
+{
+  // Every rank reads all events; rank 0 keeps them (events are gathered sorted by body id, so
+  // where they are kept does not change a result).
+  auto events = [&](const char* name) {
+    const dem::CheckpointTable t = dem::read_checkpoint_table(checkpoint, name, 3);
+    return run_.rank() == 0 ? dem::events_from_rows(t.rows) : std::vector<dem::BodyEvent>{};
+  };
+  retention_.restore_events(events("rig_retention"));
+  spin_.restore_events(events("rig_impact_spin"));
+}
+
 bool RigSensors::settled(dem::DemSolver& s)
 {
   long long local[2] = {static_cast<long long>(retention_.local_events().size()),

@@ -18,6 +18,9 @@ public:
              double check_interval, double initial_mass, long long tubers);
   void end_of_step(dem::DemSolver& solver) override;
   void finish(CaseRun& run) override { settled(run.solver()); }
+  /// The events recorded so far (tables rig_retention, rig_impact_spin: body, time, value).
+  void save_state(std::vector<dem::CheckpointTable>& tables) const override;
+  void restore_state(const std::string& checkpoint) override;
 
   long long retained() const { return retained_; }
   long long spins() const { return spins_; }

@@ -74,13 +74,6 @@ InitialState Paper2Separator::initial_state(const CaseSetup& c)
   return s;
 }
 
-const char* Paper2Separator::restart_refusal() const
-{
-  return "cases with Paper2 separator/enable = true cannot be restarted (the sensors' records are "
-         "not part of a "
-         "checkpoint); rerun the case from the start";
-}
-
 void Paper2Separator::check_state(CaseRun& run)
 {
   const dem::DemSolver& s = run.solver();
@@ -89,12 +82,12 @@ void Paper2Separator::check_state(CaseRun& run)
     local[0] += s.particles().clump[i] == 0 && s.particles().material[i] == soil_material_;
   MPI_Allreduce(local, totals, 2, MPI_LONG_LONG, MPI_SUM, run.comm());
   start_.soil = totals[0], start_.potatoes = totals[1];
-  if (start_.soil == 0)
+  if (start_.soil == 0 && run.options().restart.empty())
     throw InputError("Paper2 separator/agglomerate file = '" + spec_.agglomerate_file +
                      "' holds no spheres of "
                      "Paper2 separator/soil material = '" +
                      spec_.soil_material + "'");
-  start_.bonds = s.bond_counts();
+  start_.bonds = s.bond_counts(); // a restart's: replaced by the checkpoint's (SeparatorSensors)
 }
 
 void Paper2Separator::announce(const CaseRun& run) const

@@ -33,7 +33,6 @@ public:
   void check(const CaseSetup& c) const override;
   void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
   InitialState initial_state(const CaseSetup& c) override;
-  const char* restart_refusal() const override;
   void check_state(CaseRun& run) override;
   void announce(const CaseRun& run) const override;
   void attach(CaseRun& run) override;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace tuberflow::apps
 {
@@ -18,7 +19,7 @@ long long every(double interval, double dt)
 } // namespace
 
 SeparatorSensors::SeparatorSensors(CaseRun& run, const SeparatorLayout& g, int soil_material,
-                                   const SeparatorStart& start, double check_interval,
+                                   SeparatorStart& start, double check_interval,
                                    double settle_time)
     : run_(run), tracker_(g, soil_material), start_(start),
       check_every_(every(check_interval, run.time_step())), settle_time_(settle_time),
@@ -46,6 +47,46 @@ void SeparatorSensors::end_of_step(dem::DemSolver& solver)
     run_.request_stop();
 }
 
+void SeparatorSensors::save_state(std::vector<dem::CheckpointTable>& tables) const
+{
+  // Global values, identical on every rank: rank 0 writes them.
+  const bool writer = run_.rank() == 0;
+  const dem::BondCounts& b = start_.bonds;
+  std::vector<double> start{double(start_.soil), double(start_.potatoes)};
+  for (std::size_t q = 0; q < b.names.size(); ++q)
+    start.insert(start.end(), {double(b.formed[q]), double(b.intact[q]), double(b.broken[q])});
+  const int cols = static_cast<int>(start.size());
+  tables.push_back({"separator_start", cols, writer ? start : std::vector<double>{}});
+  const std::vector<long long>& ids = tracker_.removed();
+  tables.push_back({"separator_removed", 1,
+                    writer ? std::vector<double>(ids.begin(), ids.end()) : std::vector<double>{}});
+  tables.push_back({"separator_collected", 1,
+                    writer ? std::vector<double>{all_collected_time_} : std::vector<double>{}});
+}
+
+void SeparatorSensors::restore_state(const std::string& checkpoint)
+{
+  dem::BondCounts& b = start_.bonds; // names and class count: the case's, from check_state()
+  const int classes = static_cast<int>(b.names.size());
+  const auto start = dem::read_checkpoint_table(checkpoint, "separator_start", 2 + 3 * classes);
+  if (start.rows.size() != static_cast<std::size_t>(2 + 3 * classes))
+    throw std::invalid_argument("checkpoint '" + checkpoint + "': separator_start has no row");
+  start_.soil = std::llround(start.rows[0]), start_.potatoes = std::llround(start.rows[1]);
+  for (int q = 0; q < classes; ++q)
+  {
+    b.formed[q] = std::llround(start.rows[2 + 3 * q]);
+    b.intact[q] = std::llround(start.rows[3 + 3 * q]);
+    b.broken[q] = std::llround(start.rows[4 + 3 * q]);
+  }
+  const auto removed = dem::read_checkpoint_table(checkpoint, "separator_removed", 1).rows;
+  std::vector<long long> ids;
+  for (const double id : removed)
+    ids.push_back(std::llround(id));
+  tracker_.restore_removed(std::move(ids));
+  const auto collected = dem::read_checkpoint_table(checkpoint, "separator_collected", 1).rows;
+  all_collected_time_ = collected.empty() ? -1 : collected[0];
+}
+
 SeparatorTimeSeries::SeparatorTimeSeries(CaseRun& run, const SeparatorSensors& sensors,
                                          const SeparatorStart& start, double interval)
     : run_(run), sensors_(sensors), start_(start), every_(every(interval, run.time_step())),
@@ -55,18 +96,35 @@ SeparatorTimeSeries::SeparatorTimeSeries(CaseRun& run, const SeparatorSensors& s
 
 void SeparatorTimeSeries::start(CaseRun& run)
 {
-  (void)run;
-  csv_.open();
-  if (csv_.active())
+  std::ostringstream h;
+  h << "time_s,soil_on_device,soil_removed,soil_collected,soil_lost,potatoes_on_device,"
+       "potatoes_collected";
+  for (const auto& n : start_.bonds.names)
+    h << ",bonds_" << n << "_intact,bonds_" << n << "_broken";
+  h << ",kinetic_energy_J";
+  // A restart into the stopped run's directory keeps the rows an uninterrupted run has before
+  // the checkpoint's step S (and the one at S if it is on the interval grid), as timeseries.csv.
+  const long long S = run.first_step();
+  const double dt = run.time_step();
+  bool have_S = false;
+  const long long kept =
+      run.options().restart.empty()
+          ? -1
+          : csv_.resume(h.str(), [&](const std::string& line) {
+              const long long step = std::llround(std::atof(line.c_str()) / dt);
+              have_S = have_S || (step == S && S % every_ == 0);
+              return step < S || (step == S && S % every_ == 0);
+            });
+  if (kept < 0)
   {
-    csv_.out() << "time_s,soil_on_device,soil_removed,soil_collected,soil_lost,potatoes_on_device,"
-                  "potatoes_collected";
-    for (const auto& n : start_.bonds.names)
-      csv_.out() << ",bonds_" << n << "_intact,bonds_" << n << "_broken";
-    csv_.out() << ",kinetic_energy_J\n";
+    csv_.open();
+    csv_.out() << h.str() << "\n";
     csv_.end_row();
   }
-  row();
+  int start_row = kept < 0 || (!have_S && S % every_ == 0); // rank 0 holds the file: it decides
+  MPI_Bcast(&start_row, 1, MPI_INT, 0, run.comm());
+  if (start_row)
+    row();
 }
 
 void SeparatorTimeSeries::row()

@@ -22,8 +22,9 @@ struct SeparatorStart
 class SeparatorSensors : public RunObserver
 {
 public:
+  /// `start` is filled by the machine's check_state(), or on a restart by restore_state().
   SeparatorSensors(CaseRun& run, const SeparatorLayout& g, int soil_material,
-                   const SeparatorStart& start, double check_interval, double settle_time);
+                   SeparatorStart& start, double check_interval, double settle_time);
   /// The census of the initial state (no check yet: the first is at the first check step).
   void start(CaseRun& run) override
   {
@@ -31,6 +32,11 @@ public:
   }
   void end_of_step(dem::DemSolver& solver) override;
   void finish(CaseRun& run) override { update(run.solver()); }
+  /// What a continuation needs: the start's counts (separator_start: soil, potatoes, then
+  /// formed, intact, broken per bond class), the removed soil ids (separator_removed) and the
+  /// time all potatoes were collected (separator_collected).
+  void save_state(std::vector<dem::CheckpointTable>& tables) const override;
+  void restore_state(const std::string& checkpoint) override;
 
   const Census& census() const { return census_; }
   /// When the last potato reached the collector or left [s]; -1 while potatoes are on the device.
@@ -40,7 +46,7 @@ private:
   void update(const dem::DemSolver& s);
   CaseRun& run_;
   SoilTracker tracker_;
-  const SeparatorStart& start_;
+  SeparatorStart& start_;
   long long check_every_;
   double settle_time_;
   bool deletes_; ///< Paper2 separator/delete removed soil: sinks remove the soil
@@ -53,6 +59,7 @@ class SeparatorTimeSeries : public RunObserver
 public:
   SeparatorTimeSeries(CaseRun& run, const SeparatorSensors& sensors, const SeparatorStart& start,
                       double interval);
+  /// A restart into the directory of the run it continues keeps the rows before the checkpoint.
   void start(CaseRun& run) override;
   void end_of_step(dem::DemSolver& solver) override;
   void finish(CaseRun& run) override { (void)run, csv_.close(); }

@@ -30,6 +30,13 @@ void SoilTracker::check(const dem::DemSolver& s)
   removed_.erase(std::unique(removed_.begin(), removed_.end()), removed_.end());
 }
 
+void SoilTracker::restore_removed(std::vector<long long> ids)
+{
+  removed_ = std::move(ids);
+  std::sort(removed_.begin(), removed_.end());
+  removed_.erase(std::unique(removed_.begin(), removed_.end()), removed_.end());
+}
+
 Census SoilTracker::census(const dem::DemSolver& s, long long soil_total,
                            long long potato_total) const
 {

@@ -35,6 +35,9 @@ public:
   /// Collective: records the owned soil spheres that have just fallen through (not needed, and
   /// not to be called, when sinks delete the removed soil).
   void check(const dem::DemSolver& s);
+  /// The removed ids (identical on every rank), and a continuation's restore of them.
+  const std::vector<long long>& removed() const { return removed_; }
+  void restore_removed(std::vector<long long> ids);
   /// Collective.
   Census census(const dem::DemSolver& s, long long soil_total, long long potato_total) const;
 

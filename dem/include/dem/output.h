@@ -33,8 +33,25 @@ private:
   std::vector<Entry> entries_;
 };
 
-/// Collective: the complete restartable state (particles incl. forces, contact histories, step).
-void write_checkpoint(const DemSolver& s, const std::string& filename);
+/// State of the layers above the DEM that a continuation needs besides the solver's (a sensor's
+/// recorded events, a tracker's list): `cols` values per row, every rank contributing its own rows
+/// (all in the same order of tables on every rank). Stored as dataset "state/<name>".
+struct CheckpointTable
+{
+  std::string name;
+  int cols = 1;
+  std::vector<double> rows; ///< row-major, rows.size() a multiple of cols (ids < 2^53 fit)
+};
+
+/// Collective: the complete restartable state (particles incl. forces, contact histories, step,
+/// removed counts per sink) and the tables of `extra`.
+void write_checkpoint(const DemSolver& s, const std::string& filename,
+                      const std::vector<CheckpointTable>& extra = {});
+
+/// Every rank: all rows (those of every rank that wrote it, in rank order) of the table `name`
+/// of a checkpoint. Throws std::invalid_argument if the file or the table is missing, or the table
+/// has not `cols` columns.
+CheckpointTable read_checkpoint_table(const std::string& filename, const std::string& name, int cols);
 
 /// Collective: reads a checkpoint into a constructed (not yet set up) solver. Throws
 /// std::invalid_argument if the file is missing or its history layout does not match the model.

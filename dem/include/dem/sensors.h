@@ -37,6 +37,10 @@ struct BodyEvent
 /// Gathers the events of all ranks, sorted by body id (collective; the result on every rank).
 std::vector<BodyEvent> gather_events(const std::vector<BodyEvent>& local, MPI_Comm comm);
 
+/// Events as rows of 3 doubles (body id, time, value), e.g. for a checkpoint table, and back.
+std::vector<double> event_rows(const std::vector<BodyEvent>& events);
+std::vector<BodyEvent> events_from_rows(const std::vector<double>& rows);
+
 class RetentionSensor
 {
 public:
@@ -44,6 +48,9 @@ public:
   /// Checks the owned bodies; call after every step.
   void update(DemSolver& s);
   const std::vector<BodyEvent>& local_events() const { return events_; }
+  /// A continuation: the events recorded before the checkpoint (on one rank; the flags of the
+  /// bodies, in the checkpoint, keep them from being recorded again).
+  void restore_events(std::vector<BodyEvent> events) { events_ = std::move(events); }
   const Box& region() const { return region_; }
 
 private:
@@ -59,6 +66,8 @@ public:
   ImpactSpinSensor(DemSolver& s, int wall, const Vec3& axis);
   void update(DemSolver& s);
   const std::vector<BodyEvent>& local_events() const { return events_; }
+  /// A continuation (as RetentionSensor::restore_events).
+  void restore_events(std::vector<BodyEvent> events) { events_ = std::move(events); }
 
 private:
   int wall_;

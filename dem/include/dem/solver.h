@@ -103,6 +103,11 @@ public:
   /// Decomposes, builds ghosts and lists; computes the forces at t = 0 unless restarted.
   void setup();
   void step();
+  /// Collective, between steps: a neighbour-list rebuild now (migration, sinks, ghosts, lists),
+  /// the forces kept. A checkpoint is written where a continuation from it rebuilds in setup();
+  /// with sinks, whose spheres leave at a rebuild, the run that wrote it must rebuild there too,
+  /// or the continuation deletes sunk spheres earlier than it would and is no longer bitwise.
+  void rebuild_now() { rebuild(false); }
 
   /// Adds an observer of the step (dem/step_observer.h), called after those added before it.
   /// Not owned; it must outlive the solver or be removed. Adding the same observer twice throws.
@@ -129,6 +134,8 @@ public:
   /// Collective. Wall forces are summed over ranks into each wall's force/torque.
   SolverStats stats();
   std::int64_t rebuilds() const { return rebuilds_; }
+  /// The step count at the last neighbour-list rebuild (during step() it is the new count).
+  std::int64_t last_rebuild_step() const { return last_rebuild_step_; }
   std::int64_t dropped() const { return dropped_; } ///< removed free spheres + clumps
   /// Free spheres removed by the sinks so far, per sink (global; included in dropped()).
   const std::vector<std::int64_t>& sunk() const { return sunk_; }
@@ -177,6 +184,8 @@ public:
   /// Global bond counters of a checkpoint (formed, broken per class).
   void restore_bond_counters(const std::vector<std::int64_t>& formed,
                              const std::vector<std::int64_t>& broken);
+  /// Removed spheres per sink of a checkpoint (global totals).
+  void restore_sunk(const std::vector<std::int64_t>& sunk);
 
 private:
   /// `bond_formation`: list every pair within the bond reach (form_bonds()).
@@ -216,7 +225,7 @@ private:
   std::vector<std::uint16_t> contacts_of_; ///< per owned particle, for cost-weighted balancing
   HistoryRecords pending_pairs_, pending_walls_;
   ObserverList observers_; ///< in the order added (fixed: part of the case); not copied
-  std::int64_t step_ = 0, rebuilds_ = 0, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
+  std::int64_t step_ = 0, rebuilds_ = 0, last_rebuild_step_ = -1, dropped_ = 0, rebalances_ = 0, last_balance_ = 0;
   std::vector<std::int64_t> sunk_; ///< per sink, global (SolverParameters::sinks)
   /// Index of the sink holding x, or -1.
   int sink_of(const Vec3& x) const;
