@@ -221,7 +221,7 @@ Halo::Halo(MPI_Comm comm) : comm_(comm)
 
 std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records,
                           const Domain& domain, const Decomposition& dec,
-                          const std::vector<int>& member_dest)
+                          const std::vector<int>& member_dest, std::vector<GlobalId>* dropped_ids)
 {
   // Drop ghosts; wrap; find destinations.
   p.resize(p.n_owned);
@@ -269,6 +269,8 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     if (dest[i] < 0)
     {
       ++dropped;
+      if (dropped_ids)
+        dropped_ids->push_back(p.gid[i]);
       continue;
     }
     if (dest[i] == rank_)

@@ -11,6 +11,23 @@ namespace
 {
 constexpr int max_wall_hits = 32;
 
+/// Collective: the ids of all ranks, sorted.
+std::vector<GlobalId> allgather_sorted(const std::vector<GlobalId>& local, MPI_Comm comm)
+{
+  int n_ranks = 1;
+  MPI_Comm_size(comm, &n_ranks);
+  const int n = static_cast<int>(local.size());
+  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
+  for (int r = 1; r < n_ranks; ++r)
+    offsets[r] = offsets[r - 1] + counts[r - 1];
+  std::vector<GlobalId> all(static_cast<std::size_t>(offsets.back() + counts.back()));
+  static_assert(sizeof(GlobalId) == sizeof(std::int64_t));
+  MPI_Allgatherv(local.data(), n, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T, comm);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
 /// Listed pairs are screened in blocks of this many: the touching ones (the contacts) go to a
 /// small buffer with their separation, then the contact laws run on the buffer. The two loops
 /// have no data-dependent branch on "touching" in the expensive one, and the block stays in L1.
@@ -739,12 +756,16 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   std::int64_t members_dropped = 0;
   for (std::size_t i = 0; i < member_dest.size(); ++i)
     members_dropped += p_.clump[i] != 0 && member_dest[i] < 0;
-  const std::size_t dropped = halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_, member_dest);
+  std::vector<GlobalId> gone; // particles that left the run here (bonds: dormant records pruned)
+  const std::size_t dropped =
+      halo_.migrate(p_, {&pairs, &wrec}, domain_, dec_, member_dest, bond_slot0_ >= 0 ? &gone : nullptr);
   link_members();
   // Removed bodies: free spheres, and whole clumps (a clump counts once, not per member sphere).
   std::int64_t d = static_cast<std::int64_t>(dropped) - members_dropped + clumps_dropped, dg = 0;
   MPI_Allreduce(&d, &dg, 1, MPI_INT64_T, MPI_SUM, comm_);
   dropped_ += dg;
+  if (bond_slot0_ >= 0 && dg > 0) // every rank needs the ids: partners of its dormant records
+    gone = allgather_sorted(gone, comm_);
 
   const double cutoff = ghost_cutoff();
   halo_.build_ghosts(p_, domain_, dec_, cutoff);
@@ -766,14 +787,16 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
                  BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
     std::vector<char> used;
     nlist_.restore_history(p_, pairs, &used);
-    // Records of bonds whose pair is not listed (broken and drifted apart, or the partner left
-    // the domain) stay as dormant broken bonds, so that the pair is never bonded again unless asked.
+    // Records of bonds whose pair is not listed (broken and drifted apart) stay as dormant broken
+    // bonds, so that the pair is never bonded again unless asked; those whose partner has just
+    // left the run go (it cannot come back), so that the records do not accumulate.
     dormant_.clear();
     dormant_.width = pairs.width;
     std::vector<double> h(static_cast<std::size_t>(pairs.width), 0.0); // contact state: none
     break_bond(h.data() + bond_slot0_);
     for (std::size_t r = 0; r < pairs.size(); ++r)
-      if (!used[r] && pairs.data[r * pairs.width + bond_slot0_ + bond_slot::state] != 0.0)
+      if (!used[r] && pairs.data[r * pairs.width + bond_slot0_ + bond_slot::state] != 0.0 &&
+          !std::binary_search(gone.begin(), gone.end(), static_cast<GlobalId>(pairs.key[r])))
         dormant_.push_back(pairs.owner[r], pairs.key[r], h.data());
   }
 

@@ -465,3 +465,43 @@ TEST(BondVerification, BrokenBondIsNotReformedUnlessAsked)
   EXPECT_EQ(c.intact[0], 1);
   EXPECT_EQ(c.broken[0], 1);
 }
+
+TEST(BondVerification, DormantRecordOfAPartnerThatLeftIsPruned)
+{
+  // Issue 17 (memory stays flat): a bond broken in tension; one sphere drifts slowly, the other
+  // leaves the box through a non-periodic face. While both are in the run, the broken bond is kept
+  // as a dormant record by each member (it must be, or the pair could bond again); once one has
+  // left, its record goes with it and the other's at the same rebuild: nothing accumulates when
+  // bonded soil leaves the domain.
+  System s;
+  const int soil = s.material("soil", soil_E, soil_nu, heavy_density);
+  s.interaction(soil, soil, 0.13, 0.56);
+  s.params.time_step = 1e-4;
+  s.params.skin = 1e-4;
+  s.domain = {{-0.05, -0.05, -0.05}, {0.05, 0.05, 0.05}, {false, false, false}};
+  s.params.bonds = one_class(table3(), 1, 0.5e-3);
+  const double R = 5e-3, gap = 0.2e-3;
+  s.sphere(1, soil, R, {-(R + 0.5 * gap), 0, 0}, {-0.01, 0, 0});
+  s.sphere(2, soil, R, {R + 0.5 * gap, 0, 0}, {1.0, 0, 0});
+  auto solver = s.build();
+  ASSERT_EQ(solver->form_bonds()[0], 1);
+  const double far = solver->parameters().bonds.reach(R) + 10 * s.params.skin;
+  auto surface_gap = [&]
+  {
+    const ParticleStore& p = solver->particles();
+    return norm(p.x[1] - p.x[0]) - 2 * R;
+  };
+  while (surface_gap() < far)
+    solver->step();
+  const long rebuilds = solver->rebuilds();
+  while (solver->rebuilds() == rebuilds) // the list without the pair
+    solver->step();
+  EXPECT_EQ(solver->bond_counts().broken[0], 1);
+  EXPECT_TRUE(solver->local_bonds().empty());
+  EXPECT_EQ(solver->dormant_bond_records(), 2u) << "the broken bond is remembered by both members";
+  while (solver->dropped() == 0 && solver->step_count() < 100000)
+    solver->step();
+  ASSERT_EQ(solver->dropped(), 1) << "sphere 2 has left through the +x face";
+  EXPECT_EQ(solver->particles().n_owned, 1u);
+  EXPECT_EQ(solver->dormant_bond_records(), 0u) << "the record of a partner that left is pruned";
+}

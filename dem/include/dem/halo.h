@@ -54,9 +54,11 @@ public:
   /// owned particle with its records to its owner rank. Returns the number dropped on this rank.
   /// Owned particles are sorted by gid afterwards; records sorted by (owner, key).
   /// `member_dest` (optional, per owned particle): destination rank of clump members (-1: drop),
-  /// decided by their clump; members are never wrapped on their own.
+  /// decided by their clump; members are never wrapped on their own. `dropped_ids` (optional):
+  /// the global ids of the dropped particles are appended.
   std::size_t migrate(ParticleStore& p, std::vector<HistoryRecords*> records, const Domain& domain,
-                      const Decomposition& dec, const std::vector<int>& member_dest = {});
+                      const Decomposition& dec, const std::vector<int>& member_dest = {},
+                      std::vector<GlobalId>* dropped_ids = nullptr);
 
   /// Removes old ghosts and creates new ones (sorted by gid, image). Finds the geometric
   /// neighbours first (neighbours()), and talks to nobody else.

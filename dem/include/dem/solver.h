@@ -14,7 +14,9 @@
 // owner, restored into the new list, written to checkpoints. Bonded pairs stay listed up to the
 // bond reach beyond contact (neighbor_list.h), and the ghost layer is widened by the same reach.
 // Broken bonds whose pair has left the list are kept as "dormant" records (migrating with their
-// owner, checkpointed), so that a broken bond is never re-formed unless asked.
+// owner, checkpointed), so that a broken bond is never re-formed unless asked; at the rebuild
+// where a partner leaves the run (out of the box, a sink, its clump gone) the records keyed by it
+// go (the ids of the particles that left are gathered then, one MPI_Allgatherv, only if any left).
 #include "dem/bodies.h"
 #include "dem/bonds.h"
 #include "dem/contact_law.h"
@@ -184,6 +186,9 @@ public:
   /// Global bond counters of a checkpoint (formed, broken per class).
   void restore_bond_counters(const std::vector<std::int64_t>& formed,
                              const std::vector<std::int64_t>& broken);
+  /// Dormant broken-bond records on this rank (broken bonds whose pair is not listed; pruned when
+  /// the partner leaves the run).
+  std::size_t dormant_bond_records() const { return dormant_.size(); }
   /// Removed spheres per sink of a checkpoint (global totals).
   void restore_sunk(const std::vector<std::int64_t>& sunk);
 
