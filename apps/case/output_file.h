@@ -5,7 +5,10 @@
 // in the observer's start() (the output directory exists from then on).
 #include "dem/output.h"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 namespace tuberflow::apps
@@ -29,7 +32,9 @@ public:
   {
     if (!active_ || committed_)
       return;
-    out_.close();
+    out_.close(); // a full disk fails here: no rename of an incomplete file
+    if (!out_)
+      throw std::runtime_error("cannot write " + path_ + ".part: " + std::strerror(errno));
     dem::commit_file(path_);
     committed_ = true;
   }

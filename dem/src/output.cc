@@ -3,13 +3,16 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 #include <stdexcept>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 
 namespace tuberflow::dem
 {
@@ -25,16 +28,29 @@ namespace
 class H5Out
 {
 public:
-  H5Out(const std::string& filename, MPI_Comm comm) : comm_(comm)
+  H5Out(const std::string& filename, MPI_Comm comm) : comm_(comm), filename_(filename)
   {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are checked and reported here
     hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
     H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL);
     file_ = H5Fcreate(filename.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
     H5Pclose(fapl);
-    if (file_ < 0)
-      throw std::runtime_error("cannot create HDF5 file " + filename);
+    if (any(file_ < 0))
+      failed("cannot create");
   }
-  ~H5Out() { H5Fclose(file_); }
+  ~H5Out()
+  {
+    if (file_ >= 0)
+      H5Fclose(file_);
+  }
+  /// Closes the file (writing what HDF5 still buffers); throws if that fails (a full disk).
+  void close()
+  {
+    const herr_t err = H5Fclose(file_);
+    file_ = -1;
+    if (any(err < 0))
+      failed("cannot complete");
+  }
 
   template <class T>
   void write(const char* name, const T* data, std::size_t rows, int cols, hid_t type)
@@ -64,8 +80,8 @@ public:
     static const double dummy = 0; // HDF5 rejects a null buffer even for an empty selection
     const herr_t err = total == 0 ? 0 : H5Dwrite(dset, type, mspace, fspace, xfer, data ? static_cast<const void*>(data) : &dummy);
     H5Pclose(xfer), H5Sclose(mspace), H5Dclose(dset), H5Sclose(fspace);
-    if (err < 0)
-      throw std::runtime_error(std::string("HDF5 write of dataset ") + name + " failed");
+    if (any(err < 0))
+      failed((std::string("cannot write dataset ") + name + " of").c_str());
   }
 
   void group(const char* name) { H5Gclose(H5Gcreate2(file_, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)); }
@@ -80,7 +96,29 @@ private:
     H5Awrite(a, type, value);
     H5Aclose(a), H5Sclose(space);
   }
+  /// Collective: whether any rank failed. A write error (a full disk) is thrown on every rank
+  /// together; one rank alone would leave the others waiting in the next collective HDF5 call.
+  bool any(bool failed_here) const
+  {
+    int f = failed_here, g = 0;
+    MPI_Allreduce(&f, &g, 1, MPI_INT, MPI_MAX, comm_);
+    return g != 0;
+  }
+  /// The error of a write. HDF5 keeps no errno worth showing (it was ENOENT after a full disk),
+  /// so a nearly full file system is named as the likely reason.
+  [[noreturn]] void failed(const char* what) const
+  {
+    const std::size_t slash = filename_.rfind('/');
+    const std::string dir = slash == std::string::npos ? "." : filename_.substr(0, slash + 1);
+    struct statvfs fs;
+    std::string why;
+    constexpr unsigned long long nearly_full = 1ull << 20; // [B]
+    if (statvfs(dir.c_str(), &fs) == 0 && fs.f_bavail * fs.f_frsize < nearly_full)
+      why = ": no space left on the device (" + std::to_string(fs.f_bavail * fs.f_frsize) + " bytes free)";
+    throw std::runtime_error(std::string(what) + " " + filename_ + why);
+  }
   MPI_Comm comm_;
+  std::string filename_;
   hid_t file_;
 };
 
@@ -195,6 +233,7 @@ void write_snapshot(const DemSolver& s, const std::string& filename)
     out.write("material", p.material.data(), n, 1, H5T_NATIVE_INT);
     out.attribute("time", s.time());
     out.attribute("step", static_cast<long long>(s.step_count()));
+    out.close();
   }
   barrier_and_commit(filename, s.comm());
 }
@@ -237,6 +276,9 @@ void XdmfIndex::write() const
         << ":/material</DataItem></Attribute>\n   </Grid>\n";
     }
     x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    x.close();
+    if (!x)
+      throw std::runtime_error("cannot write " + filename_ + ".part: " + std::strerror(errno));
   }
   commit_file(filename_);
 }
@@ -305,6 +347,7 @@ void write_checkpoint(const DemSolver& s, const std::string& filename,
     for (const CheckpointTable& t : extra)
       out.write(("state/" + t.name).c_str(), t.rows.data(), t.rows.size() / std::max(1, t.cols),
                 std::max(1, t.cols), H5T_NATIVE_DOUBLE);
+    out.close();
   }
   barrier_and_commit(filename, s.comm());
 }

@@ -254,6 +254,17 @@ add_test(NAME reliability_sigusr1_mpirun_np2 COMMAND bash ${STOP} term ${EXE} ${
 add_test(NAME reliability_kill9 COMMAND bash ${STOP} kill ${EXE} ${DATA}/dense_collide.prm ${WORK}/stop_kill "${MPI_CMD}" 1)
 set_tests_properties(reliability_sigterm reliability_kill9 PROPERTIES LABELS "reliability;apps")
 set_tests_properties(reliability_sigterm_one_rank_np2 reliability_sigusr1_mpirun_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
+# One rank of a 2-rank run killed by SIGKILL: the job ends within 30 s, the newest complete
+# checkpoint continues on 3 ranks to the uninterrupted run's final state (bitwise) and time series.
+add_test(NAME reliability_kill9_one_rank_np2
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_rank.sh ${MPI_CMD} ${EXE} ${BASE} ${WORK}/kill_rank)
+set_tests_properties(reliability_kill9_one_rank_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
+# The disk fills during output (a 400 kB tmpfs): exit 1 naming the file and the reason, no hang
+# at 2 ranks, every earlier output complete (full_disk.sh).
+add_test(NAME reliability_full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh ${EXE} ${BASE} ${WORK}/full_disk)
+add_test(NAME reliability_full_disk_np2 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/full_disk.sh ${EXE} ${BASE} ${WORK}/full_disk2 ${MPI_CMD})
+set_tests_properties(reliability_full_disk PROPERTIES LABELS "reliability;apps")
+set_tests_properties(reliability_full_disk_np2 PROPERTIES LABELS "reliability;apps;mpi" PROCESSORS 2)
 add_test(NAME reliability_insertion_material_required
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/bad_no_material
                  "Insertion/grains/material is not set; it is required" ${BASE} --set "Insertion/grains/material=")

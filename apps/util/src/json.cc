@@ -3,6 +3,8 @@
 #include "util/text.h"
 
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -107,8 +109,9 @@ void write_json(const std::string& path, const Json& j)
   {
     std::ofstream out(part);
     out << json_text(j) << "\n";
+    out.close(); // what the stream still buffers is written here (a full disk fails here)
     if (!out)
-      throw std::runtime_error("cannot write " + part);
+      throw std::runtime_error("cannot write " + part + ": " + std::strerror(errno));
   }
   if (std::rename(part.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot rename " + part + " to " + path);
