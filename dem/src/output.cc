@@ -161,6 +161,24 @@ public:
       H5Sclose(space), H5Dclose(dset);
       corrupt(name);
     }
+    // ... and its element type must be a plain number (a corrupt type can make HDF5 convert
+    // through a buffer of any size).
+    const hid_t ftype = H5Dget_type(dset);
+    const bool number = ftype >= 0 && (H5Tget_class(ftype) == H5T_INTEGER || H5Tget_class(ftype) == H5T_FLOAT) &&
+                        H5Tget_size(ftype) <= 8;
+    if (ftype >= 0)
+      H5Tclose(ftype);
+    // The stored bytes must lie in the file and be what the shape needs (HDF5 1.10 copies
+    // through unchecked buffers otherwise: a changed size field crashed it inside H5Dread).
+    const unsigned long long stored = H5Dget_storage_size(dset), offset = H5Dget_offset(dset);
+    const unsigned long long needed = dims[0] * (rank == 2 ? dims[1] : 1) * sizeof(T);
+    const bool in_file = stored <= file_size_ && (offset == HADDR_UNDEF || offset + stored <= file_size_) &&
+                         (offset == HADDR_UNDEF || stored == needed);
+    if (!number || !in_file)
+    {
+      H5Sclose(space), H5Dclose(dset);
+      corrupt(name);
+    }
     if (rank == 1)
       dims[1] = 1;
     cols = static_cast<int>(dims[1]);
@@ -568,6 +586,11 @@ StateTable read_state(const std::string& filename)
   const auto x = in.read<double>("position", H5T_NATIVE_DOUBLE, c);
   const auto v = in.read<double>("velocity", H5T_NATIVE_DOUBLE, c);
   const auto w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
+  for (const auto* a : {&x, &v, &w})
+    if (a->size() != 3 * id.size())
+      throw std::invalid_argument("checkpoint '" + filename + "': " + std::to_string(id.size()) +
+                                  " ids but " + std::to_string(a->size()) +
+                                  " position, velocity or angular velocity values (the file is corrupt)");
   std::vector<std::size_t> order(id.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
