@@ -370,66 +370,98 @@ void write_checkpoint(const DemSolver& s, const std::string& filename,
   barrier_and_commit(filename, s.comm());
 }
 
-void read_checkpoint(DemSolver& s, const std::string& filename)
+namespace
 {
-  ImportOptions continuation;
-  continuation.reset_time = false;
-  continuation.drop_wall_history = false;
-  continuation.check_time_step = true;
-  read_checkpoint(s, filename, continuation);
+/// The per-particle and per-clump datasets of a checkpoint as read (row-major, 3 or 4 values
+/// per row for vectors and quaternions).
+struct CheckpointData
+{
+  std::vector<long long> id;
+  std::vector<int> mat;
+  std::vector<double> radius;
+  std::vector<double> mass;
+  std::vector<double> inv_mass;
+  std::vector<double> inv_inertia;
+  std::vector<double> x;
+  std::vector<double> v;
+  std::vector<double> w;
+  std::vector<double> f;
+  std::vector<double> t;
+  std::vector<long long> clump;
+  std::vector<double> offset;
+  std::vector<long long> b_id;
+  std::vector<double> b_mass;
+  std::vector<double> b_I;
+  std::vector<double> b_X;
+  std::vector<double> b_V;
+  std::vector<double> b_q;
+  std::vector<double> b_L;
+  std::vector<double> b_F;
+  std::vector<double> b_T;
+  std::vector<std::uint32_t> b_flags;
+};
+
+CheckpointData read_data(H5In& in)
+{
+  CheckpointData d;
+  int c = 0;
+  d.id = in.read<long long>("id", H5T_NATIVE_LLONG, c);
+  d.mat = in.read<int>("material", H5T_NATIVE_INT, c);
+  d.radius = in.read<double>("radius", H5T_NATIVE_DOUBLE, c);
+  d.mass = in.read<double>("mass", H5T_NATIVE_DOUBLE, c);
+  d.inv_mass = in.read<double>("inv_mass", H5T_NATIVE_DOUBLE, c);
+  d.inv_inertia = in.read<double>("inv_inertia", H5T_NATIVE_DOUBLE, c);
+  d.x = in.read<double>("position", H5T_NATIVE_DOUBLE, c);
+  d.v = in.read<double>("velocity", H5T_NATIVE_DOUBLE, c);
+  d.w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
+  d.f = in.read<double>("force", H5T_NATIVE_DOUBLE, c);
+  d.t = in.read<double>("torque", H5T_NATIVE_DOUBLE, c);
+  d.clump = in.read<long long>("clump", H5T_NATIVE_LLONG, c);
+  d.offset = in.read<double>("body_offset", H5T_NATIVE_DOUBLE, c);
+  d.b_id = in.read<long long>("body_id", H5T_NATIVE_LLONG, c);
+  d.b_mass = in.read<double>("body_mass", H5T_NATIVE_DOUBLE, c);
+  d.b_I = in.read<double>("body_inertia", H5T_NATIVE_DOUBLE, c);
+  d.b_X = in.read<double>("body_position", H5T_NATIVE_DOUBLE, c);
+  d.b_V = in.read<double>("body_velocity", H5T_NATIVE_DOUBLE, c);
+  d.b_q = in.read<double>("body_orientation", H5T_NATIVE_DOUBLE, c);
+  d.b_L = in.read<double>("body_angular_momentum", H5T_NATIVE_DOUBLE, c);
+  d.b_F = in.read<double>("body_force", H5T_NATIVE_DOUBLE, c);
+  d.b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
+  d.b_flags = in.read<std::uint32_t>("body_flags", H5T_NATIVE_UINT32, c);
+  return d;
 }
 
-void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOptions& options)
+/// Throws unless each named dataset holds n x cols values.
+void check_rows(const std::string& filename, std::size_t n, int cols,
+                std::initializer_list<std::pair<const char*, std::size_t>> sets)
 {
-  H5In in(filename);
-  int c = 0;
-  const auto id = in.read<long long>("id", H5T_NATIVE_LLONG, c);
-  const auto mat = in.read<int>("material", H5T_NATIVE_INT, c);
-  const auto radius = in.read<double>("radius", H5T_NATIVE_DOUBLE, c);
-  const auto mass = in.read<double>("mass", H5T_NATIVE_DOUBLE, c);
-  const auto inv_mass = in.read<double>("inv_mass", H5T_NATIVE_DOUBLE, c);
-  const auto inv_inertia = in.read<double>("inv_inertia", H5T_NATIVE_DOUBLE, c);
-  const auto x = in.read<double>("position", H5T_NATIVE_DOUBLE, c);
-  const auto v = in.read<double>("velocity", H5T_NATIVE_DOUBLE, c);
-  const auto w = in.read<double>("angular_velocity", H5T_NATIVE_DOUBLE, c);
-  const auto f = in.read<double>("force", H5T_NATIVE_DOUBLE, c);
-  const auto t = in.read<double>("torque", H5T_NATIVE_DOUBLE, c);
-  const auto clump = in.read<long long>("clump", H5T_NATIVE_LLONG, c);
-  const auto offset = in.read<double>("body_offset", H5T_NATIVE_DOUBLE, c);
-  const auto b_id = in.read<long long>("body_id", H5T_NATIVE_LLONG, c);
-  const auto b_mass = in.read<double>("body_mass", H5T_NATIVE_DOUBLE, c);
-  const auto b_I = in.read<double>("body_inertia", H5T_NATIVE_DOUBLE, c);
-  const auto b_X = in.read<double>("body_position", H5T_NATIVE_DOUBLE, c);
-  const auto b_V = in.read<double>("body_velocity", H5T_NATIVE_DOUBLE, c);
-  const auto b_q = in.read<double>("body_orientation", H5T_NATIVE_DOUBLE, c);
-  const auto b_L = in.read<double>("body_angular_momentum", H5T_NATIVE_DOUBLE, c);
-  const auto b_F = in.read<double>("body_force", H5T_NATIVE_DOUBLE, c);
-  const auto b_T = in.read<double>("body_torque", H5T_NATIVE_DOUBLE, c);
-  const auto b_flags = in.read<std::uint32_t>("body_flags", H5T_NATIVE_UINT32, c);
-  // A corrupt file may hold datasets of inconsistent lengths: checked before any is indexed.
-  auto rows = [&](std::size_t n, int cols, std::initializer_list<std::pair<const char*, std::size_t>> sets) {
-    for (const auto& [name, size] : sets)
-      if (size != n * static_cast<std::size_t>(cols))
-        throw std::invalid_argument("checkpoint '" + filename + "': dataset " + name + " holds " +
-                                    std::to_string(size) + " values, " + std::to_string(n) + " x " +
-                                    std::to_string(cols) + " expected (the file is corrupt)");
-  };
-  const std::size_t np = id.size(), nb = b_id.size();
-  rows(np, 1, {{"material", mat.size()}, {"radius", radius.size()}, {"mass", mass.size()},
-               {"inv_mass", inv_mass.size()}, {"inv_inertia", inv_inertia.size()}, {"clump", clump.size()}});
-  rows(np, 3, {{"position", x.size()}, {"velocity", v.size()}, {"angular_velocity", w.size()},
-               {"force", f.size()}, {"torque", t.size()}, {"body_offset", offset.size()}});
-  rows(nb, 1, {{"body_mass", b_mass.size()}, {"body_flags", b_flags.size()}});
-  rows(nb, 3, {{"body_inertia", b_I.size()}, {"body_position", b_X.size()}, {"body_velocity", b_V.size()},
-               {"body_angular_momentum", b_L.size()}, {"body_force", b_F.size()}, {"body_torque", b_T.size()}});
-  rows(nb, 4, {{"body_orientation", b_q.size()}});
-  const long long width = in.attribute_ll("history_width");
-  if (width != s.history_width())
-    throw std::invalid_argument("checkpoint '" + filename + "' holds " + std::to_string(width) +
-                                " history values per contact, the input's contact model and bonds need " +
-                                std::to_string(s.history_width()) +
-                                " (Contact model or Bonds/enable differ from the run that wrote it)");
-  // ... and values no run can have (a changed byte): every rank checks all, so all throw alike.
+  for (const auto& [name, size] : sets)
+    if (size != n * static_cast<std::size_t>(cols))
+      throw std::invalid_argument("checkpoint '" + filename + "': dataset " + name + " holds " +
+                                  std::to_string(size) + " values, " + std::to_string(n) + " x " +
+                                  std::to_string(cols) + " expected (the file is corrupt)");
+}
+
+/// A corrupt file may hold datasets of inconsistent lengths: checked before any is indexed.
+void check_lengths(const CheckpointData& d, const std::string& filename)
+{
+  const std::size_t np = d.id.size(), nb = d.b_id.size();
+  check_rows(filename, np, 1, {{"material", d.mat.size()}, {"radius", d.radius.size()}, {"mass", d.mass.size()},
+               {"inv_mass", d.inv_mass.size()}, {"inv_inertia", d.inv_inertia.size()}, {"clump", d.clump.size()}});
+  check_rows(filename, np, 3, {{"position", d.x.size()}, {"velocity", d.v.size()}, {"angular_velocity", d.w.size()},
+               {"force", d.f.size()}, {"torque", d.t.size()}, {"body_offset", d.offset.size()}});
+  check_rows(filename, nb, 1, {{"body_mass", d.b_mass.size()}, {"body_flags", d.b_flags.size()}});
+  check_rows(filename, nb, 3, {{"body_inertia", d.b_I.size()}, {"body_position", d.b_X.size()}, {"body_velocity", d.b_V.size()},
+               {"body_angular_momentum", d.b_L.size()}, {"body_force", d.b_F.size()}, {"body_torque", d.b_T.size()}});
+  check_rows(filename, nb, 4, {{"body_orientation", d.b_q.size()}});
+}
+
+/// Values no run can have (a changed byte); every rank checks all, so all throw alike. Positions
+/// must lie within a box length of the domain (a run's are, up to a skin; Domain::wrap and the
+/// cell lists assume it).
+void check_values(const CheckpointData& d, const std::string& filename, const Box& box)
+{
+  const std::size_t np = d.id.size(), nb = d.b_id.size();
   auto values = [&](const char* what, long long gid, std::initializer_list<double> positive,
                     std::initializer_list<double> finite) {
     bool ok = true;
@@ -442,32 +474,100 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
                                   " has a non-finite, or a non-positive size or mass (the file is corrupt)");
   };
   for (std::size_t i = 0; i < np; ++i)
-    values("particle", id[i], {radius[i], mass[i]},
-           {inv_mass[i], inv_inertia[i], x[3 * i], x[3 * i + 1], x[3 * i + 2], v[3 * i], v[3 * i + 1],
-            v[3 * i + 2], w[3 * i], w[3 * i + 1], w[3 * i + 2], f[3 * i], f[3 * i + 1], f[3 * i + 2],
-            t[3 * i], t[3 * i + 1], t[3 * i + 2], offset[3 * i], offset[3 * i + 1], offset[3 * i + 2]});
+    values("particle", d.id[i], {d.radius[i], d.mass[i]},
+           {d.inv_mass[i], d.inv_inertia[i], d.x[3 * i], d.x[3 * i + 1], d.x[3 * i + 2], d.v[3 * i], d.v[3 * i + 1],
+            d.v[3 * i + 2], d.w[3 * i], d.w[3 * i + 1], d.w[3 * i + 2], d.f[3 * i], d.f[3 * i + 1], d.f[3 * i + 2],
+            d.t[3 * i], d.t[3 * i + 1], d.t[3 * i + 2], d.offset[3 * i], d.offset[3 * i + 1], d.offset[3 * i + 2]});
   for (std::size_t k = 0; k < nb; ++k)
-    values("clump", b_id[k], {b_mass[k]},
-           {b_I[3 * k], b_I[3 * k + 1], b_I[3 * k + 2], b_X[3 * k], b_X[3 * k + 1], b_X[3 * k + 2],
-            b_V[3 * k], b_V[3 * k + 1], b_V[3 * k + 2], b_q[4 * k], b_q[4 * k + 1], b_q[4 * k + 2],
-            b_q[4 * k + 3], b_L[3 * k], b_L[3 * k + 1], b_L[3 * k + 2], b_F[3 * k], b_F[3 * k + 1],
-            b_F[3 * k + 2], b_T[3 * k], b_T[3 * k + 1], b_T[3 * k + 2]});
-  // Positions within a box length of the domain (a run's are, up to a skin; Domain::wrap and the
-  // cell lists assume it).
-  const Box& box = s.domain().box();
+    values("clump", d.b_id[k], {d.b_mass[k]},
+           {d.b_I[3 * k], d.b_I[3 * k + 1], d.b_I[3 * k + 2], d.b_X[3 * k], d.b_X[3 * k + 1], d.b_X[3 * k + 2],
+            d.b_V[3 * k], d.b_V[3 * k + 1], d.b_V[3 * k + 2], d.b_q[4 * k], d.b_q[4 * k + 1], d.b_q[4 * k + 2],
+            d.b_q[4 * k + 3], d.b_L[3 * k], d.b_L[3 * k + 1], d.b_L[3 * k + 2], d.b_F[3 * k], d.b_F[3 * k + 1],
+            d.b_F[3 * k + 2], d.b_T[3 * k], d.b_T[3 * k + 1], d.b_T[3 * k + 2]});
   auto near_box = [&](const char* what, long long gid, const double* X) {
-    for (int d = 0; d < 3; ++d)
+    for (int a = 0; a < 3; ++a)
     {
-      const double L = box.hi[d] - box.lo[d];
-      if (!(X[d] >= box.lo[d] - L && X[d] <= box.hi[d] + L))
+      const double L = box.hi[a] - box.lo[a];
+      if (!(X[a] >= box.lo[a] - L && X[a] <= box.hi[a] + L))
         throw std::invalid_argument("checkpoint '" + filename + "': " + what + " " + std::to_string(gid) +
                                     " lies far outside the domain (the file is corrupt or of another case)");
     }
   };
   for (std::size_t i = 0; i < np; ++i)
-    near_box("particle", id[i], &x[3 * i]);
+    near_box("particle", d.id[i], &d.x[3 * i]);
   for (std::size_t k = 0; k < nb; ++k)
-    near_box("clump", b_id[k], &b_X[3 * k]);
+    near_box("clump", d.b_id[k], &d.b_X[3 * k]);
+}
+
+/// The history records (pairs or walls: datasets PREFIX_owner, _key, _data) of the particles
+/// this rank keeps (`kept`, sorted).
+HistoryRecords owned_records(H5In& in, const std::string& filename, const std::string& prefix,
+                             int record_width, const std::vector<GlobalId>& kept)
+{
+  const std::string owner = prefix + "_owner", key = prefix + "_key", data = prefix + "_data";
+  HistoryRecords r;
+  r.width = record_width;
+  int cc = 0, cw = 0;
+  const auto o = in.read<long long>(owner.c_str(), H5T_NATIVE_LLONG, cc);
+  const auto k = in.read<long long>(key.c_str(), H5T_NATIVE_LLONG, cc);
+  const auto d = in.read<double>(data.c_str(), H5T_NATIVE_DOUBLE, cw);
+  check_rows(filename, o.size(), 1, {{key.c_str(), k.size()}});
+  check_rows(filename, o.size(), cw, {{data.c_str(), d.size()}});
+  if (!o.empty() && cw < record_width)
+    throw std::invalid_argument("checkpoint '" + filename + "': dataset " + data + " has " +
+                                std::to_string(cw) + " columns, " + std::to_string(record_width) + " expected");
+  for (std::size_t i = 0; i < o.size(); ++i)
+    if (std::binary_search(kept.begin(), kept.end(), static_cast<GlobalId>(o[i])))
+      r.push_back(o[i], k[i], d.data() + i * cw);
+  return r;
+}
+
+/// The global counters: bonds formed and broken per class, removed spheres per sink (a
+/// continuation only).
+void restore_counters(DemSolver& s, H5In& in, const ImportOptions& options)
+{
+  int c = 0;
+  if (s.parameters().bonds.enabled())
+  {
+    std::vector<std::int64_t> formed, broken;
+    if (in.has("bond_counters"))
+    {
+      const auto bc = in.read<long long>("bond_counters", H5T_NATIVE_LLONG, c);
+      for (std::size_t k = 0; k + 1 < bc.size(); k += 2)
+        formed.push_back(bc[k]), broken.push_back(bc[k + 1]);
+    }
+    s.restore_bond_counters(formed, broken);
+  }
+  if (!options.reset_time && in.has("sunk"))
+  {
+    const auto sunk = in.read<long long>("sunk", H5T_NATIVE_LLONG, c);
+    s.restore_sunk(std::vector<std::int64_t>(sunk.begin(), sunk.end()));
+  }
+}
+
+} // namespace
+
+void read_checkpoint(DemSolver& s, const std::string& filename)
+{
+  ImportOptions continuation;
+  continuation.reset_time = false;
+  continuation.drop_wall_history = false;
+  continuation.check_time_step = true;
+  read_checkpoint(s, filename, continuation);
+}
+
+void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOptions& options)
+{
+  H5In in(filename);
+  const CheckpointData cp = read_data(in);
+  check_lengths(cp, filename);
+  const long long width = in.attribute_ll("history_width");
+  if (width != s.history_width())
+    throw std::invalid_argument("checkpoint '" + filename + "' holds " + std::to_string(width) +
+                                " history values per contact, the input's contact model and bonds need " +
+                                std::to_string(s.history_width()) +
+                                " (Contact model or Bonds/enable differ from the run that wrote it)");
+  check_values(cp, filename, s.domain().box());
   const long long step = in.attribute_ll("step"), dropped = in.attribute_ll("dropped");
   if (step < 0 || dropped < 0 || static_cast<double>(step) > 1e15)
     throw std::invalid_argument("checkpoint '" + filename + "': step " + std::to_string(step) + " or removed count " +
@@ -489,77 +589,45 @@ void read_checkpoint(DemSolver& s, const std::string& filename, const ImportOpti
                                   std::to_string(X.y) + ", " + std::to_string(X.z) + ") m");
   };
   BodyStore bodies;
-  for (std::size_t k = 0; k < b_id.size(); ++k)
+  for (std::size_t k = 0; k < cp.b_id.size(); ++k)
   {
-    const Vec3 X = v3(b_X, k) + options.shift;
-    inside(X, "clump", b_id[k]);
+    const Vec3 X = v3(cp.b_X, k) + options.shift;
+    inside(X, "clump", cp.b_id[k]);
     if (s.decomposition().owner(s.domain().wrap(X)) != rank)
       continue;
-    bodies.push_back(b_id[k], b_mass[k], v3(b_I, k), X, v3(b_V, k) + options.velocity,
-                     {b_q[4 * k], b_q[4 * k + 1], b_q[4 * k + 2], b_q[4 * k + 3]}, v3(b_L, k));
-    bodies.F.back() = v3(b_F, k), bodies.T.back() = v3(b_T, k);
-    bodies.flags.back() = b_flags[k];
+    bodies.push_back(cp.b_id[k], cp.b_mass[k], v3(cp.b_I, k), X, v3(cp.b_V, k) + options.velocity,
+                     {cp.b_q[4 * k], cp.b_q[4 * k + 1], cp.b_q[4 * k + 2], cp.b_q[4 * k + 3]}, v3(cp.b_L, k));
+    bodies.F.back() = v3(cp.b_F, k), bodies.T.back() = v3(cp.b_T, k);
+    bodies.flags.back() = cp.b_flags[k];
   }
   bodies.sort_by_id();
   ParticleStore p;
   std::vector<GlobalId> kept;
-  for (std::size_t i = 0; i < id.size(); ++i)
+  for (std::size_t i = 0; i < cp.id.size(); ++i)
   {
-    const Vec3 xi = Vec3{x[3 * i], x[3 * i + 1], x[3 * i + 2]} + options.shift;
-    if (clump[i] == 0)
-      inside(xi, "particle", id[i]);
-    if (clump[i] != 0 ? bodies.find(clump[i]) < 0 : s.decomposition().owner(s.domain().wrap(xi)) != rank)
+    const Vec3 xi = Vec3{cp.x[3 * i], cp.x[3 * i + 1], cp.x[3 * i + 2]} + options.shift;
+    if (cp.clump[i] == 0)
+      inside(xi, "particle", cp.id[i]);
+    if (cp.clump[i] != 0 ? bodies.find(cp.clump[i]) < 0 : s.decomposition().owner(s.domain().wrap(xi)) != rank)
       continue;
-    p.gid.push_back(id[i]), p.material.push_back(mat[i]), p.radius.push_back(radius[i]);
-    p.mass.push_back(mass[i]), p.inv_mass.push_back(inv_mass[i]), p.inv_inertia.push_back(inv_inertia[i]);
-    p.x.push_back(xi), p.v.push_back(Vec3{v[3 * i], v[3 * i + 1], v[3 * i + 2]} + options.velocity);
-    p.w.push_back({w[3 * i], w[3 * i + 1], w[3 * i + 2]});
-    p.f.push_back({f[3 * i], f[3 * i + 1], f[3 * i + 2]});
-    p.t.push_back({t[3 * i], t[3 * i + 1], t[3 * i + 2]});
+    p.gid.push_back(cp.id[i]), p.material.push_back(cp.mat[i]), p.radius.push_back(cp.radius[i]);
+    p.mass.push_back(cp.mass[i]), p.inv_mass.push_back(cp.inv_mass[i]), p.inv_inertia.push_back(cp.inv_inertia[i]);
+    p.x.push_back(xi), p.v.push_back(Vec3{cp.v[3 * i], cp.v[3 * i + 1], cp.v[3 * i + 2]} + options.velocity);
+    p.w.push_back({cp.w[3 * i], cp.w[3 * i + 1], cp.w[3 * i + 2]});
+    p.f.push_back({cp.f[3 * i], cp.f[3 * i + 1], cp.f[3 * i + 2]});
+    p.t.push_back({cp.t[3 * i], cp.t[3 * i + 1], cp.t[3 * i + 2]});
     p.shift.push_back({}), p.image.push_back(13);
-    p.clump.push_back(clump[i]), p.body_offset.push_back({offset[3 * i], offset[3 * i + 1], offset[3 * i + 2]});
-    kept.push_back(id[i]);
+    p.clump.push_back(cp.clump[i]), p.body_offset.push_back({cp.offset[3 * i], cp.offset[3 * i + 1], cp.offset[3 * i + 2]});
+    kept.push_back(cp.id[i]);
   }
   std::sort(kept.begin(), kept.end());
-  auto records = [&](const char* owner, const char* key, const char* data, int record_width) {
-    HistoryRecords r;
-    r.width = record_width;
-    int cc = 0, cw = 0;
-    const auto o = in.read<long long>(owner, H5T_NATIVE_LLONG, cc);
-    const auto k = in.read<long long>(key, H5T_NATIVE_LLONG, cc);
-    const auto d = in.read<double>(data, H5T_NATIVE_DOUBLE, cw);
-    rows(o.size(), 1, {{key, k.size()}});
-    rows(o.size(), cw, {{data, d.size()}});
-    if (!o.empty() && cw < record_width)
-      throw std::invalid_argument("checkpoint '" + filename + "': dataset " + data + " has " +
-                                  std::to_string(cw) + " columns, " + std::to_string(record_width) + " expected");
-    for (std::size_t i = 0; i < o.size(); ++i)
-      if (std::binary_search(kept.begin(), kept.end(), static_cast<GlobalId>(o[i])))
-        r.push_back(o[i], k[i], d.data() + i * cw);
-    return r;
-  };
-  HistoryRecords pairs = records("pair_owner", "pair_key", "pair_data", static_cast<int>(width));
-  HistoryRecords walls = records("wall_owner", "wall_key", "wall_data", s.wall_history_width());
+  HistoryRecords pairs = owned_records(in, filename, "pair", static_cast<int>(width), kept);
+  HistoryRecords walls = owned_records(in, filename, "wall", s.wall_history_width(), kept);
   if (options.drop_wall_history)
     walls.clear();
   s.restore(options.reset_time ? 0 : step, options.reset_time ? 0 : dropped,
             std::move(p), std::move(bodies), std::move(pairs), std::move(walls));
-  if (s.parameters().bonds.enabled())
-  {
-    std::vector<std::int64_t> formed, broken;
-    if (in.has("bond_counters"))
-    {
-      const auto bc = in.read<long long>("bond_counters", H5T_NATIVE_LLONG, c);
-      for (std::size_t k = 0; k + 1 < bc.size(); k += 2)
-        formed.push_back(bc[k]), broken.push_back(bc[k + 1]);
-    }
-    s.restore_bond_counters(formed, broken);
-  }
-  if (!options.reset_time && in.has("sunk"))
-  {
-    const auto sunk = in.read<long long>("sunk", H5T_NATIVE_LLONG, c);
-    s.restore_sunk(std::vector<std::int64_t>(sunk.begin(), sunk.end()));
-  }
+  restore_counters(s, in, options);
 }
 
 CheckpointTable read_checkpoint_table(const std::string& filename, const std::string& name, int cols)
