@@ -376,28 +376,10 @@ namespace
 /// per row for vectors and quaternions).
 struct CheckpointData
 {
-  std::vector<long long> id;
+  std::vector<long long> id, clump, b_id;
   std::vector<int> mat;
-  std::vector<double> radius;
-  std::vector<double> mass;
-  std::vector<double> inv_mass;
-  std::vector<double> inv_inertia;
-  std::vector<double> x;
-  std::vector<double> v;
-  std::vector<double> w;
-  std::vector<double> f;
-  std::vector<double> t;
-  std::vector<long long> clump;
-  std::vector<double> offset;
-  std::vector<long long> b_id;
-  std::vector<double> b_mass;
-  std::vector<double> b_I;
-  std::vector<double> b_X;
-  std::vector<double> b_V;
-  std::vector<double> b_q;
-  std::vector<double> b_L;
-  std::vector<double> b_F;
-  std::vector<double> b_T;
+  std::vector<double> radius, mass, inv_mass, inv_inertia, x, v, w, f, t, offset;
+  std::vector<double> b_mass, b_I, b_X, b_V, b_q, b_L, b_F, b_T;
   std::vector<std::uint32_t> b_flags;
 };
 

@@ -1,5 +1,7 @@
 #include "dem/sensors.h"
 
+#include "dem/gather.h"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -24,16 +26,7 @@ std::vector<BodyEvent> events_from_rows(const std::vector<double>& rows)
 
 std::vector<BodyEvent> gather_events(const std::vector<BodyEvent>& local, MPI_Comm comm)
 {
-  int n_ranks = 1;
-  MPI_Comm_size(comm, &n_ranks);
-  const std::vector<double> buf = event_rows(local);
-  int n = static_cast<int>(buf.size());
-  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 1; r < n_ranks; ++r)
-    offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<double> all(static_cast<std::size_t>(offsets.back() + counts.back()));
-  MPI_Allgatherv(buf.data(), n, MPI_DOUBLE, all.data(), counts.data(), offsets.data(), MPI_DOUBLE, comm);
+  const std::vector<double> all = allgather(event_rows(local), comm);
   std::vector<BodyEvent> out = events_from_rows(all);
   std::sort(out.begin(), out.end(), [](const BodyEvent& a, const BodyEvent& b) { return a.body < b.body; });
   return out;

@@ -1,5 +1,7 @@
 #include "dem/solver.h"
 
+#include "dem/gather.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -10,23 +12,6 @@ namespace tuberflow::dem
 namespace
 {
 constexpr int max_wall_hits = 32;
-
-/// Collective: the ids of all ranks, sorted.
-std::vector<GlobalId> allgather_sorted(const std::vector<GlobalId>& local, MPI_Comm comm)
-{
-  int n_ranks = 1;
-  MPI_Comm_size(comm, &n_ranks);
-  const int n = static_cast<int>(local.size());
-  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
-  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm);
-  for (int r = 1; r < n_ranks; ++r)
-    offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<GlobalId> all(static_cast<std::size_t>(offsets.back() + counts.back()));
-  static_assert(sizeof(GlobalId) == sizeof(std::int64_t));
-  MPI_Allgatherv(local.data(), n, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T, comm);
-  std::sort(all.begin(), all.end());
-  return all;
-}
 
 /// Listed pairs are screened in blocks of this many: the touching ones (the contacts) go to a
 /// small buffer with their separation, then the contact laws run on the buffer. The two loops
@@ -765,7 +750,10 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   MPI_Allreduce(&d, &dg, 1, MPI_INT64_T, MPI_SUM, comm_);
   dropped_ += dg;
   if (bond_slot0_ >= 0 && dg > 0) // every rank needs the ids: partners of its dormant records
-    gone = allgather_sorted(gone, comm_);
+  {
+    gone = allgather(gone, comm_);
+    std::sort(gone.begin(), gone.end());
+  }
 
   const double cutoff = ghost_cutoff();
   halo_.build_ghosts(p_, domain_, dec_, cutoff);

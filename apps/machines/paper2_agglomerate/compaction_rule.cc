@@ -1,6 +1,7 @@
 #include "machines/paper2_agglomerate/compaction_rule.h"
 
 #include "dem/bonds.h"
+#include "dem/gather.h"
 
 #include <algorithm>
 #include <cmath>
@@ -24,16 +25,7 @@ std::vector<std::pair<std::int64_t, std::int64_t>> compacted_pairs(const dem::De
     if (F >= ratio * bc.normal_strength * g.A)
       local.push_back(q.a), local.push_back(q.b);
   }
-  int n_ranks = 1;
-  MPI_Comm_size(s.comm(), &n_ranks);
-  const int n_local = static_cast<int>(local.size());
-  std::vector<int> counts(static_cast<std::size_t>(n_ranks)), offsets(counts.size(), 0);
-  MPI_Allgather(&n_local, 1, MPI_INT, counts.data(), 1, MPI_INT, s.comm());
-  for (std::size_t r = 1; r < counts.size(); ++r)
-    offsets[r] = offsets[r - 1] + counts[r - 1];
-  std::vector<std::int64_t> all(static_cast<std::size_t>(offsets.back() + counts.back()));
-  MPI_Allgatherv(local.data(), n_local, MPI_INT64_T, all.data(), counts.data(), offsets.data(),
-                 MPI_INT64_T, s.comm());
+  const std::vector<std::int64_t> all = dem::allgather(local, s.comm());
   std::vector<std::pair<std::int64_t, std::int64_t>> out;
   for (std::size_t k = 0; k + 1 < all.size(); k += 2)
     out.emplace_back(all[k], all[k + 1]);

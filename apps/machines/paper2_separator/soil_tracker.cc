@@ -1,5 +1,7 @@
 #include "machines/paper2_separator/soil_tracker.h"
 
+#include "dem/gather.h"
+
 #include <algorithm>
 
 namespace tuberflow::apps
@@ -12,19 +14,9 @@ void SoilTracker::check(const dem::DemSolver& s)
     if (p.clump[i] == 0 && p.material[i] == soil_ && g_.removed(p.x[i]) &&
         !std::binary_search(removed_.begin(), removed_.end(), p.gid[i]))
       fresh.push_back(p.gid[i]);
-  int n_ranks = 1;
-  MPI_Comm_size(s.comm(), &n_ranks);
-  const int n_local = static_cast<int>(fresh.size());
-  std::vector<int> counts(n_ranks), offsets(n_ranks, 0);
-  MPI_Allgather(&n_local, 1, MPI_INT, counts.data(), 1, MPI_INT, s.comm());
-  for (int r = 1; r < n_ranks; ++r)
-    offsets[r] = offsets[r - 1] + counts[r - 1];
-  const int total = offsets[n_ranks - 1] + counts[n_ranks - 1];
-  if (total == 0)
+  const std::vector<long long> all = dem::allgather(fresh, s.comm());
+  if (all.empty())
     return;
-  std::vector<long long> all(total);
-  MPI_Allgatherv(fresh.data(), n_local, MPI_LONG_LONG, all.data(), counts.data(), offsets.data(),
-                 MPI_LONG_LONG, s.comm());
   removed_.insert(removed_.end(), all.begin(), all.end());
   std::sort(removed_.begin(), removed_.end());
   removed_.erase(std::unique(removed_.begin(), removed_.end()), removed_.end());
