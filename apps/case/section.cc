@@ -48,6 +48,13 @@ void declare_vec(prm::ParameterHandler& prm, const std::string& key, const std::
                     doc + " (three comma-separated numbers)");
 }
 
+void declare_required_vec(prm::ParameterHandler& prm, const std::string& key,
+                          const std::string& doc)
+{
+  prm.declare_entry(key, "", Required(prm::Patterns::List(prm::Patterns::Double(), 3, 3)),
+                    doc + " (three comma-separated numbers; required)");
+}
+
 std::string selection(const std::vector<std::string>& names)
 {
   std::string s;
@@ -107,8 +114,33 @@ std::string Section::path(const std::string& key) const
   return p + key;
 }
 
+void Section::require(const std::string& key, const std::string& allowed)
+{
+  if (one_line(prm_.get(key)).empty())
+    throw InputError(path(key) + " is not set; it is required, " + allowed);
+}
+
+double Section::real(const std::string& key)
+{
+  require(key, prm_.pattern_description(key));
+  return prm_.get_double(key);
+}
+
+long long Section::integer(const std::string& key)
+{
+  require(key, prm_.pattern_description(key));
+  return prm_.get_integer(key);
+}
+
+bool Section::boolean(const std::string& key)
+{
+  require(key, prm_.pattern_description(key));
+  return prm_.get_bool(key);
+}
+
 dem::Vec3 Section::vec(const std::string& key)
 {
+  require(key, prm_.pattern_description(key));
   const auto v = prm::split_string_list(prm_.get(key));
   return {std::stod(v.at(0)), std::stod(v.at(1)), std::stod(v.at(2))};
 }
@@ -134,20 +166,19 @@ double Section::check(const std::string& key, const std::string& text, double v,
 
 double Section::in_range(const std::string& key, double lo, double hi, bool lo_open, bool hi_open)
 {
+  require(key, "range " + format_range(lo, hi, lo_open, hi_open));
   return check(key, prm_.get(key), prm_.get_double(key), lo, hi, lo_open, hi_open);
 }
 
-bool RequiredSelection::match(const std::string& v) const
+bool Required::match(const std::string& v) const
 {
-  return one_line(v).empty() || selection_.match(v);
+  return one_line(v).empty() || inner_->match(v);
 }
 
 std::string Section::required_text(const std::string& key, const std::string& allowed)
 {
-  const std::string t = one_line(prm_.get(key));
-  if (t.empty())
-    throw InputError(path(key) + " is not set; it is required, one of " + allowed);
-  return t;
+  require(key, "one of " + allowed);
+  return one_line(prm_.get(key));
 }
 
 double Section::required_in_range(const std::string& key, double lo, double hi, bool lo_open,

@@ -20,23 +20,38 @@ void declare_vec(prm::ParameterHandler& prm, const std::string& key, const std::
 /// "a|b|c" for a Selection pattern of names ("(none defined)" for none).
 std::string selection(const std::vector<std::string>& names);
 
-/// A Selection that must be given: its default is "" (not set, an error when read with
-/// Section::required_text), any other value must be one of the options (the reader's message
-/// names the Selection as for an ordinary one). For keys with no physical default (materials).
-class RequiredSelection : public prm::Pattern
+/// A key without a default: its declared value is "" (not set), any other value must match
+/// `inner`. Every typed read of Section (real, integer, in_range, positive, vec, required_text)
+/// of a key that is not set is an InputError "PATH/key is not set; it is required, ...". For
+/// every physical quantity that has no value right for every case (apps/case/README.md, "No
+/// silent defaults"): a key read only in some configurations (the radius of a cylinder wall) is
+/// required only there.
+class Required : public prm::Pattern
 {
 public:
-  explicit RequiredSelection(const std::string& options) : selection_(options) {}
+  explicit Required(const prm::Pattern& inner) : inner_(inner.clone()) {}
+  Required(const Required& o) : inner_(o.inner_->clone()) {}
   bool match(const std::string& v) const override;
-  std::string description() const override { return selection_.description(); }
-  std::unique_ptr<prm::Pattern> clone() const override
-  {
-    return std::make_unique<RequiredSelection>(*this);
-  }
+  std::string description() const override { return inner_->description(); }
+  std::unique_ptr<prm::Pattern> clone() const override { return std::make_unique<Required>(*this); }
 
 private:
-  prm::Patterns::Selection selection_;
+  std::unique_ptr<prm::Pattern> inner_;
 };
+
+/// A Selection that must be given (materials): Required(Selection(options)).
+class RequiredSelection : public Required
+{
+public:
+  explicit RequiredSelection(const std::string& options)
+      : Required(prm::Patterns::Selection(options))
+  {
+  }
+};
+
+/// Declares a required 3-vector key (three comma-separated numbers, no default).
+void declare_required_vec(prm::ParameterHandler& prm, const std::string& key,
+                          const std::string& doc);
 
 /// Applies "a/b/key=value" overrides to prm (entering subsections a, b). With skip_undefined,
 /// keys not (yet) declared are ignored; otherwise they are an InputError.
@@ -61,9 +76,9 @@ public:
   std::string path(const std::string& key) const;
 
   std::string text(const std::string& key) { return prm_.get(key); }
-  double real(const std::string& key) { return prm_.get_double(key); }
-  long long integer(const std::string& key) { return prm_.get_integer(key); }
-  bool boolean(const std::string& key) { return prm_.get_bool(key); }
+  double real(const std::string& key);
+  long long integer(const std::string& key);
+  bool boolean(const std::string& key);
   dem::Vec3 vec(const std::string& key);
   dem::Vec3 unit_vec(const std::string& key); ///< normalised; zero vector is an error
   double positive(const std::string& key) { return in_range(key, 0, inf, true, true); }
@@ -75,6 +90,9 @@ public:
   /// As in_range for a free-text entry that must be given (empty = not set).
   double required_in_range(const std::string& key, double lo, double hi, bool lo_open,
                            bool hi_open);
+
+  /// InputError "PATH/key is not set; it is required, `allowed`" when the key is not set.
+  void require(const std::string& key, const std::string& allowed);
 
 private:
   double check(const std::string& key, const std::string& text, double v, double lo, double hi,

@@ -311,6 +311,11 @@ const ParameterHandler::Entry& ParameterHandler::entry(const std::string& name) 
 
 std::string ParameterHandler::get(const std::string& name) const { return entry(name).value; }
 
+std::string ParameterHandler::pattern_description(const std::string& name) const
+{
+  return entry(name).pattern->description();
+}
+
 const std::string* ParameterHandler::find(const std::string& path) const
 {
   std::vector<std::string> parts;

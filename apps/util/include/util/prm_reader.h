@@ -139,6 +139,8 @@ public:
   void set(const std::string& name, const std::string& value);
 
   std::string get(const std::string& name) const;
+  /// The description of the key's pattern ("[Double 0...1 (inclusive)]").
+  std::string pattern_description(const std::string& name) const;
   double get_double(const std::string& name) const;
   long long get_integer(const std::string& name) const;
   bool get_bool(const std::string& name) const;
