@@ -9,19 +9,18 @@ namespace
 void declare_bond_class(prm::ParameterHandler& prm, const std::string& cls)
 {
   namespace Patterns = prm::Patterns;
-  // Paper 2 gives one set (Table 3, between soil particles); potato-soil defaults to it too.
-  const std::string src = cls == "soil-soil" ? "; default Paper 2, Table 3)"
-                                             : "; default Paper 2, Table 3's soil value: the "
-                                               "paper gives none for potato-soil)";
+  // No defaults: Paper 2 gives one set (Table 3, between soil particles) and none for
+  // potato-soil; inputs/paper2/materials.prm states which it uses.
+  const std::string req = "; required where bonds of this class can form)";
   prm.enter_subsection(cls);
-  prm.declare_entry("normal stiffness per unit area", "1.7e8", Patterns::Double(),
-                    "S_n [N/m^3] (> 0" + src);
-  prm.declare_entry("shear stiffness per unit area", "9e7", Patterns::Double(),
-                    "S_t [N/m^3] (> 0" + src);
-  prm.declare_entry("normal critical stress", "45000", Patterns::Double(),
-                    "sigma_c, tensile strength [Pa] (> 0" + src);
-  prm.declare_entry("shear critical stress", "6000", Patterns::Double(),
-                    "tau_c, shear strength [Pa] (> 0" + src);
+  prm.declare_entry("normal stiffness per unit area", "", Required(Patterns::Double()),
+                    "S_n [N/m^3] (> 0" + req);
+  prm.declare_entry("shear stiffness per unit area", "", Required(Patterns::Double()),
+                    "S_t [N/m^3] (> 0" + req);
+  prm.declare_entry("normal critical stress", "", Required(Patterns::Double()),
+                    "sigma_c, tensile strength [Pa] (> 0" + req);
+  prm.declare_entry("shear critical stress", "", Required(Patterns::Double()),
+                    "tau_c, shear strength [Pa] (> 0" + req);
   prm.declare_entry("bond radius multiplier", "1", Patterns::Double(),
                     "lambda: bond radius R_B = lambda x min(R_a, R_b) [-] (> 0)");
   prm.leave_subsection();
@@ -83,9 +82,10 @@ void BondSpec::declare_parameters(prm::ParameterHandler& prm)
   prm.declare_entry("formation time", "0", Patterns::Double(),
                     "Time the bonds form, once [s] (>= 0; e.g. after the agglomerate has been "
                     "compressed; after the end time: no bonds form, with a warning).");
-  prm.declare_entry("formation gap", "0.0005", Patterns::Double(),
+  prm.declare_entry("formation gap", "", Required(Patterns::Double()),
                     "A pair bonds when its centre distance is below contact radius ratio x (R_a + "
-                    "R_b) + formation gap [m] (>= 0; Paper 2: 0.5 mm threshold).");
+                    "R_b) + formation gap [m] (>= 0, required with bonds; Paper 2: 0.5 mm "
+                    "threshold).");
   prm.declare_entry("contact radius ratio", "1", Patterns::Double(),
                     "Contact radius / physical radius [-] (>= 1; Paper 2: 5.5 mm / 5 mm = 1.1 with "
                     "formation gap 0 bonds the spheres whose contact radii overlap).");
@@ -100,14 +100,9 @@ BondSpec BondSpec::parse_parameters(Section& s, const std::vector<std::string>& 
   BondSpec b;
   s.enter("Bonds");
   b.enabled = s.boolean("enable");
-  b.formation_time = s.in_range("formation time", 0, inf, false, true);
-  const double gap = s.in_range("formation gap", 0, inf, false, true);
-  const double ratio = s.in_range("contact radius ratio", 1, inf, false, true);
-  std::vector<dem::BondClass> classes;
-  for (const char* cls : {"soil-soil", "potato-soil"})
-    classes.push_back(parse_bond_class(s, cls));
   if (b.enabled)
   {
+    b.formation_time = s.in_range("formation time", 0, inf, false, true);
     const std::vector<int> soil =
         material_indices(s, "soil materials", material_names, b.soil_materials);
     const std::vector<int> potato =
@@ -120,9 +115,13 @@ BondSpec BondSpec::parse_parameters(Section& s, const std::vector<std::string>& 
         throw InputError(s.path("potato materials") + ": '" + material_names[p] +
                          "' is also a soil material; a material bonds either as soil or as potato");
     bp = dem::BondParameters{};
-    bp.classes = classes;
-    bp.formation_gap = gap;
-    bp.contact_radius_ratio = ratio;
+    bp.formation_gap = s.in_range("formation gap", 0, inf, false, true);
+    bp.contact_radius_ratio = s.in_range("contact radius ratio", 1, inf, false, true);
+    // Class indices BondSpec::soil_soil, potato_soil; potato-soil is read only where it is used.
+    bp.classes = {parse_bond_class(s, "soil-soil"), dem::BondClass{}};
+    bp.classes[potato_soil].name = "potato_soil";
+    if (!potato.empty())
+      bp.classes[potato_soil] = parse_bond_class(s, "potato-soil");
     bp.set_materials(static_cast<int>(material_names.size()));
     for (int i : soil)
     {

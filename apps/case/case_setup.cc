@@ -130,7 +130,7 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   c.name = stem(prm_file);
   c.dir = dir_of(prm_file);
   c.simulation = SimulationSpec::parse_parameters(s, c.solver);
-  c.domain = DomainSpec::parse_parameters(s);
+  c.domain = DomainSpec::parse_parameters(s, c.domain_set);
   SolverSpec::parse_parameters(s, c.solver, c.restitution_mapping);
   c.materials = MaterialSpec::parse_parameters(s, c.solver.normal_model);
   c.insertions = InsertionSpec::parse_parameters(s, c.dir);
@@ -140,6 +140,14 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
   for (const auto& w : c.walls)
     c.wall_materials.insert(w.material);
   parse_components(s, c, components);
+  if (!c.simulation.end_time_set && c.machine->stops_at_end_time())
+  {
+    s.enter("Simulation");
+    s.positive("end time"); // throws: "Simulation/end time is not set; it is required, ..."
+  }
+  if (!c.domain_set)
+    throw InputError("Domain/lower corner is not set; it is required (with Domain/upper corner) "
+                     "where no machine sets the domain, three comma-separated numbers [m]");
   InteractionSpec::parse_parameters(s, c.materials, c.particle_materials, c.wall_materials,
                                     c.interactions, c.pairs_meet);
   c.bonds = BondSpec::parse_parameters(s, names_of(c.materials), c.solver.bonds);
@@ -210,6 +218,7 @@ void CaseSetup::set_closed_domain(const dem::Box& box)
   domain.lower = box.lo;
   domain.upper = box.hi;
   domain.periodic = {false, false, false};
+  domain_set = true;
 }
 
 std::string CaseSetup::resolve(const std::string& file) const

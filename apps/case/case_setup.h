@@ -37,6 +37,7 @@ struct CaseSetup
   dem::SolverParameters
       solver; ///< assembled from Simulation, Neighbour search, Parallel, Contact model, Bonds
   dem::DomainParameters domain;
+  bool domain_set = false; ///< Domain's corners given, or set by a machine (set_closed_domain)
   dem::RestitutionMapping restitution_mapping = dem::RestitutionMapping::exact;
   std::vector<dem::Material> materials;
   std::vector<dem::InteractionProperties> interactions; ///< n x n, symmetric

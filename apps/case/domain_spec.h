@@ -10,7 +10,9 @@ namespace tuberflow::apps
 struct DomainSpec
 {
   static void declare_parameters(prm::ParameterHandler& prm);
-  /// Throws InputError unless the upper corner exceeds the lower one on every axis.
-  static dem::DomainParameters parse_parameters(Section& s);
+  /// Throws InputError unless the upper corner exceeds the lower one on every axis. The corners
+  /// have no default; when neither is set, `corners_set` is false and the box is left empty
+  /// for a machine to set (read_case: an error if none does).
+  static dem::DomainParameters parse_parameters(Section& s, bool& corners_set);
 };
 } // namespace tuberflow::apps

@@ -21,18 +21,24 @@ void declare_batch(prm::ParameterHandler& prm, const CaseNames& names, const std
   prm.declare_entry("shape", "sphere", Patterns::Selection("sphere|tuber"),
                     "sphere; tuber: Paper 1 six-sphere rigid clumps (Table 1), scaled per tuber by "
                     "its mass (Eq. 1), centres on a lattice in the region, random orientations");
-  prm.declare_entry("tuber mean mass", "0.1199", Patterns::Double(0), "tuber: mean mass [kg]");
-  prm.declare_entry("tuber mass std", "0.030", Patterns::Double(0),
-                    "tuber: mass standard deviation [kg]");
-  prm.declare_entry("tuber length", "0.0748", Patterns::Double(0), "tuber: mean length [m]");
-  prm.declare_entry("tuber tip radius", "0.0214", Patterns::Double(0),
-                    "tuber: mean tip radius [m]");
-  prm.declare_entry("count", "0", Patterns::Integer(0), "lattice: number of spheres or tubers");
-  prm.declare_entry("radius", "0.005", Patterns::Double(0), "lattice: mean radius [m] (> 0)");
+  // Required for tubers (Paper 1, Table 1: mean mass 0.1199 kg, std 0.030 kg, length 74.8 mm,
+  // tip radius 21.4 mm; inputs/paper1/rig.prm).
+  prm.declare_entry("tuber mean mass", "", Required(Patterns::Double(0)),
+                    "tuber: mean mass [kg] (required)");
+  prm.declare_entry("tuber mass std", "", Required(Patterns::Double(0)),
+                    "tuber: mass standard deviation [kg] (required)");
+  prm.declare_entry("tuber length", "", Required(Patterns::Double(0)),
+                    "tuber: mean length [m] (required)");
+  prm.declare_entry("tuber tip radius", "", Required(Patterns::Double(0)),
+                    "tuber: mean tip radius [m] (required)");
+  prm.declare_entry("count", "", Required(Patterns::Integer(0)),
+                    "lattice: number of spheres or tubers (> 0, required)");
+  prm.declare_entry("radius", "", Required(Patterns::Double(0)),
+                    "lattice, spheres: mean radius [m] (> 0, required)");
   prm.declare_entry("radius spread", "0", Patterns::Double(0, 0.9),
                     "lattice: radii uniform in radius x [1 - spread, 1 + spread] [-]");
-  declare_vec(prm, "lower corner", "0, 0, 0", "lattice: region lower corner [m]");
-  declare_vec(prm, "upper corner", "0, 0, 0", "lattice: region upper corner [m]");
+  declare_required_vec(prm, "lower corner", "lattice: region lower corner [m]");
+  declare_required_vec(prm, "upper corner", "lattice: region upper corner [m]");
   declare_vec(prm, "velocity", "0, 0, 0", "lattice: initial velocity [m/s]");
   prm.declare_entry("gap", "0.2", Patterns::Double(0, 10),
                     "lattice: gap between lattice neighbours relative to the largest radius [-]");
@@ -57,13 +63,16 @@ void parse_tuber(Section& s, InsertionSpec& ins)
     throw InputError(s.path("type") + ": tubers are inserted on a lattice");
 }
 
-void parse_lattice(Section& s, dem::LatticeInsertion& L)
+void parse_lattice(Section& s, dem::LatticeInsertion& L, bool spheres)
 {
   L.count = s.integer("count");
   if (L.count <= 0)
     throw InputError(s.path("count") + " = " + std::to_string(L.count) + " must be > 0");
-  L.radius = s.positive("radius");
-  L.radius_spread = s.real("radius spread");
+  if (spheres) // tubers: the lattice spacing follows from the largest tuber
+  {
+    L.radius = s.positive("radius");
+    L.radius_spread = s.real("radius spread");
+  }
   L.region = {s.vec("lower corner"), s.vec("upper corner")};
   for (int d = 0; d < 3; ++d)
     if (!(L.region.hi[d] > L.region.lo[d]))
@@ -86,7 +95,7 @@ InsertionSpec parse_batch(Section& s, const std::string& case_dir, const std::st
   if (s.text("type") == "lattice")
   {
     ins.type = InsertionSpec::Type::lattice;
-    parse_lattice(s, ins.lattice);
+    parse_lattice(s, ins.lattice, ins.shape == InsertionSpec::Shape::sphere);
   }
   else
   {

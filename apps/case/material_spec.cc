@@ -20,21 +20,27 @@ void declare_impact_law(prm::ParameterHandler& prm)
                     "E and e of each contact set at its first touch from the effective drop "
                     "height h = v_n^2 / (2 x 9.81 m/s^2) of its normal approach speed, kept "
                     "until the contact ends. Hertz normal force only.");
-  prm.declare_entry("impact table heights", "0.02, 0.5", Patterns::List(Patterns::Double(0)),
+  // No defaults: Paper 1, Table 1 gives E 2.7 / 5.7 MPa and e 0.66 / 0.56 at 20 / 500 mm
+  // (inputs/paper1/rig.prm sets them).
+  prm.declare_entry("impact table heights", "", Required(Patterns::List(Patterns::Double(0))),
                     "table: effective drop heights h [m], ascending (interpolation linear in ln h, "
-                    "constant beyond the ends; default: Paper 1, Table 1)");
-  prm.declare_entry("impact table Young's moduli", "2.7e6, 5.7e6",
-                    Patterns::List(Patterns::Double(0)), "table: E at those heights [Pa]");
-  prm.declare_entry("impact table restitutions", "0.66, 0.56",
-                    Patterns::List(Patterns::Double(0, 1)), "table: e at those heights [-]");
-  prm.declare_entry("impact reference height", "0.1", Patterns::Double(0), "power: h_ref [m]");
-  prm.declare_entry("impact reference Young's modulus", "4e6", Patterns::Double(0),
-                    "power: E at h_ref [Pa]; E = E_ref (h / h_ref)^exponent");
-  prm.declare_entry("impact Young's modulus exponent", "0", Patterns::Double(),
-                    "power: exponent [-]");
-  prm.declare_entry("impact reference restitution", "0.6", Patterns::Double(0, 1),
-                    "power: e at h_ref [-]; e = e_ref (h / h_ref)^exponent");
-  prm.declare_entry("impact restitution exponent", "0", Patterns::Double(), "power: exponent [-]");
+                    "constant beyond the ends; required for the table law)");
+  prm.declare_entry("impact table Young's moduli", "",
+                    Required(Patterns::List(Patterns::Double(0))),
+                    "table: E at those heights [Pa] (required for the table law)");
+  prm.declare_entry("impact table restitutions", "",
+                    Required(Patterns::List(Patterns::Double(0, 1))),
+                    "table: e at those heights [-] (required for the table law)");
+  prm.declare_entry("impact reference height", "", Required(Patterns::Double(0)),
+                    "power: h_ref [m] (required for the power law)");
+  prm.declare_entry("impact reference Young's modulus", "", Required(Patterns::Double(0)),
+                    "power: E at h_ref [Pa]; E = E_ref (h / h_ref)^exponent (required)");
+  prm.declare_entry("impact Young's modulus exponent", "", Required(Patterns::Double()),
+                    "power: exponent [-] (required)");
+  prm.declare_entry("impact reference restitution", "", Required(Patterns::Double(0, 1)),
+                    "power: e at h_ref [-]; e = e_ref (h / h_ref)^exponent (required)");
+  prm.declare_entry("impact restitution exponent", "", Required(Patterns::Double()),
+                    "power: exponent [-] (required)");
 }
 
 void check_impact_table(Section& s, const dem::ImpactLaw& l)
@@ -70,6 +76,9 @@ dem::ImpactLaw parse_impact_law(Section& s)
   if (type == "table")
   {
     l.type = dem::ImpactLaw::Type::table;
+    for (const char* key :
+         {"impact table heights", "impact table Young's moduli", "impact table restitutions"})
+      s.require(key, "a list of numbers");
     l.heights = numbers(s.text("impact table heights"));
     l.youngs_moduli = numbers(s.text("impact table Young's moduli"));
     l.restitutions = numbers(s.text("impact table restitutions"));

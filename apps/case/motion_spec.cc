@@ -14,12 +14,13 @@ void declare_segment(prm::ParameterHandler& prm, const std::string& name)
   namespace Patterns = prm::Patterns;
   prm.enter_subsection(name);
   prm.declare_entry("type", "rest", Patterns::Selection("rest|translate|rotate"), "Segment kind.");
-  prm.declare_entry("duration", "inf", Patterns::Anything(),
-                    "Duration [s] (> 0), or inf for the last segment");
-  declare_vec(prm, "velocity", "0, 0, 0", "translate: velocity [m/s]");
-  declare_vec(prm, "axis point", "0, 0, 0", "rotate: point on the axis, body coordinates [m]");
-  declare_vec(prm, "axis direction", "0, 0, 1", "rotate: axis direction, body coordinates");
-  prm.declare_entry("angular speed", "0", Patterns::Double(), "rotate: angular speed [rad/s]");
+  prm.declare_entry("duration", "", Patterns::Anything(),
+                    "Duration [s] (> 0), or inf for the last segment (required)");
+  declare_required_vec(prm, "velocity", "translate: velocity [m/s]");
+  declare_required_vec(prm, "axis point", "rotate: point on the axis, body coordinates [m]");
+  declare_required_vec(prm, "axis direction", "rotate: axis direction, body coordinates");
+  prm.declare_entry("angular speed", "", Required(Patterns::Double()),
+                    "rotate: angular speed [rad/s] (required)");
   prm.leave_subsection();
 }
 
@@ -44,10 +45,14 @@ void parse_sequence(Section& s, dem::Kinematics& k)
                               : s.required_in_range("duration", 0, inf, true, true);
     if (k.cyclic && !std::isfinite(seg.duration))
       throw InputError(s.path("duration") + " = inf is not allowed in a cyclic sequence");
-    seg.velocity = s.vec("velocity");
-    seg.axis_point = s.vec("axis point");
-    seg.axis = s.unit_vec("axis direction");
-    seg.angular_speed = s.real("angular speed");
+    if (seg.type == Seg::Type::translate)
+      seg.velocity = s.vec("velocity");
+    if (seg.type == Seg::Type::rotate)
+    {
+      seg.axis_point = s.vec("axis point");
+      seg.axis = s.unit_vec("axis direction");
+      seg.angular_speed = s.real("angular speed");
+    }
     k.segments.push_back(seg);
     s.leave();
   }
@@ -78,21 +83,23 @@ void MotionSpec::declare_parameters(prm::ParameterHandler& prm,
                     "fixed axis); sequence (the named segments one after another, e.g. rotate "
                     "then translate); chain (carried along a closed sprocket chain path).");
   prm.declare_entry("start time", "0", Patterns::Double(0), "Time the motion starts [s].");
-  declare_vec(prm, "velocity", "0, 0, 0", "translation: velocity [m/s]");
-  declare_vec(prm, "axis point", "0, 0, 0", "rotation: a point on the rotation axis [m]");
-  declare_vec(prm, "axis direction", "0, 0, 1", "rotation: direction of the axis (normalised)");
-  prm.declare_entry("angular speed", "0", Patterns::Double(),
-                    "rotation: angular speed, right-handed about the axis [rad/s]");
+  declare_required_vec(prm, "velocity", "translation: velocity [m/s]");
+  declare_required_vec(prm, "axis point", "rotation: a point on the rotation axis [m]");
+  declare_required_vec(prm, "axis direction", "rotation: direction of the axis (normalised)");
+  prm.declare_entry("angular speed", "", Required(Patterns::Double()),
+                    "rotation: angular speed, right-handed about the axis [rad/s] (required)");
   declare_vec(prm, "surface velocity", "0, 0, 0",
               "conveyor: tangential velocity of the wall surface, added to the motion [m/s]");
   prm.declare_entry("segments", "", Patterns::List(Patterns::Anything()),
                     "sequence: names of the motion segments, applied in this order");
   prm.declare_entry("cyclic", "false", Patterns::Bool(), "sequence: repeat the segments forever");
-  declare_vec(prm, "sprocket centre 1", "0, 0, 0", "chain: centre of the first sprocket [m]");
-  declare_vec(prm, "sprocket centre 2", "1, 0, 0", "chain: centre of the second sprocket [m]");
-  declare_vec(prm, "chain plane normal", "0, 1, 0", "chain: normal of the plane of the chain");
-  prm.declare_entry("sprocket radius", "0.1", Patterns::Double(0), "chain: pitch radius [m]");
-  prm.declare_entry("chain speed", "0", Patterns::Double(), "chain: speed along the path [m/s]");
+  declare_required_vec(prm, "sprocket centre 1", "chain: centre of the first sprocket [m]");
+  declare_required_vec(prm, "sprocket centre 2", "chain: centre of the second sprocket [m]");
+  declare_required_vec(prm, "chain plane normal", "chain: normal of the plane of the chain");
+  prm.declare_entry("sprocket radius", "", Required(Patterns::Double(0)),
+                    "chain: pitch radius [m] (required)");
+  prm.declare_entry("chain speed", "", Required(Patterns::Double()),
+                    "chain: speed along the path [m/s] (required)");
   prm.declare_entry("phase", "0", Patterns::Double(),
                     "chain: arc length of the part's position on the path at the start [m]; the "
                     "geometry is given relative to that point");

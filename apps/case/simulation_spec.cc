@@ -6,7 +6,9 @@ void SimulationSpec::declare_parameters(prm::ParameterHandler& prm)
 {
   namespace Patterns = prm::Patterns;
   prm.enter_subsection("Simulation");
-  prm.declare_entry("end time", "1", Patterns::Double(0), "Simulated time [s] (> 0).");
+  prm.declare_entry("end time", "", Required(Patterns::Double(0)),
+                    "Simulated time [s] (> 0; required unless the machine ends the run "
+                    "itself, as the agglomerate does).");
   prm.declare_entry("time step", "0", Patterns::Double(0),
                     "Time step [s]; 0 chooses `Rayleigh fraction` x the Rayleigh time of the "
                     "smallest particle.");
@@ -23,7 +25,8 @@ SimulationSpec SimulationSpec::parse_parameters(Section& s, dem::SolverParameter
 {
   SimulationSpec r;
   s.enter("Simulation");
-  r.end_time = s.positive("end time");
+  r.end_time_set = !s.text("end time").empty();
+  r.end_time = r.end_time_set ? s.positive("end time") : inf;
   sp.time_step = s.real("time step");
   r.rayleigh_fraction = s.in_range("Rayleigh fraction", 0, 1, true, false);
   sp.gravity = s.vec("gravity");

@@ -8,7 +8,9 @@ namespace tuberflow::apps
 {
 struct SimulationSpec
 {
-  double end_time = 0; ///< [s]
+  double end_time = 0;   ///< [s]; infinity when not set (read_case: required unless the
+                         ///< machine ends the run itself, Machine::stops_at_end_time)
+  bool end_time_set = false;
   double rayleigh_fraction =
       0.2;                    ///< time step = this x the smallest Rayleigh time, unless given [-]
   long long warmup_steps = 0; ///< steps excluded from the throughput figure

@@ -20,12 +20,13 @@ void declare_contact_model(prm::ParameterHandler& prm)
                     "pi^2), a few percent off for Hertz).");
   prm.declare_entry("limit normal force", "true", Patterns::Bool(),
                     "Clamp the normal force at zero (no attraction near separation).");
-  prm.declare_entry("linear normal stiffness", "1e4", Patterns::Double(0),
-                    "linear law: normal stiffness k_n [N/m] (> 0)");
+  prm.declare_entry("linear normal stiffness", "", Required(Patterns::Double(0)),
+                    "linear law: normal stiffness k_n [N/m] (> 0; required for the linear law)");
   prm.declare_entry("linear tangential stiffness ratio", "0.2857142857142857", Patterns::Double(0),
-                    "linear law: k_t / k_n [-]");
-  prm.declare_entry("EPSD damping ratio", "0.3", Patterns::Double(0, 1),
-                    "epsd: viscous damping ratio of the rolling dashpot [-]");
+                    "linear law: k_t / k_n [-]; default 2/7, which gives the tangential "
+                    "oscillation of a sphere the period of the normal one (Schaefer et al. 1996)");
+  prm.declare_entry("EPSD damping ratio", "", Required(Patterns::Double(0, 1)),
+                    "epsd: viscous damping ratio of the rolling dashpot [-] (required for epsd)");
   prm.leave_subsection();
 }
 
@@ -41,11 +42,13 @@ void parse_contact_model(Section& s, dem::SolverParameters& sp, dem::Restitution
   mapping = s.text("restitution mapping") == "edem" ? dem::RestitutionMapping::edem
                                                     : dem::RestitutionMapping::exact;
   sp.contact.limit_normal_force = s.boolean("limit normal force");
-  sp.contact.linear_kn = s.real("linear normal stiffness");
   if (sp.normal_model == dem::NormalModel::linear)
-    s.positive("linear normal stiffness");
-  sp.contact.linear_kt_ratio = s.real("linear tangential stiffness ratio");
-  sp.contact.epsd_damping_ratio = s.real("EPSD damping ratio");
+  {
+    sp.contact.linear_kn = s.positive("linear normal stiffness");
+    sp.contact.linear_kt_ratio = s.real("linear tangential stiffness ratio");
+  }
+  if (sp.rolling_model == dem::RollingModel::epsd)
+    sp.contact.epsd_damping_ratio = s.in_range("EPSD damping ratio", 0, 1, false, false);
   s.leave();
 }
 } // namespace

@@ -12,26 +12,31 @@ void declare_wall(prm::ParameterHandler& prm, const CaseNames& names, const std:
 {
   namespace Patterns = prm::Patterns;
   prm.enter_subsection(w);
-  prm.declare_entry("type", "plane", Patterns::Selection("plane|plate|cylinder|box|mesh"),
+  prm.declare_entry("type", "", RequiredSelection("plane|plate|cylinder|box|mesh"),
                     "plane: half-space (point, normal); plate: finite two-sided rectangle "
                     "(centre, normal, u axis, half widths); cylinder: solid finite cylinder "
                     "(centre, axis, radius, half length); box: lower/upper corner, inside; "
-                    "mesh: STL file (ASCII or binary), scale.");
+                    "mesh: STL file (ASCII or binary), scale. Required, and so is every geometry key of "
+                    "the type.");
   prm.declare_entry("material", "", RequiredSelection(selection(names.materials)),
                     "Wall material, one of Materials/names (required).");
-  declare_vec(prm, "point", "0, 0, 0", "plane: a point on the plane [m]");
-  declare_vec(prm, "normal", "0, 0, 1", "plane/plate: normal (towards the particles for a plane)");
-  declare_vec(prm, "centre", "0, 0, 0", "plate/cylinder: centre [m]");
-  declare_vec(prm, "u axis", "1, 0, 0", "plate: in-plane axis u (made orthogonal to the normal)");
-  prm.declare_entry("half width u", "0", Patterns::Double(0), "plate: half width along u [m]");
-  prm.declare_entry("half width v", "0", Patterns::Double(0),
-                    "plate: half width along normal x u [m]");
-  declare_vec(prm, "axis", "0, 1, 0", "cylinder: axis direction");
-  prm.declare_entry("radius", "0", Patterns::Double(0), "cylinder: radius [m]");
-  prm.declare_entry("half length", "0", Patterns::Double(0), "cylinder: half length [m]");
-  declare_vec(prm, "lower corner", "0, 0, 0", "box: lower corner [m]");
-  declare_vec(prm, "upper corner", "0, 0, 0", "box: upper corner [m]");
-  prm.declare_entry("inside", "true", Patterns::Bool(), "box: particles inside (a container)");
+  declare_required_vec(prm, "point", "plane: a point on the plane [m]");
+  declare_required_vec(prm, "normal", "plane/plate: normal (towards the particles for a plane)");
+  declare_required_vec(prm, "centre", "plate/cylinder: centre [m]");
+  declare_required_vec(prm, "u axis", "plate: in-plane axis u (made orthogonal to the normal)");
+  prm.declare_entry("half width u", "", Required(Patterns::Double(0)),
+                    "plate: half width along u [m] (required)");
+  prm.declare_entry("half width v", "", Required(Patterns::Double(0)),
+                    "plate: half width along normal x u [m] (required)");
+  declare_required_vec(prm, "axis", "cylinder: axis direction");
+  prm.declare_entry("radius", "", Required(Patterns::Double(0)),
+                    "cylinder: radius [m] (required)");
+  prm.declare_entry("half length", "", Required(Patterns::Double(0)),
+                    "cylinder: half length [m] (required)");
+  declare_required_vec(prm, "lower corner", "box: lower corner [m]");
+  declare_required_vec(prm, "upper corner", "box: upper corner [m]");
+  prm.declare_entry("inside", "", Required(Patterns::Bool()),
+                    "box: true = particles inside (a container), false = outside (required)");
   prm.declare_entry("file", "", Patterns::Anything(), "mesh: STL file (relative to the .prm)");
   prm.declare_entry("scale", "1", Patterns::Double(0), "mesh: factor from file units to m");
   const auto it = names.segments.find(w);
@@ -58,7 +63,7 @@ dem::PlateGeometry parse_plate(Section& s)
 /// The geometry of the current wall subsection (a mesh: its file, read later by make()).
 void parse_geometry(Section& s, const std::string& case_dir, WallSpec& ws)
 {
-  const std::string type = s.text("type");
+  const std::string type = s.required_text("type", "plane|plate|cylinder|box|mesh");
   if (type == "plane")
     ws.geometry = dem::PlaneGeometry{s.vec("point"), s.unit_vec("normal")};
   else if (type == "plate")

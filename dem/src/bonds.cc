@@ -1,5 +1,6 @@
 #include "dem/bonds.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace tuberflow::dem
@@ -34,8 +35,13 @@ void BondParameters::validate() const
     throw std::invalid_argument("bond parameters: " + what + " = " + std::to_string(v) +
                                 " is invalid");
   };
-  for (const auto& c : classes)
+  // Only the classes some material pair uses need values (a case without potatoes sets no
+  // potato-soil constants).
+  for (std::size_t k = 0; k < classes.size(); ++k)
   {
+    if (std::find(class_of.begin(), class_of.end(), static_cast<int>(k)) == class_of.end())
+      continue;
+    const BondClass& c = classes[k];
     if (!(c.normal_stiffness > 0))
       bad(c.name + " normal stiffness per unit area", c.normal_stiffness);
     if (!(c.shear_stiffness > 0))

@@ -60,8 +60,11 @@ bad_input(empty_region "the insertion region is empty" ${BASE} --set "Insertion/
 bad_input(overfull_region "holds only" ${BASE} --set "Insertion/grains/count=100000")
 bad_input(unknown_material "does not match the given pattern <[Selection grain|steel ]>" ${BASE} --set "Walls/floor/material=wood")
 bad_input(missing_case "does not exist" ${DATA}/bad/no_such_case.prm)
+# A physical key without a default, left unset (apps/README.md, "No silent defaults").
+bad_input(required_key_unset "Simulation/end time is not set; it is required, range (0, inf)"
+          ${BASE} --set "Simulation/end time=")
 bad_input(impact_table_lengths "impact table heights, Young's moduli and restitutions must be non-empty lists of the same length"
-          ${BASE} --set "Materials/grain/impact law=table" --set "Materials/grain/impact table restitutions=0.6")
+          ${BASE} --set "Materials/grain/impact law=table" --set "Materials/grain/impact table heights=0.02, 0.5" --set "Materials/grain/impact table Young's moduli=2.7e6, 5.7e6" --set "Materials/grain/impact table restitutions=0.6")
 
 # The demo (README main job), shortened: runs on 2 ranks and writes all its outputs.
 add_test(NAME regression_demo
@@ -74,6 +77,12 @@ add_executable(prm_reader_tests test_prm_reader.cc)
 target_link_libraries(prm_reader_tests PRIVATE tuberflow_cases GTest::gtest_main)
 target_compile_options(prm_reader_tests PRIVATE ${TUBERFLOW_WARNINGS})
 gtest_discover_tests(prm_reader_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# No silent defaults: every `set` line of the bundled cases removed in turn (apps/README.md).
+add_executable(no_silent_defaults_tests test_no_silent_defaults.cc)
+target_link_libraries(no_silent_defaults_tests PRIVATE tuberflow_cases GTest::gtest_main)
+target_compile_definitions(no_silent_defaults_tests PRIVATE TUBERFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(no_silent_defaults_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # `tuberflow fem` through the executable and its plugin (regression + bad input).
 if(TUBERFLOW_WITH_FEM)

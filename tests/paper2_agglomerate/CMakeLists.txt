@@ -86,4 +86,5 @@ agglomerate_bad_input(compaction_force_ratio
                       "Paper2 agglomerate/compaction force ratio = 0 is outside the allowed range (0, 1000]"
                       --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Paper2 agglomerate/compaction force ratio=0")
 agglomerate_bad_input(compaction_needs_hertz "it needs Contact model/normal force = hertz"
-                      --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Contact model/normal force=linear")
+                      --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Contact model/normal force=linear"
+                      --set "Contact model/linear normal stiffness=1e4")

@@ -13,45 +13,44 @@ using util::rad;
 /// The rig's geometry that the paper leaves open (assumptions, inputs/paper1/rig.prm).
 void declare_geometry(ParameterHandler& prm)
 {
-  prm.declare_entry("rod diameter", "0.011", Patterns::Double(0.001, 0.1),
+  prm.declare_entry("rod diameter", "", Required(Patterns::Double(0.001, 0.1)),
                     "Steel rod diameter [m].");
-  prm.declare_entry("rod pitch", "0.02785", Patterns::Double(0.005, 0.2),
+  prm.declare_entry("rod pitch", "", Required(Patterns::Double(0.005, 0.2)),
                     "Rod spacing [m] (paper: 27.85 mm); rounded so that the chain closes.");
-  prm.declare_entry("belt width", "0.6", Patterns::Double(0.1, 3),
+  prm.declare_entry("belt width", "", Required(Patterns::Double(0.1, 3)),
                     "Rod length = clear belt width [m].");
-  prm.declare_entry("belt length", "1.8", Patterns::Double(0.3, 10),
+  prm.declare_entry("belt length", "", Required(Patterns::Double(0.3, 10)),
                     "Distance of the tail and discharge sprocket axes along the incline [m].");
-  prm.declare_entry("sprocket radius", "0.06", Patterns::Double(0.01, 0.5),
+  prm.declare_entry("sprocket radius", "", Required(Patterns::Double(0.01, 0.5)),
                     "Pitch radius of both sprockets [m].");
-  prm.declare_entry("side wall height", "0.25", Patterns::Double(0.01, 2),
+  prm.declare_entry("side wall height", "", Required(Patterns::Double(0.01, 2)),
                     "Height of the belt's side walls above the rods [m].");
-  prm.declare_entry("start delay", "0.2", Patterns::Double(0, 10),
+  prm.declare_entry("start delay", "", Required(Patterns::Double(0, 10)),
                     "The belt starts after this time, when the placed tubers have settled [s].");
-  prm.declare_entry("fill start", "0.1", Patterns::Double(0, 10),
+  prm.declare_entry("fill start", "", Required(Patterns::Double(0, 10)),
                     "Tubers are placed from this distance past the tail sprocket axis [m].");
-  prm.declare_entry("fill length", "0.8", Patterns::Double(0.05, 10),
+  prm.declare_entry("fill length", "", Required(Patterns::Double(0.05, 10)),
                     "... over this length of belt, in as many layers as needed [m].");
-  prm.declare_entry("placement gap", "0.004", Patterns::Double(0, 0.1),
+  prm.declare_entry("placement gap", "", Required(Patterns::Double(0, 0.1)),
                     "Clearance between placed tubers [m].");
-  prm.declare_entry("plate angle", "45", Patterns::Double(5, 85),
+  prm.declare_entry("plate angle", "", Required(Patterns::Double(5, 85)),
                     "Impact plate inclination [deg] (paper: 45).");
-  prm.declare_entry("plate length", "0.6", Patterns::Double(0.05, 5),
+  prm.declare_entry("plate length", "", Required(Patterns::Double(0.05, 5)),
                     "Impact plate length along its slope [m].");
-  prm.declare_entry("plate width", "0.8", Patterns::Double(0.05, 5), "Impact plate width (y) [m].");
-  prm.declare_entry("plate top height", "0.55", Patterns::Double(0.05, 3),
+  prm.declare_entry("plate width", "", Required(Patterns::Double(0.05, 5)), "Impact plate width (y) [m].");
+  prm.declare_entry("plate top height", "", Required(Patterns::Double(0.05, 3)),
                     "Height of the plate's upper edge above the floor [m].");
-  prm.declare_entry("plate top offset", "-0.05", Patterns::Double(-2, 2),
+  prm.declare_entry("plate top offset", "", Required(Patterns::Double(-2, 2)),
                     "x of the plate's upper edge; the discharge sprocket axis is at x = 0 [m].");
-  prm.declare_entry("box length", "0.8", Patterns::Double(0.05, 5),
+  prm.declare_entry("box length", "", Required(Patterns::Double(0.05, 5)),
                     "Retention box inside length (x) [m].");
-  prm.declare_entry("box width", "0.9", Patterns::Double(0.05, 5),
+  prm.declare_entry("box width", "", Required(Patterns::Double(0.05, 5)),
                     "Retention box inside width (y) [m].");
-  prm.declare_entry("box height", "0.3", Patterns::Double(0.02, 3),
+  prm.declare_entry("box height", "", Required(Patterns::Double(0.02, 3)),
                     "Retention box wall height [m].");
-  prm.declare_entry(
-      "box floor height", "0.02", Patterns::Double(0.001, 2),
+  prm.declare_entry("box floor height", "", Required(Patterns::Double(0.001, 2)),
       "Box floor above the floor z = 0 (the domain's bottom, where fallen tubers leave) [m].");
-  prm.declare_entry("box overhang", "0.15", Patterns::Double(0, 5),
+  prm.declare_entry("box overhang", "", Required(Patterns::Double(0, 5)),
                     "The box starts this far (x) before the plate's lower edge [m].");
   prm.declare_entry("check interval", "0.05", Patterns::Double(1e-4, 10),
                     "Time between checks whether every tuber is retained or gone [s].");
@@ -64,43 +63,43 @@ void Paper1RigSpec::declare_parameters(ParameterHandler& prm)
   prm.declare_entry("enable", "false", Patterns::Bool(),
                     "Generate the Paper 1 validation rig (belt, plate, box, tubers, sensors). The "
                     "rig sets the domain itself and needs no Walls or Insertion entries.");
-  prm.declare_entry("belt speed", "0.333333333333", Patterns::Double(0.01, 5),
+  prm.declare_entry("belt speed", "", Required(Patterns::Double(0.01, 5)),
                     "v_B: belt speed [m/s] (Table 2: 20 and 60 m/min = 0.333 and 1 m/s).");
   prm.declare_entry("belt slip", "0", Patterns::Double(0, 0.9),
                     "s: slip of the belt on its drive [-]: the rods run at (1 - s) v_B, slower "
                     "than the nominal belt speed (a worn drive, a wet belt; not in Paper 1, "
                     "which gives the nominal speed only). 0: no slip.");
-  prm.declare_entry("head angle", "20", Patterns::Double(0, 45),
+  prm.declare_entry("head angle", "", Required(Patterns::Double(0, 45)),
                     "alpha_B: inclination of the conveyor head [deg] (Table 2: 20 to 27.5 deg).");
-  prm.declare_entry("base height", "1.05", Patterns::Double(0.3, 3),
+  prm.declare_entry("base height", "", Required(Patterns::Double(0.3, 3)),
                     "H_B: height of the discharge sprocket axis above the floor [m] (Table 2: "
                     "L = 1.05 m, H = 1.17 m).");
-  prm.declare_entry("potato set", "1", Patterns::Anything(),
+  prm.declare_entry("potato set", "", Required(Patterns::Anything()),
                     "Label of the potato set (tables, plots).");
-  prm.declare_entry("tuber count", "140", Patterns::Integer(1, 5000),
+  prm.declare_entry("tuber count", "", Required(Patterns::Integer(1, 5000)),
                     "Tubers in the set (Table 2).");
-  prm.declare_entry("tuber mean mass", "0.1199", Patterns::Double(0.01, 2),
+  prm.declare_entry("tuber mean mass", "", Required(Patterns::Double(0.01, 2)),
                     "Average tuber mass of the set [kg] (Table 2; Table 1: 0.1199 kg).");
-  prm.declare_entry("tuber mass std", "0.030", Patterns::Double(0, 1),
+  prm.declare_entry("tuber mass std", "", Required(Patterns::Double(0, 1)),
                     "sigma_m: standard deviation of the tuber mass [kg] (Table 1: 0.030 kg).");
-  prm.declare_entry("tuber length", "0.0748", Patterns::Double(0.01, 0.5),
+  prm.declare_entry("tuber length", "", Required(Patterns::Double(0.01, 0.5)),
                     "Tuber length at the reference mass [m] (Table 1: 74.8 mm).");
-  prm.declare_entry("tuber tip radius", "0.0214", Patterns::Double(0.005, 0.2),
+  prm.declare_entry("tuber tip radius", "", Required(Patterns::Double(0.005, 0.2)),
                     "Tip radius at the reference mass [m] (Table 1: 21.4 mm).");
-  prm.declare_entry("tuber reference mass", "0.1199", Patterns::Double(0.01, 2),
+  prm.declare_entry("tuber reference mass", "", Required(Patterns::Double(0.01, 2)),
                     "Mass of the tuber with that length and tip radius [kg] (Table 1: 119.9 g); "
                     "every tuber is this shape scaled to its own mass (Eq. 1).");
   prm.declare_entry("tuber shape", "clump", Patterns::Selection("clump|sphere"),
                     "clump: six-sphere tuber of Table 1; sphere: one sphere of the same mass.");
   prm.declare_entry("seed", "1", Patterns::Integer(0),
                     "Seed of the tuber masses and orientations.");
-  prm.declare_entry("tuber material", "potato", Patterns::Anything(),
+  prm.declare_entry("tuber material", "", Required(Patterns::Anything()),
                     "Material of the tubers (Materials/names).");
-  prm.declare_entry("belt material", "steel", Patterns::Anything(),
+  prm.declare_entry("belt material", "", Required(Patterns::Anything()),
                     "Material of the rods and side walls.");
-  prm.declare_entry("plate material", "steel", Patterns::Anything(),
+  prm.declare_entry("plate material", "", Required(Patterns::Anything()),
                     "Material of the impact plate.");
-  prm.declare_entry("box material", "steel", Patterns::Anything(),
+  prm.declare_entry("box material", "", Required(Patterns::Anything()),
                     "Material of the retention box.");
   declare_geometry(prm);
   prm.leave_subsection();
@@ -111,11 +110,16 @@ Paper1RigSpec Paper1RigSpec::parse_parameters(Section& s)
   Paper1RigSpec r;
   s.enter("Paper1 rig");
   r.enabled = s.boolean("enable");
+  if (!r.enabled) // the keys of a machine that is off are not read (nor required)
+  {
+    s.leave();
+    return r;
+  }
   r.belt_speed = s.real("belt speed");
   r.belt_slip = s.real("belt slip");
   r.head_angle_deg = s.real("head angle");
   r.base_height = s.real("base height");
-  r.potato_set = s.text("potato set");
+  r.potato_set = s.required_text("potato set", "a label");
   r.tuber_count = static_cast<int>(s.integer("tuber count"));
   r.tuber.mean_mass = s.real("tuber mean mass");
   r.tuber.mass_std = s.real("tuber mass std");
@@ -125,10 +129,10 @@ Paper1RigSpec Paper1RigSpec::parse_parameters(Section& s)
   r.shape = s.text("tuber shape") == "sphere" ? Paper1RigSpec::Shape::sphere
                                               : Paper1RigSpec::Shape::clump;
   r.seed = static_cast<std::uint64_t>(s.integer("seed"));
-  r.tuber_material = s.text("tuber material");
-  r.belt_material = s.text("belt material");
-  r.plate_material = s.text("plate material");
-  r.box_material = s.text("box material");
+  r.tuber_material = s.required_text("tuber material", "Materials/names");
+  r.belt_material = s.required_text("belt material", "Materials/names");
+  r.plate_material = s.required_text("plate material", "Materials/names");
+  r.box_material = s.required_text("box material", "Materials/names");
   r.rod_diameter = s.real("rod diameter");
   r.rod_pitch = s.real("rod pitch");
   r.belt_width = s.real("belt width");

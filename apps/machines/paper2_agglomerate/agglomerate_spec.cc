@@ -14,85 +14,77 @@ using util::num;
 /// The trough, the fill and the materials.
 void declare_fill(ParameterHandler& prm)
 {
-  prm.declare_entry(
-      "trough length", "0.7", Patterns::Double(0.02, 10),
+  prm.declare_entry("trough length", "", Required(Patterns::Double(0.02, 10)),
       "Inside length of the soil trough along x [m] (Sec. 2.2.2: 700 mm). Frame: x in "
       "[0, length].");
-  prm.declare_entry(
-      "trough width", "0.15", Patterns::Double(0.02, 5),
+  prm.declare_entry("trough width", "", Required(Patterns::Double(0.02, 5)),
       "Inside width along y [m] (Sec. 2.2.2: 150 mm). Frame: y in [-width/2, width/2].");
-  prm.declare_entry("trough height", "0.3", Patterns::Double(0.02, 5),
+  prm.declare_entry("trough height", "", Required(Patterns::Double(0.02, 5)),
                     "Height of the fill region above the floor z = 0 [m]: soil and potatoes are "
                     "placed below it (the side walls are unbounded planes).");
-  prm.declare_entry("soil count", "12732", Patterns::Integer(1, 10000000),
+  prm.declare_entry("soil count", "", Required(Patterns::Integer(1, 10000000)),
                     "Number of soil spheres (Sec. 2.2.2: 12,732).");
-  prm.declare_entry("soil radius", "0.005", Patterns::Double(1e-4, 0.1),
+  prm.declare_entry("soil radius", "", Required(Patterns::Double(1e-4, 0.1)),
                     "Physical radius of the soil spheres [m] (Sec. 2.2.2: 5 mm; the contact radius "
                     "5.5 mm is Bonds/contact radius ratio).");
-  prm.declare_entry("placement gap", "0.1", Patterns::Double(0.01, 2),
+  prm.declare_entry("placement gap", "", Required(Patterns::Double(0.01, 2)),
                     "Gap between neighbouring lattice sites relative to the soil radius [-]; sites "
                     "are jittered by up to gap R / 4 per axis, so no two spheres overlap.");
-  prm.declare_entry("potato count", "4", Patterns::Integer(0, 1000), "Potatoes (Sec. 2.2.2: 4).");
-  prm.declare_entry("potato mass min", "0.4", Patterns::Double(0.001, 5),
+  prm.declare_entry("potato count", "", Required(Patterns::Integer(0, 1000)), "Potatoes (Sec. 2.2.2: 4).");
+  prm.declare_entry("potato mass min", "", Required(Patterns::Double(0.001, 5)),
                     "Potato masses are uniform in [min, max] [kg] (Sec. 2.2.2: 0.4-0.6 kg).");
-  prm.declare_entry("potato mass max", "0.6", Patterns::Double(0.001, 5),
+  prm.declare_entry("potato mass max", "", Required(Patterns::Double(0.001, 5)),
                     "Upper end of the potato masses [kg] (>= potato mass min).");
-  prm.declare_entry(
-      "potato height fraction", "0.5", Patterns::Double(0, 1),
+  prm.declare_entry("potato height fraction", "", Required(Patterns::Double(0, 1)),
       "Potato centres are placed at this fraction of the soil's estimated fill height "
       "(at least high enough to clear the floor) [-].");
-  prm.declare_entry("tuber length", "0.0748", Patterns::Double(0.01, 0.5),
+  prm.declare_entry("tuber length", "", Required(Patterns::Double(0.01, 0.5)),
                     "Length of the Paper 1 six-sphere tuber at the reference mass [m] (Paper 1, "
                     "Table 1: 74.8 mm); each potato is this clump scaled to its mass.");
-  prm.declare_entry("tuber tip radius", "0.0214", Patterns::Double(0.002, 0.2),
+  prm.declare_entry("tuber tip radius", "", Required(Patterns::Double(0.002, 0.2)),
                     "Tip radius at the reference mass [m] (Paper 1, Table 1: 21.4 mm).");
-  prm.declare_entry(
-      "tuber reference mass", "0.1199", Patterns::Double(0.001, 5),
+  prm.declare_entry("tuber reference mass", "", Required(Patterns::Double(0.001, 5)),
       "Mass at which tuber length and tip radius hold [kg] (Paper 1, Table 1: 119.9 g).");
   prm.declare_entry("seed", "1", Patterns::Integer(0),
                     "Seed of the lattice jitter, potato masses and orientations.");
-  prm.declare_entry("soil material", "soil", Patterns::Anything(),
+  prm.declare_entry("soil material", "", Required(Patterns::Anything()),
                     "Material of the soil spheres (Materials/names).");
-  prm.declare_entry("potato material", "potato", Patterns::Anything(), "Material of the potatoes.");
-  prm.declare_entry("trough material", "steel_65mn", Patterns::Anything(),
+  prm.declare_entry("potato material", "", Required(Patterns::Anything()), "Material of the potatoes.");
+  prm.declare_entry("trough material", "", Required(Patterns::Anything()),
                     "Material of the trough's floor and side walls.");
-  prm.declare_entry("plane material", "steel_65mn", Patterns::Anything(),
+  prm.declare_entry("plane material", "", Required(Patterns::Anything()),
                     "Material of the load plane.");
 }
 
 /// The stages: settle, compress with the servo, release, relax, bond.
 void declare_stages(ParameterHandler& prm)
 {
-  prm.declare_entry(
-      "settle time", "0.4", Patterns::Double(0, 100),
+  prm.declare_entry("settle time", "", Required(Patterns::Double(0, 100)),
       "Stage 1: the placed soil and potatoes settle under gravity for this long [s].");
-  prm.declare_entry("load force", "10639", Patterns::Double(1e-3, 1e8),
+  prm.declare_entry("load force", "", Required(Patterns::Double(1e-3, 1e8)),
                     "Stage 2: target force of the load plane on the bed [N] (Sec. 2.2.2: 1 atm x "
                     "plane area = 10,639 N; 101,325 Pa x 0.7 m x 0.15 m = 10,639 N).");
-  prm.declare_entry("servo gain", "6e-5", Patterns::Double(1e-12, 10),
+  prm.declare_entry("servo gain", "", Required(Patterns::Double(1e-12, 10)),
                     "g in v = clip(g (F_target - F), -v_max, v_max) [m/(s N)] (dem/servo.h); the "
                     "force error decays with time constant 1 / (g K) for a bed of stiffness K.");
-  prm.declare_entry("servo max speed", "0.2", Patterns::Double(1e-6, 10),
+  prm.declare_entry("servo max speed", "", Required(Patterns::Double(1e-6, 10)),
                     "v_max, the plane's speed limit [m/s].");
-  prm.declare_entry("force filter time", "0.002", Patterns::Double(0, 1),
+  prm.declare_entry("force filter time", "", Required(Patterns::Double(0, 1)),
                     "tau of the first-order low-pass filter on the measured plane force, F_f += "
                     "(dt / max(tau, dt)) (F - F_f) [s]; the servo and the hold criterion use F_f "
                     "(the instantaneous force of a dense bed fluctuates by tens of percent).");
-  prm.declare_entry(
-      "plane clearance", "0.002", Patterns::Double(0, 1),
+  prm.declare_entry("plane clearance", "", Required(Patterns::Double(0, 1)),
       "At the start of stage 2 the plane is placed this far above the highest sphere [m].");
-  prm.declare_entry("load tolerance", "0.02", Patterns::Double(1e-6, 1),
+  prm.declare_entry("load tolerance", "", Required(Patterns::Double(1e-6, 1)),
                     "Stage 2 ends when |F - F_target| / F_target stays below this [-] ...");
-  prm.declare_entry(
-      "hold time", "0.05", Patterns::Double(0, 100),
+  prm.declare_entry("hold time", "", Required(Patterns::Double(0, 100)),
       "... continuously for this long [s]; then stage 3 bonds the pairs (Bonds section).");
-  prm.declare_entry("max compression time", "2", Patterns::Double(1e-6, 1000),
+  prm.declare_entry("max compression time", "", Required(Patterns::Double(1e-6, 1000)),
                     "Stage 2 gives up after this long [s]: bonds form anyway, with a warning and "
                     "load_reached = false in summary.json.");
-  prm.declare_entry(
-      "release speed", "0.5", Patterns::Double(1e-6, 100),
+  prm.declare_entry("release speed", "", Required(Patterns::Double(1e-6, 100)),
       "Stage 4: after bonding the plane is withdrawn upwards at this speed [m/s] ...");
-  prm.declare_entry("relax time", "0.1", Patterns::Double(0, 100),
+  prm.declare_entry("relax time", "", Required(Patterns::Double(0, 100)),
                     "... while the bonded bed relaxes for this long [s]; the final state is "
                     "agglomerate.h5.");
   prm.declare_entry("bond moment", "under load",
@@ -103,7 +95,7 @@ void declare_stages(ParameterHandler& prm)
                     "withdrawn and the bed relaxes (relax time); after release = the plane is "
                     "withdrawn and the bed relaxes first (relax time), the bonds form in the "
                     "relaxed, compacted bed, which then relaxes for bonded relax time.");
-  prm.declare_entry("bonded relax time", "0.05", Patterns::Double(0, 100),
+  prm.declare_entry("bonded relax time", "", Required(Patterns::Double(0, 100)),
                     "bond moment = after release: relaxation after bonding [s].");
   prm.declare_entry(
       "soil-soil bond rule", "contact reach", Patterns::Selection("contact reach|compaction"),
@@ -145,6 +137,11 @@ Paper2AgglomerateSpec Paper2AgglomerateSpec::parse_parameters(Section& s)
   Paper2AgglomerateSpec a;
   s.enter("Paper2 agglomerate");
   a.enabled = s.boolean("enable");
+  if (!a.enabled) // the keys of a machine that is off are not read (nor required)
+  {
+    s.leave();
+    return a;
+  }
   a.trough_length = s.real("trough length");
   a.trough_width = s.real("trough width");
   a.trough_height = s.real("trough height");
@@ -159,10 +156,10 @@ Paper2AgglomerateSpec Paper2AgglomerateSpec::parse_parameters(Section& s)
   a.tuber_tip_radius = s.real("tuber tip radius");
   a.tuber_reference_mass = s.real("tuber reference mass");
   a.seed = static_cast<std::uint64_t>(s.integer("seed"));
-  a.soil_material = s.text("soil material");
-  a.potato_material = s.text("potato material");
-  a.trough_material = s.text("trough material");
-  a.plane_material = s.text("plane material");
+  a.soil_material = s.required_text("soil material", "Materials/names");
+  a.potato_material = s.required_text("potato material", "Materials/names");
+  a.trough_material = s.required_text("trough material", "Materials/names");
+  a.plane_material = s.required_text("plane material", "Materials/names");
   a.settle_time = s.real("settle time");
   a.load_force = s.real("load force");
   a.servo_gain = s.real("servo gain");

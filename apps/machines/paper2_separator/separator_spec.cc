@@ -14,75 +14,62 @@ using util::rad;
 /// The lift chain, the overburden and its blades.
 void declare_geometry(ParameterHandler& prm)
 {
-  prm.declare_entry("bar diameter", "0.010", Patterns::Double(0.002, 0.05),
+  prm.declare_entry("bar diameter", "", Required(Patterns::Double(0.002, 0.05)),
                     "Lift chain bar diameter [m].");
-  prm.declare_entry(
-      "bar pitch", "0.040", Patterns::Double(0.005, 0.2),
+  prm.declare_entry("bar pitch", "", Required(Patterns::Double(0.005, 0.2)),
       "Lift chain bar spacing [m]; rounded so that the chain closes; the gap between bars "
       "(pitch - diameter) must let a soil sphere (10 mm) through.");
-  prm.declare_entry(
-      "chain length", "1.4", Patterns::Double(0.2, 10),
+  prm.declare_entry("chain length", "", Required(Patterns::Double(0.2, 10)),
       "Distance of the lift chain's tail (inlet) and head (outlet) sprocket axes [m].");
-  prm.declare_entry(
-      "chain width", "0.17", Patterns::Double(0.05, 3),
+  prm.declare_entry("chain width", "", Required(Patterns::Double(0.05, 3)),
       "Bar length = clear width between the side walls [m]; the agglomerate is 0.15 m wide.");
-  prm.declare_entry("sprocket radius", "0.05", Patterns::Double(0.01, 0.5),
+  prm.declare_entry("sprocket radius", "", Required(Patterns::Double(0.01, 0.5)),
                     "Pitch radius of the lift chain sprockets [m].");
-  prm.declare_entry("side wall height", "0.3", Patterns::Double(0.02, 2),
+  prm.declare_entry("side wall height", "", Required(Patterns::Double(0.02, 2)),
                     "The side walls reach this far above the bar centre line [m].");
-  prm.declare_entry(
-      "overburden inlet", "0.25", Patterns::Double(0, 10),
+  prm.declare_entry("overburden inlet", "", Required(Patterns::Double(0, 10)),
       "x of the overburden inlet sprocket axis, measured from the tail sprocket axis [m].");
-  prm.declare_entry(
-      "overburden length", "1.0", Patterns::Double(0.05, 10),
+  prm.declare_entry("overburden length", "", Required(Patterns::Double(0.05, 10)),
       "Distance of the overburden's inlet and outlet sprocket axes (the blades' straight "
       "run above the chain) [m].");
-  prm.declare_entry(
-      "overburden radius", "0.08", Patterns::Double(0.01, 1),
+  prm.declare_entry("overburden radius", "", Required(Patterns::Double(0.01, 1)),
       "R: radius of the blade roots about the overburden sprocket axes [m] (omega = v_b / R).");
-  prm.declare_entry(
-      "blade clearance", "0.05", Patterns::Double(0.005, 0.5),
+  prm.declare_entry("blade clearance", "", Required(Patterns::Double(0.005, 0.5)),
       "Gap between the tooth tips of a lower blade and the bar tops [m]. The blades are rigid "
       "here and carry the potatoes up the chain (Sec. 2.1, \"sandwiched\"): below a lying "
       "potato's thickness (60-75 mm) but above its half, so that they push without pinching.");
-  prm.declare_entry("blade height", "0.05", Patterns::Double(0.005, 0.5),
+  prm.declare_entry("blade height", "", Required(Patterns::Double(0.005, 0.5)),
                     "Blade body, root to tooth bases [m].");
-  prm.declare_entry("tooth height", "0.02", Patterns::Double(0.002, 0.2),
+  prm.declare_entry("tooth height", "", Required(Patterns::Double(0.002, 0.2)),
                     "Height of the rack's teeth [m].");
-  prm.declare_entry("tooth pitch", "0.025", Patterns::Double(0.005, 0.5),
+  prm.declare_entry("tooth pitch", "", Required(Patterns::Double(0.005, 0.5)),
                     "Tooth spacing across the blade [m].");
-  prm.declare_entry(
-      "tooth width fraction", "0.6", Patterns::Double(0.05, 1),
+  prm.declare_entry("tooth width fraction", "", Required(Patterns::Double(0.05, 1)),
       "Rectangular and oblique teeth: width / pitch [-] (triangular teeth span the pitch).");
-  prm.declare_entry("oblique tooth angle", "20", Patterns::Double(0, 60),
+  prm.declare_entry("oblique tooth angle", "", Required(Patterns::Double(0, 60)),
                     "Oblique rack: slant of the teeth from the radial direction [deg].");
-  prm.declare_entry("blade side gap", "0.005", Patterns::Double(0, 0.1),
+  prm.declare_entry("blade side gap", "", Required(Patterns::Double(0, 0.1)),
                     "Gap between a blade's ends and the side walls [m].");
-  prm.declare_entry(
-      "blade spacing", "0.2", Patterns::Double(0.02, 5),
+  prm.declare_entry("blade spacing", "", Required(Patterns::Double(0.02, 5)),
       "Distance of successive blades along their path [m]; rounded so that the loop closes.");
 }
 
 /// The collection device, the placement of the agglomerate and the sensors.
 void declare_collector_and_sensors(ParameterHandler& prm)
 {
-  prm.declare_entry("collector depth", "0.35", Patterns::Double(0.05, 3),
+  prm.declare_entry("collector depth", "", Required(Patterns::Double(0.05, 3)),
                     "Floor of the collection device below the head sprocket axis, vertical [m].");
-  prm.declare_entry(
-      "collector back", "0.15", Patterns::Double(0, 3),
+  prm.declare_entry("collector back", "", Required(Patterns::Double(0, 3)),
       "Back wall of the collection device behind the head sprocket axis, horizontal [m].");
-  prm.declare_entry(
-      "collector front", "0.5", Patterns::Double(0.05, 3),
+  prm.declare_entry("collector front", "", Required(Patterns::Double(0.05, 3)),
       "Front wall of the collection device ahead of the head sprocket axis, horizontal [m].");
-  prm.declare_entry("collector width", "0.3", Patterns::Double(0.05, 3),
+  prm.declare_entry("collector width", "", Required(Patterns::Double(0.05, 3)),
                     "Inside width of the collection device [m].");
-  prm.declare_entry("collector height", "0.2", Patterns::Double(0.02, 3),
+  prm.declare_entry("collector height", "", Required(Patterns::Double(0.02, 3)),
                     "Wall height of the collection device [m].");
-  prm.declare_entry(
-      "agglomerate start", "0.03", Patterns::Double(-1, 10),
+  prm.declare_entry("agglomerate start", "", Required(Patterns::Double(-1, 10)),
       "The agglomerate file's x = 0 is placed at this x (from the tail sprocket axis) [m].");
-  prm.declare_entry(
-      "placement gap", "0.001", Patterns::Double(0, 0.1),
+  prm.declare_entry("placement gap", "", Required(Patterns::Double(0, 0.1)),
       "The agglomerate file's floor z = 0 is placed this far above the bar tops [m].");
   prm.declare_entry(
       "feed at chain speed", "false", Patterns::Bool(),
@@ -90,8 +77,7 @@ void declare_collector_and_sensors(ParameterHandler& prm)
       "potato gets v_c along x, as if fed onto the moving chain by the shovel); false: it "
       "is at rest and the chain, moving from t = 0, jerks it along (this breaks bonds "
       "within the first 0.1 s).");
-  prm.declare_entry(
-      "removal depth", "0.011", Patterns::Double(0.001, 0.5),
+  prm.declare_entry("removal depth", "", Required(Patterns::Double(0.001, 0.5)),
       "A soil centre this far below the bottom of the upper strand's bars (upstream of the "
       "collection device) has fallen through the chain and counts as removed [m].");
   prm.declare_entry("delete removed soil", "false", Patterns::Bool(),
@@ -102,8 +88,7 @@ void declare_collector_and_sensors(ParameterHandler& prm)
                     "box.");
   prm.declare_entry("check interval", "0.002", Patterns::Double(1e-5, 1),
                     "Simulated time between sensor checks (removed soil, collected potatoes) [s].");
-  prm.declare_entry(
-      "settle time", "0.3", Patterns::Double(0, 10),
+  prm.declare_entry("settle time", "", Required(Patterns::Double(0, 10)),
       "The run continues this long after the last potato is in the collection device [s].");
   prm.declare_entry("time series interval", "0.01", Patterns::Double(1e-4, 10),
                     "Simulated time between rows of separator_timeseries.csv [s].");
@@ -165,27 +150,24 @@ void Paper2SeparatorSpec::declare_parameters(ParameterHandler& prm)
       "agglomerate file", "", Patterns::Anything(),
       "Checkpoint (HDF5) of the potato-soil agglomerate (`tuberflow agglomerate`), relative "
       "to this .prm; its frame: trough floor z = 0, x in [0, length], y centred.");
-  prm.declare_entry(
-      "tilt angle", "45", Patterns::Double(0, 75),
+  prm.declare_entry("tilt angle", "", Required(Patterns::Double(0, 75)),
       "theta: tilt of the device = of the lift chain [deg] (Tables 4-6: 30 to 60); applied "
       "by turning gravity, g = 9.81 (-sin theta, 0, -cos theta) m/s^2 in the device frame.");
-  prm.declare_entry(
-      "blade speed", "0.6", Patterns::Double(0.05, 3),
+  prm.declare_entry("blade speed", "", Required(Patterns::Double(0.05, 3)),
       "v_b: translational speed of the lower blades [m/s] (Tables 4-6: 0.4 to 0.8); their "
       "half turn at the inlet runs at omega = v_b / R (Sec. 2.2.4).");
-  prm.declare_entry("chain speed", "0.302", Patterns::Double(0.01, 3),
+  prm.declare_entry("chain speed", "", Required(Patterns::Double(0.01, 3)),
                     "v_c: lift chain bar line speed [m/s] (Tables 4-6: 0.151 to 0.453).");
-  prm.declare_entry("rack type", "triangular",
-                    Patterns::Selection("triangular|rectangular|oblique"),
+  prm.declare_entry("rack type", "", RequiredSelection("triangular|rectangular|oblique"),
                     "Tooth shape of the blades' racks (Figure 8; Table 4 runs 1-3).");
-  prm.declare_entry("soil material", "soil", Patterns::Anything(),
+  prm.declare_entry("soil material", "", Required(Patterns::Anything()),
                     "Material of the soil spheres (Materials/names).");
-  prm.declare_entry("potato material", "potato", Patterns::Anything(), "Material of the potatoes.");
-  prm.declare_entry("chain material", "steel_65mn", Patterns::Anything(),
+  prm.declare_entry("potato material", "", Required(Patterns::Anything()), "Material of the potatoes.");
+  prm.declare_entry("chain material", "", Required(Patterns::Anything()),
                     "Material of the lift chain bars (65Mn).");
-  prm.declare_entry("blade material", "rubber", Patterns::Anything(),
+  prm.declare_entry("blade material", "", Required(Patterns::Anything()),
                     "Material of the blades (rubber, Sec. 2.2.3).");
-  prm.declare_entry("frame material", "steel_65mn", Patterns::Anything(),
+  prm.declare_entry("frame material", "", Required(Patterns::Anything()),
                     "Material of the side walls and the collection device (65Mn).");
   declare_geometry(prm);
   declare_collector_and_sensors(prm);
@@ -197,19 +179,24 @@ Paper2SeparatorSpec Paper2SeparatorSpec::parse_parameters(Section& s)
   Paper2SeparatorSpec r;
   s.enter("Paper2 separator");
   r.enabled = s.boolean("enable");
+  if (!r.enabled) // the keys of a machine that is off are not read (nor required)
+  {
+    s.leave();
+    return r;
+  }
   r.agglomerate_file = s.text("agglomerate file");
   r.tilt_angle_deg = s.real("tilt angle");
   r.blade_speed = s.real("blade speed");
   r.chain_speed = s.real("chain speed");
-  const std::string rack = s.text("rack type");
+  const std::string rack = s.required_text("rack type", "triangular|rectangular|oblique");
   r.rack_type = rack == "triangular"    ? RackType::triangular
                 : rack == "rectangular" ? RackType::rectangular
                                         : RackType::oblique;
-  r.soil_material = s.text("soil material");
-  r.potato_material = s.text("potato material");
-  r.chain_material = s.text("chain material");
-  r.blade_material = s.text("blade material");
-  r.frame_material = s.text("frame material");
+  r.soil_material = s.required_text("soil material", "Materials/names");
+  r.potato_material = s.required_text("potato material", "Materials/names");
+  r.chain_material = s.required_text("chain material", "Materials/names");
+  r.blade_material = s.required_text("blade material", "Materials/names");
+  r.frame_material = s.required_text("frame material", "Materials/names");
   r.bar_diameter = s.real("bar diameter");
   r.bar_pitch = s.real("bar pitch");
   r.chain_length = s.real("chain length");
