@@ -4,6 +4,7 @@
 #include "fem/input_error.h"
 
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -20,6 +21,7 @@
 #include <petscoptions.h>
 #include <petscvec.h>
 
+#include <algorithm>
 #include <iostream>
 
 namespace tuberflow::fem
@@ -62,10 +64,14 @@ ElasticSolver::ElasticSolver(const parallel::distributed::Triangulation<3>& tria
 void ElasticSolver::setup()
 {
   TimerOutput::Scope scope(timer_, "setup");
+  // A cell whose material id has no "Material <id>" keys: the same error on every rank.
+  int missing = -1;
   for (const auto& cell : triangulation_.active_cell_iterators())
-    if (cell->is_locally_owned())
-      require(materials_.count(cell->material_id()) > 0, "cell material id",
-              static_cast<unsigned int>(cell->material_id()), "an id with a \"Material <id>\" section");
+    if (cell->is_locally_owned() && materials_.count(cell->material_id()) == 0)
+      missing = std::max(missing, static_cast<int>(cell->material_id()));
+  missing = Utilities::MPI::max(missing, communicator());
+  if (missing >= 0)
+    throw InputError(missing_material_message(static_cast<unsigned int>(missing)));
 
   dof_handler_.distribute_dofs(fe_);
   locally_owned_ = dof_handler_.locally_owned_dofs();

@@ -2,22 +2,40 @@
 
 #include "fem/input_error.h"
 
+#include <array>
+#include <cctype>
+#include <utility>
+
 namespace tuberflow::fem
 {
 namespace
 {
 constexpr unsigned int n_material_ids = 2;
 
-Material default_material(const unsigned int id)
+/// The number in `text`, or InputError naming `key`.
+double to_number(const std::string& text, const std::string& key)
 {
-  Material m;
-  if (id == 1) // steel rods of a pintle belt
+  std::size_t used = 0;
+  double v = 0.0;
+  try
   {
-    m.youngs_modulus = 210.0e9;
-    m.poisson_ratio = 0.3;
-    m.density = 7850.0;
+    v = std::stod(text, &used);
   }
-  return m;
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  while (used < text.size() && std::isspace(static_cast<unsigned char>(text[used])))
+    ++used;
+  if (used == 0 || used != text.size())
+    throw InputError(key + " = " + text + " is invalid: allowed a number");
+  return v;
+}
+
+std::string trimmed(const std::string& s)
+{
+  const auto b = s.find_first_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 } // namespace
 
@@ -29,25 +47,56 @@ void Material::validate(const std::string& subsection) const
   require(density > 0.0, subsection + "/Density", density, "> 0 kg/m^3");
 }
 
-void Material::declare_parameters(dealii::ParameterHandler& prm, const Material& defaults)
+void Material::declare_parameters(dealii::ParameterHandler& prm)
 {
-  using dealii::Patterns::Double;
-  prm.declare_entry("Young's modulus", std::to_string(defaults.youngs_modulus), Double(),
-                    "Young's modulus E [Pa], > 0 (rubber ~ 5e6, steel 210e9)");
-  prm.declare_entry("Poisson's ratio", std::to_string(defaults.poisson_ratio), Double(),
-                    "Poisson's ratio nu [-], in (-1, 0.5); rubber 0.47 needs Q2 elements");
-  prm.declare_entry("Density", std::to_string(defaults.density), Double(),
-                    "Mass density rho [kg/m^3], > 0");
+  using dealii::Patterns::Anything;
+  prm.declare_entry("Young's modulus", "", Anything(),
+                    "Young's modulus E [Pa], > 0 (rubber ~ 5e6, steel 210e9); required for an id "
+                    "the mesh has");
+  prm.declare_entry("Poisson's ratio", "", Anything(),
+                    "Poisson's ratio nu [-], in (-1, 0.5); rubber 0.47 needs Q2 elements; required "
+                    "for an id the mesh has");
+  prm.declare_entry("Density", "", Anything(),
+                    "Mass density rho [kg/m^3], > 0; required for an id the mesh has");
 }
 
-Material Material::parse_parameters(dealii::ParameterHandler& prm, const std::string& subsection)
+std::optional<Material> Material::parse_parameters(dealii::ParameterHandler& prm,
+                                                   const std::string& subsection)
 {
+  const std::array<std::pair<const char*, const char*>, 3> keys = {
+    {{"Young's modulus", "> 0 Pa"}, {"Poisson's ratio", "(-1, 0.5)"}, {"Density", "> 0 kg/m^3"}}};
+  std::array<std::string, 3> text;
+  bool any = false;
+  for (std::size_t k = 0; k < keys.size(); ++k)
+  {
+    text[k] = trimmed(prm.get(keys[k].first));
+    any = any || !text[k].empty();
+  }
+  if (!any)
+    return std::nullopt;
+  std::array<double, 3> v{};
+  for (std::size_t k = 0; k < keys.size(); ++k)
+  {
+    const std::string key = subsection + "/" + keys[k].first;
+    if (text[k].empty())
+      throw InputError(key + " is not set; it is required (other keys of " + subsection +
+                       " are set), " + keys[k].second);
+    v[k] = to_number(text[k], key);
+  }
   Material m;
-  m.youngs_modulus = prm.get_double("Young's modulus");
-  m.poisson_ratio = prm.get_double("Poisson's ratio");
-  m.density = prm.get_double("Density");
+  m.youngs_modulus = v[0];
+  m.poisson_ratio = v[1];
+  m.density = v[2];
   m.validate(subsection);
   return m;
+}
+
+std::string missing_material_message(const unsigned int id)
+{
+  const std::string section = "Material " + std::to_string(id);
+  return section + "/Young's modulus is not set; it is required: the mesh has cells of material "
+                   "id " + std::to_string(id) + ", so " + section + " needs Young's modulus [Pa], "
+                   "Poisson's ratio [-] and Density [kg/m^3]";
 }
 
 std::string material_model_name(const MaterialModel model)
@@ -66,7 +115,7 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler& prm)
   for (unsigned int id = 0; id < n_material_ids; ++id)
   {
     prm.enter_subsection("Material " + std::to_string(id));
-    Material::declare_parameters(prm, default_material(id));
+    Material::declare_parameters(prm);
     prm.leave_subsection();
   }
 }
@@ -81,8 +130,11 @@ void MaterialParameters::parse_parameters(dealii::ParameterHandler& prm)
   {
     const std::string name = "Material " + std::to_string(id);
     prm.enter_subsection(name);
-    materials[id] = Material::parse_parameters(prm, name);
+    const std::optional<Material> m = Material::parse_parameters(prm, name);
     prm.leave_subsection();
+    if (!m)
+      continue;
+    materials[id] = *m;
     if (model == MaterialModel::neo_hookean)
       require(materials[id].poisson_ratio >= 0.0, name + "/Poisson's ratio",
               materials[id].poisson_ratio,

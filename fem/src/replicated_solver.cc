@@ -73,8 +73,8 @@ ReplicatedElasticSolver::ReplicatedElasticSolver(const Triangulation<3>& triangu
 void ReplicatedElasticSolver::setup()
 {
   for (const auto& cell : triangulation_.active_cell_iterators())
-    require(materials_.count(cell->material_id()) > 0, "cell material id",
-            static_cast<unsigned int>(cell->material_id()), "an id with a \"Material <id>\" section");
+    if (materials_.count(cell->material_id()) == 0)
+      throw InputError(missing_material_message(cell->material_id()));
   dof_handler_.distribute_dofs(fe_);
   const types::global_dof_index n = dof_handler_.n_dofs();
   DynamicSparsityPattern dsp(n);

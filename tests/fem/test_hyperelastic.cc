@@ -332,7 +332,8 @@ TEST(Hyperelastic, RigidHubRotationIsStressFree)
   std::ostringstream prm;
   prm.precision(17);
   prm << "subsection Geometry\n set Part = blade\n subsection Blade\n  set Element size = 0.02\n"
-      << " end\nend\nsubsection Boundary conditions\n set Clamped boundary ids =\n"
+      << " end\nend\n" << "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n"
+      << "subsection Boundary conditions\n set Clamped boundary ids =\n"
       << " set Hub boundary ids = 0\n set Hub angular velocity = " << omega
       << "\nend\nsubsection Time\n set End time = " << theta / omega
       << "\nend\nsubsection Linear solver\n set Relative tolerance = 1e-12\nend\n"

@@ -67,6 +67,27 @@ TEST(InputErrors, InvalidMaterial)
                      {"Material 0/Density", "0", "> 0 kg/m^3"});
 }
 
+TEST(InputErrors, MaterialsHaveNoDefaults)
+{
+  // A Material section with only some of its keys names the first missing one.
+  const std::string partial =
+    "subsection Geometry\n set Part = cantilever\nend\n"
+    "subsection Material 0\n set Young's modulus = 1e7\n set Poisson's ratio = 0.3\nend\n";
+  expect_input_error([&] { CaseParameters::parse(partial); },
+                     {"Material 0/Density", "is not set; it is required"});
+  // A mesh with rod cells (material id 1) but no Material 1: an error before any output, not
+  // the steel the part once fell back to.
+  const std::string belt_without_rods =
+    "subsection Geometry\n set Part = pintle belt\n subsection Pintle belt\n"
+    "  set Element size = 0.02\n end\nend\n"
+    "subsection Material 0\n set Young's modulus = 2e7\n set Poisson's ratio = 0.47\n"
+    " set Density = 1100\nend\n"
+    "subsection Boundary conditions\n set Clamped boundary ids = 0, 1\nend\n";
+  expect_input_error(
+    [&] { run_case(CaseParameters::parse(belt_without_rods), MPI_COMM_WORLD, ""); },
+    {"Material 1/Young's modulus is not set; it is required", "material id 1"});
+}
+
 TEST(InputErrors, InvalidMaterialModelAndNewtonParameters)
 {
   const std::string base = cantilever_prm(CantileverSpec{});
@@ -178,7 +199,8 @@ TEST(PartGeometry, GmshBarUnderUniaxialTension)
   const std::string prm =
     "subsection Geometry\n set Part = gmsh\n set Mesh file = " TUBERFLOW_FEM_TEST_DATA
     "/bar.msh\nend\n"
-    "subsection Material 1\n set Young's modulus = 1e6\n set Poisson's ratio = 0\nend\n"
+    "subsection Material 1\n set Young's modulus = 1e6\n set Poisson's ratio = 0\n"
+    " set Density = 7850\nend\n"
     "subsection Boundary conditions\n set Clamped boundary ids = 1\n"
     " set Traction boundary ids = 2\n set Traction = 1000, 0, 0\nend\n"
     "subsection Linear solver\n set Relative tolerance = 1e-12\nend\n"
@@ -214,7 +236,8 @@ TEST(BoundaryConditions, StaticBladeFollowsSmallHubRotation)
   const double t_end = theta / omega + ramp / 2.0;
   std::ostringstream prm;
   prm << "subsection Geometry\n set Part = blade\n subsection Blade\n  set Element size = 0.02\n"
-      << " end\nend\nsubsection Boundary conditions\n set Clamped boundary ids =\n"
+      << " end\nend\n" << "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n"
+      << "subsection Boundary conditions\n set Clamped boundary ids =\n"
       << " set Hub boundary ids = 0\n set Hub angular velocity = " << omega
       << "\n set Ramp time = " << ramp << "\nend\nsubsection Time\n set End time = " << t_end
       << "\nend\nsubsection Linear solver\n set Relative tolerance = 1e-12\nend\n"

@@ -5,6 +5,7 @@
 #include <deal.II/base/types.h>
 
 #include <map>
+#include <optional>
 #include <string>
 
 namespace tuberflow::fem
@@ -27,11 +28,15 @@ struct Material
   /// Throws InputError naming `subsection/key` unless E > 0, -1 < nu < 1/2, rho > 0.
   void validate(const std::string& subsection) const;
 
-  /// Declares "Young's modulus", "Poisson's ratio", "Density" in the current subsection, with the
-  /// given defaults. Patterns are deliberately wide so that validate() can give the physical message.
-  static void declare_parameters(dealii::ParameterHandler& prm, const Material& defaults);
-  /// Reads the current subsection and validates (subsection name used in messages).
-  static Material parse_parameters(dealii::ParameterHandler& prm, const std::string& subsection);
+  /// Declares "Young's modulus", "Poisson's ratio", "Density" in the current subsection, without
+  /// defaults (no silent defaults: apps/README.md). Patterns are deliberately wide so that
+  /// validate() can give the physical message.
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  /// Reads the current subsection and validates (subsection name used in messages). None of the
+  /// three keys set: no material (nullopt; a mesh cell with this id is then an input error of
+  /// the solver); some set: InputError naming the first one that is not.
+  static std::optional<Material> parse_parameters(dealii::ParameterHandler& prm,
+                                                  const std::string& subsection);
 };
 
 /// Material per deal.II material id of the mesh cells.
@@ -47,11 +52,15 @@ enum class MaterialModel
   neo_hookean
 };
 
+/// The input error of a mesh with cells of material id `id` that the part file gives no
+/// "Material <id>" keys for.
+std::string missing_material_message(unsigned int id);
+
 /// "linear" | "neo-Hookean" (the spelling of the input key).
 std::string material_model_name(MaterialModel model);
 
-/// Parameters of the material table: subsections "Material 0" (rubber by default) and
-/// "Material 1" (steel by default), matching cell material ids 0 and 1, and the subsection
+/// Parameters of the material table: subsections "Material 0" and "Material 1" (no defaults:
+/// each id the mesh has must be given), matching cell material ids 0 and 1, and the subsection
 /// "Material model" (key "Model" = linear | neo-Hookean, default linear).
 struct MaterialParameters
 {
