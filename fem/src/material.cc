@@ -3,7 +3,6 @@
 #include "fem/input_error.h"
 
 #include <array>
-#include <cctype>
 #include <utility>
 
 namespace tuberflow::fem
@@ -11,26 +10,6 @@ namespace tuberflow::fem
 namespace
 {
 constexpr unsigned int n_material_ids = 2;
-
-/// The number in `text`, or InputError naming `key`.
-double to_number(const std::string& text, const std::string& key)
-{
-  std::size_t used = 0;
-  double v = 0.0;
-  try
-  {
-    v = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  while (used < text.size() && std::isspace(static_cast<unsigned char>(text[used])))
-    ++used;
-  if (used == 0 || used != text.size())
-    throw InputError(key + " = " + text + " is invalid: allowed a number");
-  return v;
-}
 
 std::string trimmed(const std::string& s)
 {
@@ -77,11 +56,9 @@ std::optional<Material> Material::parse_parameters(dealii::ParameterHandler& prm
   std::array<double, 3> v{};
   for (std::size_t k = 0; k < keys.size(); ++k)
   {
-    const std::string key = subsection + "/" + keys[k].first;
-    if (text[k].empty())
-      throw InputError(key + " is not set; it is required (other keys of " + subsection +
-                       " are set), " + keys[k].second);
-    v[k] = to_number(text[k], key);
+    v[k] = required_number(text[k], subsection + "/" + keys[k].first,
+                           std::string(keys[k].second) + " (other keys of " + subsection +
+                               " are set)");
   }
   Material m;
   m.youngs_modulus = v[0];

@@ -160,35 +160,36 @@ void GeometryParameters::declare_parameters(dealii::ParameterHandler& prm)
 {
   using namespace dealii::Patterns;
   prm.enter_subsection("Geometry");
-  prm.declare_entry("Part", "cantilever", Selection("cantilever|blade|pintle belt|gmsh"),
-                    "Which part to mesh; boundary/material id conventions in fem/part_geometry.h");
+  prm.declare_entry("Part", "", Anything(),
+                    "Which part to mesh: cantilever | blade | pintle belt | gmsh (required); "
+                    "boundary/material id conventions in fem/part_geometry.h");
   prm.declare_entry("Global refinements", "0", Integer(0, 6),
                     "Uniform refinements of the generated or imported mesh [-]");
   prm.declare_entry("Mesh file", "", Anything(), "gmsh .msh file, used when Part = gmsh");
 
   prm.enter_subsection("Cantilever");
-  prm.declare_entry("Length", "1.0", Double(0.0), "Beam length L along x [m]");
-  prm.declare_entry("Width", "0.1", Double(0.0), "Cross-section width b along y [m]");
-  prm.declare_entry("Height", "0.1", Double(0.0), "Cross-section height h along z [m]");
+  prm.declare_entry("Length", "", Anything(), "Beam length L along x [m] (required)");
+  prm.declare_entry("Width", "", Anything(), "Cross-section width b along y [m] (required)");
+  prm.declare_entry("Height", "", Anything(), "Cross-section height h along z [m] (required)");
   prm.declare_entry("Cells along length", "10", Integer(1, 1000), "Cells along x [-]");
   prm.declare_entry("Cells across", "1", Integer(1, 100), "Cells along y and along z [-]");
   prm.leave_subsection();
 
   prm.enter_subsection("Blade");
-  prm.declare_entry("Hub radius", "0.05", Double(0.0), "Radius of the blade root on the hub [m]");
-  prm.declare_entry("Length", "0.15", Double(0.0), "Free radial length of the blade [m]");
-  prm.declare_entry("Width", "0.1", Double(0.0), "Blade extent along the hub axis (y) [m]");
-  prm.declare_entry("Thickness", "0.01", Double(0.0), "Blade thickness (z) [m]");
+  prm.declare_entry("Hub radius", "", Anything(), "Radius of the blade root on the hub [m] (required)");
+  prm.declare_entry("Length", "", Anything(), "Free radial length of the blade [m] (required)");
+  prm.declare_entry("Width", "", Anything(), "Blade extent along the hub axis (y) [m] (required)");
+  prm.declare_entry("Thickness", "", Anything(), "Blade thickness (z) [m] (required)");
   prm.declare_entry("Element size", "0.01", Double(0.0), "Target cell edge length [m]");
   prm.leave_subsection();
 
   prm.enter_subsection("Pintle belt");
-  prm.declare_entry("Span", "0.2", Double(0.0), "Distance between the two supports (x) [m]");
-  prm.declare_entry("Width", "0.3", Double(0.0), "Total belt width (y) [m]");
-  prm.declare_entry("Thickness", "0.01", Double(0.0), "Strap and rod thickness (z) [m]");
-  prm.declare_entry("Strap width", "0.05", Double(0.0), "Width of each of the two straps [m]");
-  prm.declare_entry("Rod pitch", "0.04", Double(0.0), "Rod spacing along x [m]");
-  prm.declare_entry("Rod width", "0.01", Double(0.0), "Rod extent along x [m], < pitch");
+  prm.declare_entry("Span", "", Anything(), "Distance between the two supports (x) [m] (required)");
+  prm.declare_entry("Width", "", Anything(), "Total belt width (y) [m] (required)");
+  prm.declare_entry("Thickness", "", Anything(), "Strap and rod thickness (z) [m] (required)");
+  prm.declare_entry("Strap width", "", Anything(), "Width of each of the two straps [m] (required)");
+  prm.declare_entry("Rod pitch", "", Anything(), "Rod spacing along x [m] (required)");
+  prm.declare_entry("Rod width", "", Anything(), "Rod extent along x [m], < pitch (required)");
   prm.declare_entry("Element size", "0.01", Double(0.0), "Target cell edge length [m]");
   prm.leave_subsection();
   prm.leave_subsection();
@@ -198,6 +199,11 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
 {
   prm.enter_subsection("Geometry");
   const std::string p = prm.get("Part");
+  if (p.find_first_not_of(" \t") == std::string::npos)
+    throw InputError("Geometry/Part is not set; it is required, one of cantilever, blade, "
+                     "pintle belt, gmsh");
+  require(p == "cantilever" || p == "blade" || p == "gmsh" || p == "pintle belt", "Geometry/Part",
+          p, "cantilever, blade, pintle belt or gmsh");
   part = p == "cantilever" ? PartType::cantilever
          : p == "blade"    ? PartType::blade
          : p == "gmsh"     ? PartType::gmsh
@@ -205,31 +211,43 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
   global_refinements = prm.get_integer("Global refinements");
   mesh_file = prm.get("Mesh file");
 
-  prm.enter_subsection("Cantilever");
-  cantilever.length = prm.get_double("Length");
-  cantilever.width = prm.get_double("Width");
-  cantilever.height = prm.get_double("Height");
-  cantilever.cells_along = prm.get_integer("Cells along length");
-  cantilever.cells_across = prm.get_integer("Cells across");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Blade");
-  blade.hub_radius = prm.get_double("Hub radius");
-  blade.length = prm.get_double("Length");
-  blade.width = prm.get_double("Width");
-  blade.thickness = prm.get_double("Thickness");
-  blade.element_size = prm.get_double("Element size");
-  prm.leave_subsection();
-
-  prm.enter_subsection("Pintle belt");
-  belt.span = prm.get_double("Span");
-  belt.width = prm.get_double("Width");
-  belt.thickness = prm.get_double("Thickness");
-  belt.strap_width = prm.get_double("Strap width");
-  belt.rod_pitch = prm.get_double("Rod pitch");
-  belt.rod_width = prm.get_double("Rod width");
-  belt.element_size = prm.get_double("Element size");
-  prm.leave_subsection();
+  // Only the chosen part's dimensions are read; they have no defaults.
+  std::string where;
+  const auto size = [&](const char* key) {
+    return required_number(prm.get(key), "Geometry/" + where + "/" + key, "> 0 m");
+  };
+  if (part == PartType::cantilever)
+  {
+    prm.enter_subsection(where = "Cantilever");
+    cantilever.length = size("Length");
+    cantilever.width = size("Width");
+    cantilever.height = size("Height");
+    cantilever.cells_along = prm.get_integer("Cells along length");
+    cantilever.cells_across = prm.get_integer("Cells across");
+    prm.leave_subsection();
+  }
+  if (part == PartType::blade)
+  {
+    prm.enter_subsection(where = "Blade");
+    blade.hub_radius = size("Hub radius");
+    blade.length = size("Length");
+    blade.width = size("Width");
+    blade.thickness = size("Thickness");
+    blade.element_size = prm.get_double("Element size");
+    prm.leave_subsection();
+  }
+  if (part == PartType::pintle_belt)
+  {
+    prm.enter_subsection(where = "Pintle belt");
+    belt.span = size("Span");
+    belt.width = size("Width");
+    belt.thickness = size("Thickness");
+    belt.strap_width = size("Strap width");
+    belt.rod_pitch = size("Rod pitch");
+    belt.rod_width = size("Rod width");
+    belt.element_size = prm.get_double("Element size");
+    prm.leave_subsection();
+  }
   prm.leave_subsection();
 
   // Sizes must be positive (the patterns only guarantee >= 0).
@@ -244,6 +262,7 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
   }
   if (part == PartType::blade)
   {
+    require(blade.hub_radius >= 0.0, "Geometry/Blade/Hub radius", blade.hub_radius, ">= 0 m");
     positive(blade.length, "Blade/Length");
     positive(blade.width, "Blade/Width");
     positive(blade.thickness, "Blade/Thickness");

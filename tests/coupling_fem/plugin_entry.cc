@@ -30,7 +30,8 @@ int check(Create create, const std::string& work)
   {
     std::ofstream out(file);
     out << "subsection Geometry\n set Part = cantilever\n subsection Cantilever\n"
-           "  set Length = 0.4\n  set Cells along length = 4\n end\nend\n"
+           "  set Length = 0.4\n  set Width = 0.1\n  set Height = 0.1\n  set Cells along length = 4\n"
+           " end\nend\n"
            "subsection Time\n set Scheme = static\n set Time step = 1e-3\nend\n"
            "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n";
   }

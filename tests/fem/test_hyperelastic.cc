@@ -332,6 +332,7 @@ TEST(Hyperelastic, RigidHubRotationIsStressFree)
   std::ostringstream prm;
   prm.precision(17);
   prm << "subsection Geometry\n set Part = blade\n subsection Blade\n  set Element size = 0.02\n"
+      << "  set Hub radius = 0.05\n  set Length = 0.15\n  set Width = 0.1\n  set Thickness = 0.01\n"
       << " end\nend\n" << "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n"
       << "subsection Boundary conditions\n set Clamped boundary ids =\n"
       << " set Hub boundary ids = 0\n set Hub angular velocity = " << omega

@@ -82,7 +82,9 @@ TEST(Parallel, StaticPintleBeltSameOnOneAndAllRanks)
   // CG + GAMG (the cantilever case above uses BoomerAMG).
   const std::string prm =
     "subsection Geometry\n set Part = pintle belt\n subsection Pintle belt\n"
-    "  set Span = 0.12\n  set Rod pitch = 0.04\n  set Element size = 0.02\n end\nend\n"
+    "  set Span = 0.12\n  set Rod pitch = 0.04\n  set Element size = 0.02\n"
+    "  set Width = 0.3\n  set Thickness = 0.01\n  set Strap width = 0.05\n  set Rod width = 0.01\n"
+    " end\nend\n"
     "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n"
     "subsection Material 1\n set Young's modulus = 210e9\n set Poisson's ratio = 0.3\n set Density = 7850\nend\n"
     "subsection Boundary conditions\n set Clamped boundary ids = 0\n"

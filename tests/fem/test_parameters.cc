@@ -71,7 +71,8 @@ TEST(InputErrors, MaterialsHaveNoDefaults)
 {
   // A Material section with only some of its keys names the first missing one.
   const std::string partial =
-    "subsection Geometry\n set Part = cantilever\nend\n"
+    "subsection Geometry\n set Part = cantilever\n subsection Cantilever\n  set Length = 1\n"
+    "  set Width = 0.1\n  set Height = 0.1\n end\nend\n"
     "subsection Material 0\n set Young's modulus = 1e7\n set Poisson's ratio = 0.3\nend\n";
   expect_input_error([&] { CaseParameters::parse(partial); },
                      {"Material 0/Density", "is not set; it is required"});
@@ -79,13 +80,28 @@ TEST(InputErrors, MaterialsHaveNoDefaults)
   // the steel the part once fell back to.
   const std::string belt_without_rods =
     "subsection Geometry\n set Part = pintle belt\n subsection Pintle belt\n"
-    "  set Element size = 0.02\n end\nend\n"
+    "  set Span = 0.2\n  set Width = 0.3\n  set Thickness = 0.01\n  set Strap width = 0.05\n"
+    "  set Rod pitch = 0.04\n  set Rod width = 0.01\n  set Element size = 0.02\n end\nend\n"
     "subsection Material 0\n set Young's modulus = 2e7\n set Poisson's ratio = 0.47\n"
     " set Density = 1100\nend\n"
     "subsection Boundary conditions\n set Clamped boundary ids = 0, 1\nend\n";
   expect_input_error(
     [&] { run_case(CaseParameters::parse(belt_without_rods), MPI_COMM_WORLD, ""); },
     {"Material 1/Young's modulus is not set; it is required", "material id 1"});
+}
+
+TEST(InputErrors, PartDimensionsHaveNoDefaults)
+{
+  expect_input_error([] { CaseParameters::parse("subsection Material 0\nend\n"); },
+                     {"Geometry/Part is not set; it is required", "pintle belt"});
+  expect_input_error(
+    [] {
+      CaseParameters::parse("subsection Geometry\n set Part = cantilever\n subsection Cantilever\n"
+                            "  set Length = 1\n  set Height = 0.1\n end\nend\n");
+    },
+    {"Geometry/Cantilever/Width is not set; it is required", "> 0 m"});
+  // Only the chosen part's dimensions are read: a cantilever needs no blade keys.
+  EXPECT_NO_THROW(CaseParameters::parse(cantilever_prm(CantileverSpec{})));
 }
 
 TEST(InputErrors, InvalidMaterialModelAndNewtonParameters)
@@ -180,13 +196,17 @@ TEST(PartGeometry, PintleBeltHasStrapsRodsAndVoids)
   const double t = 0.01;
   const double rods = 5 * 0.01 * 0.3 * t;
   const double straps = 2 * 0.05 * (0.2 - 5 * 0.01) * t;
-  EXPECT_NEAR(mesh_volume("subsection Geometry\n set Part = pintle belt\nend\n"), rods + straps,
+  EXPECT_NEAR(mesh_volume("subsection Geometry\n set Part = pintle belt\n subsection Pintle belt\n"
+                          "  set Span = 0.2\n  set Width = 0.3\n  set Thickness = 0.01\n"
+                          "  set Strap width = 0.05\n  set Rod pitch = 0.04\n  set Rod width = 0.01\n"
+                          " end\nend\n"), rods + straps,
               1.0e-12);
 }
 
 TEST(PartGeometry, BladeIsARadialPlate)
 {
-  EXPECT_NEAR(mesh_volume("subsection Geometry\n set Part = blade\nend\n"), 0.15 * 0.1 * 0.01,
+  EXPECT_NEAR(mesh_volume("subsection Geometry\n set Part = blade\n subsection Blade\n" "  set Hub radius = 0.05\n  set Length = 0.15\n  set Width = 0.1\n  set Thickness = 0.01\n"
+                          " end\nend\n"), 0.15 * 0.1 * 0.01,
               1.0e-12);
 }
 
@@ -236,6 +256,7 @@ TEST(BoundaryConditions, StaticBladeFollowsSmallHubRotation)
   const double t_end = theta / omega + ramp / 2.0;
   std::ostringstream prm;
   prm << "subsection Geometry\n set Part = blade\n subsection Blade\n  set Element size = 0.02\n"
+      << "  set Hub radius = 0.05\n  set Length = 0.15\n  set Width = 0.1\n  set Thickness = 0.01\n"
       << " end\nend\n" << "subsection Material 0\n set Young's modulus = 5e6\n set Poisson's ratio = 0.47\n set Density = 1100\nend\n"
       << "subsection Boundary conditions\n set Clamped boundary ids =\n"
       << " set Hub boundary ids = 0\n set Hub angular velocity = " << omega

@@ -4,6 +4,7 @@
 // The project's one input-error type (apps/ uses it as tuberflow::InputError, apps/util/include/
 // util/input_error.h, so this header must stay free of deal.II): the message names the key, the
 // value given and what is allowed; main() maps any std::invalid_argument to exit code 2.
+#include <cctype>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,5 +26,31 @@ void require(const bool ok, const std::string& key, const T& value, const std::s
     msg << key << " = " << value << " is invalid: allowed " << allowed;
     throw InputError(msg.str());
   }
+}
+
+/// The value of a key without a default (declared "" with Patterns::Anything; `key` is its full
+/// path, for messages): InputError "<key> is not set; it is required, <allowed>" when `text` is
+/// blank, "<key> = <text> is invalid: allowed a number" when it is not one number. The range is
+/// the caller's check (validate()).
+inline double required_number(const std::string& text, const std::string& key,
+                              const std::string& allowed)
+{
+  const auto b = text.find_first_not_of(" \t");
+  if (b == std::string::npos)
+    throw InputError(key + " is not set; it is required, " + allowed);
+  const std::string t = text.substr(b, text.find_last_not_of(" \t") - b + 1);
+  std::size_t used = 0;
+  double v = 0.0;
+  try
+  {
+    v = std::stod(t, &used);
+  }
+  catch (const std::exception&)
+  {
+    used = 0;
+  }
+  if (used == 0 || used != t.size())
+    throw InputError(key + " = " + t + " is invalid: allowed a number");
+  return v;
 }
 } // namespace tuberflow::fem
