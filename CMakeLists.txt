@@ -40,6 +40,18 @@ set(TUBERFLOW_WARNINGS -Wall -Wextra
     $<$<CONFIG:Release>:-O3 -DNDEBUG> $<$<CONFIG:Debug>:-O0 -g>
     $<$<BOOL:${TUBERFLOW_NATIVE}>:-march=native>)
 
+# Sanitizers for every target of this project (libraries, executables, tests; not the prebuilt
+# libraries they link): TUBERFLOW_SANITIZE=address,undefined compiles and links with
+# -fsanitize=<value> -fno-omit-frame-pointer -fno-sanitize-recover=all (a finding aborts the
+# program, so a test fails on it). Empty (the default): no sanitizer. tests/sanitize/ runs the unit
+# tests in such a build.
+set(TUBERFLOW_SANITIZE "" CACHE STRING "Sanitizers for all project targets, e.g. address,undefined (empty: none)")
+if(TUBERFLOW_SANITIZE)
+  set(sanitize_flags -fsanitize=${TUBERFLOW_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_compile_options(${sanitize_flags})
+  add_link_options(${sanitize_flags})
+endif()
+
 add_subdirectory(dem)
 if(TUBERFLOW_WITH_FEM)
   add_subdirectory(fem)
