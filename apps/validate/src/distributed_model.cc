@@ -42,6 +42,8 @@ public:
   {
     if (pos_ + n > b_.size())
       throw std::runtime_error("deserialize: truncated model output");
+    if (n == 0) // an empty sample list: p is its data(), null, and memcpy's pointers must not be
+      return;
     std::memcpy(p, b_.data() + pos_, n);
     pos_ += n;
   }
