@@ -68,10 +68,11 @@ double known_quadratic(const Eigen::VectorXd& z)
 Eigen::VectorXd noisy_responses(const Eigen::MatrixXd& z, double sigma, unsigned seed)
 {
   std::mt19937 rng(seed);
-  std::normal_distribution<double> noise(0.0, sigma);
+  // sigma = 0: the exact responses (std::normal_distribution requires a positive deviation)
+  std::normal_distribution<double> noise(0.0, sigma > 0 ? sigma : 1.0);
   Eigen::VectorXd y(z.rows());
   for (Eigen::Index r = 0; r < z.rows(); ++r)
-    y(r) = known_quadratic(z.row(r).transpose()) + noise(rng);
+    y(r) = known_quadratic(z.row(r).transpose()) + (sigma > 0 ? noise(rng) : 0.0);
   return y;
 }
 } // namespace
