@@ -70,7 +70,9 @@ inline int run_with_exit_codes(const std::function<int()>& command, MPI_Comm com
   }
   catch (const std::exception& e)
   {
-    std::cerr << "error (rank " << rank << "): " << e.what() << std::endl;
+    // One write for the whole line: std::cerr is unbuffered, so piece by piece the line was five
+    // writes, and mpirun's MPI_ABORT notice (another rank aborting) could land inside it.
+    std::cerr << ("error (rank " + std::to_string(rank) + "): " + e.what() + "\n") << std::flush;
     MPI_Abort(comm, 1);
     return 1;
   }
