@@ -9,7 +9,8 @@
 # of dem/ (Units.*, BondUnit.*), coupling/ (mapping, rigid fit, setup, plugin loading; the physics
 # suite with the test-only FEM part), apps/ (.prm reader, rig geometry, separator, rsm, validate)
 # and the command-line unit checks (validate's and the rig's bad input, layering). Exit 0 when all
-# pass. LABELS='^verification$' (a ctest -L regex) runs other labels in the same build instead.
+# pass. LABELS='^verification$' (a ctest -L regex) runs other labels in the same build instead,
+# EXCLUDE (a ctest -LE regex, default '^(mpi|fem)$'; empty: none) leaves out others.
 #
 # Build: Release (-O3, the configuration that runs) plus -g (file:line in the reports) and
 # -D_GLIBCXX_ASSERTIONS (bounds checks of std::vector::operator[] and friends inside the capacity,
@@ -28,6 +29,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 src=$(cd "$here/../.." && pwd)
 build=${1:-$src/build-sanitize}
 labels=${LABELS:-^(unit|coupling)$}
+exclude=${EXCLUDE-^(mpi|fem)$}
 jobs=${JOBS:-2}
 fail() { echo "FAIL: $*"; exit 1; }
 launcher=()
@@ -55,7 +57,7 @@ cmake --build "$build" -j"$jobs" > "$build/build.log" 2>&1 ||
 t1=$(date +%s)
 echo "build: $((t1 - t0)) s ($build/build.log)"
 
-ctest --test-dir "$build" -L "$labels" -LE '^(mpi|fem)$' -j"$jobs" --output-on-failure \
+ctest --test-dir "$build" -L "$labels" ${exclude:+-LE "$exclude"} -j"$jobs" --output-on-failure \
       --timeout 900 > "$build/ctest.log" 2>&1
 rc=$?
 t2=$(date +%s)
@@ -64,6 +66,6 @@ echo "run: $((t2 - t1)) s ($build/ctest.log)"
 if [ $rc -ne 0 ]; then
   sed -n '/The following tests FAILED/,$p' "$build/ctest.log"
   grep -E -m20 "SUMMARY: (Address|Undefined|Leak)Sanitizer|runtime error:" "$build/ctest.log"
-  fail "sanitized unit tests (see $build/ctest.log)"
+  fail "sanitized tests, labels $labels (see $build/ctest.log)"
 fi
-echo "ok: sanitized unit tests"
+echo "ok: sanitized tests, labels $labels"
