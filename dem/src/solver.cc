@@ -1,9 +1,11 @@
 #include "dem/solver.h"
 
+#include "dem/fixed_point_sum.h"
 #include "dem/gather.h"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -1077,30 +1079,45 @@ void DemSolver::step()
 SolverStats DemSolver::stats()
 {
   SolverStats s;
-  double e[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < p_.n_owned; ++i)
-    if (body_of_[i] < 0)
-    {
-      e[0] += 0.5 * p_.mass[i] * norm2(p_.v[i]);
-      e[1] += 0.5 / p_.inv_inertia[i] * norm2(p_.w[i]);
-    }
-  for (std::size_t k = 0; k < bodies_.size(); ++k)
+  // Kinetic energies E_t = sum m v^2 / 2, E_r = sum w.I.w / 2 (free spheres; clumps from their
+  // angular momentum L in the body frame, sum L_i^2 / (2 I_i)), summed rank-independently
+  // (fixed_point_sum.h): one MPI_MAX for the scale, then integers.
+  const auto each_energy = [&](auto&& f)
   {
-    const Vec3 &L = bodies_.L[k], &I = bodies_.inertia[k];
-    e[0] += 0.5 * bodies_.mass[k] * norm2(bodies_.V[k]);
-    e[1] += 0.5 * (L.x * L.x / I.x + L.y * L.y / I.y + L.z * L.z / I.z);
-  }
-  double eg[3];
-  MPI_Allreduce(e, eg, 2, MPI_DOUBLE, MPI_SUM, comm_);
+    for (std::size_t i = 0; i < p_.n_owned; ++i)
+      if (body_of_[i] < 0)
+        f(0.5 * p_.mass[i] * norm2(p_.v[i]), 0.5 / p_.inv_inertia[i] * norm2(p_.w[i]));
+    for (std::size_t k = 0; k < bodies_.size(); ++k)
+    {
+      const Vec3 &L = bodies_.L[k], &I = bodies_.inertia[k];
+      f(0.5 * bodies_.mass[k] * norm2(bodies_.V[k]),
+        0.5 * (L.x * L.x / I.x + L.y * L.y / I.y + L.z * L.z / I.z));
+    }
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  double mx[3] = {local_max_overlap_ratio_, 0, 0}, mg[3];
+  each_energy(
+      [&](double et, double er)
+      {
+        mx[1] = std::isfinite(et) ? std::max(mx[1], et) : inf;
+        mx[2] = std::isfinite(er) ? std::max(mx[2], er) : inf;
+      });
+  MPI_Allreduce(mx, mg, 3, MPI_DOUBLE, MPI_MAX, comm_);
+  FixedPointSum et(mg[1]), er(mg[2]);
+  each_energy([&](double a, double b) { et.add(a), er.add(b); });
   std::int64_t free_spheres = 0;
   for (std::size_t i = 0; i < p_.n_owned; ++i)
     free_spheres += body_of_[i] < 0;
-  std::int64_t c[3] = {free_spheres + static_cast<std::int64_t>(bodies_.size()), local_contacts_,
-                       local_wall_contacts_};
-  std::int64_t cg[3];
-  MPI_Allreduce(c, cg, 3, MPI_INT64_T, MPI_SUM, comm_);
-  double mo = 0;
-  MPI_Allreduce(&local_max_overlap_ratio_, &mo, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  std::int64_t c[7] = {free_spheres + static_cast<std::int64_t>(bodies_.size()),
+                       local_contacts_,
+                       local_wall_contacts_,
+                       et.hi,
+                       et.lo,
+                       er.hi,
+                       er.lo};
+  std::int64_t cg[7];
+  MPI_Allreduce(c, cg, 7, MPI_INT64_T, MPI_SUM, comm_);
+  const double mo = mg[0];
   for (auto& w : walls_)
   {
     double l[6] = {w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z}, gsum[6];
@@ -1108,6 +1125,7 @@ SolverStats DemSolver::stats()
     w.total_force = {gsum[0], gsum[1], gsum[2]};
     w.total_torque = {gsum[3], gsum[4], gsum[5]};
   }
+  const double eg[2] = {et.value(cg[3], cg[4]), er.value(cg[5], cg[6])};
   s.particles = cg[0], s.contacts = cg[1], s.wall_contacts = cg[2];
   s.kinetic_translational = eg[0], s.kinetic_rotational = eg[1];
   s.max_overlap_ratio = mo;
