@@ -84,20 +84,27 @@ CaseRun::CaseRun(CaseSetup setup, const RunOptions& options, MPI_Comm comm)
   for (auto& phase : observers_)
     for (auto& o : phase)
       solver_->add_observer(*o);
+  restore([&](RunObserver& o) { o.restore_walls(options_.restart, *solver_); });
   solver_->setup();
   first_step_ = solver_->step_count();
   for_each_component(setup_, [&](CaseComponent& c) { c.check_state(*this); });
-  if (!options_.restart.empty())
-    try
-    {
-      for (auto& phase : observers_)
-        for (auto& o : phase)
-          o->restore_state(options_.restart);
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw InputError(std::string("--restart: ") + e.what());
-    }
+  restore([&](RunObserver& o) { o.restore_state(options_.restart); });
+}
+
+void CaseRun::restore(const std::function<void(RunObserver&)>& part)
+{
+  if (options_.restart.empty())
+    return;
+  try
+  {
+    for (auto& phase : observers_)
+      for (auto& o : phase)
+        part(*o);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(std::string("--restart: ") + e.what());
+  }
 }
 
 void CaseRun::write_checkpoint(const std::string& filename) const

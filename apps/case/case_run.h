@@ -35,6 +35,7 @@
 
 #include <mpi.h>
 
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -88,6 +89,15 @@ public:
   /// The observer's state a continuation needs beyond the solver's (recorded events), appended
   /// as named tables of every checkpoint (dem::CheckpointTable; the same tables on every rank).
   virtual void save_state(std::vector<dem::CheckpointTable>& tables) const { (void)tables; }
+  /// Collective, on `run --restart`, after the checkpoint's particles are read and before the
+  /// solver's set-up (its first neighbour search): restores what the walls' positions depend on
+  /// (a servo-driven plane; its position is not in the checkpoint), so that the search at the
+  /// restart sees the walls where the stopped run had them and keeps their contact histories.
+  /// Throws std::invalid_argument if the checkpoint lacks it (an InputError for the user).
+  virtual void restore_walls(const std::string& checkpoint, dem::DemSolver& solver)
+  {
+    (void)checkpoint, (void)solver;
+  }
   /// Collective, on `run --restart`, after the components' check_state() and before start():
   /// restores what save_state() wrote (dem::read_checkpoint_table gives the rows of all ranks).
   /// Throws std::invalid_argument if the checkpoint lacks it (an InputError for the user).
@@ -175,6 +185,9 @@ public:
 
 private:
   void build_solver();
+  /// On `--restart`: `part` for every observer, in phase order; std::invalid_argument becomes an
+  /// InputError naming --restart.
+  void restore(const std::function<void(RunObserver&)>& part);
   void load_initial_state(InitialState& state);
   void loop();
   void check_stop_signal();

@@ -1,5 +1,5 @@
 // `tuberflow agglomerate CASE.prm [--output DIR] [--set section/key=value ...] [--python PATH]
-// [--no-plot] [--stage-states]`: `tuberflow run` of a case that enables the Paper 2 agglomerate
+// [--no-plot] [--stage-states] [--restart FILE]`: `tuberflow run` of a case that enables the Paper 2 agglomerate
 // (apps/machines/paper2_agglomerate/), with the options of its plot.
 #include "case/case_run.h"
 #include "commands/case_args.h"
@@ -11,7 +11,7 @@ namespace
 {
 const char* usage =
     "usage: tuberflow agglomerate CASE.prm [--output DIR] [--set section/key=value ...]\n"
-    "                             [--python PATH] [--no-plot] [--stage-states]\n"
+    "                             [--python PATH] [--no-plot] [--stage-states] [--restart FILE]\n"
     "Generates the Paper 2 potato-soil agglomerate (subsection `Paper2 agglomerate`): settle,\n"
     "servo-controlled compression under the load plane, bonding, release and relaxation.\n"
     "Writes DIR/agglomerate.h5 (dem checkpoint of the final state), DIR/summary.json,\n"
@@ -19,6 +19,8 @@ const char* usage =
     "--stage-states (= --set 'Paper2 agglomerate/stage states=true') also writes the bed at the\n"
     "stage ends: DIR/settled.h5, DIR/compressed.h5 (end of the hold) and DIR/released.h5 (after\n"
     "the release and relaxation, before bonding after release).\n"
+    "--restart continues a stopped run from its checkpoint, in any stage and on any number of\n"
+    "ranks (into the same DIR: the time series continues).\n"
     "DIR defaults to output/<case name>.\n";
 } // namespace
 
@@ -36,6 +38,8 @@ int agglomerate_command(const Args& args, MPI_Comm comm)
                           o.plot = false;
                         else if (a == "--stage-states")
                           stage_states = true;
+                        else if (a == "--restart")
+                          o.restart = value();
                         else
                           return false;
                         return true;

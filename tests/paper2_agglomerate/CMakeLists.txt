@@ -88,3 +88,20 @@ agglomerate_bad_input(compaction_force_ratio
 agglomerate_bad_input(compaction_needs_hertz "it needs Contact model/normal force = hertz"
                       --set "Paper2 agglomerate/soil-soil bond rule=compaction" --set "Contact model/normal force=linear"
                       --set "Contact model/linear normal stiffness=1e4")
+
+# Restart (issue 17): a run checkpointed on 2 ranks and continued on 3 (tests/apps/restart_machine.sh)
+# ends with the uninterrupted run's summary.json (but the rank count, timing and rebuild counts)
+# and timeseries.csv byte for byte. Checkpointed at t = 0.58 s, inside the hold (the servo's
+# filtered force, the plane's height and speed, the hold's running sums); with the compaction rule
+# at t = 0.65 s, during the release (the pressed pairs chosen at the end of the hold, bonded
+# after the relaxation); and stopped by SIGUSR1 to one rank while the bed settles.
+set(RESTART ${CMAKE_SOURCE_DIR}/tests/apps/restart_machine.sh)
+add_test(NAME restart_agglomerate_hold
+         COMMAND bash ${RESTART} ${MPI_CMD} ${EXE} agglomerate ${DATA}/agglomerate_tiny.prm ${WORK}/restart_hold 0.58 timeseries.csv --no-plot)
+add_test(NAME restart_agglomerate_compaction
+         COMMAND bash ${RESTART} ${MPI_CMD} ${EXE} agglomerate ${DATA}/agglomerate_tiny.prm ${WORK}/restart_compaction 0.65 timeseries.csv --no-plot
+                 --set "Paper2 agglomerate/soil-soil bond rule=compaction")
+add_test(NAME restart_agglomerate_signal
+         COMMAND bash ${RESTART} ${MPI_CMD} ${EXE} agglomerate ${DATA}/agglomerate_tiny.prm ${WORK}/restart_signal signal timeseries.csv --no-plot)
+set_tests_properties(restart_agglomerate_hold restart_agglomerate_compaction restart_agglomerate_signal
+                     PROPERTIES LABELS "mpi;regression;paper2;reliability" PROCESSORS 2)

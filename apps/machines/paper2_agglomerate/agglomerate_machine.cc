@@ -25,11 +25,14 @@ bool contains(const std::vector<std::string>& v, const std::string& x)
   return std::find(v.begin(), v.end(), x) != v.end();
 }
 
-/// The count of bond class `name` in `v` (indexed like b.names), 0 if there is no such class.
-long long count_of(const dem::BondCounts& b, const std::string& name,
-                   const std::vector<std::int64_t>& v)
+/// The count of bond class `name` in `v` (indexed like b.names): 0 if there is no such class,
+/// null if `v` is empty (the counts after bonding of a run stopped before it bonded).
+util::Json count_of(const dem::BondCounts& b, const std::string& name,
+                    const std::vector<std::int64_t>& v)
 {
-  for (std::size_t k = 0; k < b.names.size(); ++k)
+  if (v.empty())
+    return nullptr;
+  for (std::size_t k = 0; k < b.names.size() && k < v.size(); ++k)
     if (b.names[k] == name)
       return static_cast<long long>(v[k]);
   return 0;
@@ -98,13 +101,6 @@ InitialState Paper2Agglomerate::initial_state(const CaseSetup& c)
   s.clumps = std::move(fill.potatoes);
   s.members = std::move(fill.potato_spheres);
   return s;
-}
-
-const char* Paper2Agglomerate::restart_refusal() const
-{
-  return "cases with Paper2 agglomerate/enable = true cannot be restarted (the stages' state is "
-         "not part of a "
-         "checkpoint); rerun the case from the start";
 }
 
 void Paper2Agglomerate::announce(const CaseRun& run) const
@@ -181,7 +177,7 @@ util::Json Paper2Agglomerate::bond_json() const
   util::Json j = util::Json::object();
   for (std::size_t k = 0; k < b.names.size(); ++k)
     j[b.names[k]] = {{"formed", b.formed[k]},
-                     {"intact_after_bonding", r.after_bonding.intact[k]},
+                     {"intact_after_bonding", count_of(b, b.names[k], r.after_bonding.intact)},
                      {"intact", b.intact[k]},
                      {"broken", b.broken[k]}};
   return j;

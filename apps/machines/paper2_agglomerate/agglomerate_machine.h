@@ -28,7 +28,6 @@ public:
   void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
   InitialState initial_state(const CaseSetup& c) override;
   bool stops_at_end_time() const override { return false; }
-  const char* restart_refusal() const override;
   StateFile state_file() const override { return {"agglomerate.h5", true}; }
   void announce(const CaseRun& run) const override;
   void attach(CaseRun& run) override;

@@ -8,8 +8,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
+#include <stdexcept>
+#include <type_traits>
 
 namespace tuberflow::apps
 {
@@ -23,6 +26,28 @@ double kinetic(const dem::SolverStats& st)
 {
   return st.kinetic_translational + st.kinetic_rotational;
 }
+
+// A scalar of the stages' state as a checkpoint-table number and back (counts < 2^53 are exact).
+template <class T>
+double to_number(T x)
+{
+  if constexpr (std::is_enum_v<T>)
+    return static_cast<double>(static_cast<long long>(x));
+  else
+    return static_cast<double>(x);
+}
+template <class T>
+void from_number(T& x, double v)
+{
+  if constexpr (std::is_floating_point_v<T>)
+    x = v;
+  else
+    x = static_cast<T>(std::llround(v));
+}
+
+const char* stages_table = "agglomerate_stages";
+const char* bonded_table = "agglomerate_bonds_after_bonding"; ///< formed, intact, broken per class
+const char* pressed_table = "agglomerate_compacted_pairs";    ///< gid pairs (a, b)
 } // namespace
 
 AgglomerateStages::AgglomerateStages(CaseRun& run, const Paper2AgglomerateSpec& spec,
@@ -59,19 +84,30 @@ const char* AgglomerateStages::name(Stage s)
   }
 }
 
+std::string AgglomerateStages::csv_header() const
+{
+  std::string h = "step,time_s,stage,plane_z_m,plane_velocity_m_per_s,plane_force_N,"
+                  "plane_force_filtered_N,floor_reaction_N,trough_reaction_N,kinetic_energy_J,"
+                  "max_overlap_ratio,contacts";
+  for (const auto& b : run_.solver().parameters().bonds.classes)
+    h += ",bonds_" + b.name + "_intact,bonds_" + b.name + "_broken";
+  return h;
+}
+
 void AgglomerateStages::start(CaseRun& run)
 {
-  csv_.open();
-  if (csv_.active())
+  // A continuation into the stopped run's directory keeps the rows up to the checkpoint's step S:
+  // every row of step S was written before the checkpoint (its writer is the last observer).
+  const long long S = run.first_step();
+  const auto up_to_S = [S](const std::string& line) { return std::atoll(line.c_str()) <= S; };
+  if (!restarted_ || csv_.resume(csv_header(), up_to_S) < 0)
   {
-    csv_.out() << "step,time_s,stage,plane_z_m,plane_velocity_m_per_s,plane_force_N,plane_force_"
-                  "filtered_N,"
-                  "floor_reaction_N,trough_reaction_N,kinetic_energy_J,max_overlap_ratio,contacts";
-    for (const auto& b : run.solver().parameters().bonds.classes)
-      csv_.out() << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
-    csv_.out() << "\n";
+    csv_.open();
+    csv_.out() << csv_header() << "\n";
     csv_.end_row();
   }
+  if (restarted_)
+    return; // the state after step S is restored: no second filter update, no repeated row
   measure();
   row(true);
   if (n_settle_ == 0)
@@ -302,6 +338,87 @@ void AgglomerateStages::done()
 {
   stage_ = Stage::done;
   run_.request_stop();
+}
+
+template <class Self, class F>
+void AgglomerateStages::state_fields(Self& self, F&& f)
+{
+  f(self.stage_), f(self.k_), f(self.last_row_);
+  f(self.plane_z_), f(self.plane_v_);
+  f(self.F_plane_), f(self.F_filtered_), f(self.R_floor_), f(self.R_trough_);
+  f(self.sum_F_), f(self.sum_floor_), f(self.sum_trough_), f(self.sum_err2_);
+  // of the last row's statistics, what a stage end reads (the settling's kinetic energy)
+  f(self.st_.kinetic_translational), f(self.st_.kinetic_rotational);
+  f(self.st_.max_overlap_ratio), f(self.st_.contacts);
+  auto& r = self.r_;
+  f(r.settle_kinetic_energy), f(r.compress_start), f(r.settled_top), f(r.compress_end);
+  f(r.release_start), f(r.release_end), f(r.bond_time), f(r.compacted_pairs);
+  f(r.reached), f(r.held), f(r.hold_force), f(r.hold_floor), f(r.hold_trough);
+  f(r.hold_rms_error), f(r.hold_max_error);
+  f(r.compressed_height), f(r.compressed_overlap), f(r.compressed_kinetic_energy);
+  f(r.compressed_q99);
+}
+
+void AgglomerateStages::save_state(std::vector<dem::CheckpointTable>& tables) const
+{
+  // Global values, the same on every rank (the plane force is summed exactly): rank 0 writes.
+  const bool writer = run_.rank() == 0;
+  std::vector<double> state;
+  state_fields(*this, [&state](const auto& x) { state.push_back(to_number(x)); });
+  const int cols = static_cast<int>(state.size());
+  tables.push_back({stages_table, cols, writer ? state : std::vector<double>{}});
+  const dem::BondCounts& b = r_.after_bonding; // empty before the bonding
+  std::vector<double> bonded;
+  for (std::size_t q = 0; q < b.formed.size(); ++q)
+    bonded.insert(bonded.end(), {double(b.formed[q]), double(b.intact[q]), double(b.broken[q])});
+  const int classes = static_cast<int>(run_.solver().parameters().bonds.classes.size());
+  tables.push_back({bonded_table, 3 * classes, writer ? bonded : std::vector<double>{}});
+  std::vector<double> pairs;
+  for (const auto& [a, c] : compaction_.pressed)
+    pairs.insert(pairs.end(), {double(a), double(c)});
+  tables.push_back({pressed_table, 2, writer ? pairs : std::vector<double>{}});
+}
+
+void AgglomerateStages::restore_walls(const std::string& checkpoint, dem::DemSolver& solver)
+{
+  int cols = 0;
+  state_fields(*this, [&cols](const auto&) { ++cols; });
+  const std::vector<double> state = dem::read_checkpoint_table(checkpoint, stages_table, cols).rows;
+  if (state.size() != static_cast<std::size_t>(cols))
+    throw std::invalid_argument("checkpoint '" + checkpoint + "': " + stages_table +
+                                " has not one row");
+  std::size_t i = 0;
+  state_fields(*this, [&](auto& x) { from_number(x, state[i++]); });
+  if (stage_ < Stage::settle || stage_ > Stage::done)
+    throw std::invalid_argument("checkpoint '" + checkpoint + "': " + stages_table +
+                                " holds no stage (" + std::to_string(state[0]) + ")");
+  const std::vector<std::string> names = [&]
+  {
+    std::vector<std::string> n;
+    for (const auto& c : solver.parameters().bonds.classes)
+      n.push_back(c.name);
+    return n;
+  }();
+  const int classes = static_cast<int>(names.size());
+  const std::vector<double> bonded =
+      dem::read_checkpoint_table(checkpoint, bonded_table, 3 * classes).rows;
+  r_.after_bonding = {};
+  if (!bonded.empty())
+  {
+    r_.after_bonding.names = names;
+    for (int q = 0; q < classes; ++q)
+    {
+      r_.after_bonding.formed.push_back(std::llround(bonded[3 * q]));
+      r_.after_bonding.intact.push_back(std::llround(bonded[3 * q + 1]));
+      r_.after_bonding.broken.push_back(std::llround(bonded[3 * q + 2]));
+    }
+  }
+  const std::vector<double> pairs = dem::read_checkpoint_table(checkpoint, pressed_table, 2).rows;
+  compaction_.pressed.clear();
+  for (std::size_t k = 0; k + 1 < pairs.size(); k += 2)
+    compaction_.pressed.emplace_back(std::llround(pairs[k]), std::llround(pairs[k + 1]));
+  restarted_ = true;
+  drive_load_plane(solver.walls()[walls_.plane], plane_z_, plane_v_);
 }
 
 void AgglomerateStages::finish(CaseRun& run)

@@ -21,6 +21,12 @@
 // downwards, chosen from the filtered force of the previous step) with material velocity -v e_z
 // (Wall::driven_velocity); after the step the plane force is summed exactly (Wall::force_fixed,
 // rank-independent) and low-pass filtered, F_f <- F_f + (dt / max(tau, dt)) (F - F_f).
+//
+// A checkpoint holds the stages' whole state (save_state: the stage and its step count, the
+// plane's height and speed, the filtered force, the hold's sums, the record so far, the bond
+// counts after bonding and the compaction rule's pairs), so a case stopped in any stage continues
+// (`--restart`) to bitwise the uninterrupted run's summary and time series, on any rank count;
+// into the stopped run's directory, timeseries.csv keeps its rows up to the checkpoint's step.
 #include "case/case_run.h"
 #include "case/series_file.h"
 #include "machines/paper2_agglomerate/agglomerate_spec.h"
@@ -31,6 +37,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace tuberflow::apps
 {
@@ -68,6 +75,10 @@ public:
   void before_wall_update(dem::DemSolver& solver, double t_new) override;
   void end_of_step(dem::DemSolver& solver) override;
   void finish(CaseRun& run) override;
+  void save_state(std::vector<dem::CheckpointTable>& tables) const override;
+  /// Restores all of the stages' state (the plane's position depends on all of it) and puts the
+  /// plane where the stopped run had it.
+  void restore_walls(const std::string& checkpoint, dem::DemSolver& solver) override;
   const StageRecord& record() const { return r_; }
 
   /// The quantile of the soil tops reported as the bed height [-].
@@ -84,6 +95,11 @@ private:
     done
   };
   static const char* name(Stage s);
+  /// Calls f(member) for every scalar of the state a continuation needs, in the order of the
+  /// checkpoint table "agglomerate_stages" (one visitor for writing and reading it).
+  template <class Self, class F>
+  static void state_fields(Self& self, F&& f);
+  std::string csv_header() const;
   void measure();
   void row(bool force);
   void progress_line(bool force);
@@ -116,5 +132,6 @@ private:
   dem::SolverStats st_; ///< the statistics of the last row
   StageRecord r_;
   CompactionRule compaction_; ///< soil-soil compaction rule (soil-soil bond rule = compaction)
+  bool restarted_ = false;    ///< continued from a checkpoint (restore_walls)
 };
 } // namespace tuberflow::apps
