@@ -47,8 +47,10 @@ PartSetup read_part_setup(const FemPartOptions& options)
                "> 0 s, or 0 for the part file's Time/Time step");
   if (options.time_step > 0.0)
     setup.parameters.time.time_step = options.time_step;
-  fem::require(setup.parameters.time.time_step > 0.0, options.part_file + ": Time/Time step",
-               setup.parameters.time.time_step, "> 0 s");
+  if (!fem::TimeParameters::is_set(setup.parameters.time.time_step))
+    throw fem::InputError(options.part_file +
+                          ": Time/Time step is not set; it is required (> 0 s) unless the "
+                          "coupling gives the FEM part's time step");
   fem::require(!options.coupled_boundary_ids.empty(), "coupled boundary ids of " + options.part_file,
                "{}", "at least one boundary id of the part");
   for (const int id : options.coupled_boundary_ids)

@@ -309,6 +309,7 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
   Timer wall_timer(comm, true);
   ConditionalOStream pcout(std::cout,
                            parameters.output.verbose && Utilities::MPI::this_mpi_process(comm) == 0);
+  parameters.time.require_for_case(parameters.boundary.time_dependent());
   CaseSummary summary;
   summary.n_ranks = Utilities::MPI::n_mpi_processes(comm);
   summary.scheme = parameters.time.scheme_name();
@@ -356,7 +357,7 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
 
   if (tp.scheme == TimeScheme::static_solve)
   {
-    state.time = tp.end_time;
+    state.time = TimeParameters::is_set(tp.end_time) ? tp.end_time : 0.0; // loads constant if unset
     Timer step_timer(comm, true);
     loads.at(state.time, f_n, true);
     NewtonStatistics newton;

@@ -15,8 +15,16 @@ void TimeParameters::declare_parameters(ParameterHandler& prm)
   prm.declare_entry("Scheme", "static", Selection("static|newmark|generalized alpha"),
                     "static solve, Newmark average acceleration, or Chung-Hulbert "
                     "generalised-alpha");
-  prm.declare_entry("Time step", "1e-3", Double(0.0), "Time step dt [s], > 0");
-  prm.declare_entry("End time", "0.1", Double(0.0), "End of the simulated interval [s]");
+  // No defaults: required where they are used (TimeParameters::require_for_case; a coupled part
+  // may take its time step from the coupling instead).
+  prm.declare_entry("Time step", "", Anything(),
+                    "Time step dt [s], > 0; required by the dynamic schemes of `tuberflow fem` "
+                    "and by a coupled part unless the coupling sets it");
+  prm.declare_entry("End time", "", Anything(),
+                    "End of the simulated interval [s], >= 0; required by `tuberflow fem` for a "
+                    "dynamic scheme, and for the static scheme (the time at which the loads are "
+                    "evaluated) when the boundary conditions depend on time (Ramp time > 0 or a "
+                    "hub angular velocity)");
   prm.declare_entry("Spectral radius at infinity", "0.8", Double(0.0, 1.0),
                     "rho_inf of generalised-alpha [-]: 1 = no numerical damping, 0 = maximal");
   prm.declare_entry("Rayleigh mass coefficient", "0", Double(0.0),
@@ -37,16 +45,30 @@ void TimeParameters::parse_parameters(ParameterHandler& prm)
   scheme = s == "static"    ? TimeScheme::static_solve
            : s == "newmark" ? TimeScheme::newmark
                             : TimeScheme::generalized_alpha;
-  time_step = prm.get_double("Time step");
-  end_time = prm.get_double("End time");
+  time_step = optional_number(prm.get("Time step"), "Time/Time step", "a number > 0 s");
+  end_time = optional_number(prm.get("End time"), "Time/End time", "a number >= 0 s");
   rho_infinity = prm.get_double("Spectral radius at infinity");
   rayleigh_alpha = prm.get_double("Rayleigh mass coefficient");
   rayleigh_beta = prm.get_double("Rayleigh stiffness coefficient");
   start_from_static = prm.get_bool("Start from static solution");
   release_loads = prm.get_bool("Release loads");
   prm.leave_subsection();
-  if (scheme != TimeScheme::static_solve)
+  if (is_set(time_step))
     require(time_step > 0.0, "Time/Time step", time_step, "> 0 s");
+  if (is_set(end_time))
+    require(end_time >= 0.0, "Time/End time", end_time, ">= 0 s");
+}
+
+void TimeParameters::require_for_case(const bool time_dependent_loads) const
+{
+  const bool dynamic = scheme != TimeScheme::static_solve;
+  const std::string why = dynamic ? "(Time/Scheme = " + scheme_name() + ")"
+                                  : "(Time/Scheme = static with time-dependent boundary "
+                                    "conditions: the loads are evaluated at the end time)";
+  if (dynamic && !is_set(time_step))
+    throw InputError("Time/Time step is not set; it is required " + why + ", > 0 s");
+  if ((dynamic || time_dependent_loads) && !is_set(end_time))
+    throw InputError("Time/End time is not set; it is required " + why + ", >= 0 s");
 }
 
 std::string TimeParameters::scheme_name() const

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -102,6 +103,30 @@ TEST(InputErrors, PartDimensionsHaveNoDefaults)
     {"Geometry/Cantilever/Width is not set; it is required", "> 0 m"});
   // Only the chosen part's dimensions are read: a cantilever needs no blade keys.
   EXPECT_NO_THROW(CaseParameters::parse(cantilever_prm(CantileverSpec{})));
+}
+
+// Time/Time step and Time/End time have no defaults: `tuberflow fem` requires them where the
+// scheme uses them (the checks come before any mesh or output), a static solve of constant loads
+// needs neither, and a value that is not a number is named.
+TEST(InputErrors, TimeKeysRequiredWhereUsed)
+{
+  const std::string base = cantilever_prm(CantileverSpec{});
+  const auto run = [&](const std::string& extra)
+  { return run_case(CaseParameters::parse(base + extra), MPI_COMM_WORLD, ""); };
+  expect_input_error([&] { run("subsection Time\n set Scheme = newmark\n set End time = 1\nend\n"); },
+                     {"Time/Time step is not set; it is required", "Time/Scheme = newmark", "> 0 s"});
+  expect_input_error([&] { run("subsection Time\n set Scheme = newmark\n set Time step = 1e-3\nend\n"); },
+                     {"Time/End time is not set; it is required", "Time/Scheme = newmark"});
+  expect_input_error(
+    [&] { run("subsection Boundary conditions\n set Ramp time = 0.1\nend\n"); },
+    {"Time/End time is not set; it is required", "time-dependent boundary conditions"});
+  expect_input_error([&] { CaseParameters::parse(base + "subsection Time\n set Time step = 1 ms\nend\n"); },
+                     {"Time/Time step = 1 ms is invalid: allowed a number"});
+  expect_input_error([&] { CaseParameters::parse(base + "subsection Time\n set End time = -1\nend\n"); },
+                     {"Time/End time = -1 is invalid", ">= 0 s"});
+  const CaseParameters p = CaseParameters::parse(base);
+  EXPECT_TRUE(std::isnan(p.time.time_step) && std::isnan(p.time.end_time));
+  EXPECT_NO_THROW(p.time.require_for_case(p.boundary.time_dependent()));
 }
 
 TEST(InputErrors, InvalidMaterialModelAndNewtonParameters)

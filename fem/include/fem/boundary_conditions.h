@@ -66,6 +66,8 @@ struct BoundaryParameters
   /// Throws InputError naming the key if a listed id is not a boundary id of the mesh or if a
   /// boundary carries two Dirichlet conditions.
   void validate(const dealii::Triangulation<3>& triangulation) const;
+  /// The conditions change with time: a ramp (Ramp time > 0) or a turning hub.
+  bool time_dependent() const { return ramp_time > 0.0 || hub_angular_velocity != 0.0; }
   /// All boundary ids with a Dirichlet condition (clamped, prescribed, hub).
   std::set<dealii::types::boundary_id> dirichlet_ids() const;
 };

@@ -5,6 +5,7 @@
 // util/input_error.h, so this header must stay free of deal.II): the message names the key, the
 // value given and what is allowed; main() maps any std::invalid_argument to exit code 2.
 #include <cctype>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -52,5 +53,15 @@ inline double required_number(const std::string& text, const std::string& key,
   if (used == 0 || used != t.size())
     throw InputError(key + " = " + t + " is invalid: allowed a number");
   return v;
+}
+
+/// The value of an optional key without a default: NaN when `text` is blank (the caller decides
+/// where it is required), else as required_number.
+inline double optional_number(const std::string& text, const std::string& key,
+                              const std::string& allowed)
+{
+  if (text.find_first_not_of(" \t") == std::string::npos)
+    return std::numeric_limits<double>::quiet_NaN();
+  return required_number(text, key, allowed);
 }
 } // namespace tuberflow::fem

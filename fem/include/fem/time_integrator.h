@@ -39,6 +39,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace tuberflow::fem
@@ -53,8 +55,8 @@ enum class TimeScheme
 struct TimeParameters
 {
   TimeScheme scheme = TimeScheme::static_solve;
-  double time_step = 1.0e-3;       ///< dt [s]
-  double end_time = 0.1;           ///< [s]
+  double time_step = unset;        ///< dt [s]; NaN (unset) if the file does not give it
+  double end_time = unset;         ///< [s]; NaN (unset) if the file does not give it
   double rho_infinity = 0.8;       ///< spectral radius at dt -> infinity, [0, 1] [-]
   double rayleigh_alpha = 0.0;     ///< mass-proportional damping alpha_R [1/s]
   double rayleigh_beta = 0.0;      ///< stiffness-proportional damping beta_R [s]
@@ -64,6 +66,12 @@ struct TimeParameters
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Reads subsection "Time".
   void parse_parameters(dealii::ParameterHandler& prm);
+  /// For a `tuberflow fem` case: throws InputError naming the key if the scheme needs the time
+  /// step or the end time and it is not set (a static solve needs the end time only if the
+  /// boundary conditions depend on time).
+  void require_for_case(bool time_dependent_loads) const;
+  static constexpr double unset = std::numeric_limits<double>::quiet_NaN();
+  static bool is_set(double v) { return !std::isnan(v); }
   std::string scheme_name() const;
 };
 
