@@ -195,91 +195,98 @@ void GeometryParameters::declare_parameters(dealii::ParameterHandler& prm)
   prm.leave_subsection();
 }
 
-void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
+namespace
 {
-  prm.enter_subsection("Geometry");
-  const std::string p = prm.get("Part");
+/// A dimension of subsection Geometry/<where> (entered): no default, > 0 m (>= 0 m with
+/// `may_be_zero`); InputError naming the key when it is not set, not a number or out of range.
+double dimension(dealii::ParameterHandler& prm, const std::string& where, const char* key,
+                 const bool may_be_zero = false)
+{
+  const std::string path = "Geometry/" + where + "/" + key;
+  const char* allowed = may_be_zero ? ">= 0 m" : "> 0 m";
+  const double v = required_number(prm.get(key), path, allowed);
+  require(may_be_zero ? v >= 0.0 : v > 0.0, path, v, allowed);
+  return v;
+}
+
+/// A key with a default that must be positive (the patterns only guarantee >= 0) [m].
+double positive_size(dealii::ParameterHandler& prm, const std::string& where, const char* key)
+{
+  const double v = prm.get_double(key);
+  require(v > 0.0, "Geometry/" + where + "/" + key, v, "> 0 m");
+  return v;
+}
+
+PartType part_type(const std::string& p)
+{
   if (p.find_first_not_of(" \t") == std::string::npos)
     throw InputError("Geometry/Part is not set; it is required, one of cantilever, blade, "
                      "pintle belt, gmsh");
   require(p == "cantilever" || p == "blade" || p == "gmsh" || p == "pintle belt", "Geometry/Part",
           p, "cantilever, blade, pintle belt or gmsh");
-  part = p == "cantilever" ? PartType::cantilever
+  return p == "cantilever" ? PartType::cantilever
          : p == "blade"    ? PartType::blade
          : p == "gmsh"     ? PartType::gmsh
                            : PartType::pintle_belt;
+}
+
+void parse_cantilever(dealii::ParameterHandler& prm, CantileverGeometry& c)
+{
+  const std::string where = "Cantilever";
+  prm.enter_subsection(where);
+  c.length = dimension(prm, where, "Length");
+  c.width = dimension(prm, where, "Width");
+  c.height = dimension(prm, where, "Height");
+  c.cells_along = prm.get_integer("Cells along length");
+  c.cells_across = prm.get_integer("Cells across");
+  prm.leave_subsection();
+}
+
+void parse_blade(dealii::ParameterHandler& prm, BladeGeometry& b)
+{
+  const std::string where = "Blade";
+  prm.enter_subsection(where);
+  b.hub_radius = dimension(prm, where, "Hub radius", true);
+  b.length = dimension(prm, where, "Length");
+  b.width = dimension(prm, where, "Width");
+  b.thickness = dimension(prm, where, "Thickness");
+  b.element_size = positive_size(prm, where, "Element size");
+  prm.leave_subsection();
+}
+
+void parse_pintle_belt(dealii::ParameterHandler& prm, PintleBeltGeometry& b)
+{
+  const std::string where = "Pintle belt";
+  prm.enter_subsection(where);
+  b.span = dimension(prm, where, "Span");
+  b.width = dimension(prm, where, "Width");
+  b.thickness = dimension(prm, where, "Thickness");
+  b.strap_width = dimension(prm, where, "Strap width");
+  b.rod_pitch = dimension(prm, where, "Rod pitch");
+  b.rod_width = dimension(prm, where, "Rod width");
+  b.element_size = positive_size(prm, where, "Element size");
+  prm.leave_subsection();
+  require(b.rod_width < b.rod_pitch, "Geometry/Pintle belt/Rod width", b.rod_width,
+          "< Rod pitch = " + std::to_string(b.rod_pitch) + " m");
+  require(b.width > 2 * b.strap_width, "Geometry/Pintle belt/Width", b.width,
+          "> 2 * Strap width = " + std::to_string(2 * b.strap_width) + " m");
+}
+} // namespace
+
+void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
+{
+  prm.enter_subsection("Geometry");
+  part = part_type(prm.get("Part"));
   global_refinements = prm.get_integer("Global refinements");
   mesh_file = prm.get("Mesh file");
-
   // Only the chosen part's dimensions are read; they have no defaults.
-  std::string where;
-  const auto size = [&](const char* key) {
-    return required_number(prm.get(key), "Geometry/" + where + "/" + key, "> 0 m");
-  };
   if (part == PartType::cantilever)
-  {
-    prm.enter_subsection(where = "Cantilever");
-    cantilever.length = size("Length");
-    cantilever.width = size("Width");
-    cantilever.height = size("Height");
-    cantilever.cells_along = prm.get_integer("Cells along length");
-    cantilever.cells_across = prm.get_integer("Cells across");
-    prm.leave_subsection();
-  }
+    parse_cantilever(prm, cantilever);
   if (part == PartType::blade)
-  {
-    prm.enter_subsection(where = "Blade");
-    blade.hub_radius = size("Hub radius");
-    blade.length = size("Length");
-    blade.width = size("Width");
-    blade.thickness = size("Thickness");
-    blade.element_size = prm.get_double("Element size");
-    prm.leave_subsection();
-  }
+    parse_blade(prm, blade);
   if (part == PartType::pintle_belt)
-  {
-    prm.enter_subsection(where = "Pintle belt");
-    belt.span = size("Span");
-    belt.width = size("Width");
-    belt.thickness = size("Thickness");
-    belt.strap_width = size("Strap width");
-    belt.rod_pitch = size("Rod pitch");
-    belt.rod_width = size("Rod width");
-    belt.element_size = prm.get_double("Element size");
-    prm.leave_subsection();
-  }
+    parse_pintle_belt(prm, belt);
   prm.leave_subsection();
-
-  // Sizes must be positive (the patterns only guarantee >= 0).
-  const auto positive = [](const double v, const std::string& key) {
-    require(v > 0.0, "Geometry/" + key, v, "> 0 m");
-  };
-  if (part == PartType::cantilever)
-  {
-    positive(cantilever.length, "Cantilever/Length");
-    positive(cantilever.width, "Cantilever/Width");
-    positive(cantilever.height, "Cantilever/Height");
-  }
-  if (part == PartType::blade)
-  {
-    require(blade.hub_radius >= 0.0, "Geometry/Blade/Hub radius", blade.hub_radius, ">= 0 m");
-    positive(blade.length, "Blade/Length");
-    positive(blade.width, "Blade/Width");
-    positive(blade.thickness, "Blade/Thickness");
-    positive(blade.element_size, "Blade/Element size");
-  }
-  if (part == PartType::pintle_belt)
-  {
-    positive(belt.span, "Pintle belt/Span");
-    positive(belt.thickness, "Pintle belt/Thickness");
-    positive(belt.strap_width, "Pintle belt/Strap width");
-    positive(belt.rod_width, "Pintle belt/Rod width");
-    positive(belt.element_size, "Pintle belt/Element size");
-    require(belt.rod_width < belt.rod_pitch, "Geometry/Pintle belt/Rod width", belt.rod_width,
-            "< Rod pitch = " + std::to_string(belt.rod_pitch) + " m");
-    require(belt.width > 2 * belt.strap_width, "Geometry/Pintle belt/Width", belt.width,
-            "> 2 * Strap width = " + std::to_string(2 * belt.strap_width) + " m");
-  }
   if (part == PartType::gmsh)
   {
     std::ifstream probe(mesh_file);
