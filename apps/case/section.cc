@@ -1,5 +1,7 @@
 #include "case/section.h"
 
+#include "fem/input_error.h"
+
 #include <cmath>
 #include <functional>
 #include <sstream>
@@ -184,22 +186,10 @@ std::string Section::required_text(const std::string& key, const std::string& al
 double Section::required_in_range(const std::string& key, double lo, double hi, bool lo_open,
                                   bool hi_open)
 {
+  // The parse of a number without a default is the FEM's (one wording for both parts).
   const std::string t = one_line(prm_.get(key));
-  if (t.empty())
-    throw InputError(path(key) + " is not set; it is required, range " +
-                     format_range(lo, hi, lo_open, hi_open));
-  std::size_t used = 0;
-  double v = 0;
-  try
-  {
-    v = std::stod(t, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (used != t.size())
-    throw InputError(path(key) + " = " + t + " is not a number");
+  const double v =
+      fem::required_number(t, path(key), "range " + format_range(lo, hi, lo_open, hi_open));
   return check(key, t, v, lo, hi, lo_open, hi_open);
 }
 } // namespace tuberflow::apps
