@@ -15,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 using namespace tuberflow;
 using namespace tuberflow::coupling;
 using namespace tuberflow::coupling::test;
@@ -37,9 +39,14 @@ struct PlateSpec
 
 std::string write_part(const std::string& name, const PlateSpec& p)
 {
-  const std::string file = std::string(TUBERFLOW_COUPLING_WORK_DIR) + "/" + name + ".prm";
+  // The id of rank 0's process in the name: ctest -j runs the test cases of this executable at
+  // the same time, and a shared file could be truncated by one while another reads it.
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  long long pid = static_cast<long long>(getpid());
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  const std::string file = std::string(TUBERFLOW_COUPLING_WORK_DIR) + "/" + name + "_" +
+                           std::to_string(pid) + ".prm";
   if (rank == 0)
   {
     std::ofstream out(file);

@@ -39,11 +39,13 @@ if(TARGET tuberflow_fem_plugin)
   target_link_libraries(coupling_fem_plugin_entry MPI::MPI_CXX ${CMAKE_DL_LIBS})
   target_compile_options(coupling_fem_plugin_entry PRIVATE ${TUBERFLOW_WARNINGS})
   add_dependencies(coupling_fem_plugin_entry tuberflow_fem_plugin)
+  # One directory per test: both write plugin_entry.prm, and ctest -j may run them together.
+  file(MAKE_DIRECTORY ${_work}/plugin_np1 ${_work}/plugin_np2)
   add_test(NAME coupling_fem.plugin_entry
-           COMMAND coupling_fem_plugin_entry $<TARGET_FILE:tuberflow_fem_plugin> ${_work})
+           COMMAND coupling_fem_plugin_entry $<TARGET_FILE:tuberflow_fem_plugin> ${_work}/plugin_np1)
   add_test(NAME coupling_fem.plugin_entry_2ranks
            COMMAND ${_mpirun} -np 2 $<TARGET_FILE:coupling_fem_plugin_entry>
-                   $<TARGET_FILE:tuberflow_fem_plugin> ${_work})
+                   $<TARGET_FILE:tuberflow_fem_plugin> ${_work}/plugin_np2)
   set_tests_properties(coupling_fem.plugin_entry PROPERTIES LABELS "coupling;fem" TIMEOUT 120)
   set_tests_properties(coupling_fem.plugin_entry_2ranks PROPERTIES LABELS "coupling;fem;mpi"
                        TIMEOUT 120 PROCESSORS 2)

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace tuberflow::coupling::testing
 {
 /// Cantilever along x, clamped at x = 0 (boundary 0); tip face x = L (1), other faces (2).
@@ -70,12 +72,18 @@ inline std::string part_text(const PartSpec& s)
   return p.str();
 }
 
-/// Rank 0 writes `text` to WORK_DIR/name.prm; every rank returns the path.
+/// Rank 0 writes `text` to WORK_DIR/name_<pid of rank 0>.prm; every rank returns the path. The
+/// process id keeps the files of test executables that run at the same time apart (ctest -j runs
+/// the 2- and 3-rank tests together: with one shared name, one truncated the file while the other
+/// read it, and a rank that read it empty threw while the others waited in a collective).
 inline std::string write_part_file(const std::string& name, const std::string& text, MPI_Comm comm)
 {
-  const std::string path = std::string(TUBERFLOW_COUPLING_FEM_WORK_DIR) + "/" + name + ".prm";
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
+  long long pid = static_cast<long long>(getpid());
+  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
+  const std::string path = std::string(TUBERFLOW_COUPLING_FEM_WORK_DIR) + "/" + name + "_" +
+                           std::to_string(pid) + ".prm";
   if (rank == 0)
   {
     std::ofstream out(path);
