@@ -129,8 +129,10 @@ SurfaceDofs build_surface(const DoFHandler<3>& dof_handler, const Mapping<3>& ma
       {
         const std::uint64_t* node = in + 1 + 4 * k;
         face_ids[k] = node[0];
-        nodes.try_emplace(node[0], Node{{X[3 * k], X[3 * k + 1], X[3 * k + 2]},
-                                        {node[1], node[2], node[3]}});
+        // the dof indices travelled as uint64; they are deal.II's global_dof_index again
+        const auto dof = [&](int d) { return static_cast<types::global_dof_index>(node[1 + d]); };
+        nodes.try_emplace(node[0], Node{{{X[3 * k], X[3 * k + 1], X[3 * k + 2]}},
+                                        {{dof(0), dof(1), dof(2)}}});
       }
       faces.emplace_back(static_cast<int>(in[0]), face_ids);
     }

@@ -39,7 +39,7 @@ double total(const FemEnergies& e) { return e.kinetic + e.strain; }
 std::array<double, 3> tip_load(const PartSpec& s)
 {
   const double EI = s.youngs_modulus * s.width * std::pow(s.height, 3) / 12.0;
-  return {0.2 * EI / (s.length * s.length) * 0.05, 0.0, -EI / (s.length * s.length) * 0.05};
+  return {{0.2 * EI / (s.length * s.length) * 0.05, 0.0, -EI / (s.length * s.length) * 0.05}};
 }
 } // namespace
 
@@ -309,8 +309,8 @@ TEST(FemPart, ClampMotionIsTheSameOnEveryPath)
   const auto motion = [](const double t) {
     RigidMotion m;
     const double theta = 0.01 * t / 5.0e-3; // small rotation about y through the root
-    m.rotation = {std::cos(theta), 0, std::sin(theta), 0, 1, 0, -std::sin(theta), 0, std::cos(theta)};
-    m.translation = {1e-3 * t, 2e-3 * t, 0.0};
+    m.rotation = {{std::cos(theta), 0, std::sin(theta), 0, 1, 0, -std::sin(theta), 0, std::cos(theta)}};
+    m.translation = {{1e-3 * t, 2e-3 * t, 0.0}};
     return m;
   };
   std::vector<std::vector<double>> results;
@@ -342,9 +342,9 @@ TEST(FemPart, NeoHookeanClampRotationIsRigid)
   const auto motion = [omega](const double t) {
     RigidMotion m;
     const double c = std::cos(omega * t), s = std::sin(omega * t);
-    m.rotation = {c, 0, s, 0, 1, 0, -s, 0, c}; // about y through the pivot
-    m.pivot = {0.0, 0.0, 0.0};
-    m.omega = {0.0, omega, 0.0};
+    m.rotation = {{c, 0, s, 0, 1, 0, -s, 0, c}}; // about y through the pivot
+    m.pivot = {{0.0, 0.0, 0.0}};
+    m.omega = {{0.0, omega, 0.0}};
     return m;
   };
   const std::string file = write_part_file("rotation", part_text(spec), MPI_COMM_WORLD);

@@ -24,7 +24,7 @@ std::vector<double> drive(FemPart& part, const PartSpec& spec, const unsigned in
   for (unsigned int k = 0; k < n; ++k)
   {
     const double sign = (k / 3) % 2 == 0 ? 1.0 : -0.5;
-    part.set_surface_forces(surface_load(part.surface(), {0.1 * P * sign, 0.02 * P, -P * sign}, spec.length));
+    part.set_surface_forces(surface_load(part.surface(), {{0.1 * P * sign, 0.02 * P, -P * sign}}, spec.length));
     part.advance();
   }
   part.surface_state(u, v);

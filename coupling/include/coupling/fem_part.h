@@ -54,7 +54,7 @@ struct FemSurface
 /// omega x (x - pivot - translation) + velocity. R is row-major.
 struct RigidMotion
 {
-  std::array<double, 9> rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::array<double, 9> rotation{{1, 0, 0, 0, 1, 0, 0, 0, 1}};
   std::array<double, 3> pivot{}, translation{}; ///< [m]
   std::array<double, 3> omega{};                ///< [rad/s]
   std::array<double, 3> velocity{};             ///< of the pivot [m/s]
