@@ -678,6 +678,9 @@ void DemSolver::notify_after_forces()
     o->after_forces(*this);
 }
 
+// A rebuild: collect the contact histories, rebalance if due, remove the spheres in sinks,
+// migrate, rebuild ghosts and the pair list (histories restored), then the walls' histories and
+// mesh candidates. The phases below run in this order on every rank.
 void DemSolver::rebuild(bool force_balance, bool bond_formation)
 {
   HistoryRecords pairs, wrec;
@@ -693,51 +696,69 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     wrec = std::move(pending_walls_);
   }
   p_.resize(p_.n_owned);
+  balance_load(force_balance);
+  remove_sunk();
+  const std::vector<GlobalId> gone = migrate(pairs, wrec);
+  const double cutoff = ghost_cutoff(); // collective
+  halo_.build_ghosts(p_, domain_, dec_, cutoff);
+  build_pair_list(pairs, bond_formation, gone, cutoff);
+  restore_wall_histories(wrec);
+  x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
+  contacts_of_.assign(p_.n_owned, 0);
+  ++rebuilds_;
+  last_rebuild_step_ = step_;
+}
 
-  // Load balance: recursive bisection on particle counts or contact-weighted costs.
+void DemSolver::balance_load(bool force_balance)
+{
+  // Recursive bisection on particle counts or contact-weighted costs.
   const bool due = params_.balance_interval > 0 && step_ - last_balance_ >= params_.balance_interval;
-  if (n_ranks_ > 1 && (force_balance || due))
-  {
-    std::vector<double> weight(p_.n_owned, 1.0);
-    if (params_.balance_weight == SolverParameters::BalanceWeight::contacts && contacts_of_.size() == p_.n_owned)
-      for (std::size_t i = 0; i < p_.n_owned; ++i)
-        weight[i] += contacts_of_[i];
-    double local = std::accumulate(weight.begin(), weight.end(), 0.0), mx = 0, sum = 0;
-    MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
-    MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
-    if (force_balance || mx > params_.balance_tolerance * sum / n_ranks_)
-    {
-      std::vector<Vec3> wrapped(p_.n_owned);
-      for (std::size_t i = 0; i < p_.n_owned; ++i)
-        wrapped[i] = domain_.wrap(p_.x[i]);
-      dec_.balance(domain_, wrapped, weight, p_.n_owned, comm_);
-      ++rebalances_;
-    }
-    last_balance_ = step_;
-  }
-
-  // Sinks: free spheres inside one leave the run like spheres outside the domain (moved out of
-  // the box, the migration drops them), counted per sink.
-  if (!params_.sinks.empty())
-  {
-    std::vector<std::int64_t> local(params_.sinks.size(), 0), global(params_.sinks.size(), 0);
-    Vec3 outside = domain_.box().hi; // beyond the upper face of every non-periodic direction
-    for (int d = 0; d < 3; ++d)
-      if (!domain_.periodic(d))
-        outside[d] += 1.0;
+  if (n_ranks_ <= 1 || !(force_balance || due))
+    return;
+  std::vector<double> weight(p_.n_owned, 1.0);
+  if (params_.balance_weight == SolverParameters::BalanceWeight::contacts && contacts_of_.size() == p_.n_owned)
     for (std::size_t i = 0; i < p_.n_owned; ++i)
-      if (p_.clump[i] == 0)
-        if (const int k = sink_of(p_.x[i]); k >= 0)
-        {
-          p_.x[i] = outside;
-          ++local[static_cast<std::size_t>(k)];
-        }
-    MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_INT64_T, MPI_SUM, comm_);
-    sunk_.resize(params_.sinks.size(), 0);
-    for (std::size_t k = 0; k < global.size(); ++k)
-      sunk_[k] += global[k];
+      weight[i] += contacts_of_[i];
+  double local = std::accumulate(weight.begin(), weight.end(), 0.0), mx = 0, sum = 0;
+  MPI_Allreduce(&local, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  if (force_balance || mx > params_.balance_tolerance * sum / n_ranks_)
+  {
+    std::vector<Vec3> wrapped(p_.n_owned);
+    for (std::size_t i = 0; i < p_.n_owned; ++i)
+      wrapped[i] = domain_.wrap(p_.x[i]);
+    dec_.balance(domain_, wrapped, weight, p_.n_owned, comm_);
+    ++rebalances_;
   }
+  last_balance_ = step_;
+}
 
+void DemSolver::remove_sunk()
+{
+  // Free spheres inside a sink leave the run like spheres outside the domain (moved out of the
+  // box, the migration drops them), counted per sink.
+  if (params_.sinks.empty())
+    return;
+  std::vector<std::int64_t> local(params_.sinks.size(), 0), global(params_.sinks.size(), 0);
+  Vec3 outside = domain_.box().hi; // beyond the upper face of every non-periodic direction
+  for (int d = 0; d < 3; ++d)
+    if (!domain_.periodic(d))
+      outside[d] += 1.0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (p_.clump[i] == 0)
+      if (const int k = sink_of(p_.x[i]); k >= 0)
+      {
+        p_.x[i] = outside;
+        ++local[static_cast<std::size_t>(k)];
+      }
+  MPI_Allreduce(local.data(), global.data(), static_cast<int>(local.size()), MPI_INT64_T, MPI_SUM, comm_);
+  sunk_.resize(params_.sinks.size(), 0);
+  for (std::size_t k = 0; k < global.size(); ++k)
+    sunk_[k] += global[k];
+}
+
+std::vector<GlobalId> DemSolver::migrate(HistoryRecords& pairs, HistoryRecords& wrec)
+{
   std::vector<int> member_dest;
   const std::int64_t clumps_dropped = migrate_clumps(member_dest);
   std::int64_t members_dropped = 0;
@@ -756,9 +777,12 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     gone = allgather(gone, comm_);
     std::sort(gone.begin(), gone.end());
   }
+  return gone;
+}
 
-  const double cutoff = ghost_cutoff();
-  halo_.build_ghosts(p_, domain_, dec_, cutoff);
+void DemSolver::build_pair_list(HistoryRecords& pairs, bool bond_formation,
+                                const std::vector<GlobalId>& gone, double cutoff)
+{
   Box region = dec_.box(rank_);
   for (int k = 0; k < 3; ++k)
   {
@@ -770,26 +794,28 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   {
     nlist_.build(p_, params_.skin, region);
     nlist_.restore_history(p_, pairs);
+    return;
   }
-  else
-  {
-    nlist_.build(p_, params_.skin, region,
-                 BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
-    std::vector<char> used;
-    nlist_.restore_history(p_, pairs, &used);
-    // Records of bonds whose pair is not listed (broken and drifted apart) stay as dormant broken
-    // bonds, so that the pair is never bonded again unless asked; those whose partner has just
-    // left the run go (it cannot come back), so that the records do not accumulate.
-    dormant_.clear();
-    dormant_.width = pairs.width;
-    std::vector<double> h(static_cast<std::size_t>(pairs.width), 0.0); // contact state: none
-    break_bond(h.data() + bond_slot0_);
-    for (std::size_t r = 0; r < pairs.size(); ++r)
-      if (!used[r] && pairs.data[r * pairs.width + bond_slot0_ + bond_slot::state] != 0.0 &&
-          !std::binary_search(gone.begin(), gone.end(), static_cast<GlobalId>(pairs.key[r])))
-        dormant_.push_back(pairs.owner[r], pairs.key[r], h.data());
-  }
+  nlist_.build(p_, params_.skin, region,
+               BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
+  std::vector<char> used;
+  nlist_.restore_history(p_, pairs, &used);
+  // Records of bonds whose pair is not listed (broken and drifted apart) stay as dormant broken
+  // bonds, so that the pair is never bonded again unless asked; those whose partner has just
+  // left the run go (it cannot come back), so that the records do not accumulate.
+  dormant_.clear();
+  dormant_.width = pairs.width;
+  std::vector<double> h(static_cast<std::size_t>(pairs.width), 0.0); // contact state: none
+  break_bond(h.data() + bond_slot0_);
+  for (std::size_t r = 0; r < pairs.size(); ++r)
+    if (!used[r] && pairs.data[r * pairs.width + bond_slot0_ + bond_slot::state] != 0.0 &&
+        !std::binary_search(gone.begin(), gone.end(), static_cast<GlobalId>(pairs.key[r])))
+      dormant_.push_back(pairs.owner[r], pairs.key[r], h.data());
+}
 
+void DemSolver::restore_wall_histories(const HistoryRecords& wrec)
+{
+  // A wall record's key holds the wall index (high 32 bits) and the element (low 32 bits).
   for (std::size_t w = 0; w < walls_.size(); ++w)
   {
     WallHistory& h = walls_[w].history;
@@ -809,10 +835,6 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     if (walls_[w].is_mesh())
       build_mesh_candidates(walls_[w]);
   }
-  x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
-  contacts_of_.assign(p_.n_owned, 0);
-  ++rebuilds_;
-  last_rebuild_step_ = step_;
 }
 
 int DemSolver::sink_of(const Vec3& x) const

@@ -195,6 +195,18 @@ public:
 private:
   /// `bond_formation`: list every pair within the bond reach (form_bonds()).
   void rebuild(bool force_balance, bool bond_formation = false);
+  // the phases of rebuild()
+  void balance_load(bool force_balance);
+  void remove_sunk();
+  /// Migrates particles and their history records; returns the ids of the particles that left
+  /// the run (with bonds: gathered from all ranks and sorted, since they are the partners of
+  /// dormant records anywhere).
+  std::vector<GlobalId> migrate(HistoryRecords& pairs, HistoryRecords& wrec);
+  /// The neighbour list over the owned box grown by `cutoff`, histories restored (with bonds:
+  /// the dormant records kept, those of partners in `gone` dropped).
+  void build_pair_list(HistoryRecords& pairs, bool bond_formation, const std::vector<GlobalId>& gone,
+                       double cutoff);
+  void restore_wall_histories(const HistoryRecords& wrec);
   /// Moves clumps to their owners; returns how many left the domain (removed).
   std::int64_t migrate_clumps(std::vector<int>& member_dest);
   void link_members();
