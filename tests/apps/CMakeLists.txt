@@ -127,6 +127,12 @@ add_test(NAME restart_rig_summary
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_machine.sh ${MPI_CMD} ${EXE} run ${DATA}/rig_small.prm
                  ${WORK}/restart_rig 2.0 timeseries.csv,omega_samples.csv)
 set_tests_properties(restart_rig_summary PROPERTIES LABELS "mpi;regression" PROCESSORS 2)
+# The same, stopped by SIGUSR1 to one rank (the interrupted path of the rig: its summary and
+# samples written at the stop, the checkpoint with the sensors' events, then continued on 3 ranks).
+add_test(NAME restart_rig_signal
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/restart_machine.sh ${MPI_CMD} ${EXE} run ${DATA}/rig_small.prm
+                 ${WORK}/restart_rig_signal signal timeseries.csv,omega_samples.csv)
+set_tests_properties(restart_rig_signal PROPERTIES LABELS "mpi;regression;reliability" PROCESSORS 2)
 bad_input(rig_overfull "layers on the fill region" ${DATA}/rig_small.prm --set "Paper1 rig/tuber count=500")
 add_test(NAME bad_input_sweep_needs_rig
          COMMAND bash -c "rm -rf ${WORK}/bad_sweep; ${EXE} sweep ${DATA}/rig_small.prm ${BASE} --output ${WORK}/bad_sweep 2>&1 | grep -F 'sweep runs Paper 1 rig cases' && test \${PIPESTATUS[0]} -eq 2 && test ! -e ${WORK}/bad_sweep")
