@@ -1,5 +1,6 @@
 #include "rsm/rsm_command.h"
 
+#include "fem/input_error.h"
 #include "util/command.h"
 #include "rsm/rsm_analysis.h"
 #include "rsm/rsm_report.h"
@@ -68,17 +69,8 @@ std::vector<std::string> split_list(const std::string& s)
 
 double parse_number(const std::string& option, const std::string& text)
 {
-  std::size_t used = 0;
   double v = 0;
-  try
-  {
-    v = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (used == 0 || used != text.size())
+  if (!fem::parse_double(text, v))
     throw InputError(option + ": '" + text + "' is not a number");
   return v;
 }

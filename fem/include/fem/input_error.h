@@ -29,6 +29,21 @@ void require(const bool ok, const std::string& key, const T& value, const std::s
   }
 }
 
+/// True if `text` is exactly one number (std::stod consumes all of it); its value in `value`.
+inline bool parse_double(const std::string& text, double& value)
+{
+  std::size_t used = 0;
+  try
+  {
+    value = std::stod(text, &used);
+  }
+  catch (const std::exception&)
+  {
+    return false;
+  }
+  return used != 0 && used == text.size();
+}
+
 /// The value of a key without a default (declared "" with Patterns::Anything; `key` is its full
 /// path, for messages): InputError "<key> is not set; it is required, <allowed>" when `text` is
 /// blank, "<key> = <text> is invalid: allowed a number" when it is not one number. The range is
@@ -40,17 +55,8 @@ inline double required_number(const std::string& text, const std::string& key,
   if (b == std::string::npos)
     throw InputError(key + " is not set; it is required, " + allowed);
   const std::string t = text.substr(b, text.find_last_not_of(" \t") - b + 1);
-  std::size_t used = 0;
   double v = 0.0;
-  try
-  {
-    v = std::stod(t, &used);
-  }
-  catch (const std::exception&)
-  {
-    used = 0;
-  }
-  if (used == 0 || used != t.size())
+  if (!parse_double(t, v))
     throw InputError(key + " = " + t + " is invalid: allowed a number");
   return v;
 }
