@@ -25,7 +25,7 @@ std::size_t find_record(const HistoryRecords& rec, GlobalId owner, GlobalId part
 }
 } // namespace
 
-void NeighborList::build(const ParticleStore& p, double skin, const Box& region, const BondReach& bonds)
+void NeighborList::build(const ParticleStore& p, double skin, const BondReach& bonds)
 {
   const std::size_t n = p.size();
   a.clear(), b.clear(), periodic.clear();
@@ -71,10 +71,22 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region,
            bonds.records->data[r * bonds.records->width + bonds.state_slot] == 1.0;
   };
 
-  // Cell grid over the region, cells at least `cutoff` wide, at most ~4M cells.
+  pos_.resize(n); // x + shift once per particle, not once per candidate pair (same bits)
+  for (std::size_t i = 0; i < n; ++i)
+    pos_[i] = p.position(i);
+  // Cell grid over the particles' bounding box (not the whole region: a rig's domain is metres
+  // wide and mostly empty, and clearing its cells cost more than the search), cells at least
+  // `cutoff` wide, at most ~4M cells. The list is emitted in the canonical order below, so the
+  // grid's extent does not change it.
+  Vec3 lo = pos_[0], hi = pos_[0];
+  for (std::size_t i = 1; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+      lo[d] = std::min(lo[d], pos_[i][d]), hi[d] = std::max(hi[d], pos_[i][d]);
   int dims[3];
   double inv_h[3];
-  const Vec3 ext = region.extent();
+  Vec3 ext = hi - lo;
+  for (int d = 0; d < 3; ++d)
+    ext[d] = std::max(ext[d], cutoff); // one cell where all particles share a coordinate
   double h = cutoff;
   for (;;)
   {
@@ -95,12 +107,9 @@ void NeighborList::build(const ParticleStore& p, double skin, const Box& region,
   const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
   cell_start_.assign(n_cells + 1, 0);
   cell_of_.resize(n);
-  pos_.resize(n); // x + shift once per particle, not once per candidate pair (same bits)
-  for (std::size_t i = 0; i < n; ++i)
-    pos_[i] = p.position(i);
   for (std::size_t i = 0; i < n; ++i)
   {
-    const Vec3 q = pos_[i] - region.lo;
+    const Vec3 q = pos_[i] - lo;
     int c[3];
     for (int d = 0; d < 3; ++d)
       c[d] = std::clamp(static_cast<int>(q[d] * inv_h[d]), 0, dims[d] - 1);

@@ -12,14 +12,6 @@ namespace
 constexpr double pi = 3.14159265358979323846;
 }
 
-Vec3 Quaternion::rotate(const Vec3& v) const
-{
-  // v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
-  const Vec3 u{x, y, z};
-  const Vec3 t = 2.0 * cross(u, v);
-  return v + w * t + cross(u, t);
-}
-
 Mat3 Quaternion::matrix() const
 {
   Mat3 R;

@@ -556,6 +556,7 @@ void DemSolver::add_clumps(const BodyStore& fresh, const ParticleStore& members)
 
 void DemSolver::link_members()
 {
+  member_arm_valid_ = false; // the member indices change
   body_of_.assign(p_.n_owned, -1);
   for (std::size_t i = 0; i < p_.n_owned; ++i)
     if (p_.clump[i] != 0)
@@ -573,15 +574,19 @@ void DemSolver::place_members(bool positions)
   omega.resize(bodies_.size());
   for (std::size_t k = 0; k < bodies_.size(); ++k)
     omega[k] = bodies_.omega(k);
+  const bool reuse = !positions && member_arm_valid_ && member_arm_.size() == p_.n_owned;
+  member_arm_.resize(p_.n_owned);
   for (std::size_t i = 0; i < p_.n_owned; ++i)
     if (const std::int32_t k = body_of_[i]; k >= 0)
     {
-      const Vec3 r = bodies_.q[k].rotate(p_.body_offset[i]);
+      const Vec3 r = reuse ? member_arm_[i] : bodies_.q[k].rotate(p_.body_offset[i]);
+      member_arm_[i] = r;
       if (positions)
         p_.x[i] = bodies_.X[k] + r;
       p_.v[i] = bodies_.V[k] + cross(omega[k], r);
       p_.w[i] = omega[k];
     }
+  member_arm_valid_ = positions; // a velocity pass uses the arms once: q turns in the next step
 }
 
 double DemSolver::ghost_cutoff()
@@ -683,6 +688,7 @@ void DemSolver::notify_after_forces()
 // mesh candidates. The phases below run in this order on every rank.
 void DemSolver::rebuild(bool force_balance, bool bond_formation)
 {
+  member_arm_valid_ = false; // the owned particles are reordered
   HistoryRecords pairs, wrec;
   if (set_up_ || !restarted_)
   {
@@ -701,7 +707,7 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   const std::vector<GlobalId> gone = migrate(pairs, wrec);
   const double cutoff = ghost_cutoff(); // collective
   halo_.build_ghosts(p_, domain_, dec_, cutoff);
-  build_pair_list(pairs, bond_formation, gone, cutoff);
+  build_pair_list(pairs, bond_formation, gone);
   restore_wall_histories(wrec);
   x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
   contacts_of_.assign(p_.n_owned, 0);
@@ -780,23 +786,15 @@ std::vector<GlobalId> DemSolver::migrate(HistoryRecords& pairs, HistoryRecords& 
   return gone;
 }
 
-void DemSolver::build_pair_list(HistoryRecords& pairs, bool bond_formation,
-                                const std::vector<GlobalId>& gone, double cutoff)
+void DemSolver::build_pair_list(HistoryRecords& pairs, bool bond_formation, const std::vector<GlobalId>& gone)
 {
-  Box region = dec_.box(rank_);
-  for (int k = 0; k < 3; ++k)
-  {
-    region.lo[k] -= cutoff;
-    region.hi[k] += cutoff;
-  }
-  // Owned particles may sit on the global box's upper face: extend non-periodic outer faces.
   if (bond_slot0_ < 0)
   {
-    nlist_.build(p_, params_.skin, region);
+    nlist_.build(p_, params_.skin);
     nlist_.restore_history(p_, pairs);
     return;
   }
-  nlist_.build(p_, params_.skin, region,
+  nlist_.build(p_, params_.skin,
                BondReach{bond_reach_, bond_formation, &pairs, bond_slot0_ + bond_slot::state, &params_.bonds});
   std::vector<char> used;
   nlist_.restore_history(p_, pairs, &used);

@@ -88,8 +88,7 @@ TEST(NeighbourListBondReach, ListedPairsEqualBruteForceAtTheStatedReach)
   rec.sort();
 
   NeighborList nl;
-  const Box region{{-0.5, -0.5, -0.5}, {1.2, 1.2, 1.2}};
-  nl.build(p, skin, region, BondReach{reach_large, false, &rec, 0, &bp});
+  nl.build(p, skin, BondReach{reach_large, false, &rec, 0, &bp});
   std::set<std::pair<GlobalId, GlobalId>> listed;
   for (std::size_t k = 0; k < nl.size(); ++k)
     listed.emplace(std::min(p.gid[nl.a[k]], p.gid[nl.b[k]]), std::max(p.gid[nl.a[k]], p.gid[nl.b[k]]));

@@ -40,8 +40,8 @@ struct BondReach
 class NeighborList
 {
 public:
-  /// Rebuilds the list over owned particles and ghosts; `region` must contain all of them.
-  void build(const ParticleStore& p, double skin, const Box& region, const BondReach& bonds = {});
+  /// Rebuilds the list over owned particles and ghosts (cell grid over their bounding box).
+  void build(const ParticleStore& p, double skin, const BondReach& bonds = {});
 
   /// Saves the state of every touching pair as records of its owned member(s).
   void save_history(const ParticleStore& p, HistoryRecords& rec) const;

@@ -19,7 +19,14 @@ struct Quaternion
             w * b.y - x * b.z + y * b.w + z * b.x, w * b.z + x * b.y - y * b.x + z * b.w};
   }
   Quaternion conjugate() const { return {w, -x, -y, -z}; }
-  Vec3 rotate(const Vec3& v) const; ///< body -> world
+  /// body -> world: v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z). Inline: it runs
+  /// twice per clump member and step.
+  Vec3 rotate(const Vec3& v) const
+  {
+    const Vec3 u{x, y, z};
+    const Vec3 t = 2.0 * cross(u, v);
+    return v + w * t + cross(u, t);
+  }
   Vec3 unrotate(const Vec3& v) const { return conjugate().rotate(v); } ///< world -> body
   Mat3 matrix() const;
   void normalize();

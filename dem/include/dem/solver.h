@@ -202,10 +202,9 @@ private:
   /// the run (with bonds: gathered from all ranks and sorted, since they are the partners of
   /// dormant records anywhere).
   std::vector<GlobalId> migrate(HistoryRecords& pairs, HistoryRecords& wrec);
-  /// The neighbour list over the owned box grown by `cutoff`, histories restored (with bonds:
+  /// The neighbour list over the owned particles and ghosts, histories restored (with bonds:
   /// the dormant records kept, those of partners in `gone` dropped).
-  void build_pair_list(HistoryRecords& pairs, bool bond_formation, const std::vector<GlobalId>& gone,
-                       double cutoff);
+  void build_pair_list(HistoryRecords& pairs, bool bond_formation, const std::vector<GlobalId>& gone);
   void restore_wall_histories(const HistoryRecords& wrec);
   /// Moves clumps to their owners; returns how many left the domain (removed).
   std::int64_t migrate_clumps(std::vector<int>& member_dest);
@@ -228,6 +227,11 @@ private:
   BodyStore bodies_;
   std::vector<std::int32_t> body_of_; ///< per owned sphere: local index of its clump, -1 if free
   std::vector<Vec3> body_omega_;      ///< scratch: angular velocity per clump
+  /// Per owned clump member: q r_i of its clump, from the last place_members(true); valid until
+  /// the owned particles are reordered (rebuild, link_members), so that the velocity pass after
+  /// the second half kick (q unchanged) does not rotate every offset again.
+  std::vector<Vec3> member_arm_;
+  bool member_arm_valid_ = false;
   Halo halo_;
   NeighborList nlist_;
   std::vector<Vec3> x_ref_;
