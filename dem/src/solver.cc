@@ -480,8 +480,8 @@ DemSolver::DemSolver(MPI_Comm comm, const SolverParameters& params, const Domain
   for (int m = 0; m < materials_.size(); ++m)
     adaptive = adaptive || materials_.material(m).impact.type != ImpactLaw::Type::off;
   if (adaptive)
-    params_.contact.beta_table = std::make_shared<const BetaTable>(
-        materials_.restitution_mapping(), params_.contact.limit_normal_force);
+    params_.contact.beta_table =
+        BetaTable::shared(materials_.restitution_mapping(), params_.contact.limit_normal_force);
   model_ = make_contact_model(params_.normal_model, params_.rolling_model, adaptive, params_.contact);
   nlist_.history_width = history_size(model_);
   contact_width_ = nlist_.history_width; // wall contacts: the contact law's history only

@@ -129,3 +129,24 @@ TEST(Adaptive, DropsReboundWithTheRestitutionOfTheirHeight)
     EXPECT_GT(f_max, 0.7 * f_elastic) << "h = " << h;
   }
 }
+
+// The per-process tables (BetaTable::shared, beta_exact_hertz's memory) are a cache, not a
+// different computation: the same object for the same key, the same bits as a table built
+// afresh, and the remembered beta the one that reproduces e through the contact ODE.
+TEST(Adaptive, SharedBetaTableIsTheFreshTable)
+{
+  // limit_normal_force = true only: the table without the limit takes minutes (its strongly
+  // damped contacts never separate and run into the ODE solver's step cap).
+  const auto shared = BetaTable::shared(RestitutionMapping::exact, true);
+  EXPECT_EQ(shared.get(), BetaTable::shared(RestitutionMapping::exact, true).get());
+  EXPECT_NE(shared.get(), BetaTable::shared(RestitutionMapping::edem, true).get());
+  const BetaTable fresh(RestitutionMapping::exact, true);
+  for (const double e : {0.05, 0.3, 0.5, 0.77, 0.95})
+    EXPECT_EQ((*shared)(e), fresh(e)) << "e = " << e;
+  for (const double e : {0.2, 0.6})
+  {
+    const double first = beta_exact_hertz(e, true), again = beta_exact_hertz(e, true);
+    EXPECT_EQ(first, again);
+    EXPECT_NEAR(hertz_restitution_from_beta(first, true), e, 1e-6); // bisection + RK4 tolerance
+  }
+}

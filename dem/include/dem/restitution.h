@@ -2,6 +2,7 @@
 // Maps between the coefficient of restitution e and the damping ratio beta of the Tsuji-type
 // dashpot F_d = -2 sqrt(5/6) beta sqrt(S m*) v used with a Hertz spring.
 
+#include <memory>
 #include <vector>
 
 namespace tuberflow::dem
@@ -29,7 +30,7 @@ double beta_edem(double e);
 /// `h`: RK4 step in the dimensionless time (the contact lasts ~3.2); 1e-4 gives ~1e-8.
 double hertz_restitution_from_beta(double beta, bool limit_force, double h = 1e-4);
 
-/// Inverse of hertz_restitution_from_beta (bisection, |e_out - e| < 1e-9).
+/// Inverse of hertz_restitution_from_beta (bisection, |e_out - e| < 1e-9), remembered per process.
 double beta_exact_hertz(double e, bool limit_force);
 
 /// beta(e) for contacts that set their own e at first touch: the EDEM formula, or the exact Hertz
@@ -39,6 +40,9 @@ class BetaTable
 public:
   BetaTable() = default;
   BetaTable(RestitutionMapping mapping, bool limit_normal_force);
+  /// The table for (mapping, limit_normal_force), built once per process and shared (401 ODE
+  /// solves, ~0.3 s: a sweep or validation loop runs hundreds of cases in one process).
+  static std::shared_ptr<const BetaTable> shared(RestitutionMapping mapping, bool limit_normal_force);
   double operator()(double e) const;
 
 private:
