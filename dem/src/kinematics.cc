@@ -38,18 +38,28 @@ Pose advance(const Pose& p, const MotionSegment& seg, double tau)
 }
 } // namespace
 
+ChainPath::Frame ChainPath::frame() const
+{
+  Frame f;
+  f.L = norm(c2 - c1);
+  f.u = (1.0 / f.L) * (c2 - c1);
+  f.m = normalized(cross(plane_normal, f.u)); // "up" in the chain plane
+  f.total = length();
+  f.arc = pi * radius;
+  return f;
+}
+
 double ChainPath::length() const { return 2.0 * norm(c2 - c1) + 2.0 * pi * radius; }
 
-void ChainPath::at(double s, Vec3& point, Vec3& tangent) const
+void ChainPath::at(const Frame& f, double s, Vec3& point, Vec3& tangent) const
 {
-  const double L = norm(c2 - c1);
-  const Vec3 u = (1.0 / L) * (c2 - c1);
-  const Vec3 m = normalized(cross(plane_normal, u)); // "up" in the chain plane
-  const double total = length();
-  s = std::fmod(s, total);
+  const double L = f.L;
+  const Vec3& u = f.u;
+  const Vec3& m = f.m;
+  s = std::fmod(s, f.total);
   if (s < 0)
-    s += total;
-  const double arc = pi * radius;
+    s += f.total;
+  const double arc = f.arc;
   if (s < L) // upper strand c1 -> c2
   {
     point = c1 + radius * m + s * u;
@@ -74,26 +84,25 @@ void ChainPath::at(double s, Vec3& point, Vec3& tangent) const
   }
 }
 
-Vec3 ChainPath::angular_velocity(double s) const
+Vec3 ChainPath::angular_velocity(const Frame& f, double s) const
 {
-  const double L = norm(c2 - c1);
-  const double total = length();
-  s = std::fmod(s, total);
+  const double L = f.L;
+  s = std::fmod(s, f.total);
   if (s < 0)
-    s += total;
+    s += f.total;
   const bool on_arc = (s >= L && s < L + pi * radius) || s >= 2 * L + pi * radius;
   return on_arc ? (-speed / radius) * plane_normal : Vec3{};
 }
 
-void ChainPath::project(const Vec3& x, double& s, double& distance) const
+void ChainPath::project(const Frame& f, const Vec3& x, double& s, double& distance) const
 {
   // In-plane coordinates: a along c1 -> c2, b "up" (m), origin c1.
-  const double L = norm(c2 - c1);
-  const Vec3 u = (1.0 / L) * (c2 - c1);
-  const Vec3 m = normalized(cross(plane_normal, u));
+  const double L = f.L;
+  const Vec3& u = f.u;
+  const Vec3& m = f.m;
   const Vec3 r = x - c1;
   const double a = dot(r, u), b = dot(r, m);
-  const double arc = pi * radius;
+  const double arc = f.arc;
   if (a >= 0 && a <= L)
   {
     s = b >= 0 ? a : L + arc + (L - a); // upper strand runs c1 -> c2, lower c2 -> c1

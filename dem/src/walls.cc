@@ -275,13 +275,14 @@ MeshGeometry read_stl(const std::string& filename, double scale)
   return m;
 }
 
-void RodBeltGeometry::rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const
+void RodBeltGeometry::rod_state(const ChainPath::Frame& f, int k, Vec3& centre, Vec3& velocity,
+                                Vec3& omega) const
 {
-  const double s = path.phase + offset + k * pitch();
+  const double s = path.phase + offset + k * (f.total / n_rods); // f.total / n_rods = pitch()
   Vec3 tangent;
-  path.at(s, centre, tangent);
+  path.at(f, s, centre, tangent);
   velocity = moving ? path.speed * tangent : Vec3{};
-  omega = moving ? path.angular_velocity(s) : Vec3{};
+  omega = moving ? path.angular_velocity(f, s) : Vec3{};
 }
 
 int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const
@@ -291,12 +292,13 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
   // rod lies within D of p's projection, i.e. within pi/2 D of its arc length. Inside the
   // stadium (a particle pushed through the belt) every rod is checked.
   const double D = reach + rod_radius;
+  const ChainPath::Frame f = framed ? frame : path.frame(); // once per step, not once per rod
   double s = 0, dist = 0;
-  path.project(p, s, dist);
+  path.project(f, p, s, dist);
   if (dist > D || dist < -D)
     return 0;
-  const double h = pitch();
-  const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : path.length();
+  const double h = f.total / n_rods; // pitch()
+  const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : f.total;
   const double base = path.phase + offset;
   long long k_lo = static_cast<long long>(std::ceil((s - half_window - base) / h));
   long long k_hi = static_cast<long long>(std::floor((s + half_window - base) / h));
@@ -307,7 +309,7 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
   {
     const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
     Vec3 c, v, w;
-    rod_state(k, c, v, w);
+    rod_state(f, k, c, v, w);
     CylinderGeometry rod{c, path.plane_normal, rod_radius, half_width};
     WallHit& hit = hits[n];
     if (rod.closest(p, reach, hit))
@@ -345,6 +347,7 @@ void Wall::move_to(double t)
   {
     belt->offset = belt->path.speed * std::max(t - belt->start_time, 0.0);
     belt->moving = t >= belt->start_time;
+    belt->frame = belt->path.frame(), belt->framed = true;
   }
   update_bounds();
   if (is_mesh() && !mesh().externally_driven && !(static_mesh() && static_mesh_placed_))

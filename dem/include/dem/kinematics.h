@@ -49,15 +49,29 @@ struct ChainPath
   double speed = 0; ///< [m/s]
   double phase = 0; ///< [m]
 
+  /// The path's derived constants: strand length L = |c2 - c1|, unit strand direction u (c1 ->
+  /// c2), in-plane "up" m = normalised(plane_normal x u), arc length pi R of a sprocket and the
+  /// total length 2 L + 2 pi R. A caller querying the path many times (a rod belt: every sphere,
+  /// every rod) computes it once and passes it on; the results are the same bits.
+  struct Frame
+  {
+    double L, arc, total;
+    Vec3 u, m;
+  };
+  Frame frame() const;
+
   double length() const;
   /// Point and unit tangent at arc length s (any real s; the path is periodic).
-  void at(double s, Vec3& point, Vec3& tangent) const;
+  void at(double s, Vec3& point, Vec3& tangent) const { at(frame(), s, point, tangent); }
+  void at(const Frame& f, double s, Vec3& point, Vec3& tangent) const;
   /// Angular velocity of a part carried rigidly around a sprocket at arc length s (zero on the
   /// strands): -(speed / radius) plane_normal on both arcs.
-  Vec3 angular_velocity(double s) const;
+  Vec3 angular_velocity(double s) const { return angular_velocity(frame(), s); }
+  Vec3 angular_velocity(const Frame& f, double s) const;
   /// Arc length of the path point nearest to x and the signed distance of x from the path in its
   /// plane (> 0 outside the stadium, < 0 inside); the component along plane_normal is ignored.
-  void project(const Vec3& x, double& s, double& distance) const;
+  void project(const Vec3& x, double& s, double& distance) const { project(frame(), x, s, distance); }
+  void project(const Frame& f, const Vec3& x, double& s, double& distance) const;
 };
 
 struct Kinematics

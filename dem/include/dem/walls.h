@@ -92,10 +92,18 @@ struct RodBeltGeometry
   double start_time = 0;    ///< the belt moves from this time on [s]
   double offset = 0;        ///< arc length travelled since start_time (set by Wall::move_to) [m]
   bool moving = false;      ///< t >= start_time (set by Wall::move_to)
+  /// path.frame(), set by Wall::move_to with `offset` (a query would otherwise compute it for
+  /// every sphere); unset (framed = false) the queries compute it themselves.
+  ChainPath::Frame frame{};
+  bool framed = false;
 
   double pitch() const { return path.length() / n_rods; }
   /// Centre, velocity and angular velocity of rod k at the current offset.
-  void rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const;
+  void rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const
+  {
+    rod_state(path.frame(), k, centre, velocity, omega);
+  }
+  void rod_state(const ChainPath::Frame& f, int k, Vec3& centre, Vec3& velocity, Vec3& omega) const;
   /// Fills up to `max_hits` hits (element = rod index) for rods closer than `reach`.
   int closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const;
 };
