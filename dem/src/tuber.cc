@@ -1,7 +1,10 @@
 #include "dem/tuber.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <random>
 #include <stdexcept>
 
@@ -51,7 +54,28 @@ double collinear_union_volume(const std::vector<double>& c, const std::vector<do
 }
 } // namespace
 
+namespace
+{
+ClumpShape solve_mean_tuber(const TuberModel& m);
+}
+
 ClumpShape mean_tuber(const TuberModel& m)
+{
+  // A pure function of the model's length, tip radius, mean mass and density whose converged
+  // integration costs ~0.15 s: remembered for the process (a sweep or validation loop builds
+  // hundreds of cases of the same tuber in one process; the shape is the same bits either way).
+  static std::mutex mutex;
+  static std::map<std::array<double, 4>, ClumpShape> known;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const std::array<double, 4> key{m.length, m.tip_radius, m.mean_mass, m.density};
+  if (const auto it = known.find(key); it != known.end())
+    return it->second;
+  return known.emplace(key, solve_mean_tuber(m)).first->second;
+}
+
+namespace
+{
+ClumpShape solve_mean_tuber(const TuberModel& m)
 {
   if (!(m.length > 2 * m.tip_radius))
     throw std::invalid_argument("tuber length must exceed twice the tip radius");
@@ -79,6 +103,7 @@ ClumpShape mean_tuber(const TuberModel& m)
   }
   return shape_for(0.5 * (lo + hi));
 }
+} // namespace
 
 ClumpShape scale_to_mass(const ClumpShape& shape, double mass)
 {

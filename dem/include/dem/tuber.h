@@ -22,6 +22,7 @@ struct TuberModel
 /// six spheres with centres equally spaced on the long axis, the two end spheres of the tip radius
 /// placed so that the overall length is `length`, the four inner spheres of one common radius
 /// solved so that the clump's mass is `mean_mass`. Returned in its principal frame (long axis x).
+/// Remembered per process for each (length, tip radius, mean mass, density).
 ClumpShape mean_tuber(const TuberModel& model);
 
 /// The clump scaled to mass m: lengths x s, mass x s^3, inertia x s^5, s = (m / m_0)^(1/3).
