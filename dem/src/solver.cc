@@ -363,8 +363,14 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   std::visit(
       [&](auto& g) {
         using G = std::decay_t<decltype(g)>;
-        for (std::size_t i = 0; i < p.n_owned; ++i)
+        // Bounded primitives visit their candidate spheres (ascending, as the full loop would).
+        const std::vector<std::uint32_t>* cand = nullptr;
+        if constexpr (!std::is_same_v<G, MeshGeometry>)
+          cand = wall.sphere_candidates(p.n_owned);
+        const std::size_t n_visit = cand ? cand->size() : p.n_owned;
+        for (std::size_t c = 0; c < n_visit; ++c)
         {
+          const std::size_t i = cand ? (*cand)[c] : c;
           const double r = p.radius[i];
           int n_hits = 0;
           const Vec3 xi = p.x[i];
@@ -710,6 +716,10 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
   build_pair_list(pairs, bond_formation, gone);
   restore_wall_histories(wrec);
   x_ref_.assign(p_.x.begin(), p_.x.begin() + static_cast<std::ptrdiff_t>(p_.n_owned));
+  // Until the next rebuild no sphere moves more than skin / 2 from x_ref_ (step()'s criterion;
+  // sunk spheres, which do not trigger it, drop the lists when they stray).
+  for (auto& w : walls_)
+    w.set_sphere_candidates(p_.x, p_.radius, p_.n_owned, 0.5 * params_.skin);
   contacts_of_.assign(p_.n_owned, 0);
   ++rebuilds_;
   last_rebuild_step_ = step_;
@@ -1055,7 +1065,14 @@ void DemSolver::step()
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
     if (body_of_[i] < 0 && !params_.sinks.empty() && sink_of(p_.x[i]) >= 0)
-      continue; // sunk: leaves at the next rebuild, whatever triggers it, and triggers none
+    {
+      // sunk: leaves at the next rebuild, whatever triggers it, and triggers none; but a sunk
+      // sphere that strays beyond skin / 2 may reach walls whose candidate lists lack it
+      if (norm2(p_.x[i] - x_ref_[i]) > limit2)
+        for (auto& w : walls_)
+          w.drop_sphere_candidates();
+      continue;
+    }
     crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
     if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
       crit = 2.0;

@@ -364,6 +364,22 @@ void Wall::move_to(double t)
   }
 }
 
+void Wall::set_sphere_candidates(const std::vector<Vec3>& x, const std::vector<double>& radius,
+                                 std::size_t n_owned, double margin)
+{
+  constexpr double unbounded = 1e300; // update_bounds()
+  cand_sphere_valid_ = !is_mesh() && bound_lo_.x > -unbounded && bound_lo_.y > -unbounded &&
+                       bound_lo_.z > -unbounded && bound_hi_.x < unbounded && bound_hi_.y < unbounded &&
+                       bound_hi_.z < unbounded;
+  cand_sphere_.clear();
+  if (!cand_sphere_valid_)
+    return;
+  for (std::size_t i = 0; i < n_owned; ++i)
+    if (may_touch(x[i], radius[i] + margin))
+      cand_sphere_.push_back(static_cast<std::uint32_t>(i));
+  cand_lo_ = bound_lo_, cand_hi_ = bound_hi_, cand_n_owned_ = n_owned;
+}
+
 void Wall::update_bounds()
 {
   constexpr double unbounded = 1e300;

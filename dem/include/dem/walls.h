@@ -214,6 +214,23 @@ public:
   std::vector<std::uint32_t> cand_start;
   std::vector<std::int32_t> cand_tri;
 
+  /// Bounded primitives (plates, cylinders, outside boxes, rod belts): the owned spheres (local
+  /// indices, ascending) that may touch the wall before the next neighbour rebuild, i.e. those
+  /// with may_touch(x, r + margin) at the rebuild, where margin bounds every sphere's motion until
+  /// then (skin / 2). The force loop visits only these while the wall's bounding box is the one
+  /// they were found for; a moved box (a wall in motion) or a changed particle count makes the
+  /// loop visit every sphere, as it does for unbounded walls (planes, containers).
+  void set_sphere_candidates(const std::vector<Vec3>& x, const std::vector<double>& radius,
+                             std::size_t n_owned, double margin);
+  /// The list for `n_owned` owned spheres, or nullptr when every sphere must be visited.
+  const std::vector<std::uint32_t>* sphere_candidates(std::size_t n_owned) const
+  {
+    const bool same_box = bound_lo_.x == cand_lo_.x && bound_lo_.y == cand_lo_.y && bound_lo_.z == cand_lo_.z &&
+                          bound_hi_.x == cand_hi_.x && bound_hi_.y == cand_hi_.y && bound_hi_.z == cand_hi_.z;
+    return cand_sphere_valid_ && same_box && n_owned == cand_n_owned_ ? &cand_sphere_ : nullptr;
+  }
+  void drop_sphere_candidates() { cand_sphere_valid_ = false; }
+
 private:
   std::string name_;
   WallGeometry geometry_;
@@ -221,6 +238,10 @@ private:
   Kinematics motion_;
   Pose pose_;
   Vec3 bound_lo_, bound_hi_; ///< world bounding box of the surface (may_touch)
+  std::vector<std::uint32_t> cand_sphere_; ///< set_sphere_candidates()
+  Vec3 cand_lo_, cand_hi_;                 ///< the bounding box they were found for
+  std::size_t cand_n_owned_ = 0;
+  bool cand_sphere_valid_ = false;
   void update_bounds();
   std::vector<Vec3> ref_vertices_;
   Pose ref_pose_;
