@@ -190,3 +190,58 @@ TEST(Walls, RodBeltCarriesASphereUpAnInclineAtTheBeltSpeed)
   const Vec3 moved = solver->particles().x[0] - x0;
   EXPECT_NEAR(dot(moved, t) / (u * solver->time()), 1.0, 0.05) << "travelled with the belt (5 %)";
 }
+
+// The force loop of a bounded wall visits only the spheres found near its bounding box at the
+// last neighbour rebuild (Wall::set_sphere_candidates). Invariant: no sphere falling onto a
+// finite plate passes through it, although with a 20 mm skin every sphere starts far outside the
+// plate's candidate reach and arrives between rebuilds; spheres beside the plate fall past it.
+TEST(Walls, BoundedPlateCatchesSpheresArrivingBetweenRebuilds)
+{
+  const double half = 0.1; // plate [-0.1, 0.1]^2 at z = 0
+  System s = ball_and_wall(PlateGeometry{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, half, half}, 0.5, 0.3);
+  s.params.skin = 0.02;
+  std::vector<bool> above; // per gid - 1: over the plate's footprint (clear of its rim by R)
+  GlobalId id = 1;
+  for (int ix = -3; ix <= 3; ++ix)
+    for (int iy = -3; iy <= 3; ++iy, ++id)
+    {
+      const double x = 0.025 * ix, y = 0.025 * iy;
+      const double z = R + 0.03 + 0.004 * static_cast<double>(id % 11); // arrivals spread out
+      s.sphere(id, 0, R, {x, y, z}, {0, 0, -0.5 - 0.1 * static_cast<double>(id % 7)});
+      above.push_back(true);
+    }
+  for (int k = 0; k < 8; ++k, ++id) // beside the plate: must fall past it
+  {
+    const double a = 2 * pi * k / 8;
+    s.sphere(id, 0, R, {(half + 2 * R) * std::cos(a) / std::max(std::abs(std::cos(a)), std::abs(std::sin(a))),
+                        (half + 2 * R) * std::sin(a) / std::max(std::abs(std::cos(a)), std::abs(std::sin(a))),
+                        R + 0.03}, {0, 0, -1.0});
+    above.push_back(false);
+  }
+  auto solver = s.build();
+  const long steps = std::lround(0.2 / s.params.time_step);
+  double lowest_over_plate = 1e300;
+  for (long k = 0; k < steps; ++k)
+  {
+    solver->step();
+    const ParticleStore& p = solver->particles();
+    for (std::size_t i = 0; i < p.n_owned; ++i)
+      if (above[static_cast<std::size_t>(p.gid[i] - 1)])
+        lowest_over_plate = std::min(lowest_over_plate, p.x[i].z);
+  }
+  EXPECT_LT(solver->rebuilds(), steps / 10) << "the skin must leave many steps between rebuilds";
+  // The Hertz overlap of the fastest impact (1.6 m/s) on this plate is 0.12 R; a sphere that
+  // passed through would end 0.2 s x 2 m/s below it.
+  EXPECT_GT(lowest_over_plate, 0.7 * R) << "a sphere over the plate went through it";
+  const ParticleStore& p = solver->particles();
+  int fell_past = 0, on_plate = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+  {
+    if (above[static_cast<std::size_t>(p.gid[i] - 1)])
+      on_plate += p.x[i].z > 0 ? 1 : 0;
+    else
+      fell_past += p.x[i].z < -R ? 1 : 0;
+  }
+  EXPECT_EQ(on_plate, 49);
+  EXPECT_EQ(fell_past, 8);
+}
