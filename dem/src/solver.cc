@@ -576,6 +576,8 @@ void DemSolver::link_members()
 void DemSolver::place_members(bool positions)
 {
   // x_i = X + q r_i, v_i = V + omega x (x_i - X), omega_i = omega (rigid-body kinematics).
+  if (bodies_.size() == 0)
+    return; // free spheres only: no pass over them, no arms kept
   std::vector<Vec3>& omega = body_omega_; // scratch kept between steps: no allocation per step
   omega.resize(bodies_.size());
   for (std::size_t k = 0; k < bodies_.size(); ++k)
