@@ -37,9 +37,18 @@ double hertz_restitution_from_beta(double beta, bool limit_force, double h)
       f = std::max(f, 0.0);
     return -f;
   };
+  // The energy E = s'^2 / 2 + (2/5) s^(5/2) never grows (dE/dt = -c s^(1/4) s'^2 while the force
+  // pushes, s' s^(3/2) < 0 while the limit clamps it) and is e^2 / 2 at separation, so once
+  // E < e_min^2 / 2 the restitution is below e_min: reported as 0. Without the force limit a
+  // contact with beta <= -1 sticks (the overlap creeps to zero and never crosses it, as the
+  // analytic map e = exp(beta pi / sqrt(1 - beta^2)) says); the bound ends that integration
+  // instead of the step cap. With the limit every e >= 0.01 (beta >= -4) is far above e_min.
+  constexpr double e_min = 1e-9;
   double s = 0.0, v = 1.0;
   for (int it = 0; it < 10000000; ++it)
   {
+    if (it > 0 && 0.5 * v * v + 0.4 * s * s * std::sqrt(s) < 0.5 * e_min * e_min)
+      return 0.0;
     const double k1s = v, k1v = accel(s, v);
     const double k2s = v + 0.5 * h * k1v, k2v = accel(s + 0.5 * h * k1s, v + 0.5 * h * k1v);
     const double k3s = v + 0.5 * h * k2v, k3v = accel(s + 0.5 * h * k2s, v + 0.5 * h * k2v);
@@ -117,12 +126,19 @@ BetaTable::BetaTable(RestitutionMapping mapping, bool limit_normal_force) : mapp
     return; // analytic
   // Forward solves e(beta) on a grid of beta in [-4, 0] (e from ~0.01 to 1), inverted by
   // interpolation: one ODE solve per point instead of a bisection per contact.
+  // Solved from beta = 0 towards -4: e falls monotonically with the damping, so once a contact
+  // sticks (e = 0: without the force limit from beta = -1 on) every stronger damping sticks too
+  // and is not integrated (each of those solves creeps to the step bound).
   const int n = 400;
-  for (int k = n; k >= 0; --k)
+  beta_.resize(n + 1), e_.resize(n + 1);
+  bool sticking = false;
+  for (int k = 0; k <= n; ++k)
   {
     const double beta = -4.0 * k / n;
-    beta_.push_back(beta);
-    e_.push_back(hertz_restitution_from_beta(beta, limit_normal_force, 4e-4));
+    const auto slot = static_cast<std::size_t>(n - k); // e ascending
+    beta_[slot] = beta;
+    e_[slot] = sticking ? 0.0 : hertz_restitution_from_beta(beta, limit_normal_force, 4e-4);
+    sticking = e_[slot] == 0.0;
   }
 }
 

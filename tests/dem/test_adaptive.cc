@@ -135,8 +135,6 @@ TEST(Adaptive, DropsReboundWithTheRestitutionOfTheirHeight)
 // afresh, and the remembered beta the one that reproduces e through the contact ODE.
 TEST(Adaptive, SharedBetaTableIsTheFreshTable)
 {
-  // limit_normal_force = true only: the table without the limit takes minutes (its strongly
-  // damped contacts never separate and run into the ODE solver's step cap).
   const auto shared = BetaTable::shared(RestitutionMapping::exact, true);
   EXPECT_EQ(shared.get(), BetaTable::shared(RestitutionMapping::exact, true).get());
   EXPECT_NE(shared.get(), BetaTable::shared(RestitutionMapping::edem, true).get());
@@ -149,4 +147,21 @@ TEST(Adaptive, SharedBetaTableIsTheFreshTable)
     EXPECT_EQ(first, again);
     EXPECT_NEAR(hertz_restitution_from_beta(first, true), e, 1e-6); // bisection + RK4 tolerance
   }
+}
+
+// Without the force limit the Tsuji dashpot on a Hertz spring gives exactly the EDEM map,
+// e = exp(beta pi / sqrt(1 - beta^2)) for -1 < beta <= 0, and no rebound (the contact sticks)
+// for beta <= -1. The exact table without the limit must reproduce it (to its interpolation
+// error, ~1e-4 in beta) and a sticking contact must come out as e = 0; that table had taken
+// ~100 s to build while every sticking point ran to the ODE's step cap.
+TEST(Adaptive, UnlimitedExactTableIsTheAnalyticMap)
+{
+  const BetaTable table(RestitutionMapping::exact, false);
+  for (const double e : {0.02, 0.05, 0.2, 0.5, 0.8, 0.95})
+    EXPECT_NEAR(table(e), beta_edem(e), 2e-4) << "e = " << e;
+  for (const double beta : {-0.3, -0.6, -0.9})
+    EXPECT_NEAR(hertz_restitution_from_beta(beta, false), std::exp(beta * pi / std::sqrt(1 - beta * beta)), 1e-5)
+        << "beta = " << beta;
+  EXPECT_EQ(hertz_restitution_from_beta(-1.5, false), 0.0) << "beta <= -1 sticks";
+  EXPECT_EQ(hertz_restitution_from_beta(-4.0, false), 0.0) << "beta <= -1 sticks";
 }

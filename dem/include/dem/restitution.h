@@ -28,6 +28,8 @@ double beta_edem(double e);
 /// becomes s'' = -s^(3/2) - sqrt(5) |beta| s^(1/4) s', independent of v0, E*, R*, m*.
 /// `limit_force`: the total normal force is clamped at zero (no tension), as in the DEM kernel.
 /// `h`: RK4 step in the dimensionless time (the contact lasts ~3.2); 1e-4 gives ~1e-8.
+/// A restitution below 1e-9 is returned as 0 (an energy bound ends the integration: without the
+/// limit a contact with beta <= -1 sticks and never separates).
 double hertz_restitution_from_beta(double beta, bool limit_force, double h = 1e-4);
 
 /// Inverse of hertz_restitution_from_beta (bisection, |e_out - e| < 1e-9), remembered per process.
