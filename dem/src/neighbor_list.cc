@@ -25,6 +25,120 @@ std::size_t find_record(const HistoryRecords& rec, GlobalId owner, GlobalId part
 }
 } // namespace
 
+NeighborList::Grid NeighborList::bin_particles(const ParticleStore& p, double cutoff)
+{
+  const std::size_t n = p.size();
+  pos_.resize(n); // x + shift once per particle, not once per candidate pair (same bits)
+  for (std::size_t i = 0; i < n; ++i)
+    pos_[i] = p.position(i);
+  // Cell grid over the particles' bounding box (not the whole region: a rig's domain is metres
+  // wide and mostly empty, and clearing its cells cost more than the search), cells at least
+  // `cutoff` wide, at most ~4M cells. The list is emitted in the canonical order
+  // (emit_canonical), so the grid's extent does not change it.
+  Vec3 lo = pos_[0], hi = pos_[0];
+  for (std::size_t i = 1; i < n; ++i)
+    for (int d = 0; d < 3; ++d)
+      lo[d] = std::min(lo[d], pos_[i][d]), hi[d] = std::max(hi[d], pos_[i][d]);
+  Grid grid;
+  int* dims = grid.dims;
+  double inv_h[3];
+  Vec3 ext = hi - lo;
+  for (int d = 0; d < 3; ++d)
+    ext[d] = std::max(ext[d], cutoff); // one cell where all particles share a coordinate
+  double h = cutoff;
+  for (;;)
+  {
+    long total = 1;
+    for (int d = 0; d < 3; ++d)
+      total *= std::max(1L, static_cast<long>(ext[d] / h));
+    if (total <= (1L << 22))
+      break;
+    h *= 1.26;
+  }
+  double h_min = ext[0];
+  for (int d = 0; d < 3; ++d)
+  {
+    dims[d] = std::max(1, static_cast<int>(ext[d] / h));
+    inv_h[d] = dims[d] / ext[d];
+    h_min = std::min(h_min, ext[d] / dims[d]);
+  }
+  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
+  cell_start_.assign(n_cells + 1, 0);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const Vec3 q = pos_[i] - lo;
+    int c[3];
+    for (int d = 0; d < 3; ++d)
+      c[d] = std::clamp(static_cast<int>(q[d] * inv_h[d]), 0, dims[d] - 1);
+    cell_of_[i] = static_cast<std::uint32_t>((std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0]);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c)
+    cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  grid.h_min = h_min;
+  return grid;
+}
+
+void NeighborList::canonical_order(const ParticleStore& p)
+{
+  const std::size_t n = p.size();
+  // Canonical order of all local particles: merge owned (sorted by gid) and ghosts (sorted by
+  // gid, image).
+  order_.resize(n);
+  rank_of_.resize(n);
+  {
+    std::size_t io = 0, ig = p.n_owned, k = 0;
+    while (io < p.n_owned || ig < n)
+    {
+      const bool take_owned =
+          ig >= n || (io < p.n_owned && (p.gid[io] < p.gid[ig] ||
+                                         (p.gid[io] == p.gid[ig] && p.image[io] <= p.image[ig])));
+      order_[k] = static_cast<std::uint32_t>(take_owned ? io++ : ig++);
+      rank_of_[order_[k]] = static_cast<std::uint32_t>(k);
+      ++k;
+    }
+  }
+}
+
+void NeighborList::emit_canonical(const ParticleStore& p)
+{
+  const std::size_t n = p.size();
+  // Emit in the canonical order: by first member's rank, partners by (gid, image), so every owned
+  // particle sums its contacts in ascending partner id on any number of ranks.
+  bucket_start_.assign(n + 1, 0);
+  for (const std::uint32_t i : found_a_)
+    ++bucket_start_[rank_of_[i] + 1];
+  for (std::size_t k = 0; k < n; ++k)
+    bucket_start_[k + 1] += bucket_start_[k];
+  scratch_.resize(found_b_.size());
+  {
+    std::vector<std::uint32_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
+    for (std::size_t q = 0; q < found_a_.size(); ++q)
+      scratch_[fill[rank_of_[found_a_[q]]]++] = found_b_[q];
+  }
+  a.reserve(found_a_.size()), b.reserve(found_a_.size()), periodic.reserve(found_a_.size());
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    const std::uint32_t i = order_[k];
+    const auto first = scratch_.begin() + bucket_start_[k], last = scratch_.begin() + bucket_start_[k + 1];
+    std::sort(first, last, [&](std::uint32_t u, std::uint32_t v) {
+      return p.gid[u] != p.gid[v] ? p.gid[u] < p.gid[v] : p.image[u] < p.image[v];
+    });
+    for (auto it = first; it != last; ++it)
+    {
+      a.push_back(i), b.push_back(*it);
+      periodic.push_back(p.image[i] != 13 || p.image[*it] != 13);
+    }
+  }
+}
+
 void NeighborList::build(const ParticleStore& p, double skin, const BondReach& bonds)
 {
   const std::size_t n = p.size();
@@ -71,76 +185,10 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
            bonds.records->data[r * bonds.records->width + bonds.state_slot] == 1.0;
   };
 
-  pos_.resize(n); // x + shift once per particle, not once per candidate pair (same bits)
-  for (std::size_t i = 0; i < n; ++i)
-    pos_[i] = p.position(i);
-  // Cell grid over the particles' bounding box (not the whole region: a rig's domain is metres
-  // wide and mostly empty, and clearing its cells cost more than the search), cells at least
-  // `cutoff` wide, at most ~4M cells. The list is emitted in the canonical order below, so the
-  // grid's extent does not change it.
-  Vec3 lo = pos_[0], hi = pos_[0];
-  for (std::size_t i = 1; i < n; ++i)
-    for (int d = 0; d < 3; ++d)
-      lo[d] = std::min(lo[d], pos_[i][d]), hi[d] = std::max(hi[d], pos_[i][d]);
-  int dims[3];
-  double inv_h[3];
-  Vec3 ext = hi - lo;
-  for (int d = 0; d < 3; ++d)
-    ext[d] = std::max(ext[d], cutoff); // one cell where all particles share a coordinate
-  double h = cutoff;
-  for (;;)
-  {
-    long total = 1;
-    for (int d = 0; d < 3; ++d)
-      total *= std::max(1L, static_cast<long>(ext[d] / h));
-    if (total <= (1L << 22))
-      break;
-    h *= 1.26;
-  }
-  double h_min = ext[0];
-  for (int d = 0; d < 3; ++d)
-  {
-    dims[d] = std::max(1, static_cast<int>(ext[d] / h));
-    inv_h[d] = dims[d] / ext[d];
-    h_min = std::min(h_min, ext[d] / dims[d]);
-  }
-  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
-  cell_start_.assign(n_cells + 1, 0);
-  cell_of_.resize(n);
-  for (std::size_t i = 0; i < n; ++i)
-  {
-    const Vec3 q = pos_[i] - lo;
-    int c[3];
-    for (int d = 0; d < 3; ++d)
-      c[d] = std::clamp(static_cast<int>(q[d] * inv_h[d]), 0, dims[d] - 1);
-    cell_of_[i] = static_cast<std::uint32_t>((std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0]);
-    ++cell_start_[cell_of_[i] + 1];
-  }
-  for (std::size_t c = 0; c < n_cells; ++c)
-    cell_start_[c + 1] += cell_start_[c];
-  cell_items_.resize(n);
-  {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      cell_items_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-  }
-
-  // Canonical order of all local particles: merge owned (sorted by gid) and ghosts (sorted by
-  // gid, image).
-  order_.resize(n);
-  rank_of_.resize(n);
-  {
-    std::size_t io = 0, ig = p.n_owned, k = 0;
-    while (io < p.n_owned || ig < n)
-    {
-      const bool take_owned =
-          ig >= n || (io < p.n_owned && (p.gid[io] < p.gid[ig] ||
-                                         (p.gid[io] == p.gid[ig] && p.image[io] <= p.image[ig])));
-      order_[k] = static_cast<std::uint32_t>(take_owned ? io++ : ig++);
-      rank_of_[order_[k]] = static_cast<std::uint32_t>(k);
-      ++k;
-    }
-  }
+  const Grid grid = bin_particles(p, cutoff);
+  const int* dims = grid.dims;
+  const double h_min = grid.h_min;
+  canonical_order(p);
 
   // Candidate test of the pair (i, j), i the scanning sphere: listed when j is another sphere
   // (not of i's clump), one of them is owned, and they are within contact (+ skin) or bond reach.
@@ -186,33 +234,7 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
     else // as many cells as the reach of this sphere to the largest partner needs
       scan(u, static_cast<int>(std::ceil((p.radius[i] + r_max + skin + bonds.reach) / h_min)), false);
   }
-  // Emit in the canonical order: by first member's rank, partners by (gid, image), so every owned
-  // particle sums its contacts in ascending partner id on any number of ranks.
-  bucket_start_.assign(n + 1, 0);
-  for (const std::uint32_t i : found_a_)
-    ++bucket_start_[rank_of_[i] + 1];
-  for (std::size_t k = 0; k < n; ++k)
-    bucket_start_[k + 1] += bucket_start_[k];
-  scratch_.resize(found_b_.size());
-  {
-    std::vector<std::uint32_t> fill(bucket_start_.begin(), bucket_start_.end() - 1);
-    for (std::size_t q = 0; q < found_a_.size(); ++q)
-      scratch_[fill[rank_of_[found_a_[q]]]++] = found_b_[q];
-  }
-  a.reserve(found_a_.size()), b.reserve(found_a_.size()), periodic.reserve(found_a_.size());
-  for (std::size_t k = 0; k < n; ++k)
-  {
-    const std::uint32_t i = order_[k];
-    const auto first = scratch_.begin() + bucket_start_[k], last = scratch_.begin() + bucket_start_[k + 1];
-    std::sort(first, last, [&](std::uint32_t u, std::uint32_t v) {
-      return p.gid[u] != p.gid[v] ? p.gid[u] < p.gid[v] : p.image[u] < p.image[v];
-    });
-    for (auto it = first; it != last; ++it)
-    {
-      a.push_back(i), b.push_back(*it);
-      periodic.push_back(p.image[i] != 13 || p.image[*it] != 13);
-    }
-  }
+  emit_canonical(p);
   history.assign(a.size() * static_cast<std::size_t>(history_width), 0.0);
   std::vector<Vec3>().swap(pos_); // scratch of the build only: not kept between rebuilds
 }

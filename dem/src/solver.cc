@@ -1030,6 +1030,35 @@ void DemSolver::compute_forces()
     bodies_.F[k] += bodies_.mass[k] * params_.gravity;
 }
 
+bool DemSolver::rebuild_due()
+{
+  // Due when any particle moved more than skin/2 since the last build or left the box (collective).
+  double crit = 0;
+  const double limit2 = 0.25 * params_.skin * params_.skin;
+  const Box& gb = domain_.box();
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+  {
+    if (body_of_[i] < 0 && !params_.sinks.empty() && sink_of(p_.x[i]) >= 0)
+    {
+      // sunk: leaves at the next rebuild, whatever triggers it, and triggers none; but a sunk
+      // sphere that strays beyond skin / 2 may reach walls whose candidate lists lack it
+      if (norm2(p_.x[i] - x_ref_[i]) > limit2)
+        for (auto& w : walls_)
+          w.drop_sphere_candidates();
+      continue;
+    }
+    crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
+    if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
+      crit = 2.0;
+  }
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    if (!gb.contains(bodies_.X[k]))
+      crit = 2.0;
+  double g = 0;
+  MPI_Allreduce(&crit, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  return g > 1.0;
+}
+
 void DemSolver::step()
 {
   const double dt = params_.time_step;
@@ -1060,31 +1089,7 @@ void DemSolver::step()
   for (auto& w : walls_)
     w.move_to(t);
 
-  // Rebuild when any particle moved more than skin/2 since the last build or left the box.
-  double crit = 0;
-  const double limit2 = 0.25 * params_.skin * params_.skin;
-  const Box& gb = domain_.box();
-  for (std::size_t i = 0; i < p_.n_owned; ++i)
-  {
-    if (body_of_[i] < 0 && !params_.sinks.empty() && sink_of(p_.x[i]) >= 0)
-    {
-      // sunk: leaves at the next rebuild, whatever triggers it, and triggers none; but a sunk
-      // sphere that strays beyond skin / 2 may reach walls whose candidate lists lack it
-      if (norm2(p_.x[i] - x_ref_[i]) > limit2)
-        for (auto& w : walls_)
-          w.drop_sphere_candidates();
-      continue;
-    }
-    crit = std::max(crit, norm2(p_.x[i] - x_ref_[i]) / limit2);
-    if (body_of_[i] < 0 && !gb.contains(p_.x[i]))
-      crit = 2.0;
-  }
-  for (std::size_t k = 0; k < bodies_.size(); ++k)
-    if (!gb.contains(bodies_.X[k]))
-      crit = 2.0;
-  double g = 0;
-  MPI_Allreduce(&crit, &g, 1, MPI_DOUBLE, MPI_MAX, comm_);
-  if (g > 1.0)
+  if (rebuild_due())
     rebuild(false);
   else
   {

@@ -62,6 +62,19 @@ public:
   static constexpr double large_radius_ratio = 1.5;
 
 private:
+  struct Grid
+  {
+    int dims[3];  ///< cells per axis
+    double h_min; ///< smallest cell width [m]
+  };
+  /// pos_ (positions with their periodic shifts) binned on a grid over their bounding box, cells
+  /// at least `cutoff` wide: cell_of_, cell_start_, cell_items_.
+  Grid bin_particles(const ParticleStore& p, double cutoff);
+  /// order_ / rank_of_: owned (by gid) merged with ghosts (by gid, image).
+  void canonical_order(const ParticleStore& p);
+  /// a, b, periodic from the found pairs, in the canonical order.
+  void emit_canonical(const ParticleStore& p);
+
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<std::uint32_t> order_, rank_of_, scratch_, bucket_start_, found_a_, found_b_;
   std::vector<double> scratch_radius_;

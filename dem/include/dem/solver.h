@@ -211,6 +211,8 @@ private:
   void link_members();
   void place_members(bool positions);
   void build_mesh_candidates(Wall& w);
+  /// Whether a neighbour rebuild is due this step (collective: an all-reduce of the criterion).
+  bool rebuild_due();
   void compute_forces();
   double ghost_cutoff();
   void notify_after_forces();
