@@ -292,7 +292,7 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
   // rod lies within D of p's projection, i.e. within pi/2 D of its arc length. Inside the
   // stadium (a particle pushed through the belt) every rod is checked.
   const double D = reach + rod_radius;
-  const ChainPath::Frame f = framed ? frame : path.frame(); // once per step, not once per rod
+  const ChainPath::Frame f = current_frame(); // once per query, not once per rod
   double s = 0, dist = 0;
   path.project(f, p, s, dist);
   if (dist > D || dist < -D)
@@ -367,10 +367,7 @@ void Wall::move_to(double t)
 void Wall::set_sphere_candidates(const std::vector<Vec3>& x, const std::vector<double>& radius,
                                  std::size_t n_owned, double margin)
 {
-  constexpr double unbounded = 1e300; // update_bounds()
-  cand_sphere_valid_ = !is_mesh() && bound_lo_.x > -unbounded && bound_lo_.y > -unbounded &&
-                       bound_lo_.z > -unbounded && bound_hi_.x < unbounded && bound_hi_.y < unbounded &&
-                       bound_hi_.z < unbounded;
+  cand_sphere_valid_ = bounded_; // meshes and half-spaces have no finite box
   cand_sphere_.clear();
   if (!cand_sphere_valid_)
     return;
@@ -384,6 +381,7 @@ void Wall::update_bounds()
 {
   constexpr double unbounded = 1e300;
   bound_lo_ = {-unbounded, -unbounded, -unbounded}, bound_hi_ = {unbounded, unbounded, unbounded};
+  bounded_ = false; // set below by the geometries with a finite box
   // Body-frame box of a primitive: centre and half-extents per axis.
   Vec3 centre, half;
   auto abs_extent = [](const Vec3& axis, double h) { return Vec3{std::abs(axis.x) * h, std::abs(axis.y) * h, std::abs(axis.z) * h}; };
@@ -424,6 +422,7 @@ void Wall::update_bounds()
       bound_lo_[k] = std::min(belt->path.c1[k], belt->path.c2[k]) - e[k] - w[k];
       bound_hi_[k] = std::max(belt->path.c1[k], belt->path.c2[k]) + e[k] + w[k];
     }
+    bounded_ = true;
     return;
   }
   else
@@ -436,6 +435,7 @@ void Wall::update_bounds()
                      std::abs(pose_.R.m[i][2]) * half.z;
     bound_lo_[i] = c[i] - h, bound_hi_[i] = c[i] + h;
   }
+  bounded_ = true;
 }
 
 void Wall::set_vertices(const std::vector<Vec3>& x, const std::vector<Vec3>& v)

@@ -101,8 +101,10 @@ struct RodBeltGeometry
   /// Centre, velocity and angular velocity of rod k at the current offset.
   void rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const
   {
-    rod_state(path.frame(), k, centre, velocity, omega);
+    rod_state(current_frame(), k, centre, velocity, omega);
   }
+  /// `frame` when Wall::move_to has set it, else computed (the same bits either way).
+  ChainPath::Frame current_frame() const { return framed ? frame : path.frame(); }
   void rod_state(const ChainPath::Frame& f, int k, Vec3& centre, Vec3& velocity, Vec3& omega) const;
   /// Fills up to `max_hits` hits (element = rod index) for rods closer than `reach`.
   int closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const;
@@ -238,6 +240,7 @@ private:
   Kinematics motion_;
   Pose pose_;
   Vec3 bound_lo_, bound_hi_; ///< world bounding box of the surface (may_touch)
+  bool bounded_ = false;     ///< the box is finite (plates, cylinders, outside boxes, rod belts)
   std::vector<std::uint32_t> cand_sphere_; ///< set_sphere_candidates()
   Vec3 cand_lo_, cand_hi_;                 ///< the bounding box they were found for
   std::size_t cand_n_owned_ = 0;
