@@ -1,9 +1,9 @@
 #include "dem/restitution.h"
 
+#include "dem/memo.h"
+
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <utility>
 
 namespace tuberflow::dem
@@ -72,15 +72,8 @@ double beta_exact_hertz(double e, bool limit_force)
   // A pure function of (e, limit_force) costing ~50 ODE solves: remembered for the process, so
   // that a sweep or a validation loop running hundreds of cases in one process solves each
   // material pair's restitution once (the values are the same bits either way).
-  static std::mutex mutex;
-  static std::map<std::pair<double, bool>, double> known;
-  const std::lock_guard<std::mutex> lock(mutex);
-  const auto key = std::make_pair(e, limit_force);
-  if (const auto it = known.find(key); it != known.end())
-    return it->second;
-  const double beta = beta_exact_hertz_solve(e, limit_force);
-  known.emplace(key, beta);
-  return beta;
+  static Memo<std::pair<double, bool>, double> known;
+  return known.get({e, limit_force}, [&] { return beta_exact_hertz_solve(e, limit_force); });
 }
 
 namespace
@@ -111,13 +104,9 @@ double beta_exact_hertz_solve(double e, bool limit_force)
 
 std::shared_ptr<const BetaTable> BetaTable::shared(RestitutionMapping mapping, bool limit_normal_force)
 {
-  static std::mutex mutex;
-  static std::map<std::pair<RestitutionMapping, bool>, std::shared_ptr<const BetaTable>> known;
-  const std::lock_guard<std::mutex> lock(mutex);
-  std::shared_ptr<const BetaTable>& t = known[std::make_pair(mapping, limit_normal_force)];
-  if (!t)
-    t = std::make_shared<const BetaTable>(mapping, limit_normal_force);
-  return t;
+  static Memo<std::pair<RestitutionMapping, bool>, std::shared_ptr<const BetaTable>> known;
+  return known.get({mapping, limit_normal_force},
+                   [&] { return std::make_shared<const BetaTable>(mapping, limit_normal_force); });
 }
 
 BetaTable::BetaTable(RestitutionMapping mapping, bool limit_normal_force) : mapping_(mapping)

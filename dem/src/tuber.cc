@@ -1,10 +1,10 @@
 #include "dem/tuber.h"
 
+#include "dem/memo.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
-#include <mutex>
 #include <random>
 #include <stdexcept>
 
@@ -64,13 +64,8 @@ ClumpShape mean_tuber(const TuberModel& m)
   // A pure function of the model's length, tip radius, mean mass and density whose converged
   // integration costs ~0.15 s: remembered for the process (a sweep or validation loop builds
   // hundreds of cases of the same tuber in one process; the shape is the same bits either way).
-  static std::mutex mutex;
-  static std::map<std::array<double, 4>, ClumpShape> known;
-  const std::lock_guard<std::mutex> lock(mutex);
-  const std::array<double, 4> key{m.length, m.tip_radius, m.mean_mass, m.density};
-  if (const auto it = known.find(key); it != known.end())
-    return it->second;
-  return known.emplace(key, solve_mean_tuber(m)).first->second;
+  static Memo<std::array<double, 4>, ClumpShape> known;
+  return known.get({m.length, m.tip_radius, m.mean_mass, m.density}, [&] { return solve_mean_tuber(m); });
 }
 
 namespace
