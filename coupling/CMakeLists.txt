@@ -5,6 +5,7 @@
 # dem/ only; the FEM side (coupling/fem_part.h implemented over fem/) lives in the FEM plugin.
 add_library(tuberflow_coupling STATIC
   src/aitken.cc
+  src/coupling_checkpoint.cc
   src/coupling_observer.cc
   src/coupling_output.cc
   src/coupling_parameters.cc

@@ -112,7 +112,10 @@ void CaseRun::write_checkpoint(const std::string& filename) const
   std::vector<dem::CheckpointTable> tables;
   for (const auto& phase : observers_)
     for (const auto& o : phase)
+    {
+      o->save_files(filename); // first: the checkpoint's existence means its files are complete
       o->save_state(tables);
+    }
   dem::write_checkpoint(*solver_, filename, tables);
 }
 

@@ -89,6 +89,9 @@ public:
   /// The observer's state a continuation needs beyond the solver's (recorded events), appended
   /// as named tables of every checkpoint (dem::CheckpointTable; the same tables on every rank).
   virtual void save_state(std::vector<dem::CheckpointTable>& tables) const { (void)tables; }
+  /// Collective, before the checkpoint `checkpoint` is written: a state kept in files of its own
+  /// beside it, named from it (the coupled FEM part's CHECKPOINT.fem). A restart finds them there.
+  virtual void save_files(const std::string& checkpoint) const { (void)checkpoint; }
   /// Collective, on `run --restart`, after the checkpoint's particles are read and before the
   /// solver's set-up (its first neighbour search): restores what the walls' positions depend on
   /// (a servo-driven plane; its position is not in the checkpoint), so that the search at the

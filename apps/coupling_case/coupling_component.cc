@@ -12,6 +12,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -21,15 +23,22 @@ namespace tuberflow::apps
 namespace Patterns = prm::Patterns;
 namespace
 {
+/// The coupled FEM part's checkpoint beside a run's checkpoint `checkpoint` (the same stop).
+std::string fem_checkpoint_file(const std::string& checkpoint)
+{
+  return checkpoint + ".fem";
+}
+
 /// Writes the coupling time series (rank 0) and the FEM records; runs in Phase::output. The FEM
 /// records are written from the coupling's window callback, i.e. at window ends, where the FEM
-/// state and the DEM time agree.
+/// state and the DEM time agree. It also carries the coupling into the run's checkpoints: the
+/// observer's tables, its own row state, and the FEM part's checkpoint file beside them.
 class CouplingOutput : public RunObserver
 {
 public:
   CouplingOutput(CaseRun& run, coupling::CouplingObserver& observer, coupling::FemPart& fem,
                  double output_interval, double fem_interval)
-      : observer_(observer), fem_(fem),
+      : run_(run), observer_(observer), fem_(fem),
         file_(run.output_dir() + "/coupling.csv", run.rank() == 0),
         series_(file_.active() ? &file_.out() : nullptr, output_interval), fem_interval_(fem_interval)
   {
@@ -37,8 +46,27 @@ public:
 
   void start(CaseRun& run) override
   {
-    (void)run;
-    file_.open(); // the series writes its header with the first row
+    // A restart into the directory of the run it continues keeps the rows of the windows
+    // completed at the checkpoint and drops the rest; into a new directory the file starts with
+    // the header (the series has written rows, so it will not write it again).
+    std::ostringstream h;
+    coupling::write_series_header(h);
+    std::string header = h.str();
+    header.pop_back(); // the newline
+    const long long done = observer_.windows();
+    const long long kept =
+        run.options().restart.empty()
+            ? -1
+            : file_.resume(header, [&](const std::string& row) { return std::atoll(row.c_str()) < done; });
+    if (kept < 0)
+    {
+      file_.open(); // the series writes its header with the first row
+      if (series_.any())
+      {
+        file_.out() << header << '\n';
+        file_.end_row();
+      }
+    }
     // The FEM part has already taken its first step (the window opened in setup()), so its
     // first record is the first window's end.
     observer_.on_window = [this](const coupling::WindowRecord& r) { on_window(r); };
@@ -48,15 +76,44 @@ public:
 
   void finish(CaseRun& run) override
   {
-    (void)run;
-    if (observer_.windows() > 0 && last_fem_time_ < observer_.last_window().time)
-      fem_.write_output(); // the last window's end
+    // The last window's end as a record, unless the run was stopped: then the FEM records end
+    // where its checkpoint has them, and the continuation writes the rest.
+    if (!run.interrupted() && observer_.windows() > 0 &&
+        last_fem_time_ < observer_.last_window().time)
+      fem_.write_output();
     observer_.on_window = nullptr;
     observer_.energies_due = nullptr;
     file_.close();
   }
 
+  void save_files(const std::string& checkpoint) const override
+  {
+    fem_.write_checkpoint(fem_checkpoint_file(checkpoint)); // collective
+  }
+
+  void save_state(std::vector<dem::CheckpointTable>& tables) const override
+  {
+    observer_.save_state(run_.solver(), tables);
+    dem::CheckpointTable t{output_table, 1, {}};
+    if (run_.rank() == 0)
+      t.rows = {series_.any() ? 1.0 : 0.0, series_.last_time(), next_fem_time_, last_fem_time_};
+    tables.push_back(std::move(t));
+  }
+
+  void restore_state(const std::string& checkpoint) override
+  {
+    const dem::CheckpointTable t = dem::read_checkpoint_table(checkpoint, output_table, 1);
+    if (t.rows.size() != 4)
+      throw std::invalid_argument("checkpoint '" + checkpoint + "': its " + output_table +
+                                  " has " + std::to_string(t.rows.size()) +
+                                  " values, not 4 (the file is corrupt)");
+    series_.resume(t.rows[0] != 0.0, t.rows[1]);
+    next_fem_time_ = t.rows[2], last_fem_time_ = t.rows[3];
+  }
+
 private:
+  static constexpr const char* output_table = "coupling_output";
+
   void on_window(const coupling::WindowRecord& r)
   {
     series_.add(r);
@@ -69,6 +126,7 @@ private:
     }
   }
 
+  CaseRun& run_;
   coupling::CouplingObserver& observer_;
   coupling::FemPart& fem_;
   SeriesFile file_; ///< under its final name, row by row: a killed run keeps its rows
@@ -92,12 +150,8 @@ public:
   void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;
   void report(const CaseRun& run) const override;
-  const char* restart_refusal() const override { return refusal; }
 
 private:
-  static constexpr const char* refusal =
-    "a coupled case (Coupling/enable = true) cannot be restarted yet (the coupling's window "
-    "state and the FEM part are not part of a checkpoint); rerun the case from the start";
   bool enabled_ = false;
   std::map<std::string, std::string> entries_;
   double fem_output_interval_ = 0;
@@ -178,8 +232,14 @@ void CouplingComponent::configure(CaseSetup& c)
 
 void CouplingComponent::prepare(CaseRun& run, const double time_step)
 {
-  if (!run.options().restart.empty())
-    throw InputError(std::string("--restart: ") + refusal); // before the FEM part is loaded
+  const std::string& restart = run.options().restart;
+  // (A missing checkpoint itself is the runner's error.)
+  if (!restart.empty() && std::ifstream(restart).good() &&
+      !std::ifstream(fem_checkpoint_file(restart)).good())
+    throw InputError("--restart " + restart + ": the FEM part's checkpoint " +
+                     fem_checkpoint_file(restart) +
+                     " is missing (a coupled run writes it beside each of its checkpoints; keep "
+                     "the two together)"); // before the FEM part is loaded
   coupling::FemPartOptions o;
   o.part_file = params_.part_file;
   o.coupled_boundary_ids = params_.boundary_ids;
@@ -212,7 +272,18 @@ void CouplingComponent::attach(CaseRun& run)
 {
   // The coupling moves its wall before the wall update: it is the first observer of the step
   // (CouplingObserver::attach adds it to the solver before the runner adds the phased ones).
-  observer_->attach(run.solver(), wall_);
+  const std::string& restart = run.options().restart;
+  if (restart.empty())
+    observer_->attach(run.solver(), wall_);
+  else
+    try
+    {
+      observer_->resume(run.solver(), wall_, restart, fem_checkpoint_file(restart));
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError("--restart " + restart + ": " + e.what());
+    }
   run.add_observer(Phase::output,
                    std::make_unique<CouplingOutput>(run, *observer_, *fem_, params_.output_interval,
                                                     fem_output_interval_));

@@ -13,10 +13,6 @@ namespace
 {
 /// Units of the nodal sums: 2^-(force bits + shape bits) N.
 constexpr int nodal_bits = force_fraction_bits + shape_fraction_bits;
-/// FEM and DEM clocks (sums of different steps) may differ by round-off, never by this fraction of
-/// a window [-].
-constexpr double time_tolerance = 1e-3;
-
 double seconds_since(std::chrono::steady_clock::time_point t0)
 {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -29,15 +25,15 @@ double norm(const std::vector<double>& a)
     s += x * x;
   return std::sqrt(s);
 }
+} // namespace
 
-std::string num(double v)
+std::string CouplingObserver::num(double v)
 {
   std::ostringstream s;
   s.precision(6);
   s << v;
   return s.str();
 }
-} // namespace
 
 /// Runs on the scratch copy of the solver (iterated scheme): the same surface and mapping as the
 /// solver's own window, into acc_trial_.
@@ -77,19 +73,26 @@ CouplingObserver::CouplingObserver(FemPart& fem, const CouplingParameters& p)
 
 CouplingObserver::~CouplingObserver() = default;
 
-void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
+void CouplingObserver::check_wall_and_steps(dem::DemSolver& solver, std::size_t wall) const
 {
-  dem::Wall& w = solver.walls().at(wall);
+  const dem::Wall& w = solver.walls().at(wall);
   if (!w.is_mesh() || w.mesh().vertices.size() != X_.size() ||
       w.mesh().triangles != tri_.mesh.triangles)
-    throw std::logic_error("CouplingObserver::attach: wall '" + w.name() +
+    throw std::logic_error("CouplingObserver: wall '" + w.name() +
                            "' is not the FEM surface (make it with make_coupled_wall)");
-  dt_ = solver.parameters().time_step;
-  const double T = static_cast<double>(n_) * dt_;
+  const double T = static_cast<double>(n_) * solver.parameters().time_step;
   if (std::abs(fem_.time_step() - T) > 1e-12 * T)
     throw std::invalid_argument(coupling_section + "/ratio = " + std::to_string(n_) +
                                 ": the FEM time step " + num(fem_.time_step()) +
                                 " s must be ratio x the DEM time step = " + num(T) + " s");
+}
+
+void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
+{
+  check_wall_and_steps(solver, wall);
+  dem::Wall& w = solver.walls()[wall];
+  dt_ = solver.parameters().time_step;
+  const double T = static_cast<double>(n_) * dt_;
   if (std::abs(fem_.time() - solver.time()) > time_tolerance * T)
     throw std::invalid_argument("the FEM part starts at t = " + num(fem_.time()) +
                                 " s, the DEM at " + num(solver.time()) + " s");
@@ -111,7 +114,7 @@ void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
   if (!started_)
     throw std::logic_error(
         "CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
-        "(attach before setup(); coupled restarts are not supported)");
+        "(attach, or resume on a restart, before setup())");
   set_surface(solver);
 }
 

@@ -29,6 +29,35 @@ void write_series_row(std::ostream& out, const WindowRecord& r)
   out.precision(old);
 }
 
+void pack(const WindowRecord& r, std::vector<double>& out)
+{
+  out.insert(out.end(), {static_cast<double>(r.window), r.time});
+  for (const auto* v : {&r.fem_force, &r.impulse_to_fem, &r.impulse_on_particles})
+    out.insert(out.end(), v->begin(), v->end());
+  out.insert(out.end(), {r.max_deflection, r.contacts, static_cast<double>(r.coupling_iterations),
+                         static_cast<double>(r.fem_iterations), r.fem_seconds, r.dem_seconds,
+                         r.map_seconds, r.exchange_seconds, r.replay_difference, r.fem_kinetic,
+                         r.fem_strain, r.max_deformation});
+}
+
+WindowRecord unpack_record(const double*& p)
+{
+  WindowRecord r;
+  r.window = static_cast<long long>(*p++);
+  r.time = *p++;
+  for (auto* v : {&r.fem_force, &r.impulse_to_fem, &r.impulse_on_particles})
+    for (double& c : *v)
+      c = *p++;
+  r.max_deflection = *p++;
+  r.contacts = *p++;
+  r.coupling_iterations = static_cast<int>(*p++);
+  r.fem_iterations = static_cast<unsigned long long>(*p++);
+  for (double* x : {&r.fem_seconds, &r.dem_seconds, &r.map_seconds, &r.exchange_seconds,
+                    &r.replay_difference, &r.fem_kinetic, &r.fem_strain, &r.max_deformation})
+    *x = *p++;
+  return r;
+}
+
 void SeriesWriter::add(const WindowRecord& r)
 {
   if (!due(r.time))
@@ -54,6 +83,25 @@ void CouplingSummary::add(const WindowRecord& r)
   fem_ += r.fem_seconds, dem_ += r.dem_seconds, map_ += r.map_seconds,
       exchange_ += r.exchange_seconds;
   last_ = r;
+}
+
+void CouplingSummary::pack(std::vector<double>& out) const
+{
+  out.insert(out.end(), {static_cast<double>(windows_), static_cast<double>(iterations_),
+                         static_cast<double>(max_iterations_), max_deflection_, max_deformation_,
+                         peak_force_, fem_, dem_, map_, exchange_});
+  coupling::pack(last_, out);
+}
+
+void CouplingSummary::unpack(const double*& p)
+{
+  windows_ = static_cast<long long>(*p++);
+  iterations_ = static_cast<long long>(*p++);
+  max_iterations_ = static_cast<int>(*p++);
+  for (double* x : {&max_deflection_, &max_deformation_, &peak_force_, &fem_, &dem_, &map_,
+                    &exchange_})
+    *x = *p++;
+  last_ = unpack_record(p);
 }
 
 std::vector<std::pair<std::string, double>> CouplingSummary::entries() const

@@ -251,7 +251,21 @@ if(TARGET tuberflow_fem_plugin)
   coupling_bad_input(surface_mismatch "Coupling/mesh wall" --set "Walls/belt/scale=1.01")
   coupling_bad_input(overlap_at_start "overlap the FEM surface at the start"
                      --set "Insertion/tubers/lower corner=0.01, -0.1, -0.04" --set "Insertion/tubers/upper corner=0.19, 0.1, 0.05")
-  coupling_bad_input(restart "--restart: a coupled case" --restart ${DATA}/coupled_belt.prm)
+  coupling_bad_input(restart_without_fem_checkpoint "coupled_belt.prm.fem is missing" --restart ${COUPLED})
+  # Coupled restarts (tests/apps/restart_coupled.sh): checkpointed on 2 ranks, continued on 3, the
+  # same summary, time series, coupling series and FEM records as the uninterrupted run. The
+  # tubers touch the belt in windows 56-60 (steps 1,120-1,220): checkpoints at step 1,150 (mid-window,
+  # explicit), at 1,160 (a window's first step, iterated) and wherever a signal stops the run.
+  set(RESTART_COUPLED ${CMAKE_CURRENT_SOURCE_DIR}/restart_coupled.sh)
+  add_test(NAME restart_coupled_mid_window
+           COMMAND bash ${RESTART_COUPLED} ${MPI_CMD} ${EXE} ${COUPLED} ${WORK}/restart_coupled 0.0575)
+  add_test(NAME restart_coupled_iterated
+           COMMAND bash ${RESTART_COUPLED} ${MPI_CMD} ${EXE} ${COUPLED} ${WORK}/restart_coupled_it 0.058
+                   --set "Coupling/scheme=iterated")
+  add_test(NAME restart_coupled_signal
+           COMMAND bash ${RESTART_COUPLED} ${MPI_CMD} ${EXE} ${COUPLED} ${WORK}/restart_coupled_signal signal)
+  set_tests_properties(restart_coupled_mid_window restart_coupled_iterated restart_coupled_signal
+                       PROPERTIES LABELS "coupling;mpi;regression;reliability" PROCESSORS 2)
 endif()
 
 # Nothing lost when a run is stopped (issue 17; tests/apps/stop_signal.sh): SIGTERM to tuberflow

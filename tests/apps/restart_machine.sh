@@ -8,8 +8,9 @@
 # rows (exit 3, a checkpoint_<step>.h5) and its directory is continued on 3 ranks from the
 # checkpoint, beside an uninterrupted 2-rank run. The continuation's summary.json must equal
 # the uninterrupted run's, key for key, but for what a checkpoint does not hold (the rank count,
-# the timing keys, the counts of neighbour rebuilds and rebalances), and the files named in SERIES
-# (comma-separated: time series, samples) byte for byte.
+# the timing keys (a coupled case's too), the counts of neighbour rebuilds and rebalances), and the
+# files named in SERIES (comma-separated: time series, samples) byte for byte. The checkpoint is
+# copied with the files beside it (CHECKPOINT*: a coupled run's CHECKPOINT.fem).
 set -euo pipefail
 mpiexec=$1 exe=$2 cmd=$3 case=$4 work=$5 t=$6 series=$7
 shift 7
@@ -30,7 +31,7 @@ if [ "$t" = signal ]; then
   rc=0 && wait $pid || rc=$?
   [ $rc -eq 3 ] || { cat "$work/stopped.log"; fail "the stopped run's exit code is $rc, not 3"; }
   first=$(python3 -c "import json,os; print(os.path.basename(json.load(open('$work/restarted/summary.json'))['stop_checkpoint']))")
-  cp "$work/restarted/$first" "$work/$first"
+  cp "$work/restarted/$first"* "$work/" # with the files beside it (a coupled run's $first.fem)
   $mpiexec -np 2 "$exe" $cmd "$case" --output "$work/full" "$@" > "$work/full.log" 2>&1 ||
     { cat "$work/full.log"; fail "the uninterrupted run"; }
 else
@@ -39,7 +40,7 @@ else
   first=$(ls "$work/full" | grep -E '^checkpoint_[0-9]+\.h5$' | sort -t_ -k2 -n | head -n 1)
   [ -n "$first" ] || fail "the uninterrupted run wrote no checkpoint_<step>.h5"
   cp -r "$work/full" "$work/restarted"
-  cp "$work/full/$first" "$work/$first"
+  cp "$work/full/$first"* "$work/"
 fi
 rm -f "$work/restarted/summary.json"
 $mpiexec -np 3 "$exe" $cmd "$case" --output "$work/restarted" --restart "$work/$first" "$@" > "$work/restarted.log" 2>&1 ||
@@ -49,7 +50,13 @@ python3 - "$work/full/summary.json" "$work/restarted/summary.json" <<'PY'
 import json, sys
 volatile = {"ranks", "wall_time_s", "timed_steps", "timed_loop_s", "particle_steps_per_s",
             "neighbour_rebuilds", "rebalances"}
+# A coupled case's wall times (coupling/README.md, summary keys).
+coupling_times = {"coupling_fem_s", "coupling_dem_s", "coupling_map_s", "coupling_exchange_s",
+                  "coupling_fem_s_per_window", "coupling_dem_s_per_window"}
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
+for j in (a, b):
+    for k in coupling_times & set(j.get("coupling", {})):
+        del j["coupling"][k]
 diff = [k for k in sorted(set(a) | set(b)) if k not in volatile and a.get(k) != b.get(k)]
 for k in diff:
     print("FAIL: summary.json %s: uninterrupted %s, restarted %s" % (k, a.get(k), b.get(k)))

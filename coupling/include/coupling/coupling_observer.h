@@ -77,12 +77,14 @@
 #include "coupling/load_accumulator.h"
 #include "coupling/surface_wall.h"
 
+#include "dem/output.h"
 #include "dem/solver.h"
 #include "dem/step_observer.h"
 
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 namespace tuberflow::coupling
@@ -101,6 +103,24 @@ public:
   /// Before solver.setup(): drives `solver.walls()[wall]` (made by make_coupled_wall from
   /// triangles()), puts it at the FEM's initial surface and adds this observer to the solver.
   void attach(dem::DemSolver& solver, std::size_t wall);
+
+  /// Checkpoint of the coupling at the end of a step (any step: a window is open from the
+  /// first force evaluation on), appended to `tables` on every rank (coupling_checkpoint.cc):
+  /// "coupling_state", replicated, written by rank 0 (the window's start step, the surface at
+  /// its ends and the wall's vertices now, the loads, predictor and carry, the cumulative
+  /// impulses, the open and the last window's records, the summary), and
+  /// "coupling_window_sums", each rank's part of the open window's exact sums. Together with
+  /// the FEM part's checkpoint (FemPart::write_checkpoint, at the window's end T_w+1) it is what
+  /// a continuation needs beyond the DEM checkpoint of `solver`.
+  void save_state(const dem::DemSolver& solver, std::vector<dem::CheckpointTable>& tables) const;
+  /// On `run --restart`, instead of attach() (before solver.setup()): `solver` has read the DEM
+  /// checkpoint `checkpoint`, whose coupling tables this reads; then the FEM part reads its
+  /// checkpoint `fem_checkpoint` (FemPart::read_checkpoint). Puts wall `wall` where the stopped
+  /// run had it and adds this observer; the continued run is the uninterrupted one bitwise, at
+  /// any rank count. Throws std::invalid_argument (naming what does not match) if the checkpoint
+  /// lacks the tables or belongs to another surface, ratio, time step or FEM state.
+  void resume(dem::DemSolver& solver, std::size_t wall, const std::string& checkpoint,
+              const std::string& fem_checkpoint);
 
   void before_wall_update(dem::DemSolver& solver, double t_new) override;
   void after_forces(dem::DemSolver& solver) override;
@@ -126,7 +146,14 @@ public:
 private:
   class ScratchObserver;
   using clock = std::chrono::steady_clock;
+  /// FEM and DEM clocks (sums of different steps) may differ by round-off, never by this
+  /// fraction of a window [-].
+  static constexpr double time_tolerance = 1e-3;
+  /// A number for a message (6 significant digits).
+  static std::string num(double v);
 
+  /// attach() and resume(): the wall is the FEM surface, the time steps agree.
+  void check_wall_and_steps(dem::DemSolver& solver, std::size_t wall) const;
   void start(dem::DemSolver& solver);
   void begin_window(dem::DemSolver& solver);
   void finish_window(dem::DemSolver& solver);

@@ -40,6 +40,11 @@ struct WindowRecord
 void write_series_header(std::ostream& out);
 void write_series_row(std::ostream& out, const WindowRecord& r);
 
+/// A record as doubles, appended to `out` (checkpoints; every field is a double or an integer
+/// below 2^53), and read back from `p`, which advances past it.
+void pack(const WindowRecord& r, std::vector<double>& out);
+WindowRecord unpack_record(const double*& p);
+
 /// Writes the header, then a row for the first window and for every window that ends at least
 /// `interval` [s] after the last row (interval 0: every window). `out` may be null (ranks other
 /// than 0): then nothing is written.
@@ -51,6 +56,10 @@ public:
   /// writing rank and the others count rows alike), so a collective FEM query may depend on it.
   bool due(double time) const { return !any_ || time >= last_ + interval_; }
   void add(const WindowRecord& r);
+  /// The row state (checkpoints): whether a row was written, and the time of the last one [s].
+  bool any() const { return any_; }
+  double last_time() const { return last_; }
+  void resume(bool any, double last_time) { any_ = any, last_ = last_time; }
 
 private:
   std::ostream* out_;
@@ -65,6 +74,9 @@ class CouplingSummary
 public:
   void add(const WindowRecord& r);
   std::vector<std::pair<std::string, double>> entries() const;
+  /// The totals as doubles (checkpoints), and back; `p` advances past them.
+  void pack(std::vector<double>& out) const;
+  void unpack(const double*& p);
 
 private:
   long long windows_ = 0;

@@ -42,6 +42,7 @@ public:
   const std::array<fixed128, 3>& total() const { return total_; }
   /// Number of contact evaluations added (with weight) since clear().
   long long contacts() const { return contacts_; }
+  long long& contacts() { return contacts_; }
 
   /// Maps one point force in double (tests, diagnostics): f[3 a + d] += N_a(xi, eta) F_d for the
   /// nodes a of a face, in face-local order.
