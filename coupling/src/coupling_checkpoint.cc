@@ -194,6 +194,7 @@ void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
   w.record_mesh_hits = true;
   w.set_vertices(vertices, vertex_velocities);
   vel_applied_to_ = nullptr; // the next step copies vel_ into the mesh
+  update_motion();
   started_ = true;
   window_start_ = clock::now();
   solver.add_observer(*this);

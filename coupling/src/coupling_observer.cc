@@ -64,7 +64,7 @@ CouplingObserver::CouplingObserver(FemPart& fem, const CouplingParameters& p)
   X_.resize(N);
   for (std::size_t k = 0; k < N; ++k)
     X_[k] = {surface_.reference[k][0], surface_.reference[k][1], surface_.reference[k][2]};
-  x0_ = x1_ = xs_ = vel_ = X_;
+  x0_ = x1_ = vel_ = dx_ = X_;
   reduce_buffer_.assign(3 * N + 4, 0);
   for (auto* v :
        {&window_load_, &previous_load_, &next_load_, &F_, &H_, &r_, &trial_, &accepted_, &carry_})
@@ -250,18 +250,40 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
     const dem::Vec3 u{u_[3 * k], u_[3 * k + 1], u_[3 * k + 2]};
     d2 = std::max(d2, norm2(u));
     x1_[k] = X_[k] + u;
-    vel_[k] = (1.0 / T) * (x1_[k] - x0_[k]);
   }
+  update_motion();
+  for (std::size_t k = 0; k < X_.size(); ++k)
+    vel_[k] = (1.0 / T) * dx_[k];
   ++vel_version_;
   max_deflection_next_ = std::sqrt(d2);
   max_deformation_next_ = max_rigid_fit_deviation(X_, x1_);
   current_.exchange_seconds += seconds_since(t1);
 }
 
+void CouplingObserver::update_motion()
+{
+  // Every vertex moves (x1 - x0) / n per DEM step of the window; x0 + (r/n)(x1 - x0) is rounded
+  // to within 2 eps (|x0| + |x1 - x0|) per component, so a step's displacement differs from
+  // |x1 - x0| / n by less than 8 eps max(|x0| + |x1|) (a margin of ~1e-15 m per step).
+  double s2 = 0, a2 = 0, b2 = 0;
+  for (std::size_t k = 0; k < X_.size(); ++k)
+  {
+    dx_[k] = x1_[k] - x0_[k];
+    s2 = std::max(s2, norm2(dx_[k]));
+    a2 = std::max(a2, norm2(x0_[k]));
+    b2 = std::max(b2, norm2(x1_[k]));
+  }
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  const double size = std::sqrt(a2) + std::sqrt(b2); // >= max_k |x0_k| + |x1_k|
+  step_bound_ = std::sqrt(s2) / static_cast<double>(n_) + 8 * eps * size;
+}
+
 void CouplingObserver::set_surface(dem::DemSolver& solver)
 {
   const auto t0 = clock::now();
-  dem::MeshGeometry& m = solver.walls()[wall_].mesh();
+  dem::Wall& w = solver.walls()[wall_];
+  w.add_vertex_step_bound(step_bound_); // instead of a scan of every vertex for the rebuild test
+  dem::MeshGeometry& m = w.mesh();
   const long long r = solver.step_count() - step0_;
   if (r >= n_)
     m.vertices = x1_;
@@ -269,7 +291,7 @@ void CouplingObserver::set_surface(dem::DemSolver& solver)
   {
     const double theta = static_cast<double>(r) / static_cast<double>(n_);
     for (std::size_t k = 0; k < X_.size(); ++k)
-      m.vertices[k] = x0_[k] + theta * (x1_[k] - x0_[k]);
+      m.vertices[k] = x0_[k] + theta * dx_[k];
   }
   // Every trial of the iterated scheme follows an advance_fem(), so a scratch solver reassigned
   // from the real one (with older velocities) always sees a new version.

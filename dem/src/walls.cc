@@ -463,6 +463,8 @@ double Wall::max_displacement_since_reference() const
 {
   if (!is_mesh() || static_mesh())
     return 0.0; // a static mesh never leaves its reference
+  if (has_step_bound_)
+    return step_bound_sum_;
   const auto& m = mesh();
   double d2 = 0;
   for (std::size_t k = 0; k < m.vertices.size(); ++k)
@@ -473,7 +475,8 @@ double Wall::max_displacement_since_reference() const
 void Wall::mark_reference()
 {
   ref_pose_ = pose_;
-  if (is_mesh())
+  step_bound_sum_ = 0;
+  if (is_mesh() && !has_step_bound_)
     ref_vertices_ = mesh().vertices;
 }
 } // namespace tuberflow::dem

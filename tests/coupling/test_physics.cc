@@ -114,6 +114,48 @@ TEST(CouplingMomentum, ImpulseGivenToTheFemEqualsMinusTheImpulseTheWallGaveThePa
     }
 }
 
+TEST(CouplingRebuild, TheWallsDisplacementBoundIsNeverBelowItsTrueDisplacement)
+{
+  // The coupling states how far its wall's vertices move per DEM step (Wall::
+  // add_vertex_step_bound: |x1 - x0| / n plus a rounding margin) instead of the DEM scanning every
+  // vertex against its reference at every step; the mesh candidates are rebuilt when the bound
+  // passes skin/2. Safe only if the bound is never below the true displacement since the
+  // reference. Thrown spheres on a soft Winkler plate (deflections of several skins): at every
+  // step, the true max_k |x_k - x_k(reference)| (the reference taken where the bound restarts
+  // from 0) <= the bound.
+  System s = thrown_spheres(0.8);
+  CouplingParameters cp = scheme(20, Scheme::explicit_staggered);
+  SpringPlatePart part = winkler_plate(cp.ratio * s.params.time_step, 0.05, 2e3);
+  Coupled c = build_coupled(s, part, cp, 1, MPI_COMM_WORLD);
+  const dem::Wall& w = c.solver->walls()[c.wall];
+  std::vector<dem::Vec3> ref = w.mesh().vertices;
+  double largest_bound = 0, largest_true = 0;
+  long long resets = 0, checked = 0;
+  while (c.solver->time() < 0.12)
+  {
+    c.solver->step();
+    const auto& x = w.mesh().vertices;
+    const double bound = w.max_displacement_since_reference();
+    if (bound == 0.0)
+    {
+      ref = x, ++resets; // mark_reference() in this step, at these vertices
+      continue;
+    }
+    double d2 = 0;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      d2 = std::max(d2, norm2(x[k] - ref[k]));
+    ASSERT_LE(std::sqrt(d2), bound) << "step " << c.solver->step_count();
+    largest_bound = std::max(largest_bound, bound);
+    largest_true = std::max(largest_true, std::sqrt(d2));
+    ++checked;
+  }
+  std::printf("displacement bound: %lld steps checked, %lld references, largest bound %.3e m, "
+              "largest true %.3e m (skin/2 %.1e m)\n",
+              checked, resets, largest_bound, largest_true, 0.5 * s.params.skin);
+  EXPECT_GT(largest_true, 0.5 * 0.5 * s.params.skin); // the plate moved enough to matter
+  EXPECT_GT(resets, 10);
+}
+
 TEST(CouplingStatics, SupportReactionOfAStaticBedIsItsWeight)
 {
   // A bed of 14 spheres (3 x 3, 2 x 2, 1) in a frictionless square box settles on a plate on

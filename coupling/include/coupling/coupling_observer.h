@@ -162,7 +162,11 @@ private:
   void run_trial(dem::DemSolver& solver, std::vector<double>& load);
   /// FEM step with `load` from the current FEM state; sets x1_, vel_, max_deflection_next_.
   void advance_fem(const std::vector<double>& load);
+  /// Puts the solver's wall at the surface of its step in the window (and states how far it
+  /// moved: Wall::add_vertex_step_bound).
   void set_surface(dem::DemSolver& solver);
+  /// dx_ and step_bound_ from x0_ and x1_.
+  void update_motion();
   void map(dem::DemSolver& solver, LoadAccumulator& acc, int weight);
   /// Sums `acc` over ranks; window-averaged nodal load [N] and the wall's window impulse [N s].
   void reduce(const LoadAccumulator& acc, std::vector<double>& load,
@@ -184,7 +188,8 @@ private:
   bool started_ = false;
   long long completed_ = 0; ///< windows completed
 
-  std::vector<dem::Vec3> X_, x0_, x1_, xs_, vel_;
+  std::vector<dem::Vec3> X_, x0_, x1_, vel_;
+  std::vector<dem::Vec3> dx_; ///< x1_ - x0_: the window's motion of each surface node [m]
   /// vel_ is constant over a window: it is copied into a solver's mesh once per change (version
   /// counted in advance_fem), not every DEM step; which mesh got which version.
   long long vel_version_ = 0, vel_version_applied_ = -1;
@@ -201,6 +206,7 @@ private:
   std::array<double, 3> handed_{}; ///< cumulative impulse handed to the FEM [N s]
   std::array<double, 3> on_particles_{}; ///< cumulative impulse the wall gave the particles [N s]
   double max_deflection_next_ = 0, max_deformation_next_ = 0;
+  double step_bound_ = 0; ///< bound of a vertex's displacement per DEM step in the window [m]
 
   std::unique_ptr<dem::DemSolver> scratch_;
   std::unique_ptr<ScratchObserver> scratch_observer_;

@@ -64,7 +64,9 @@ inline std::int64_t round_fixed(double x, double scale)
 /// The value of a fixed-point integer in units of 2^-bits, rounded once to double.
 inline double fixed_to_double(fixed128 a, int bits)
 {
-  return std::ldexp(static_cast<double>(a), -bits);
+  // x 2^-bits is exact (or, for a subnormal result, correctly rounded) as std::ldexp is, and for
+  // a constant `bits` the factor is folded: no library call per value.
+  return static_cast<double>(a) * std::ldexp(1.0, -bits);
 }
 
 /// MPI sum of fixed128 arrays with a user reduction (MPI has no 128-bit integer type). The

@@ -178,9 +178,20 @@ public:
   std::vector<Vec3> reduce_vertex_forces(MPI_Comm comm) const;
 
   /// Largest displacement of any wall point since the last call to mark_reference() (meshes),
-  /// used to decide when the particle–triangle candidate lists must be rebuilt.
+  /// used to decide when the particle–triangle candidate lists must be rebuilt. For a mesh whose
+  /// driver states its step bounds (add_vertex_step_bound) an upper bound of it: their sum.
   double max_displacement_since_reference() const;
   void mark_reference();
+  /// An externally driven mesh's driver knows how far its vertices moved in this step: `d` [m]
+  /// >= max_k |x_k(now) - x_k(previous step)|. Once called, it must be called every step (after
+  /// the vertices are set); max_displacement_since_reference() is then the sum of the bounds
+  /// since mark_reference() (the triangle inequality), not a scan of every vertex against its
+  /// reference. A bound can only make the candidate rebuilds come earlier, never later.
+  void add_vertex_step_bound(double d)
+  {
+    has_step_bound_ = true;
+    step_bound_sum_ += d;
+  }
 
   // Sensors: force and torque (about the pose centre) this rank's particles exert on the wall in
   // the last force evaluation, and their sums over all ranks (set by DemSolver::stats()).
@@ -248,6 +259,8 @@ private:
   void update_bounds();
   std::vector<Vec3> ref_vertices_;
   Pose ref_pose_;
+  bool has_step_bound_ = false; ///< add_vertex_step_bound() is used
+  double step_bound_sum_ = 0;   ///< sum of its bounds since mark_reference() [m]
   /// A static (Motion type fixed) mesh's vertices are placed once: its pose never changes.
   bool static_mesh_placed_ = false;
   bool static_mesh() const { return motion_.type == Kinematics::Type::fixed && !mesh().externally_driven; }
