@@ -5,6 +5,7 @@
 #include <deal.II/base/table.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <cmath>
 #include <fstream>
@@ -166,6 +167,10 @@ void GeometryParameters::declare_parameters(dealii::ParameterHandler& prm)
   prm.declare_entry("Global refinements", "0", Integer(0, 6),
                     "Uniform refinements of the generated or imported mesh [-]");
   prm.declare_entry("Mesh file", "", Anything(), "gmsh .msh file, used when Part = gmsh");
+  prm.declare_entry("Offset", "0, 0, 0", List(Double(), 3, 3),
+                    "Translation of the part from where its generator or mesh file puts it "
+                    "(x, y, z) [m], e.g. a second coupled part beside the first; a hub's "
+                    "Boundary conditions/Hub axis point is not moved with it");
 
   prm.enter_subsection("Cantilever");
   prm.declare_entry("Length", "", Anything(), "Beam length L along x [m] (required)");
@@ -279,6 +284,10 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
   part = part_type(prm.get("Part"));
   global_refinements = prm.get_integer("Global refinements");
   mesh_file = prm.get("Mesh file");
+  const auto o = dealii::Utilities::string_to_double(
+      dealii::Utilities::split_string_list(prm.get("Offset")));
+  for (unsigned int d = 0; d < 3; ++d)
+    offset[d] = o[d];
   // Only the chosen part's dimensions are read; they have no defaults.
   if (part == PartType::cantilever)
     parse_cantilever(prm, cantilever);
@@ -313,6 +322,9 @@ void create_part_mesh(const GeometryParameters& parameters,
     read_gmsh(parameters.mesh_file, triangulation);
     break;
   }
+  const dealii::Tensor<1, 3> shift({parameters.offset[0], parameters.offset[1], parameters.offset[2]});
+  if (shift.norm() > 0) // the parts have no curved manifolds: moving the vertices moves the part
+    dealii::GridTools::shift(shift, triangulation);
   triangulation.refine_global(parameters.global_refinements);
 }
 } // namespace tuberflow::fem

@@ -12,6 +12,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/distributed/tria.h>
 
+#include <array>
 #include <string>
 
 namespace tuberflow::fem
@@ -66,6 +67,9 @@ struct GeometryParameters
   PintleBeltGeometry belt;
   std::string mesh_file;               ///< gmsh .msh file (Part = gmsh)
   unsigned int global_refinements = 0; ///< uniform refinements of the generated mesh [-]
+  /// Translation of the part from where its generator (or mesh file) puts it [m]: places a part
+  /// in the machine's frame (several coupled parts side by side).
+  std::array<double, 3> offset{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Reads subsection "Geometry"; throws InputError for inconsistent sizes or a missing mesh file.
