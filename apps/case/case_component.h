@@ -44,6 +44,15 @@ public:
   virtual std::string section() const = 0;
   /// Declares its keys (the caller has not entered the subsection).
   virtual void declare_parameters(prm::ParameterHandler& prm) const = 0;
+  /// A key of its section that lists names (e.g. "parts" of Coupling), each the name of a
+  /// subsection it declares in declare_named(); "" if none. Read like Walls/names: the case is
+  /// declared and parsed until the names are stable (case_names.h).
+  virtual std::string names_key() const { return {}; }
+  /// Declares the subsections of `names` (the caller has not entered its section).
+  virtual void declare_named(prm::ParameterHandler& prm, const std::vector<std::string>& names) const
+  {
+    (void)prm, (void)names;
+  }
   /// Reads and validates its subsection (the caller has not entered it); throws InputError.
   virtual void parse_parameters(Section& s) = 0;
   /// Whether the component takes part in this case (machines: their `enable` key).

@@ -31,7 +31,8 @@ void check_unique(const std::vector<std::string>& v, const std::string& key)
 }
 } // namespace
 
-CaseNames CaseNames::read(prm::ParameterHandler& prm, const CaseNames& declared)
+CaseNames CaseNames::read(prm::ParameterHandler& prm, const CaseNames& declared,
+                          const std::vector<std::pair<std::string, std::string>>& named_keys)
 {
   CaseNames n;
   n.materials = names_of(prm, "Materials");
@@ -49,6 +50,12 @@ CaseNames CaseNames::read(prm::ParameterHandler& prm, const CaseNames& declared)
     prm.leave_subsection();
   }
   prm.leave_subsection();
+  for (const auto& [section, key] : named_keys)
+  {
+    prm.enter_subsection(section);
+    n.component_names[section + "/" + key] = prm::split_string_list(prm.get(key));
+    prm.leave_subsection();
+  }
   return n;
 }
 
@@ -57,5 +64,7 @@ void CaseNames::check() const
   check_unique(materials, "Materials/names");
   check_unique(walls, "Walls/names");
   check_unique(insertions, "Insertion/names");
+  for (const auto& [key, v] : component_names)
+    check_unique(v, key);
 }
 } // namespace tuberflow::apps

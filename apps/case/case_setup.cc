@@ -21,7 +21,15 @@ namespace
 void declare_all(ParameterHandler& prm, const CaseNames& names, const Components& components)
 {
   for (const auto& c : components)
+  {
     c->declare_parameters(prm);
+    if (const std::string key = c->names_key(); !key.empty())
+    {
+      const auto it = names.component_names.find(c->section() + "/" + key);
+      c->declare_named(prm, it == names.component_names.end() ? std::vector<std::string>{}
+                                                              : it->second);
+    }
+  }
   SimulationSpec::declare_parameters(prm);
   DomainSpec::declare_parameters(prm);
   SolverSpec::declare_parameters(prm);
@@ -45,7 +53,11 @@ void parse(ParameterHandler& prm, const std::string& file,
     declare_all(prm, names, components);
     prm.parse_input(file, "", /*skip_undefined=*/true);
     apply_overrides(prm, overrides, /*skip_undefined=*/true);
-    CaseNames now = CaseNames::read(prm, names);
+    std::vector<std::pair<std::string, std::string>> named_keys;
+    for (const auto& c : components)
+      if (const std::string key = c->names_key(); !key.empty())
+        named_keys.emplace_back(c->section(), key);
+    CaseNames now = CaseNames::read(prm, names, named_keys);
     if (now == names)
       break;
     names = std::move(now);

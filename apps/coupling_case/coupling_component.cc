@@ -23,24 +23,56 @@ namespace tuberflow::apps
 namespace Patterns = prm::Patterns;
 namespace
 {
-/// The coupled FEM part's checkpoint beside a run's checkpoint `checkpoint` (the same stop).
-std::string fem_checkpoint_file(const std::string& checkpoint)
+/// One coupled part: a mesh wall of the case driven by an FEM part. A case couples one part (the
+/// keys `mesh wall`, `part file`, `boundary ids` of the Coupling section) or several (`parts`,
+/// each a subsection with those three keys); the scheme's keys are shared.
+struct CoupledPart
 {
-  return checkpoint + ".fem";
-}
+  std::string name; ///< "" for the one part of the single-part form
+  std::map<std::string, std::string> entries;
+  coupling::CouplingParameters params;
+  std::unique_ptr<coupling::FemPart> fem;
+  std::unique_ptr<coupling::CouplingObserver> observer;
+  std::size_t wall = 0;
+  coupling::FemEnergies final_energies;   ///< at the end (finish(): collective)
+  std::array<double, 3> final_reaction{}; ///< support reaction at the end [N]
 
-/// Writes the coupling time series (rank 0) and the FEM records; runs in Phase::output. The FEM
-/// records are written from the coupling's window callback, i.e. at window ends, where the FEM
-/// state and the DEM time agree. It also carries the coupling into the run's checkpoints: the
+  /// "" or "_NAME": coupling<suffix>.csv, fem<suffix>.pvd, the checkpoint tables.
+  std::string suffix() const { return name.empty() ? "" : "_" + name; }
+  /// Where its keys are ("Coupling/" or "Coupling/NAME/").
+  std::string key_path() const { return coupling::coupling_section + "/" + (name.empty() ? "" : name + "/"); }
+  /// Its FEM part's checkpoint beside a run's checkpoint (the same stop): CHECKPOINT.fem, or
+  /// CHECKPOINT.NAME.fem for one of several parts.
+  std::string fem_checkpoint_file(const std::string& checkpoint) const
+  {
+    return checkpoint + (name.empty() ? "" : "." + name) + ".fem";
+  }
+  /// A message of the coupling's parameter checks with the part's own keys named where they are.
+  InputError error(const std::exception& e) const
+  {
+    std::string m = e.what();
+    for (const char* key : {"mesh wall", "part file", "boundary ids"})
+    {
+      const std::string bare = coupling::coupling_section + "/" + key;
+      if (!name.empty() && m.rfind(bare, 0) == 0)
+        m = key_path() + m.substr(coupling::coupling_section.size() + 1);
+    }
+    return InputError(m);
+  }
+};
+
+/// Writes one part's coupling time series (rank 0) and FEM records; runs in Phase::output. The
+/// FEM records are written from the coupling's window callback, i.e. at window ends, where the FEM
+/// state and the DEM time agree. It also carries the part into the run's checkpoints: the
 /// observer's tables, its own row state, and the FEM part's checkpoint file beside them.
 class CouplingOutput : public RunObserver
 {
 public:
-  CouplingOutput(CaseRun& run, coupling::CouplingObserver& observer, coupling::FemPart& fem,
-                 double output_interval, double fem_interval)
-      : run_(run), observer_(observer), fem_(fem),
-        file_(run.output_dir() + "/coupling.csv", run.rank() == 0),
-        series_(file_.active() ? &file_.out() : nullptr, output_interval), fem_interval_(fem_interval)
+  CouplingOutput(CaseRun& run, CoupledPart& part, double fem_interval)
+      : run_(run), part_(part), observer_(*part.observer), fem_(*part.fem),
+        file_(run.output_dir() + "/coupling" + part.suffix() + ".csv", run.rank() == 0),
+        series_(file_.active() ? &file_.out() : nullptr, part.params.output_interval),
+        fem_interval_(fem_interval), output_table_("coupling" + part.suffix() + "_output")
   {
   }
 
@@ -88,13 +120,13 @@ public:
 
   void save_files(const std::string& checkpoint) const override
   {
-    fem_.write_checkpoint(fem_checkpoint_file(checkpoint)); // collective
+    fem_.write_checkpoint(part_.fem_checkpoint_file(checkpoint)); // collective
   }
 
   void save_state(std::vector<dem::CheckpointTable>& tables) const override
   {
     observer_.save_state(run_.solver(), tables);
-    dem::CheckpointTable t{output_table, 1, {}};
+    dem::CheckpointTable t{output_table_, 1, {}};
     if (run_.rank() == 0)
       t.rows = {series_.any() ? 1.0 : 0.0, series_.last_time(), next_fem_time_, last_fem_time_};
     tables.push_back(std::move(t));
@@ -102,9 +134,9 @@ public:
 
   void restore_state(const std::string& checkpoint) override
   {
-    const dem::CheckpointTable t = dem::read_checkpoint_table(checkpoint, output_table, 1);
+    const dem::CheckpointTable t = dem::read_checkpoint_table(checkpoint, output_table_, 1);
     if (t.rows.size() != 4)
-      throw std::invalid_argument("checkpoint '" + checkpoint + "': its " + output_table +
+      throw std::invalid_argument("checkpoint '" + checkpoint + "': its " + output_table_ +
                                   " has " + std::to_string(t.rows.size()) +
                                   " values, not 4 (the file is corrupt)");
     series_.resume(t.rows[0] != 0.0, t.rows[1]);
@@ -112,8 +144,6 @@ public:
   }
 
 private:
-  static constexpr const char* output_table = "coupling_output";
-
   void on_window(const coupling::WindowRecord& r)
   {
     series_.add(r);
@@ -127,19 +157,45 @@ private:
   }
 
   CaseRun& run_;
+  const CoupledPart& part_;
   coupling::CouplingObserver& observer_;
   coupling::FemPart& fem_;
   SeriesFile file_; ///< under its final name, row by row: a killed run keeps its rows
   coupling::SeriesWriter series_;
   double fem_interval_;
+  std::string output_table_;
   double next_fem_time_ = 0, last_fem_time_ = 0;
 };
+
+/// The keys of one part, in the Coupling section or in a part's subsection.
+constexpr const char* part_keys[] = {"mesh wall", "part file", "boundary ids"};
+/// The scheme's keys, shared by all parts.
+constexpr const char* shared_keys[] = {"ratio", "scheme", "load predictor", "Aitken initial factor",
+                                       "relative tolerance", "absolute tolerance",
+                                       "max iterations", "output interval"};
+
+void declare_part_keys(prm::ParameterHandler& prm)
+{
+  prm.declare_entry("mesh wall", "", Patterns::Anything(),
+                    "Name of the wall (Walls/names, type = mesh) that the FEM surface drives. Its "
+                    "STL must be the FEM surface of `boundary ids` (write it with `tuberflow "
+                    "fem-surface PART.prm --boundary-ids IDS --output FILE.stl`). Required.");
+  prm.declare_entry("part file", "", Patterns::Anything(),
+                    "FEM part file (inputs/fem/*.prm style; its `Coupled part/Solver` chooses "
+                    "direct | modal | iterative), relative to the case file. Required.");
+  prm.declare_entry("boundary ids", "", Patterns::Anything(),
+                    "Comma-separated FEM boundary ids of the surface the particles touch "
+                    "(integers in [0, 255]). Required.");
+}
 
 class CouplingComponent final : public CaseComponent
 {
 public:
   std::string section() const override { return coupling::coupling_section; }
   void declare_parameters(prm::ParameterHandler& prm) const override;
+  std::string names_key() const override { return "parts"; }
+  void declare_named(prm::ParameterHandler& prm,
+                     const std::vector<std::string>& names) const override;
   void parse_parameters(Section& s) override;
   bool enabled() const override { return enabled_; }
 
@@ -152,38 +208,30 @@ public:
   void report(const CaseRun& run) const override;
 
 private:
+  util::Json part_summary(const CoupledPart& p) const;
+
   bool enabled_ = false;
-  std::map<std::string, std::string> entries_;
+  std::map<std::string, std::string> shared_;
   double fem_output_interval_ = 0;
-  coupling::CouplingParameters params_;
-  std::unique_ptr<coupling::FemPart> fem_;
-  std::unique_ptr<coupling::CouplingObserver> observer_;
-  std::size_t wall_ = 0;
-  coupling::FemEnergies final_energies_;          ///< at the end (finish(): collective)
-  std::array<double, 3> final_reaction_{};        ///< support reaction at the end [N]
+  std::vector<CoupledPart> parts_;
 };
 
 void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
 {
   prm.enter_subsection(section());
   prm.declare_entry("enable", "false", Patterns::Bool(),
-                    "Couple a mesh wall of the case to a deformable FEM part (coupling/README.md).");
-  prm.declare_entry("mesh wall", "", Patterns::Anything(),
-                    "Name of the wall (Walls/names, type = mesh) that the FEM surface drives. Its "
-                    "STL must be the FEM surface of `boundary ids` (write it with `tuberflow "
-                    "fem-surface PART.prm --boundary-ids IDS --output FILE.stl`). Required.");
-  prm.declare_entry("part file", "", Patterns::Anything(),
-                    "FEM part file (inputs/fem/*.prm style; its `Coupled part/Solver` chooses "
-                    "direct | modal | iterative), relative to the case file. Required.");
-  prm.declare_entry("boundary ids", "", Patterns::Anything(),
-                    "Comma-separated FEM boundary ids of the surface the particles touch "
-                    "(integers in [0, 255]). Required.");
+                    "Couple mesh walls of the case to deformable FEM parts (coupling/README.md).");
+  prm.declare_entry("parts", "", Patterns::List(Patterns::Anything()),
+                    "Several coupled parts: their names, each a subsection of Coupling with its "
+                    "own `mesh wall`, `part file` and `boundary ids` (the scheme's keys below "
+                    "are shared; scheme = explicit). Empty: the one part of the three keys here.");
+  declare_part_keys(prm);
   prm.declare_entry("ratio", "", Patterns::Anything(),
                     "n = dt_FEM / dt_DEM, an integer in [1, 100000] [-]: one FEM step per window "
                     "of n DEM steps. Required.");
   prm.declare_entry("scheme", "explicit", Patterns::Selection("explicit|iterated"),
                     "explicit: staggered, the FEM one window behind (default); iterated: "
-                    "fixed-point iterations per window with Aitken relaxation.");
+                    "fixed-point iterations per window with Aitken relaxation (one part only).");
   prm.declare_entry("load predictor", "constant", Patterns::Selection("constant|linear"),
                     "Load the FEM gets for the next window: constant = the last window's H_w; "
                     "linear = 2 H_w - H_w-1 (the iterated scheme's first guess).");
@@ -198,11 +246,25 @@ void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
                     "Iterated: fixed-point iterations per window, in [1, 1000] [-]; not converging "
                     "is an error.");
   prm.declare_entry("output interval", "0", Patterns::Anything(),
-                    "A row of DIR/coupling.csv every this [s] of simulated time, >= 0 (0: every "
-                    "window).");
+                    "A row of DIR/coupling.csv (coupling_NAME.csv per part) every this [s] of "
+                    "simulated time, >= 0 (0: every window).");
   prm.declare_entry("fem output interval", "0", Patterns::Double(0),
-                    "A record of DIR/fem.pvd at the first window end at or after every multiple "
-                    "of this [s] (also at the first window's end and at the end); 0: those two only.");
+                    "A record of DIR/fem.pvd (fem_NAME.pvd per part) at the first window end at or "
+                    "after every multiple of this [s] (also at the first window's end and at the "
+                    "end); 0: those two only.");
+  prm.leave_subsection();
+}
+
+void CouplingComponent::declare_named(prm::ParameterHandler& prm,
+                                      const std::vector<std::string>& names) const
+{
+  prm.enter_subsection(section());
+  for (const auto& name : names)
+  {
+    prm.enter_subsection(name);
+    declare_part_keys(prm);
+    prm.leave_subsection();
+  }
   prm.leave_subsection();
 }
 
@@ -210,121 +272,203 @@ void CouplingComponent::parse_parameters(Section& s)
 {
   s.enter(section());
   enabled_ = s.boolean("enable");
-  for (const char* key :
-       {"mesh wall", "part file", "boundary ids", "ratio", "scheme", "load predictor",
-        "Aitken initial factor", "relative tolerance", "absolute tolerance", "max iterations",
-        "output interval"})
-  {
+  const auto read = [&](const char* key, std::map<std::string, std::string>& into) {
     const std::string v = s.text(key);
     if (!v.empty())
-      entries_[key] = v;
-  }
+      into[key] = v;
+  };
+  for (const char* key : shared_keys)
+    read(key, shared_);
   fem_output_interval_ = s.real("fem output interval");
+  parts_.clear();
+  const std::vector<std::string> names = prm::split_string_list(s.text("parts"));
+  if (names.empty())
+  {
+    parts_.emplace_back();
+    for (const char* key : part_keys)
+      read(key, parts_.back().entries);
+  }
+  else
+  {
+    for (const char* key : part_keys)
+      if (!s.text(key).empty())
+        throw InputError(s.path(key) + " = '" + s.text(key) + "': with " + s.path("parts") +
+                         " set, each part's subsection has its own " + key +
+                         " (leave this one empty)");
+    for (const auto& name : names)
+    {
+      parts_.emplace_back();
+      parts_.back().name = name;
+      s.enter(name);
+      for (const char* key : part_keys)
+        read(key, parts_.back().entries);
+      s.leave();
+    }
+  }
   s.leave();
 }
 
 void CouplingComponent::configure(CaseSetup& c)
 {
-  // Range checks of every key and the existence of the part file (coupling_parameters.h); the
-  // messages name "Coupling/<key>", the value and the allowed range.
-  params_ = coupling::from_entries(entries_, c.dir);
+  // Range checks of every key and the existence of the part files (coupling_parameters.h); the
+  // messages name "Coupling/<key>" (or "Coupling/<part>/<key>"), the value and the allowed range.
+  for (CoupledPart& p : parts_)
+  {
+    std::map<std::string, std::string> entries = shared_;
+    entries.insert(p.entries.begin(), p.entries.end());
+    try
+    {
+      p.params = coupling::from_entries(entries, c.dir);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw p.error(e);
+    }
+  }
+  if (parts_.size() > 1 && parts_.front().params.scheme == coupling::Scheme::iterated)
+    throw InputError(coupling::coupling_section + "/scheme = iterated is allowed with one part "
+                     "only; with " + std::to_string(parts_.size()) + " parts (" +
+                     coupling::coupling_section + "/parts) use explicit (an iteration re-runs the "
+                     "DEM window for one part's surface while the others would stand still)");
+  for (std::size_t a = 0; a < parts_.size(); ++a)
+    for (std::size_t b = 0; b < a; ++b)
+      if (parts_[a].params.mesh_wall == parts_[b].params.mesh_wall)
+        throw InputError(parts_[a].key_path() + "mesh wall = '" + parts_[a].params.mesh_wall +
+                         "' is already coupled to part '" + parts_[b].name +
+                         "' (allowed: one part per wall)");
 }
 
 void CouplingComponent::prepare(CaseRun& run, const double time_step)
 {
   const std::string& restart = run.options().restart;
-  // (A missing checkpoint itself is the runner's error.)
-  if (!restart.empty() && std::ifstream(restart).good() &&
-      !std::ifstream(fem_checkpoint_file(restart)).good())
-    throw InputError("--restart " + restart + ": the FEM part's checkpoint " +
-                     fem_checkpoint_file(restart) +
-                     " is missing (a coupled run writes it beside each of its checkpoints; keep "
-                     "the two together)"); // before the FEM part is loaded
-  coupling::FemPartOptions o;
-  o.part_file = params_.part_file;
-  o.coupled_boundary_ids = params_.boundary_ids;
-  o.time_step = static_cast<double>(params_.ratio) * time_step;
-  o.output_directory = run.output_dir();
-  try
+  for (CoupledPart& p : parts_)
   {
-    fem_ = coupling::load_fem_part(o, run.comm());
+    // (A missing checkpoint itself is the runner's error.)
+    if (!restart.empty() && std::ifstream(restart).good() &&
+        !std::ifstream(p.fem_checkpoint_file(restart)).good())
+      throw InputError("--restart " + restart + ": the FEM part's checkpoint " +
+                       p.fem_checkpoint_file(restart) +
+                       " is missing (a coupled run writes it beside each of its checkpoints; "
+                       "keep the two together)"); // before the FEM part is loaded
+    coupling::FemPartOptions o;
+    o.part_file = p.params.part_file;
+    o.coupled_boundary_ids = p.params.boundary_ids;
+    o.time_step = static_cast<double>(p.params.ratio) * time_step;
+    o.output_directory = run.output_dir();
+    o.output_name = "fem" + p.suffix();
+    try
+    {
+      p.fem = coupling::load_fem_part(o, run.comm());
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + e.what());
+    }
+    p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
+    p.observer->record_energies = true;
+    p.observer->checkpoint_name = "coupling" + p.suffix();
   }
-  catch (const std::invalid_argument& e)
-  {
-    throw InputError("Coupling/part file = '" + params_.part_file + "': " + e.what());
-  }
-  observer_ = std::make_unique<coupling::CouplingObserver>(*fem_, params_);
-  observer_->record_energies = true;
 }
 
 void CouplingComponent::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
 {
   (void)c;
-  coupling::validate_against_walls(params_, walls);
-  wall_ = coupling::coupled_wall_index(params_, walls);
-  coupling::check_wall_matches_surface(walls[wall_], observer_->triangles(),
-                                       coupling::matching_tolerance(fem_->surface()),
-                                       "Coupling/mesh wall");
-  walls[wall_] = coupling::make_coupled_wall(walls[wall_], observer_->triangles());
+  for (CoupledPart& p : parts_)
+    try
+    {
+      coupling::validate_against_walls(p.params, walls);
+      p.wall = coupling::coupled_wall_index(p.params, walls);
+      coupling::check_wall_matches_surface(walls[p.wall], p.observer->triangles(),
+                                           coupling::matching_tolerance(p.fem->surface()),
+                                           p.key_path() + "mesh wall");
+      walls[p.wall] = coupling::make_coupled_wall(walls[p.wall], p.observer->triangles());
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw p.error(e);
+    }
 }
 
 void CouplingComponent::attach(CaseRun& run)
 {
-  // The coupling moves its wall before the wall update: it is the first observer of the step
-  // (CouplingObserver::attach adds it to the solver before the runner adds the phased ones).
+  // The coupling moves its walls before the wall update: its observers are the first of the
+  // step (CouplingObserver::attach adds each to the solver before the runner adds the phased
+  // ones), in the order of the parts.
   const std::string& restart = run.options().restart;
-  if (restart.empty())
-    observer_->attach(run.solver(), wall_);
-  else
-    try
-    {
-      observer_->resume(run.solver(), wall_, restart, fem_checkpoint_file(restart));
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw InputError("--restart " + restart + ": " + e.what());
-    }
-  run.add_observer(Phase::output,
-                   std::make_unique<CouplingOutput>(run, *observer_, *fem_, params_.output_interval,
-                                                    fem_output_interval_));
+  for (CoupledPart& p : parts_)
+  {
+    if (restart.empty())
+      p.observer->attach(run.solver(), p.wall);
+    else
+      try
+      {
+        p.observer->resume(run.solver(), p.wall, restart, p.fem_checkpoint_file(restart));
+      }
+      catch (const std::invalid_argument& e)
+      {
+        throw InputError("--restart " + restart + ": " + e.what());
+      }
+    run.add_observer(Phase::output, std::make_unique<CouplingOutput>(run, p, fem_output_interval_));
+  }
 }
 
 void CouplingComponent::finish(CaseRun& run)
 {
   (void)run;
   // Collective for a distributed (iterative) FEM part, so here and not in the rank-0 summary().
-  final_energies_ = fem_->energies();
-  final_reaction_ = fem_->support_reaction();
+  for (CoupledPart& p : parts_)
+  {
+    p.final_energies = p.fem->energies();
+    p.final_reaction = p.fem->support_reaction();
+  }
+}
+
+util::Json CouplingComponent::part_summary(const CoupledPart& p) const
+{
+  util::Json k = util::Json::object();
+  k["mesh_wall"] = p.params.mesh_wall;
+  k["part_file"] = p.params.part_file;
+  k["scheme"] = coupling::to_string(p.params.scheme);
+  k["load_predictor"] = coupling::to_string(p.params.predictor);
+  k["ratio"] = p.params.ratio;
+  k["fem_time_step_s"] = p.fem->time_step();
+  k["fem_surface_nodes"] = p.fem->surface().n_nodes();
+  for (const auto& [name, value] : p.observer->summary().entries())
+    k[name] = value;
+  k["fem_kinetic_J"] = p.final_energies.kinetic;
+  k["fem_strain_J"] = p.final_energies.strain;
+  k["fem_support_reaction_N"] = {p.final_reaction[0], p.final_reaction[1], p.final_reaction[2]};
+  return k;
 }
 
 void CouplingComponent::summary(const CaseRun& run, util::Json& j) const
 {
   (void)run;
-  util::Json k = util::Json::object();
-  k["mesh_wall"] = params_.mesh_wall;
-  k["part_file"] = params_.part_file;
-  k["scheme"] = coupling::to_string(params_.scheme);
-  k["load_predictor"] = coupling::to_string(params_.predictor);
-  k["ratio"] = params_.ratio;
-  k["fem_time_step_s"] = fem_->time_step();
-  k["fem_surface_nodes"] = fem_->surface().n_nodes();
-  for (const auto& [name, value] : observer_->summary().entries())
-    k[name] = value;
-  k["fem_kinetic_J"] = final_energies_.kinetic;
-  k["fem_strain_J"] = final_energies_.strain;
-  k["fem_support_reaction_N"] = {final_reaction_[0], final_reaction_[1], final_reaction_[2]};
-  j["coupling"] = k;
+  // One part: its keys under "coupling"; several: under "coupling" / the part's name.
+  if (parts_.size() == 1 && parts_.front().name.empty())
+  {
+    j["coupling"] = part_summary(parts_.front());
+    return;
+  }
+  util::Json all = util::Json::object();
+  for (const CoupledPart& p : parts_)
+    all[p.name] = part_summary(p);
+  j["coupling"] = all;
 }
 
 void CouplingComponent::report(const CaseRun& run) const
 {
   if (!run.talk())
     return;
-  const auto& r = observer_->last_window();
-  std::cout << "coupling: " << observer_->windows() << " windows of " << params_.ratio
-            << " DEM steps (" << coupling::to_string(params_.scheme) << "), max deflection "
-            << r.max_deflection << " m at the end; " << run.output_dir()
-            << "/coupling.csv, fem.pvd" << std::endl;
+  for (const CoupledPart& p : parts_)
+  {
+    const auto& r = p.observer->last_window();
+    std::cout << "coupling" << (p.name.empty() ? "" : " " + p.name) << ": "
+              << p.observer->windows() << " windows of " << p.params.ratio << " DEM steps ("
+              << coupling::to_string(p.params.scheme) << "), max deflection "
+              << r.max_deflection << " m at the end; " << run.output_dir() << "/coupling"
+              << p.suffix() << ".csv, fem" << p.suffix() << ".pvd" << std::endl;
+  }
 }
 } // namespace
 

@@ -5,7 +5,10 @@
 // of such a case loads the FEM part from the FEM plugin (the executable never links deal.II),
 // replaces the declared mesh wall by the FEM surface (after checking that they are the same
 // surface) and runs the coupling (coupling/coupling_observer.h) as a DEM step observer inside the
-// one time loop. The scheme, the exchange and their tests: coupling/README.md.
+// one time loop. The scheme, the exchange and their tests: coupling/README.md. Several parts:
+// `Coupling/parts = a, b`, each a subsection with its own mesh wall, part file and boundary ids
+// (explicit scheme; outputs coupling_NAME.csv, fem_NAME.pvd, summary.json coupling/NAME/...).
+// Checkpoints carry each part's window and, beside them, its FEM state (CHECKPOINT[.NAME].fem).
 //
 // Outputs (besides those of the case):
 //   DIR/coupling.csv   one row per window or per `Coupling/output interval` (coupling_output.h)

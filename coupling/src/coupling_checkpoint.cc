@@ -25,8 +25,6 @@ namespace tuberflow::coupling
 {
 namespace
 {
-const char* const state_table = "coupling_state";
-const char* const sums_table = "coupling_window_sums";
 /// A fixed128 as four 32-bit limbs, each exact in a double (most significant first).
 constexpr int limbs = 4;
 constexpr int limb_bits = 32;
@@ -72,7 +70,7 @@ void CouplingObserver::save_state(const dem::DemSolver& solver,
     throw std::logic_error("CouplingObserver::save_state before the first force evaluation");
   int rank = 0;
   MPI_Comm_rank(comm_, &rank);
-  dem::CheckpointTable state{state_table, 1, {}};
+  dem::CheckpointTable state{checkpoint_name + "_state", 1, {}};
   if (rank == 0)
   {
     auto& o = state.rows;
@@ -92,7 +90,7 @@ void CouplingObserver::save_state(const dem::DemSolver& solver,
   }
   tables.push_back(std::move(state));
 
-  dem::CheckpointTable sums{sums_table, limbs, {}};
+  dem::CheckpointTable sums{checkpoint_name + "_window_sums", limbs, {}};
   for (const fixed128 a : acc_.nodal())
     append_limbs(a, sums.rows);
   for (const fixed128 a : acc_.total())
@@ -105,6 +103,8 @@ void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
                               const std::string& checkpoint, const std::string& fem_checkpoint)
 {
   check_wall_and_steps(solver, wall);
+  const std::string state_table = checkpoint_name + "_state";
+  const std::string sums_table = checkpoint_name + "_window_sums";
   dt_ = solver.parameters().time_step;
   comm_ = solver.comm();
   wall_ = wall;

@@ -612,7 +612,7 @@ void IntegratedFemPart<Solver>::write_output()
     MPI_Barrier(comm_);
     const fem::OutputSource source{model.dof_handler(), model.mapping(), model.materials(),
                                    model.model(), comm_, is_replicated<Solver>};
-    writer_ = std::make_unique<fem::OutputWriter>(source, dir, "fem");
+    writer_ = std::make_unique<fem::OutputWriter>(source, dir, setup_.options.output_name);
   }
   if constexpr (is_replicated<Solver>)
     writer_->write(to_dofs(state_.u), to_dofs(state_.v), state_.time);
@@ -784,7 +784,8 @@ void IntegratedFemPart<Solver>::read_checkpoint(const std::string& file)
       const auto& model = dof_model();
       const fem::OutputSource source{model.dof_handler(), model.mapping(), model.materials(),
                                      model.model(), comm_, is_replicated<Solver>};
-      writer_ = std::make_unique<fem::OutputWriter>(source, setup_.options.output_directory, "fem");
+      writer_ = std::make_unique<fem::OutputWriter>(source, setup_.options.output_directory,
+                                                     setup_.options.output_name);
     }
     writer_->set_records(unpack_records(records));
   }

@@ -266,6 +266,11 @@ if(TARGET tuberflow_fem_plugin)
            COMMAND bash ${RESTART_COUPLED} ${MPI_CMD} ${EXE} ${COUPLED} ${WORK}/restart_coupled_signal signal)
   set_tests_properties(restart_coupled_mid_window restart_coupled_iterated restart_coupled_signal
                        PROPERTIES LABELS "coupling;mpi;regression;reliability" PROCESSORS 2)
+  # Several coupled parts (Coupling/parts; tests/apps/coupled_two_parts.sh): two belts, each
+  # part's series as in a run coupling it alone; bad input; a checkpoint of both continued.
+  add_test(NAME coupling_two_parts
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coupled_two_parts.sh ${MPI_CMD} ${EXE} ${CMAKE_SOURCE_DIR} ${WORK}/coupled_two_parts)
+  set_tests_properties(coupling_two_parts PROPERTIES LABELS "coupling;mpi;regression" PROCESSORS 2)
 endif()
 
 # Nothing lost when a run is stopped (issue 17; tests/apps/stop_signal.sh): SIGTERM to tuberflow

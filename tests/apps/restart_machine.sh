@@ -54,9 +54,14 @@ volatile = {"ranks", "wall_time_s", "timed_steps", "timed_loop_s", "particle_ste
 coupling_times = {"coupling_fem_s", "coupling_dem_s", "coupling_map_s", "coupling_exchange_s",
                   "coupling_fem_s_per_window", "coupling_dem_s_per_window"}
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
+def strip(c):  # the coupling keys of one part, or of several ({part: keys})
+    for k in list(c):
+        if k in coupling_times:
+            del c[k]
+        elif isinstance(c[k], dict):
+            strip(c[k])
 for j in (a, b):
-    for k in coupling_times & set(j.get("coupling", {})):
-        del j["coupling"][k]
+    strip(j.get("coupling", {}))
 diff = [k for k in sorted(set(a) | set(b)) if k not in volatile and a.get(k) != b.get(k)]
 for k in diff:
     print("FAIL: summary.json %s: uninterrupted %s, restarted %s" % (k, a.get(k), b.get(k)))

@@ -106,7 +106,7 @@ public:
 
   /// Checkpoint of the coupling at the end of a step (any step: a window is open from the
   /// first force evaluation on), appended to `tables` on every rank (coupling_checkpoint.cc):
-  /// "coupling_state", replicated, written by rank 0 (the window's start step, the surface at
+  /// "coupling_state" (checkpoint_name + "_state"), replicated, written by rank 0 (the window's start step, the surface at
   /// its ends and the wall's vertices now, the loads, predictor and carry, the cumulative
   /// impulses, the open and the last window's records, the summary), and
   /// "coupling_window_sums", each rank's part of the open window's exact sums. Together with
@@ -125,6 +125,8 @@ public:
   void before_wall_update(dem::DemSolver& solver, double t_new) override;
   void after_forces(dem::DemSolver& solver) override;
 
+  /// Prefix of its checkpoint tables (NAME_state, NAME_window_sums): one per coupled part.
+  std::string checkpoint_name = "coupling";
   /// Called (on every rank) when a window is complete, e.g. with SeriesWriter::add. It runs inside
   /// after_forces() of the window's last step (particle velocities half a step behind).
   std::function<void(const WindowRecord&)> on_window;

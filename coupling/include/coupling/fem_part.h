@@ -79,6 +79,7 @@ struct FemPartOptions
   std::set<int> coupled_boundary_ids; ///< boundary ids of the surface the particles touch
   double time_step = 0;               ///< dt_FEM [s]: overrides the part file's time step
   std::string output_directory;       ///< for write_output() (VTU/PVTU + PVD)
+  std::string output_name = "fem";    ///< their base name: NAME.pvd, NAME_0000.vtu, ...
   /// Optional rigid motion of the clamped boundary (overrides the part file's own motion).
   std::function<RigidMotion(double t)> boundary_motion;
 };
