@@ -319,7 +319,7 @@ void CouplingObserver::reduce(const LoadAccumulator& acc, std::vector<double>& l
   for (int d = 0; d < 3; ++d)
     reduce_buffer_[n3 + d] = acc.total()[d];
   reduce_buffer_[n3 + 3] = acc.contacts();
-  fixed_sum_.allreduce(reduce_buffer_, comm_);
+  fixed_sum_.allreduce_sparse(reduce_buffer_, comm_); // only the loaded faces' nodes are nonzero
   // F_a = A_a 2^-80 / (2 n) (coupling/load_accumulator.h); J_wall = sum w F_fix 2^-40 dt / 2.
   const double per_window = 1.0 / (2.0 * static_cast<double>(n_));
   for (std::size_t k = 0; k < n3; ++k)

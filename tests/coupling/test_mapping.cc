@@ -234,3 +234,29 @@ TEST(FixedPoint, MpiSumIsExactBeyondSixtyFourBits)
   EXPECT_TRUE(v[1] == -big * n + n * (n - 1) / 2);
   EXPECT_TRUE(v[2] == 0);
 }
+
+TEST(FixedPoint, SparseMpiSumIsTheDenseSum)
+{
+  // allreduce_sparse sends only nonzero entries: mostly-zero data with rank-dependent nonzeros
+  // (some shared by several ranks, some cancelling to zero, values beyond 64 bits) sums to the
+  // dense allreduce's values, entry by entry.
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const fixed128 big = static_cast<fixed128>(1) << 100;
+  std::vector<fixed128> v(1000, 0);
+  v[3] = big + rank;                       // on every rank
+  v[10 + rank] = -big * (rank + 2);        // one rank each
+  v[500] = rank % 2 == 0 ? 5 : -5;         // cancels for an even rank count
+  v[999] = static_cast<fixed128>(rank) * 7; // zero on rank 0
+  std::vector<fixed128> dense = v;
+  FixedSum sum;
+  sum.allreduce(dense, MPI_COMM_WORLD);
+  for (int repeat = 0; repeat < 2; ++repeat) // the kept buffers are reused
+  {
+    std::vector<fixed128> sparse = v;
+    sum.allreduce_sparse(sparse, MPI_COMM_WORLD);
+    for (std::size_t k = 0; k < v.size(); ++k)
+      EXPECT_TRUE(sparse[k] == dense[k]) << "entry " << k;
+  }
+}

@@ -87,8 +87,16 @@ public:
   {
     allreduce(data.data(), data.size(), comm);
   }
+  /// Collective: the same sums for data that are mostly zero (a coupling window's nodal loads:
+  /// only the faces under contacts are loaded). Each rank sends its nonzero entries (index and
+  /// value) to all (two MPI_Allgatherv), and every rank adds them up; integer sums do not depend
+  /// on the order, so the result is the dense allreduce's bits. One rank: nothing to do.
+  void allreduce_sparse(std::vector<fixed128>& data, MPI_Comm comm);
 
 private:
+  std::vector<std::int32_t> index_, all_index_; ///< allreduce_sparse's buffers, kept
+  std::vector<fixed128> value_, all_value_;
+  std::vector<int> counts_, displs_, byte_counts_, byte_displs_;
   MPI_Datatype type_ = MPI_DATATYPE_NULL;
   MPI_Op op_ = MPI_OP_NULL;
 };
