@@ -65,6 +65,7 @@ CouplingObserver::CouplingObserver(FemPart& fem, const CouplingParameters& p)
   for (std::size_t k = 0; k < N; ++k)
     X_[k] = {surface_.reference[k][0], surface_.reference[k][1], surface_.reference[k][2]};
   x0_ = x1_ = vel_ = dx_ = X_;
+  rigid_fit_ = std::make_unique<RigidFit>(X_);
   reduce_buffer_.assign(3 * N + 4, 0);
   for (auto* v :
        {&window_load_, &previous_load_, &next_load_, &F_, &H_, &r_, &trial_, &accepted_, &carry_})
@@ -256,7 +257,7 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
     vel_[k] = (1.0 / T) * dx_[k];
   ++vel_version_;
   max_deflection_next_ = std::sqrt(d2);
-  max_deformation_next_ = max_rigid_fit_deviation(X_, x1_);
+  max_deformation_next_ = rigid_fit_->max_deviation(x1_);
   current_.exchange_seconds += seconds_since(t1);
 }
 

@@ -75,6 +75,7 @@
 #include "coupling/fem_part.h"
 #include "coupling/fixed_point.h"
 #include "coupling/load_accumulator.h"
+#include "coupling/rigid_fit.h"
 #include "coupling/surface_wall.h"
 
 #include "dem/output.h"
@@ -210,6 +211,7 @@ private:
   double max_deflection_next_ = 0, max_deformation_next_ = 0;
   double step_bound_ = 0; ///< bound of a vertex's displacement per DEM step in the window [m]
 
+  std::unique_ptr<RigidFit> rigid_fit_; ///< of the reference surface X_ (max_deformation)
   std::unique_ptr<dem::DemSolver> scratch_;
   std::unique_ptr<ScratchObserver> scratch_observer_;
 

@@ -17,4 +17,18 @@ namespace tuberflow::coupling
 /// max_k |x_k - (R X_k + t)| for the best-fit rigid motion (R, t) above [m]; 0 for fewer than
 /// three nodes or a degenerate (collinear) reference, where the rotation is not determined.
 double max_rigid_fit_deviation(const std::vector<dem::Vec3>& X, const std::vector<dem::Vec3>& x);
+
+/// The same for one reference X and many x (a coupled surface at every window end): c_X and
+/// X_k - c_X are computed once, with the same operations as above (the same bits).
+class RigidFit
+{
+public:
+  explicit RigidFit(const std::vector<dem::Vec3>& X);
+  double max_deviation(const std::vector<dem::Vec3>& x) const;
+
+private:
+  const std::vector<dem::Vec3>& X_;
+  dem::Vec3 cX_{};
+  std::vector<dem::Vec3> dX_; ///< X_k - c_X
+};
 } // namespace tuberflow::coupling
