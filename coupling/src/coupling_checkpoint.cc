@@ -99,15 +99,11 @@ void CouplingObserver::save_state(const dem::DemSolver& solver,
   tables.push_back(std::move(sums));
 }
 
-void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
-                              const std::string& checkpoint, const std::string& fem_checkpoint)
+void CouplingObserver::read_state_table(const std::string& checkpoint,
+                                        std::vector<dem::Vec3>& vertices,
+                                        std::vector<dem::Vec3>& vertex_velocities)
 {
-  check_wall_and_steps(solver, wall);
   const std::string state_table = checkpoint_name + "_state";
-  const std::string sums_table = checkpoint_name + "_window_sums";
-  dt_ = solver.parameters().time_step;
-  comm_ = solver.comm();
-  wall_ = wall;
   const std::size_t N = X_.size(), n3 = 3 * N;
   const dem::CheckpointTable t = dem::read_checkpoint_table(checkpoint, state_table, 1);
   const double* p = t.rows.data();
@@ -144,7 +140,7 @@ void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
     x = *p++;
   for (double& x : on_particles_)
     x = *p++;
-  std::vector<dem::Vec3> vertices(N), vertex_velocities(N);
+  vertices.resize(N), vertex_velocities.resize(N);
   for (auto* v : {&x0_, &x1_, &vel_, &vertices, &vertex_velocities})
     read(p, *v);
   for (auto* v : {&window_load_, &previous_load_, &next_load_, &accepted_, &carry_, &H_})
@@ -152,7 +148,46 @@ void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
   current_ = unpack_record(p);
   record_ = unpack_record(p);
   summary_.unpack(p);
+}
 
+void CouplingObserver::read_window_sums(const std::string& checkpoint)
+{
+  // The total of every rank's part on rank 0 (integer sums, so the next reduction is the same at
+  // any rank count), zeros elsewhere.
+  const std::string sums_table = checkpoint_name + "_window_sums";
+  const std::size_t n3 = 3 * X_.size();
+  const dem::CheckpointTable sums = dem::read_checkpoint_table(checkpoint, sums_table, limbs);
+  const std::size_t per_rank = n3 + 4;
+  if (sums.rows.empty() || sums.rows.size() % (limbs * per_rank) != 0)
+    throw std::invalid_argument("checkpoint '" + checkpoint + "': its " + sums_table + " has " +
+                                std::to_string(sums.rows.size() / limbs) +
+                                " values, not a multiple of " + std::to_string(per_rank) +
+                                " (the file is corrupt or of another surface)");
+  acc_.clear();
+  int rank = 0;
+  MPI_Comm_rank(comm_, &rank);
+  if (rank != 0)
+    return;
+  for (std::size_t b = 0; b < sums.rows.size(); b += limbs * per_rank)
+  {
+    const double* l = sums.rows.data() + b;
+    for (std::size_t k = 0; k < n3; ++k, l += limbs)
+      acc_.nodal()[k] += from_limbs(l);
+    for (int d = 0; d < 3; ++d, l += limbs)
+      acc_.total()[d] += from_limbs(l);
+    acc_.contacts() += static_cast<long long>(from_limbs(l));
+  }
+}
+
+void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
+                              const std::string& checkpoint, const std::string& fem_checkpoint)
+{
+  check_wall_and_steps(solver, wall);
+  dt_ = solver.parameters().time_step;
+  comm_ = solver.comm();
+  wall_ = wall;
+  std::vector<dem::Vec3> vertices, vertex_velocities;
+  read_state_table(checkpoint, vertices, vertex_velocities);
   const long long r = solver.step_count() - step0_;
   if (r < 0 || r >= n_)
     throw std::invalid_argument("checkpoint '" + checkpoint + "': the open coupling window " +
@@ -166,29 +201,7 @@ void CouplingObserver::resume(dem::DemSolver& solver, std::size_t wall,
                                 "at t = " + num(fem_.time()) + " s, the coupling's open window " +
                                 "ends at " + num(T_end) +
                                 " s (the two files are not of the same stop)");
-
-  // The open window's sums: the total of every rank's part on rank 0 (integer sums, so the next
-  // reduction is the same at any rank count), zeros elsewhere.
-  const dem::CheckpointTable sums = dem::read_checkpoint_table(checkpoint, sums_table, limbs);
-  const std::size_t per_rank = n3 + 4;
-  if (sums.rows.empty() || sums.rows.size() % (limbs * per_rank) != 0)
-    throw std::invalid_argument("checkpoint '" + checkpoint + "': its " + sums_table + " has " +
-                                std::to_string(sums.rows.size() / limbs) +
-                                " values, not a multiple of " + std::to_string(per_rank) +
-                                " (the file is corrupt or of another surface)");
-  acc_.clear();
-  int rank = 0;
-  MPI_Comm_rank(comm_, &rank);
-  if (rank == 0)
-    for (std::size_t b = 0; b < sums.rows.size(); b += limbs * per_rank)
-    {
-      const double* l = sums.rows.data() + b;
-      for (std::size_t k = 0; k < n3; ++k, l += limbs)
-        acc_.nodal()[k] += from_limbs(l);
-      for (int d = 0; d < 3; ++d, l += limbs)
-        acc_.total()[d] += from_limbs(l);
-      acc_.contacts() += static_cast<long long>(from_limbs(l));
-    }
+  read_window_sums(checkpoint);
 
   dem::Wall& w = solver.walls()[wall_];
   w.record_mesh_hits = true;

@@ -155,6 +155,12 @@ private:
   /// A number for a message (6 significant digits).
   static std::string num(double v);
 
+  /// resume(): the coupling_state table (checked against the case) into the observer, and the
+  /// wall's vertices and vertex velocities at the checkpoint.
+  void read_state_table(const std::string& checkpoint, std::vector<dem::Vec3>& vertices,
+                        std::vector<dem::Vec3>& vertex_velocities);
+  /// resume(): the open window's sums of all ranks, onto rank 0.
+  void read_window_sums(const std::string& checkpoint);
   /// attach() and resume(): the wall is the FEM surface, the time steps agree.
   void check_wall_and_steps(dem::DemSolver& solver, std::size_t wall) const;
   void start(dem::DemSolver& solver);
