@@ -167,10 +167,16 @@ void GeometryParameters::declare_parameters(dealii::ParameterHandler& prm)
   prm.declare_entry("Global refinements", "0", Integer(0, 6),
                     "Uniform refinements of the generated or imported mesh [-]");
   prm.declare_entry("Mesh file", "", Anything(), "gmsh .msh file, used when Part = gmsh");
+  prm.declare_entry("Rotation axis", "0, 0, 1", List(Double(), 3, 3),
+                    "Axis through the origin about which the part is turned by Rotation angle, "
+                    "before the Offset (x, y, z) [-], any non-zero length");
+  prm.declare_entry("Rotation angle", "0", Double(-360, 360),
+                    "Right-handed angle of that rotation [deg], in [-360, 360]; a hub's "
+                    "Boundary conditions/Hub axis point and direction are not turned with it");
   prm.declare_entry("Offset", "0, 0, 0", List(Double(), 3, 3),
-                    "Translation of the part from where its generator or mesh file puts it "
-                    "(x, y, z) [m], e.g. a second coupled part beside the first; a hub's "
-                    "Boundary conditions/Hub axis point is not moved with it");
+                    "Translation of the part from where its generator or mesh file puts it, "
+                    "after the rotation (x, y, z) [m], e.g. a second coupled part beside the "
+                    "first; a hub's Boundary conditions/Hub axis point is not moved with it");
 
   prm.enter_subsection("Cantilever");
   prm.declare_entry("Length", "", Anything(), "Beam length L along x [m] (required)");
@@ -288,6 +294,14 @@ void GeometryParameters::parse_parameters(dealii::ParameterHandler& prm)
       dealii::Utilities::split_string_list(prm.get("Offset")));
   for (unsigned int d = 0; d < 3; ++d)
     offset[d] = o[d];
+  const auto a = dealii::Utilities::string_to_double(
+      dealii::Utilities::split_string_list(prm.get("Rotation axis")));
+  for (unsigned int d = 0; d < 3; ++d)
+    rotation_axis[d] = a[d];
+  rotation_angle_deg = prm.get_double("Rotation angle");
+  require(rotation_angle_deg == 0 || a[0] * a[0] + a[1] * a[1] + a[2] * a[2] > 0,
+          "Geometry/Rotation axis", prm.get("Rotation axis"),
+          "a non-zero vector when Geometry/Rotation angle is not 0");
   // Only the chosen part's dimensions are read; they have no defaults.
   if (part == PartType::cantilever)
     parse_cantilever(prm, cantilever);
@@ -321,6 +335,15 @@ void create_part_mesh(const GeometryParameters& parameters,
   case PartType::gmsh:
     read_gmsh(parameters.mesh_file, triangulation);
     break;
+  }
+  if (parameters.rotation_angle_deg != 0)
+  {
+    dealii::Tensor<1, 3> axis({parameters.rotation_axis[0], parameters.rotation_axis[1],
+                               parameters.rotation_axis[2]});
+    axis /= axis.norm();
+    constexpr double radians_per_degree = M_PI / 180.0;
+    dealii::GridTools::rotate(axis, parameters.rotation_angle_deg * radians_per_degree,
+                              triangulation);
   }
   const dealii::Tensor<1, 3> shift({parameters.offset[0], parameters.offset[1], parameters.offset[2]});
   if (shift.norm() > 0) // the parts have no curved manifolds: moving the vertices moves the part

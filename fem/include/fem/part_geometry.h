@@ -67,8 +67,13 @@ struct GeometryParameters
   PintleBeltGeometry belt;
   std::string mesh_file;               ///< gmsh .msh file (Part = gmsh)
   unsigned int global_refinements = 0; ///< uniform refinements of the generated mesh [-]
-  /// Translation of the part from where its generator (or mesh file) puts it [m]: places a part
-  /// in the machine's frame (several coupled parts side by side).
+  /// Rotation of the part about an axis through the origin, applied before the offset: axis
+  /// (unit after normalisation) and right-handed angle [deg]. Turns a generated part (a blade
+  /// along +x) into the orientation a machine's frame needs.
+  std::array<double, 3> rotation_axis{{0, 0, 1}};
+  double rotation_angle_deg = 0;
+  /// Translation of the part from where its generator (or mesh file) puts it [m], applied after
+  /// the rotation: places a part in the machine's frame (several coupled parts side by side).
   std::array<double, 3> offset{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
