@@ -172,7 +172,7 @@ constexpr const char* part_keys[] = {"mesh wall", "part file", "boundary ids"};
 /// The scheme's keys, shared by all parts.
 constexpr const char* shared_keys[] = {"ratio", "scheme", "load predictor", "Aitken initial factor",
                                        "relative tolerance", "absolute tolerance",
-                                       "max iterations", "output interval"};
+                                       "max iterations", "output interval", "overlap at start"};
 
 void declare_part_keys(prm::ParameterHandler& prm)
 {
@@ -209,7 +209,12 @@ public:
 
 private:
   util::Json part_summary(const CoupledPart& p) const;
+  /// Loads p's FEM part (its clamp carried by the wall's motion, if it has one) and its observer.
+  void load_part(CoupledPart& p, const CaseSetup& c, const dem::Wall& wall);
 
+  MPI_Comm comm_ = MPI_COMM_NULL; ///< the run's (prepare())
+  std::string output_dir_;
+  double time_step_ = 0; ///< dt_DEM [s]
   bool enabled_ = false;
   std::map<std::string, std::string> shared_;
   double fem_output_interval_ = 0;
@@ -248,6 +253,11 @@ void CouplingComponent::declare_parameters(prm::ParameterHandler& prm) const
   prm.declare_entry("output interval", "0", Patterns::Anything(),
                     "A row of DIR/coupling.csv (coupling_NAME.csv per part) every this [s] of "
                     "simulated time, >= 0 (0: every window).");
+  prm.declare_entry("overlap at start", "error", Patterns::Selection("error|allow"),
+                    "error: a particle touching a coupled surface at the start is an input error "
+                    "(default); allow: it is not, e.g. a machine's blades already inside an "
+                    "imported agglomerate, as its rigid blades would be (the first windows then "
+                    "carry the push-out forces to the FEM).");
   prm.declare_entry("fem output interval", "0", Patterns::Double(0),
                     "A record of DIR/fem.pvd (fem_NAME.pvd per part) at the first window end at or "
                     "after every multiple of this [s] (also at the first window's end and at the "
@@ -342,7 +352,6 @@ void CouplingComponent::prepare(CaseRun& run, const double time_step)
 {
   const std::string& restart = run.options().restart;
   for (CoupledPart& p : parts_)
-  {
     // (A missing checkpoint itself is the runner's error.)
     if (!restart.empty() && std::ifstream(restart).good() &&
         !std::ifstream(p.fem_checkpoint_file(restart)).good())
@@ -350,34 +359,74 @@ void CouplingComponent::prepare(CaseRun& run, const double time_step)
                        p.fem_checkpoint_file(restart) +
                        " is missing (a coupled run writes it beside each of its checkpoints; "
                        "keep the two together)"); // before the FEM part is loaded
-    coupling::FemPartOptions o;
-    o.part_file = p.params.part_file;
-    o.coupled_boundary_ids = p.params.boundary_ids;
-    o.time_step = static_cast<double>(p.params.ratio) * time_step;
-    o.output_directory = run.output_dir();
-    o.output_name = "fem" + p.suffix();
-    try
-    {
-      p.fem = coupling::load_fem_part(o, run.comm());
-    }
-    catch (const std::invalid_argument& e)
-    {
-      throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + e.what());
-    }
-    p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
-    p.observer->record_energies = true;
-    p.observer->checkpoint_name = "coupling" + p.suffix();
+  // The parts are loaded in add_walls(), where their walls (and so their motions) are known.
+  comm_ = run.comm();
+  output_dir_ = run.output_dir();
+  time_step_ = time_step;
+}
+
+coupling::RigidMotion rigid_motion(const dem::Pose& pose)
+{
+  // x = R X + c for a wall body point X (= the FEM part's reference point); the velocity field
+  // v_c + omega x (x - c): RigidMotion with pivot 0, translation c, velocity v_c of that point.
+  coupling::RigidMotion m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      m.rotation[3 * i + j] = pose.R.m[i][j];
+  m.translation = {pose.c.x, pose.c.y, pose.c.z};
+  m.omega = {pose.omega.x, pose.omega.y, pose.omega.z};
+  m.velocity = {pose.v_c.x, pose.v_c.y, pose.v_c.z};
+  return m;
+}
+
+void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem::Wall& wall)
+{
+  coupling::FemPartOptions o;
+  o.part_file = p.params.part_file;
+  o.coupled_boundary_ids = p.params.boundary_ids;
+  o.time_step = static_cast<double>(p.params.ratio) * time_step_;
+  o.output_directory = output_dir_;
+  o.output_name = "fem" + p.suffix();
+  // One gravity field for particles and parts: the case's (or its machine's, e.g. the
+  // separator's tilted one), not the part file's.
+  o.gravity = {c.solver.gravity.x, c.solver.gravity.y, c.solver.gravity.z};
+  o.override_gravity = true;
+  // A wall with a prescribed motion (a machine's blade on its hub) carries the part's clamped
+  // boundary: the part's reference configuration is the wall's body frame.
+  if (wall.motion().type != dem::Kinematics::Type::fixed)
+  {
+    const dem::Kinematics motion = wall.motion();
+    o.boundary_motion = [motion](double t) { return rigid_motion(motion.at(t)); };
   }
+  try
+  {
+    p.fem = coupling::load_fem_part(o, comm_);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + e.what());
+  }
+  p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
+  p.observer->record_energies = true;
+  p.observer->checkpoint_name = "coupling" + p.suffix();
 }
 
 void CouplingComponent::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
 {
-  (void)c;
   for (CoupledPart& p : parts_)
+  {
     try
     {
       coupling::validate_against_walls(p.params, walls);
       p.wall = coupling::coupled_wall_index(p.params, walls);
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw p.error(e);
+    }
+    load_part(p, c, walls[p.wall]);
+    try
+    {
       coupling::check_wall_matches_surface(walls[p.wall], p.observer->triangles(),
                                            coupling::matching_tolerance(p.fem->surface()),
                                            p.key_path() + "mesh wall");
@@ -387,6 +436,7 @@ void CouplingComponent::add_walls(const CaseSetup& c, std::vector<dem::Wall>& wa
     {
       throw p.error(e);
     }
+  }
 }
 
 void CouplingComponent::attach(CaseRun& run)

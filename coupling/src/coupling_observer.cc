@@ -99,6 +99,7 @@ void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
                                 " s, the DEM at " + num(solver.time()) + " s");
   comm_ = solver.comm();
   wall_ = wall;
+  attach_step_ = solver.step_count();
   w.record_mesh_hits = true;
   fem_.surface_state(u_, v_);
   for (std::size_t k = 0; k < X_.size(); ++k)
@@ -113,10 +114,58 @@ void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
 void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
 {
   if (!started_)
-    throw std::logic_error(
-        "CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
-        "(attach, or resume on a restart, before setup())");
+  {
+    // An imported state (a machine continuing another run's state, e.g. the separator's
+    // agglomerate) keeps its file's forces: setup() evaluates none, and the coupling starts here,
+    // at t_0. The window's t_0 evaluation would have had no coupled contacts (the start-up
+    // check), so the window's sums are the same as from an evaluation.
+    if (solver.step_count() != attach_step_ + 1) // the first step, counted already
+      throw std::logic_error(
+          "CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
+          "or the first step after it (attach, or resume on a restart, before setup())");
+    if (params_.scheme != Scheme::explicit_staggered)
+      throw std::invalid_argument(
+          coupling_section + "/scheme = iterated needs a force evaluation at the start, and an "
+          "imported state (a machine's, e.g. the separator's agglomerate) has none: use explicit");
+    if (!params_.allow_start_overlap)
+      check_clear_of_surface(solver, count_touching(solver));
+    started_ = true;
+    begin_window_at(solver, attach_step_, solver.time() - dt_);
+  }
   set_surface(solver);
+}
+
+CouplingObserver::Touching CouplingObserver::count_touching(const dem::DemSolver& solver) const
+{
+  // The surface's box grown by the largest radius, then the exact closest point per triangle.
+  const dem::Wall& w = solver.walls()[wall_];
+  const dem::MeshGeometry& m = w.mesh();
+  const dem::ParticleStore& p = solver.particles();
+  double r_max = 0;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    r_max = std::max(r_max, p.radius[i]);
+  dem::Vec3 lo = m.vertices.front(), hi = lo;
+  for (const dem::Vec3& v : m.vertices)
+  {
+    lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+    hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+  }
+  Touching n;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+  {
+    const dem::Vec3& x = p.x[i];
+    if (x.x < lo.x - r_max || x.y < lo.y - r_max || x.z < lo.z - r_max || x.x > hi.x + r_max ||
+        x.y > hi.y + r_max || x.z > hi.z + r_max)
+      continue;
+    for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.triangles.size()); ++t)
+      if (std::abs(m.closest_on_triangle(x, t).distance) < p.radius[i])
+      {
+        ++n.count;
+        n.min_id = std::min<long long>(n.min_id, p.gid[i]);
+        break;
+      }
+  }
+  return n;
 }
 
 void CouplingObserver::after_forces(dem::DemSolver& solver)
@@ -140,35 +189,48 @@ void CouplingObserver::start(dem::DemSolver& solver)
 {
   // Start-up check: no particle may touch the FEM surface at t_0 (the first force evaluation).
   const auto& hits = solver.walls()[wall_].mesh_hits;
-  long long n_local = static_cast<long long>(hits.size()), n_global = 0;
-  long long id_local = std::numeric_limits<long long>::max(), id_global = 0;
+  long long id = std::numeric_limits<long long>::max();
   for (const auto& h : hits)
-    id_local = std::min<long long>(id_local, solver.particles().gid[h.particle]);
-  MPI_Allreduce(&n_local, &n_global, 1, MPI_LONG_LONG, MPI_SUM, comm_);
-  MPI_Allreduce(&id_local, &id_global, 1, MPI_LONG_LONG, MPI_MIN, comm_);
-  if (n_global > 0)
-    throw std::invalid_argument(coupling_section + "/mesh wall = '" + solver.walls()[wall_].name() +
-                                "': " + std::to_string(n_global) +
-                                " particle contacts overlap the FEM surface at the start "
-                                "(e.g. particle id " +
-                                std::to_string(id_global) +
-                                "); place the particles clear of the part");
+    id = std::min<long long>(id, solver.particles().gid[h.particle]);
+  check_clear_of_surface(solver, {static_cast<long long>(hits.size()), id});
   started_ = true;
   begin_window(solver);
 }
 
+void CouplingObserver::check_clear_of_surface(const dem::DemSolver& solver,
+                                              const Touching& local) const
+{
+  if (params_.allow_start_overlap)
+    return;
+  long long n_global = 0, id_global = 0;
+  MPI_Allreduce(&local.count, &n_global, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+  MPI_Allreduce(&local.min_id, &id_global, 1, MPI_LONG_LONG, MPI_MIN, comm_);
+  if (n_global > 0)
+    throw std::invalid_argument(coupling_section + "/mesh wall = '" + solver.walls()[wall_].name() +
+                                "': " + std::to_string(n_global) +
+                                " particle contacts overlap the FEM surface at the start (e.g. "
+                                "particle id " + std::to_string(id_global) + "); place the "
+                                "particles clear of the part (or set " + coupling_section +
+                                "/overlap at start = allow)");
+}
+
 void CouplingObserver::begin_window(dem::DemSolver& solver)
+{
+  begin_window_at(solver, solver.step_count(), solver.time());
+}
+
+void CouplingObserver::begin_window_at(dem::DemSolver& solver, std::int64_t step0, double t0)
 {
   window_start_ = clock::now();
   current_ = WindowRecord{};
   current_.window = completed_;
   acc_.clear();
   map(solver, acc_, 1); // the window's first force evaluation (the previous window's last)
-  step0_ = solver.step_count();
+  step0_ = step0;
   const double T = static_cast<double>(n_) * dt_;
-  if (std::abs(fem_.time() - solver.time()) > time_tolerance * T)
+  if (std::abs(fem_.time() - t0) > time_tolerance * T)
     throw std::logic_error("CouplingObserver: FEM time " + num(fem_.time()) + " s and DEM time " +
-                           num(solver.time()) + " s differ at a window start");
+                           num(t0) + " s differ at a window start");
   x0_ = x1_;
   if (params_.scheme == Scheme::explicit_staggered)
   {

@@ -163,7 +163,8 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e,
                                               "relative tolerance",
                                               "absolute tolerance",
                                               "max iterations",
-                                              "output interval"};
+                                              "output interval",
+                                              "overlap at start"};
   for (const auto& [k, v] : e)
     if (!known.count(k))
       throw std::invalid_argument(key_name(k) + ": no such key in section " + coupling_section);
@@ -214,6 +215,13 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e,
   }
   if (auto it = e.find("output interval"); it != e.end())
     p.output_interval = parse_double(it->first, it->second);
+  if (auto it = e.find("overlap at start"); it != e.end())
+  {
+    const std::string s = trim(it->second);
+    if (s != "error" && s != "allow")
+      fail("overlap at start", "'" + s + "'", "is not one of the allowed values error|allow");
+    p.allow_start_overlap = s == "allow";
+  }
   validate(p);
   return p;
 }

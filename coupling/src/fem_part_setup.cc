@@ -47,6 +47,9 @@ PartSetup read_part_setup(const FemPartOptions& options)
                "> 0 s, or 0 for the part file's Time/Time step");
   if (options.time_step > 0.0)
     setup.parameters.time.time_step = options.time_step;
+  if (options.override_gravity)
+    for (unsigned int d = 0; d < 3; ++d)
+      setup.parameters.boundary.gravity[d] = options.gravity[d];
   if (!fem::TimeParameters::is_set(setup.parameters.time.time_step))
     throw fem::InputError(options.part_file +
                           ": Time/Time step is not set; it is required (> 0 s) unless the "

@@ -129,13 +129,15 @@ void check_wall_matches_surface(const dem::Wall& wall, const SurfaceTriangles& s
     throw std::invalid_argument(who + ": the coupled wall must be a mesh wall (type = mesh)");
   const dem::MeshGeometry& w = wall.mesh();
   const dem::MeshGeometry& s = surface.mesh;
-  if (w.vertices.size() != s.vertices.size() || w.triangles.size() != s.triangles.size())
-    throw std::invalid_argument(who + ": the wall has " + std::to_string(w.vertices.size()) +
+  if (w.body_vertices.size() != s.vertices.size() || w.triangles.size() != s.triangles.size())
+    throw std::invalid_argument(who + ": the wall has " + std::to_string(w.body_vertices.size()) +
                                 " vertices and " + std::to_string(w.triangles.size()) +
                                 " triangles, the FEM surface " + std::to_string(s.vertices.size()) +
                                 " nodes and " + std::to_string(s.triangles.size()) +
                                 " triangles (they must be the same surface)");
-  const std::vector<std::int64_t> m = match_points(s.vertices, w.vertices, tol);
+  // The wall's body frame is the part's reference configuration (for a wall at rest: where it
+  // stands; for a moving wall: where its motion carries both from).
+  const std::vector<std::int64_t> m = match_points(s.vertices, w.body_vertices, tol);
   for (std::size_t k = 0; k < m.size(); ++k)
     if (m[k] < 0)
       throw std::invalid_argument(

@@ -84,6 +84,7 @@
 
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -164,6 +165,19 @@ private:
   /// attach() and resume(): the wall is the FEM surface, the time steps agree.
   void check_wall_and_steps(dem::DemSolver& solver, std::size_t wall) const;
   void start(dem::DemSolver& solver);
+  struct Touching
+  {
+    long long count = 0;                                      ///< particles (or contacts)
+    long long min_id = std::numeric_limits<long long>::max(); ///< the smallest global id
+  };
+  /// Owned particles touching the coupled surface now (geometric test, no force evaluation).
+  Touching count_touching(const dem::DemSolver& solver) const;
+  /// Throws std::invalid_argument if any rank has touching particles (collective), naming one.
+  void check_clear_of_surface(const dem::DemSolver& solver, const Touching& local) const;
+  long long attach_step_ = 0; ///< the solver's step count at attach()
+  /// begin_window() for a window that opened at step step0, time t0 (an imported state's first
+  /// window opens at t_0 but begins in the first step's before_wall_update()).
+  void begin_window_at(dem::DemSolver& solver, std::int64_t step0, double t0);
   void begin_window(dem::DemSolver& solver);
   void finish_window(dem::DemSolver& solver);
   void iterate_window(dem::DemSolver& solver);

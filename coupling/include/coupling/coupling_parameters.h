@@ -16,6 +16,7 @@
 //   absolute tolerance    atol [N], >= 0 (Euclidean norm over all nodal components)         0
 //   max iterations        iterated: fixed-point iterations per window, [1, 1000] [-]        50
 //   output interval       coupling time series row every this [s], >= 0 (0: every window)   0
+//   overlap at start      error | allow: particles touching the surface at the start     error
 //
 // Only numerical controls have defaults; the wall, the part, the ids and the ratio must be given.
 #include "dem/walls.h"
@@ -55,6 +56,7 @@ struct CouplingParameters
   double absolute_tolerance = 0;
   int max_iterations = 50;
   double output_interval = 0;
+  bool allow_start_overlap = false; ///< `overlap at start = allow`
 
   static constexpr long long max_ratio = 100000;
   static constexpr int max_max_iterations = 1000;

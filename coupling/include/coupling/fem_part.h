@@ -82,6 +82,10 @@ struct FemPartOptions
   std::string output_name = "fem";    ///< their base name: NAME.pvd, NAME_0000.vtu, ...
   /// Optional rigid motion of the clamped boundary (overrides the part file's own motion).
   std::function<RigidMotion(double t)> boundary_motion;
+  /// With override_gravity: g [m/s^2] instead of the part file's Boundary conditions/Gravity
+  /// (a coupled run gives its parts the DEM case's gravity).
+  bool override_gravity = false;
+  std::array<double, 3> gravity{};
 };
 
 class FemPart

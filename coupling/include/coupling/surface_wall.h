@@ -40,7 +40,8 @@ void check_surface(const FemSurface& s);
 /// The triangulation described above (checks the surface first).
 SurfaceTriangles triangulate(const FemSurface& s);
 
-/// Start-up check: `wall` must be a mesh wall whose vertices are the FEM surface's nodes (each
+/// Start-up check: `wall` must be a mesh wall whose body vertices (its motion's frame, where a
+/// wall at rest stands) are the FEM surface's reference nodes (each
 /// node has a wall vertex within `tolerance` [m] and vice versa, one to one) and whose triangles
 /// cover the same number of triangles. Throws std::invalid_argument naming `key` (the parameter
 /// that names the wall), the wall and what does not match.
