@@ -655,6 +655,28 @@ std::int64_t DemSolver::migrate_clumps(std::vector<int>& member_dest)
   return static_cast<std::int64_t>(std::count(body_dest.begin(), body_dest.end(), -1));
 }
 
+std::int64_t DemSolver::remove_free_spheres_before_setup(
+    const std::function<bool(const Vec3& x, double r)>& remove)
+{
+  if (set_up_)
+    throw std::logic_error("DemSolver::remove_free_spheres_before_setup after setup()");
+  // Moved beyond the upper face of every non-periodic direction: the setup's migration drops
+  // them (remove_sunk() does the same).
+  Vec3 outside = domain_.box().hi;
+  for (int d = 0; d < 3; ++d)
+    if (!domain_.periodic(d))
+      outside[d] += 1.0;
+  std::int64_t local = 0, global = 0;
+  for (std::size_t i = 0; i < p_.n_owned; ++i)
+    if (p_.clump[i] == 0 && remove(p_.x[i], p_.radius[i]))
+    {
+      p_.x[i] = outside;
+      ++local;
+    }
+  MPI_Allreduce(&local, &global, 1, MPI_INT64_T, MPI_SUM, comm_);
+  return global;
+}
+
 void DemSolver::setup()
 {
   link_members();

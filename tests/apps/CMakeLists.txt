@@ -215,6 +215,18 @@ separator_bad_input(bar_pitch "Paper2 separator/bar pitch = 0.008: must exceed t
                     --set "Paper2 separator/bar pitch=0.008")
 separator_bad_input(rack "Paper2 separator/rack type=round: The string <round> does not match the given pattern <[Selection triangular|rectangular|oblique ]>" --set "Paper2 separator/rack type=round")
 separator_bad_input(outside "lies outside the domain after the shift" --set "Paper2 separator/agglomerate start=3")
+separator_bad_input(missing_blade_surface "Paper2 separator/blade surface file = 'no_such.stl': file not found"
+                    --set "Paper2 separator/blade surface file=no_such.stl")
+# The FEM blade of the full device does not fit the tiny one (its root at 80 mm from the axis).
+separator_bad_input(blade_surface_outside_reach "Paper2 separator/blade surface file = "
+                    --set "Paper2 separator/blade surface file=${CMAKE_SOURCE_DIR}/inputs/paper2/blade_surface.stl")
+# Soil touching a blade at t = 0 taken out (tests/apps/separator_clear_blades.sh): conserved
+# against the run that keeps it, the same at 1, 2 and 3 ranks.
+add_test(NAME mpi_paper2_separator_clear_blades
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/separator_clear_blades.sh "${MPI_CMD}" ${EXE} ${DATA}/paper2_tiny_separator.prm
+                 ${P2_AGG}/checkpoint.h5 ${WORK}/paper2_separator_clear)
+set_tests_properties(mpi_paper2_separator_clear_blades PROPERTIES LABELS "mpi;regression" PROCESSORS 2
+                     FIXTURES_REQUIRED paper2_agglomerate)
 
 # 8 ranks (oversubscribed on a small machine) against 1: the dense colliding case (periodic
 # images, migration, contact-weighted rebalancing) stays bitwise identical with many neighbours.
@@ -271,6 +283,17 @@ if(TARGET tuberflow_fem_plugin)
   add_test(NAME coupling_two_parts
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coupled_two_parts.sh ${MPI_CMD} ${EXE} ${CMAKE_SOURCE_DIR} ${WORK}/coupled_two_parts)
   set_tests_properties(coupling_two_parts PROPERTIES LABELS "coupling;mpi;regression" PROCESSORS 2)
+  # A coupled part carried by its wall's prescribed motion (a blade on its hub; tests/apps/
+  # coupled_moving_wall.sh): at the end where the rigid motion puts it (theory, to 1e-6), no
+  # deformation, and the coupling series bitwise at 1, 2 and 3 ranks.
+  add_test(NAME coupling_moving_wall
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coupled_moving_wall.sh "${MPI_CMD}" ${EXE} ${WORK}/coupled_moving_wall)
+  set_tests_properties(coupling_moving_wall PROPERTIES LABELS "coupling;mpi;regression" PROCESSORS 2)
+  coupling_bad_input(overlap_at_start_value "Coupling/overlap at start" --set "Coupling/overlap at start=maybe")
+  # FEM part placement (Geometry/Rotation axis, Rotation angle, Offset): a rigid map of the mesh.
+  add_test(NAME fem_part_rotation
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_rotation.sh ${EXE} ${CMAKE_SOURCE_DIR} ${WORK}/fem_rotation)
+  set_tests_properties(fem_part_rotation PROPERTIES LABELS "fem;regression")
 endif()
 
 # Nothing lost when a run is stopped (issue 17; tests/apps/stop_signal.sh): SIGTERM to tuberflow

@@ -292,3 +292,28 @@ TEST(Paper2Separator, RemovalSinksAreExactlyTheRemovalRegion)
   EXPECT_GT(removed, 1000);
   EXPECT_LT(removed, 199000);
 }
+
+TEST(Paper2Separator, BladesAtFindsTheSpheresTouchingABladeWhereItsMotionPutsIt)
+{
+  // Blade 0 starts on the inlet sprocket's top (phase 0) and a quarter period of its turn
+  // (pi R / (2 v)) later points in -x from the inlet axis: its root at R, its tip at the reach.
+  // A sphere of radius rho beside the middle of the sheet (zero thickness) at distance d touches
+  // exactly when d < rho, at the time the blade is there and not at the other.
+  Paper2SeparatorSpec r;
+  const SeparatorLayout g = separator_layout(r);
+  const double R = r.overburden_radius, mid = 0.5 * (R + g.blade_reach), rho = 0.005;
+  const double t_quarter = 0.5 * pi * R / r.blade_speed;
+  const BladesAt at_start(r, g, 0.0), at_quarter(r, g, t_quarter);
+  // Beside blade 0 at t = 0: the sheet is the plane x = inlet axis, z in [root, tip].
+  const Vec3 up_beside = g.overburden_axis_in + Vec3{0.004, 0.0, mid};
+  const Vec3 up_clear = g.overburden_axis_in + Vec3{0.006, 0.0, mid};
+  EXPECT_TRUE(at_start.touches(up_beside, rho));
+  EXPECT_FALSE(at_start.touches(up_clear, rho));
+  // After the quarter turn (about -y, top forward to -x): the plane z = axis, x in [-tip, -root].
+  const Vec3 back_beside = g.overburden_axis_in + Vec3{-mid, 0.0, 0.004};
+  const Vec3 back_clear = g.overburden_axis_in + Vec3{-mid, 0.0, 0.006};
+  EXPECT_TRUE(at_quarter.touches(back_beside, rho));
+  EXPECT_FALSE(at_quarter.touches(back_clear, rho));
+  EXPECT_FALSE(at_quarter.touches(up_beside, rho)); // no other blade there at that time
+  EXPECT_FALSE(at_start.touches(back_beside, rho));
+}

@@ -126,7 +126,7 @@ dem::Kinematics blade_motion(const Paper2SeparatorSpec& r, const SeparatorLayout
   dem::Kinematics m;
   m.type = dem::Kinematics::Type::sequence;
   m.cyclic = true;
-  m.start_time = -static_cast<double>(k) * g.blade_period / g.n_blades;
+  m.start_time = -static_cast<double>(k) * g.blade_period / g.n_blades - r.blade_phase / v;
   Seg turn;
   turn.type = Seg::Type::rotate;
   turn.duration = t_turn;
@@ -141,6 +141,88 @@ dem::Kinematics blade_motion(const Paper2SeparatorSpec& r, const SeparatorLayout
   back.velocity = {-v, 0, 0};
   m.segments = {turn, run, turn, back};
   return m;
+}
+
+dem::MeshGeometry blade_mesh(const Paper2SeparatorSpec& r, const SeparatorLayout& g)
+{
+  // Blades, parked on the top of the inlet sprocket pointing away from it (+z), in the plane
+  // x = inlet axis; body coordinates = these world coordinates.
+  const double root = g.overburden_axis_in.z + r.overburden_radius;
+  if (r.blade_surface_file.empty())
+  {
+    const BladeProfile prof = blade_profile(r, g.blade_width);
+    dem::MeshGeometry blade;
+    for (std::size_t v = 0; v < prof.y.size(); ++v)
+      blade.body_vertices.push_back({g.overburden_axis_in.x, prof.y[v], root + prof.r[v]});
+    for (const auto& t : prof.triangles)
+      blade.triangles.push_back({t[0], t[1], t[2]});
+    return blade;
+  }
+  dem::MeshGeometry blade;
+  try
+  {
+    blade = dem::read_stl(r.blade_surface_file);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError("Paper2 separator/blade surface file = '" + r.blade_surface_file + "': " +
+                     e.what());
+  }
+  // Radially (+z from the inlet axis) within the blade's reach, and between the side walls (a
+  // relative tolerance for the STL's single-precision coordinates); its thickness along x is free.
+  constexpr double stl_tolerance = 1e-6;
+  for (const dem::Vec3& x : blade.body_vertices)
+  {
+    const double radius = x.z - g.overburden_axis_in.z;
+    if (radius < r.overburden_radius * (1 - stl_tolerance) ||
+        radius > g.blade_reach * (1 + stl_tolerance) ||
+        std::abs(x.y) > 0.5 * r.chain_width * (1 + stl_tolerance))
+      throw InputError("Paper2 separator/blade surface file = '" + r.blade_surface_file +
+                       "': vertex (" + std::to_string(x.x) + ", " + std::to_string(x.y) + ", " +
+                       std::to_string(x.z) + ") m is " + std::to_string(radius) +
+                       " m radially from the inlet axis and " + std::to_string(std::abs(x.y)) +
+                       " m from the centre line (allowed: " +
+                       std::to_string(r.overburden_radius) + " to " +
+                       std::to_string(g.blade_reach) + " m, at most " +
+                       std::to_string(0.5 * r.chain_width) + " m)");
+  }
+  return blade;
+}
+
+BladesAt::BladesAt(const Paper2SeparatorSpec& r, const SeparatorLayout& g, double t)
+{
+  const dem::MeshGeometry body = blade_mesh(r, g);
+  for (int k = 0; k < g.n_blades; ++k)
+  {
+    const dem::Pose pose = blade_motion(r, g, k).at(t);
+    dem::MeshGeometry m = body;
+    m.vertices.clear();
+    for (const dem::Vec3& v : body.body_vertices)
+      m.vertices.push_back(pose.to_world(v));
+    dem::Vec3 lo = m.vertices.front(), hi = lo;
+    for (const dem::Vec3& v : m.vertices)
+    {
+      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+    }
+    blades_.push_back(std::move(m));
+    lo_.push_back(lo), hi_.push_back(hi);
+  }
+}
+
+bool BladesAt::touches(const dem::Vec3& x, double radius) const
+{
+  for (std::size_t k = 0; k < blades_.size(); ++k)
+  {
+    const dem::Vec3 &lo = lo_[k], &hi = hi_[k];
+    if (x.x < lo.x - radius || x.y < lo.y - radius || x.z < lo.z - radius ||
+        x.x > hi.x + radius || x.y > hi.y + radius || x.z > hi.z + radius)
+      continue;
+    for (std::int32_t t = 0; t < static_cast<std::int32_t>(blades_[k].triangles.size()); ++t)
+      if (std::abs(blades_[k].closest_on_triangle(x, t).distance) < radius)
+        return true;
+  }
+  return false;
 }
 
 SeparatorWalls separator_walls(const Paper2SeparatorSpec& r, int chain_material, int blade_material,
@@ -173,15 +255,7 @@ SeparatorWalls separator_walls(const Paper2SeparatorSpec& r, int chain_material,
                            dem::Kinematics{});
   }
 
-  // Blades, parked on the top of the inlet sprocket pointing away from it (+z), in the plane
-  // x = inlet axis; body coordinates = these world coordinates.
-  const BladeProfile prof = blade_profile(r, g.blade_width);
-  dem::MeshGeometry blade;
-  const double root = g.overburden_axis_in.z + r.overburden_radius;
-  for (std::size_t v = 0; v < prof.y.size(); ++v)
-    blade.body_vertices.push_back({g.overburden_axis_in.x, prof.y[v], root + prof.r[v]});
-  for (const auto& t : prof.triangles)
-    blade.triangles.push_back({t[0], t[1], t[2]});
+  const dem::MeshGeometry blade = blade_mesh(r, g);
   if (static_cast<int>(out.walls.size()) != SeparatorWalls::blade_wall0)
     throw std::logic_error(
         "separator_walls: the first blade must be wall SeparatorWalls::blade_wall0");

@@ -77,6 +77,24 @@ struct BladeProfile
 };
 BladeProfile blade_profile(const Paper2SeparatorSpec& r, double width);
 
+/// Every blade's mesh in its body frame (parked on the inlet sprocket's top, pointing +z): the
+/// rack's profile, or Paper2SeparatorSpec::blade_surface_file (checked against the blade's reach
+/// and the side walls; InputError naming the key).
+dem::MeshGeometry blade_mesh(const Paper2SeparatorSpec& r, const SeparatorLayout& g);
+
+/// Whether a sphere (centre x, radius r) touches one of the blades at time t (their meshes posed
+/// by their motions; a box test per blade first).
+class BladesAt
+{
+public:
+  BladesAt(const Paper2SeparatorSpec& r, const SeparatorLayout& g, double t);
+  bool touches(const dem::Vec3& x, double radius) const;
+
+private:
+  std::vector<dem::MeshGeometry> blades_;
+  std::vector<dem::Vec3> lo_, hi_;
+};
+
 /// Kinematics of blade k of n: a cyclic loop around the overburden's two sprockets, starting on
 /// the inlet sprocket's top: half a turn about the inlet axis at omega = v_b / R (down in front,
 /// Sec. 2.2.4), translation along the lower strand at v_b in +x, half a turn about the outlet

@@ -29,6 +29,14 @@ void Paper2Separator::configure(CaseSetup& c)
   if (!std::ifstream(spec_.agglomerate_file).good())
     throw InputError("Paper2 separator/agglomerate file = '" + given +
                      "': file not found (looked for " + spec_.agglomerate_file + ")");
+  if (!spec_.blade_surface_file.empty())
+  {
+    const std::string blade = spec_.blade_surface_file;
+    spec_.blade_surface_file = c.resolve(blade);
+    if (!std::ifstream(spec_.blade_surface_file).good())
+      throw InputError("Paper2 separator/blade surface file = '" + blade +
+                       "': file not found (looked for " + spec_.blade_surface_file + ")");
+  }
   c.use_particle_material("Paper2 separator/soil material", spec_.soil_material);
   c.use_particle_material("Paper2 separator/potato material", spec_.potato_material);
   c.use_wall_material("Paper2 separator/chain material", spec_.chain_material);
@@ -102,12 +110,32 @@ void Paper2Separator::announce(const CaseRun& run) const
             << start_.soil << " soil spheres, " << start_.potatoes << " potatoes, bonds";
   for (std::size_t k = 0; k < start_.bonds.names.size(); ++k)
     std::cout << " " << start_.bonds.names[k] << " " << start_.bonds.intact[k];
-  std::cout << " intact" << std::endl;
+  std::cout << " intact";
+  if (spec_.clear_blades_at_start)
+    std::cout << "\n  " << start_.soil_cleared
+              << " soil spheres touching a blade at t = 0 taken out (clear blades at start)";
+  if (start_.members_in_blades > 0)
+    std::cout << "\n  note: " << start_.members_in_blades
+              << " potato member spheres touch a blade at t = 0";
+  std::cout << std::endl;
 }
 
 void Paper2Separator::attach(CaseRun& run)
 {
   const SeparatorLayout g = separator_layout(spec_);
+  if (run.options().restart.empty()) // a restart continues a state that is already clear
+  {
+    const BladesAt blades(spec_, g, 0.0);
+    if (spec_.clear_blades_at_start)
+      start_.soil_cleared = run.solver().remove_free_spheres_before_setup(
+          [&](const dem::Vec3& x, double r) { return blades.touches(x, r); });
+    const dem::ParticleStore& p = run.solver().particles();
+    long long local = 0;
+    for (std::size_t i = 0; i < p.n_owned; ++i)
+      if (p.clump[i] != 0 && blades.touches(p.x[i], p.radius[i]))
+        ++local;
+    MPI_Allreduce(&local, &start_.members_in_blades, 1, MPI_LONG_LONG, MPI_SUM, run.comm());
+  }
   sensors_ = &run.add_observer(
       Phase::sense, std::make_unique<SeparatorSensors>(run, g, soil_material_, start_,
                                                        spec_.check_interval, spec_.settle_time));
@@ -162,7 +190,8 @@ void Paper2Separator::summary(const CaseRun& run, util::Json& j) const
                {"removed", k.soil_removed},
                {"collected", k.soil_collected},
                {"on_device", k.soil_on_device},
-               {"lost", k.soil_lost}};
+               {"lost", k.soil_lost},
+               {"cleared_at_start", start_.soil_cleared}};
   j["potatoes"] = {{"total", start_.potatoes},
                    {"collected", k.potatoes_collected},
                    {"on_device", k.potatoes_on_device},

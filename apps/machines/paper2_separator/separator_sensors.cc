@@ -57,6 +57,10 @@ void SeparatorSensors::save_state(std::vector<dem::CheckpointTable>& tables) con
     start.insert(start.end(), {double(b.formed[q]), double(b.intact[q]), double(b.broken[q])});
   const int cols = static_cast<int>(start.size());
   tables.push_back({"separator_start", cols, writer ? start : std::vector<double>{}});
+  tables.push_back({"separator_cleared", 2,
+                    writer ? std::vector<double>{double(start_.soil_cleared),
+                                                 double(start_.members_in_blades)}
+                           : std::vector<double>{}});
   const std::vector<long long>& ids = tracker_.removed();
   tables.push_back({"separator_removed", 1,
                     writer ? std::vector<double>(ids.begin(), ids.end()) : std::vector<double>{}});
@@ -72,6 +76,11 @@ void SeparatorSensors::restore_state(const std::string& checkpoint)
   if (start.rows.size() != static_cast<std::size_t>(2 + 3 * classes))
     throw std::invalid_argument("checkpoint '" + checkpoint + "': separator_start has no row");
   start_.soil = std::llround(start.rows[0]), start_.potatoes = std::llround(start.rows[1]);
+  const auto cleared = dem::read_checkpoint_table(checkpoint, "separator_cleared", 2);
+  if (cleared.rows.size() != 2)
+    throw std::invalid_argument("checkpoint '" + checkpoint + "': separator_cleared has no row");
+  start_.soil_cleared = std::llround(cleared.rows[0]);
+  start_.members_in_blades = std::llround(cleared.rows[1]);
   for (int q = 0; q < classes; ++q)
   {
     b.formed[q] = std::llround(start.rows[2 + 3 * q]);

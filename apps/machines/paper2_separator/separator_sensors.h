@@ -16,6 +16,8 @@ namespace tuberflow::apps
 struct SeparatorStart
 {
   long long soil = 0, potatoes = 0;
+  long long soil_cleared = 0;       ///< soil spheres inside a blade at t = 0, taken out (clear blades at start)
+  long long members_in_blades = 0;  ///< potato member spheres touching a blade at t = 0
   dem::BondCounts bonds; ///< at the start
 };
 

@@ -52,6 +52,22 @@ void declare_geometry(ParameterHandler& prm)
                     "Gap between a blade's ends and the side walls [m].");
   prm.declare_entry("blade spacing", "", Required(Patterns::Double(0.02, 5)),
       "Distance of successive blades along their path [m]; rounded so that the loop closes.");
+  prm.declare_entry("blade phase", "0", Patterns::Double(0, 5),
+      "Every blade starts this far further along its loop than blade k at k x spacing from the "
+      "inlet sprocket's top [m], in [0, 5]; 0: blade 0 starts there (e.g. to start a coupled "
+      "case with no blade inside the agglomerate).");
+  prm.declare_entry("clear blades at start", "false", Patterns::Bool(),
+      "true: the soil spheres touching a blade at t = 0 leave the run before the first step "
+      "(with their bonds; summary.json soil.cleared_at_start), since the lower blades start "
+      "inside the agglomerate (full device: about 700 spheres in 3 blades), which a rubber "
+      "blade cannot take; false: they stay and the blades push them out in the first steps.");
+  prm.declare_entry("blade surface file", "", Patterns::Anything(),
+      "Empty: every blade is the rack's toothed profile (a sheet without thickness). Else an STL "
+      "file (relative to this .prm) of every blade's surface in the blade's body frame: parked "
+      "on the inlet sprocket's top, root at overburden radius above its axis, pointing away from "
+      "it (+z), across y; it must lie within the blade's reach (overburden radius to overburden "
+      "radius + blade height + tooth height from the axis) and between the side walls. Used for "
+      "rubber blades coupled to FEM parts (section Coupling; inputs/paper2/README.md).");
 }
 
 /// The collection device, the placement of the agglomerate and the sensors.
@@ -214,6 +230,9 @@ Paper2SeparatorSpec Paper2SeparatorSpec::parse_parameters(Section& s)
   r.oblique_tooth_angle_deg = s.real("oblique tooth angle");
   r.blade_side_gap = s.real("blade side gap");
   r.blade_spacing = s.real("blade spacing");
+  r.blade_surface_file = s.text("blade surface file");
+  r.blade_phase = s.real("blade phase");
+  r.clear_blades_at_start = s.boolean("clear blades at start");
   r.collector_depth = s.real("collector depth");
   r.collector_back = s.real("collector back");
   r.collector_front = s.real("collector front");

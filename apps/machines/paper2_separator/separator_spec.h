@@ -48,6 +48,15 @@ struct Paper2SeparatorSpec
   double oblique_tooth_angle_deg = 30; ///< slant of the oblique teeth from the radial [deg]
   double blade_side_gap = 0.005;       ///< gap between a blade's ends and the side walls [m]
   double blade_spacing = 0.2;          ///< distance of successive blades along their path [m]
+  double blade_phase = 0; ///< every blade this far further along its loop at t = 0 [m]
+  /// Soil spheres touching a blade at t = 0 leave the run before the first step (the lower blades
+  /// start inside the agglomerate).
+  bool clear_blades_at_start = false;
+  /// "" (the rack's toothed profile, a zero-thickness sheet) or an STL of every blade's surface in
+  /// the blade's body frame (parked on the inlet sprocket's top, pointing +z; written by
+  /// `tuberflow fem-surface` for a blade coupled to an FEM part, coupling_case/). Resolved
+  /// against the .prm's directory in configure().
+  std::string blade_surface_file;
   // --- collection device (assumptions), level in the world frame, under the head axis ---
   double collector_depth = 0.35; ///< its floor below the head sprocket axis (vertical) [m]
   double collector_back = 0.15;  ///< its back wall behind the head axis (horizontal) [m]

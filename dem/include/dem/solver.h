@@ -102,6 +102,10 @@ public:
   /// set; ids unique among all spheres). Same list on every rank, before setup().
   void add_clumps(const BodyStore& bodies, const ParticleStore& members);
 
+  /// Collective, before setup() only: the owned free spheres (not clump members) for which
+  /// remove(x, r) holds leave the run at setup()'s rebuild, as spheres leaving the box do (their
+  /// contacts and bonds with them). Returns how many, over all ranks.
+  std::int64_t remove_free_spheres_before_setup(const std::function<bool(const Vec3& x, double r)>& remove);
   /// Decomposes, builds ghosts and lists; computes the forces at t = 0 unless restarted.
   void setup();
   void step();
