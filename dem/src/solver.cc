@@ -916,6 +916,87 @@ void DemSolver::restore(std::int64_t step, std::int64_t dropped, ParticleStore o
     w.move_to(time());
 }
 
+void DemSolver::triangle_boxes(const MeshGeometry& m, MeshBins& bins)
+{
+  bins.tri_lo.resize(m.triangles.size());
+  bins.tri_hi.resize(m.triangles.size());
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+  {
+    const Vec3 &a = m.vertices[m.triangles[t][0]], &b = m.vertices[m.triangles[t][1]],
+               &c = m.vertices[m.triangles[t][2]];
+    bins.tri_lo[t] = {std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({a.z, b.z, c.z})};
+    bins.tri_hi[t] = {std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}), std::max({a.z, b.z, c.z})};
+  }
+}
+
+void DemSolver::bin_mesh(const MeshGeometry& m, const double reach, const double margin,
+                         MeshBins& bins)
+{
+  // Uniform grid over the mesh's bounding box, triangles binned by their boxes expanded by the
+  // reach plus the margin: while no vertex moves farther than the margin, every triangle within
+  // the reach of a point is still in the point's cell.
+  const double grow = reach + margin;
+  Box& bb = bins.box;
+  bb = Box{m.vertices.empty() ? Vec3{} : m.vertices[0], m.vertices.empty() ? Vec3{} : m.vertices[0]};
+  for (const Vec3& v : m.vertices)
+    for (int k = 0; k < 3; ++k)
+      bb.lo[k] = std::min(bb.lo[k], v[k]), bb.hi[k] = std::max(bb.hi[k], v[k]);
+  for (int k = 0; k < 3; ++k)
+    bb.lo[k] -= grow, bb.hi[k] += grow;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double e = bb.hi[k] - bb.lo[k];
+    bins.dims[k] = std::clamp(static_cast<int>(e / std::max(2.0 * reach, 1e-12)), 1, 48);
+    bins.h[k] = e / bins.dims[k];
+  }
+  const int* dims = bins.dims;
+  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
+  triangle_boxes(m, bins);
+  // Cells touched by triangle t's box expanded by the reach.
+  const auto for_cells = [&](std::size_t t, auto&& f) {
+    int c0[3], c1[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      c0[k] = std::clamp(static_cast<int>((bins.tri_lo[t][k] - grow - bb.lo[k]) / bins.h[k]), 0, dims[k] - 1);
+      c1[k] = std::clamp(static_cast<int>((bins.tri_hi[t][k] + grow - bb.lo[k]) / bins.h[k]), 0, dims[k] - 1);
+    }
+    for (int z = c0[2]; z <= c1[2]; ++z)
+      for (int y = c0[1]; y <= c1[1]; ++y)
+        for (int x = c0[0]; x <= c1[0]; ++x)
+          f((std::size_t(z) * dims[1] + y) * dims[0] + x);
+  };
+  // Triangles per cell in compressed rows (a count pass, then a fill pass in triangle order).
+  bins.start.assign(n_cells + 1, 0);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for_cells(t, [&](std::size_t cell) { ++bins.start[cell + 1]; });
+  for (std::size_t cell = 0; cell < n_cells; ++cell)
+    bins.start[cell + 1] += bins.start[cell];
+  bins.tri.resize(bins.start[n_cells]);
+  bins.cursor.assign(bins.start.begin(), bins.start.end() - 1);
+  for (std::size_t t = 0; t < m.triangles.size(); ++t)
+    for_cells(t, [&](std::size_t cell) { bins.tri[bins.cursor[cell]++] = static_cast<std::int32_t>(t); });
+  bins.reach = reach;
+  bins.margin = margin;
+  if (margin > 0)
+    bins.vertices = m.vertices;
+}
+
+bool DemSolver::bins_valid(const Wall& w, const double reach, const MeshBins& bins)
+{
+  const MeshGeometry& m = w.mesh();
+  if (bins.reach != reach || bins.tri_lo.size() != m.triangles.size())
+    return false;
+  if (w.motion().type == Kinematics::Type::fixed && !m.externally_driven)
+    return true; // a mesh at rest
+  if (bins.vertices.size() != m.vertices.size())
+    return false;
+  const double limit2 = bins.margin * bins.margin;
+  for (std::size_t k = 0; k < m.vertices.size(); ++k)
+    if (norm2(m.vertices[k] - bins.vertices[k]) > limit2)
+      return false;
+  return true;
+}
+
 void DemSolver::build_mesh_candidates(Wall& w)
 {
   MeshGeometry& m = w.mesh();
@@ -925,62 +1006,19 @@ void DemSolver::build_mesh_candidates(Wall& w)
   for (std::size_t i = 0; i < p_.n_owned; ++i)
     r_max = std::max(r_max, p_.radius[i]);
   const double reach = r_max + params_.skin;
-  // Uniform grid over the mesh's bounding box, triangles binned by their reach-expanded boxes.
-  Box bb{m.vertices.empty() ? Vec3{} : m.vertices[0], m.vertices.empty() ? Vec3{} : m.vertices[0]};
-  for (const Vec3& v : m.vertices)
-    for (int k = 0; k < 3; ++k)
-      bb.lo[k] = std::min(bb.lo[k], v[k]), bb.hi[k] = std::max(bb.hi[k], v[k]);
-  for (int k = 0; k < 3; ++k)
-    bb.lo[k] -= reach, bb.hi[k] += reach;
-  int dims[3];
-  double h[3];
-  for (int k = 0; k < 3; ++k)
-  {
-    const double e = bb.hi[k] - bb.lo[k];
-    dims[k] = std::clamp(static_cast<int>(e / std::max(2.0 * reach, 1e-12)), 1, 48);
-    h[k] = e / dims[k];
-  }
-  const std::size_t n_cells = std::size_t(dims[0]) * dims[1] * dims[2];
-  // Cells touched by triangle t's box expanded by the reach.
-  const auto cell_range = [&](std::size_t t, int c0[3], int c1[3]) {
-    Vec3 lo = m.vertices[m.triangles[t][0]], hi = lo;
-    for (int c = 1; c < 3; ++c)
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], m.vertices[m.triangles[t][c]][k]);
-        hi[k] = std::max(hi[k], m.vertices[m.triangles[t][c]][k]);
-      }
-    for (int k = 0; k < 3; ++k)
-    {
-      c0[k] = std::clamp(static_cast<int>((lo[k] - reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
-      c1[k] = std::clamp(static_cast<int>((hi[k] + reach - bb.lo[k]) / h[k]), 0, dims[k] - 1);
-    }
-  };
-  const auto for_cells = [&](const int c0[3], const int c1[3], auto&& f) {
-    for (int z = c0[2]; z <= c1[2]; ++z)
-      for (int y = c0[1]; y <= c1[1]; ++y)
-        for (int x = c0[0]; x <= c1[0]; ++x)
-          f((std::size_t(z) * dims[1] + y) * dims[0] + x);
-  };
-  // Triangles per cell in compressed rows (a count pass, then a fill pass in triangle order),
-  // in storage kept between calls: a moving mesh rebuilds its candidates inside the time loop.
-  MeshBins& bins = mesh_bins_;
-  bins.start.assign(n_cells + 1, 0);
-  int c0[3], c1[3];
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-  {
-    cell_range(t, c0, c1);
-    for_cells(c0, c1, [&](std::size_t cell) { ++bins.start[cell + 1]; });
-  }
-  for (std::size_t cell = 0; cell < n_cells; ++cell)
-    bins.start[cell + 1] += bins.start[cell];
-  bins.tri.resize(bins.start[n_cells]);
-  bins.cursor.assign(bins.start.begin(), bins.start.end() - 1);
-  for (std::size_t t = 0; t < m.triangles.size(); ++t)
-  {
-    cell_range(t, c0, c1);
-    for_cells(c0, c1, [&](std::size_t cell) { bins.tri[bins.cursor[cell]++] = static_cast<std::int32_t>(t); });
-  }
+  // A mesh that never moves keeps its bins while the reach is the same; a moving one (a
+  // prescribed motion, or driven by the coupling) is binned with a margin of one reach and
+  // binned again once a vertex has moved farther than that.
+  const std::size_t index = static_cast<std::size_t>(&w - walls_.data());
+  if (mesh_bins_.size() != walls_.size())
+    mesh_bins_.resize(walls_.size());
+  MeshBins& bins = mesh_bins_[index];
+  const bool at_rest = w.motion().type == Kinematics::Type::fixed && !m.externally_driven;
+  if (!bins_valid(w, reach, bins))
+    bin_mesh(m, reach, at_rest ? 0.0 : reach, bins);
+  else if (!at_rest)
+    triangle_boxes(m, bins); // the boxes of now, for the box test below
+  const Box& bb = bins.box;
   for (std::size_t i = 0; i < p_.n_owned; ++i)
   {
     const Vec3& x = p_.x[i];
@@ -988,11 +1026,21 @@ void DemSolver::build_mesh_candidates(Wall& w)
     {
       int c[3];
       for (int k = 0; k < 3; ++k)
-        c[k] = std::clamp(static_cast<int>((x[k] - bb.lo[k]) / h[k]), 0, dims[k] - 1);
-      const std::size_t cell = (std::size_t(c[2]) * dims[1] + c[1]) * dims[0] + c[0];
+        c[k] = std::clamp(static_cast<int>((x[k] - bb.lo[k]) / bins.h[k]), 0, bins.dims[k] - 1);
+      const std::size_t cell = (std::size_t(c[2]) * bins.dims[1] + c[1]) * bins.dims[0] + c[0];
+      const double r = p_.radius[i] + params_.skin;
       for (std::uint32_t e = bins.start[cell]; e < bins.start[cell + 1]; ++e)
-        if (m.closest_on_triangle(x, bins.tri[e]).distance < p_.radius[i] + params_.skin)
-          w.cand_tri.push_back(bins.tri[e]);
+      {
+        // A triangle within r of x has its box within r of x in every coordinate: the box test
+        // rejects only triangles the exact test would (the same candidates, fewer queries).
+        const std::int32_t t = bins.tri[e];
+        const Vec3 &lo = bins.tri_lo[t], &hi = bins.tri_hi[t];
+        if (x.x < lo.x - r || x.x > hi.x + r || x.y < lo.y - r || x.y > hi.y + r ||
+            x.z < lo.z - r || x.z > hi.z + r)
+          continue;
+        if (m.closest_on_triangle(x, t).distance < r)
+          w.cand_tri.push_back(t);
+      }
     }
     w.cand_start[i + 1] = static_cast<std::uint32_t>(w.cand_tri.size());
   }

@@ -243,12 +243,27 @@ private:
   std::vector<Vec3> x_ref_;
   /// Scratch of build_mesh_candidates(): a mesh's triangles binned on a uniform grid, compressed
   /// rows (start per cell, triangle indices; cursor for the fill), reused between calls.
+  /// A mesh wall's triangles binned on a uniform grid over its reach-expanded bounding box
+  /// (build_mesh_candidates): per cell the triangles whose reach-expanded boxes touch it.
   struct MeshBins
   {
     std::vector<std::uint32_t> start, cursor;
     std::vector<std::int32_t> tri;
+    std::vector<Vec3> tri_lo, tri_hi; ///< each triangle's bounding box now (not expanded)
+    std::vector<Vec3> vertices;       ///< a moving mesh's vertices at binning
+    Box box;                          ///< the grid's box (mesh box + reach + margin)
+    int dims[3] = {1, 1, 1};
+    double h[3] = {1, 1, 1};
+    double reach = -1; ///< the reach they were binned for; < 0: not binned
+    double margin = 0; ///< how far a vertex may move before they must be binned again [m]
   };
-  MeshBins mesh_bins_;
+  /// The triangles' bounding boxes into bins.tri_lo, tri_hi.
+  static void triangle_boxes(const MeshGeometry& m, MeshBins& bins);
+  /// Bins `m` for `reach` and `margin` into `bins` (storage kept between calls).
+  static void bin_mesh(const MeshGeometry& m, double reach, double margin, MeshBins& bins);
+  /// Whether `bins` still hold for mesh wall `w` and `reach` (no vertex moved beyond the margin).
+  static bool bins_valid(const Wall& w, double reach, const MeshBins& bins);
+  std::vector<MeshBins> mesh_bins_; ///< per wall (meshes only); a static mesh keeps its bins
   std::vector<std::uint16_t> contacts_of_; ///< per owned particle, for cost-weighted balancing
   HistoryRecords pending_pairs_, pending_walls_;
   ObserverList observers_; ///< in the order added (fixed: part of the case); not copied
