@@ -245,3 +245,85 @@ TEST(Walls, BoundedPlateCatchesSpheresArrivingBetweenRebuilds)
   EXPECT_EQ(on_plate, 49);
   EXPECT_EQ(fell_past, 8);
 }
+
+namespace
+{
+/// A rippled 16 x 16-quad sheet over [-0.1, 0.1]^2 (512 triangles) at z = amplitude sin(...).
+MeshGeometry rippled_sheet(double amplitude)
+{
+  MeshGeometry m;
+  const int n = 16;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+    {
+      const double x = -0.1 + 0.2 * i / n, y = -0.1 + 0.2 * j / n;
+      m.body_vertices.push_back({x, y, amplitude * std::sin(40 * x) * std::cos(30 * y)});
+    }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+    {
+      const int a = j * (n + 1) + i;
+      m.triangles.push_back({a, a + 1, a + n + 2});
+      m.triangles.push_back({a, a + n + 2, a + n + 1});
+    }
+  m.vertices = m.body_vertices;
+  return m;
+}
+
+/// The candidate triangles by definition: those within r + skin of the centre (ascending).
+std::vector<std::int32_t> brute_candidates(const MeshGeometry& m, const Vec3& x, double reach)
+{
+  std::vector<std::int32_t> out;
+  for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.triangles.size()); ++t)
+    if (m.closest_on_triangle(x, t).distance < reach)
+      out.push_back(t);
+  return out;
+}
+} // namespace
+
+TEST(Walls, MeshCandidatesAreTheTrianglesWithinReachAfterAnyMotion)
+{
+  // The candidate lists (binned grid, box test, bins kept while a moving mesh stays within a
+  // margin) against the definition, for every sphere: at the start, after the sheet moved less
+  // than the margin (bins kept) and after it moved more (binned again), at rest and driven.
+  for (const bool driven : {false, true})
+  {
+    System s = ball_and_wall(rippled_sheet(0.004), 0.3, 0.3);
+    s.params.gravity = {0, 0, 0};
+    s.params.skin = 0.002;
+    std::uint64_t state = 12345;
+    const auto uniform = [&state](double lo, double hi) {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return lo + (hi - lo) * static_cast<double>(state >> 11) / 9007199254740992.0;
+    };
+    for (int k = 0; k < 300; ++k)
+      s.sphere(k + 1, 0, uniform(0.002, 0.008),
+               {uniform(-0.12, 0.12), uniform(-0.12, 0.12), uniform(-0.09, 0.09)});
+    auto solver = s.build();
+    Wall& wall = solver->walls()[0];
+    const auto check = [&](const char* when) {
+      const ParticleStore& p = solver->particles();
+      ASSERT_EQ(wall.cand_start.size(), p.n_owned + 1) << when;
+      for (std::size_t i = 0; i < p.n_owned; ++i)
+      {
+        const std::vector<std::int32_t> got(wall.cand_tri.begin() + wall.cand_start[i],
+                                            wall.cand_tri.begin() + wall.cand_start[i + 1]);
+        ASSERT_EQ(got, brute_candidates(wall.mesh(), p.x[i], p.radius[i] + s.params.skin))
+            << when << ", sphere " << p.gid[i];
+      }
+    };
+    check("at the start");
+    if (!driven)
+      continue;
+    const std::vector<Vec3> x0 = wall.mesh().body_vertices;
+    for (const double shift : {0.003, 0.06, -0.05}) // the margin is one reach, ~0.01 m
+    {
+      std::vector<Vec3> x = x0, v(x0.size());
+      for (std::size_t k = 0; k < x.size(); ++k)
+        x[k].z += shift * (1 + x0[k].x * 5), x[k].x += 0.5 * shift; // lifted, tilted, slid
+      wall.set_vertices(x, v);
+      solver->rebuild_now();
+      check(shift == 0.003 ? "after a small motion" : "after a large motion");
+    }
+  }
+}
