@@ -203,6 +203,7 @@ public:
   void prepare(CaseRun& run, double time_step) override;
   void add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls) override;
   void attach(CaseRun& run) override;
+  void check_state(CaseRun& run) override;
   void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;
   void report(const CaseRun& run) const override;
@@ -460,6 +461,21 @@ void CouplingComponent::attach(CaseRun& run)
       }
     run.add_observer(Phase::output, std::make_unique<CouplingOutput>(run, p, fem_output_interval_));
   }
+}
+
+void CouplingComponent::check_state(CaseRun& run)
+{
+  // An imported state (the separator's agglomerate) starts the coupling in the first step: its
+  // start-up checks here, before the output directory is made.
+  for (CoupledPart& p : parts_)
+    try
+    {
+      p.observer->check_imported_start(run.solver());
+    }
+    catch (const std::invalid_argument& e)
+    {
+      throw p.error(e);
+    }
 }
 
 void CouplingComponent::finish(CaseRun& run)

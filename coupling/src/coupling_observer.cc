@@ -111,6 +111,18 @@ void CouplingObserver::attach(dem::DemSolver& solver, std::size_t wall)
   solver.add_observer(*this);
 }
 
+void CouplingObserver::check_imported_start(const dem::DemSolver& solver)
+{
+  if (started_ || start_checked_)
+    return;
+  if (params_.scheme != Scheme::explicit_staggered)
+    throw std::invalid_argument(
+        coupling_section + "/scheme = iterated needs a force evaluation at the start, and an "
+        "imported state (a machine's, e.g. the separator's agglomerate) has none: use explicit");
+  check_clear_of_surface(solver, count_touching(solver));
+  start_checked_ = true;
+}
+
 void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
 {
   if (!started_)
@@ -123,12 +135,7 @@ void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
       throw std::logic_error(
           "CouplingObserver: the coupling starts with the force evaluation of DemSolver::setup() "
           "or the first step after it (attach, or resume on a restart, before setup())");
-    if (params_.scheme != Scheme::explicit_staggered)
-      throw std::invalid_argument(
-          coupling_section + "/scheme = iterated needs a force evaluation at the start, and an "
-          "imported state (a machine's, e.g. the separator's agglomerate) has none: use explicit");
-    if (!params_.allow_start_overlap)
-      check_clear_of_surface(solver, count_touching(solver));
+    check_imported_start(solver); // done already if the caller checked after setup()
     started_ = true;
     begin_window_at(solver, attach_step_, solver.time() - dt_);
   }

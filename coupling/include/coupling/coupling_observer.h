@@ -99,6 +99,12 @@ public:
   CouplingObserver(FemPart& fem, const CouplingParameters& params);
   ~CouplingObserver() override;
 
+  /// After setup(), for a solver whose state was imported (no force evaluation in setup(), so the
+  /// coupling has not started): the start-up checks (no particle touching the surface unless
+  /// `overlap at start = allow`; the explicit scheme) before anything is written. Throws
+  /// std::invalid_argument. Otherwise they run in the first step. No-op once started.
+  void check_imported_start(const dem::DemSolver& solver);
+
   /// The triangulated FEM surface: make the solver's coupled wall from it (make_coupled_wall).
   const SurfaceTriangles& triangles() const { return tri_; }
 
@@ -175,6 +181,7 @@ private:
   /// Throws std::invalid_argument if any rank has touching particles (collective), naming one.
   void check_clear_of_surface(const dem::DemSolver& solver, const Touching& local) const;
   long long attach_step_ = 0; ///< the solver's step count at attach()
+  bool start_checked_ = false; ///< check_imported_start() passed
   /// begin_window() for a window that opened at step step0, time t0 (an imported state's first
   /// window opens at t_0 but begins in the first step's before_wall_update()).
   void begin_window_at(dem::DemSolver& solver, std::int64_t step0, double t0);
