@@ -144,34 +144,18 @@ void CouplingObserver::before_wall_update(dem::DemSolver& solver, double)
 
 CouplingObserver::Touching CouplingObserver::count_touching(const dem::DemSolver& solver) const
 {
-  // The surface's box grown by the largest radius, then the exact closest point per triangle.
-  const dem::Wall& w = solver.walls()[wall_];
-  const dem::MeshGeometry& m = w.mesh();
+  // The surface's box test, then the exact closest point per triangle (MeshGeometry::touches).
+  const dem::MeshGeometry& m = solver.walls()[wall_].mesh();
   const dem::ParticleStore& p = solver.particles();
-  double r_max = 0;
-  for (std::size_t i = 0; i < p.n_owned; ++i)
-    r_max = std::max(r_max, p.radius[i]);
-  dem::Vec3 lo = m.vertices.front(), hi = lo;
-  for (const dem::Vec3& v : m.vertices)
-  {
-    lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
-    hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
-  }
+  dem::Vec3 lo, hi;
+  m.bounds(lo, hi);
   Touching n;
   for (std::size_t i = 0; i < p.n_owned; ++i)
-  {
-    const dem::Vec3& x = p.x[i];
-    if (x.x < lo.x - r_max || x.y < lo.y - r_max || x.z < lo.z - r_max || x.x > hi.x + r_max ||
-        x.y > hi.y + r_max || x.z > hi.z + r_max)
-      continue;
-    for (std::int32_t t = 0; t < static_cast<std::int32_t>(m.triangles.size()); ++t)
-      if (std::abs(m.closest_on_triangle(x, t).distance) < p.radius[i])
-      {
-        ++n.count;
-        n.min_id = std::min<long long>(n.min_id, p.gid[i]);
-        break;
-      }
-  }
+    if (m.touches(p.x[i], p.radius[i], lo, hi))
+    {
+      ++n.count;
+      n.min_id = std::min<long long>(n.min_id, p.gid[i]);
+    }
   return n;
 }
 

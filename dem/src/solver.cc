@@ -937,10 +937,7 @@ void DemSolver::bin_mesh(const MeshGeometry& m, const double reach, const double
   // the reach of a point is still in the point's cell.
   const double grow = reach + margin;
   Box& bb = bins.box;
-  bb = Box{m.vertices.empty() ? Vec3{} : m.vertices[0], m.vertices.empty() ? Vec3{} : m.vertices[0]};
-  for (const Vec3& v : m.vertices)
-    for (int k = 0; k < 3; ++k)
-      bb.lo[k] = std::min(bb.lo[k], v[k]), bb.hi[k] = std::max(bb.hi[k], v[k]);
+  m.bounds(bb.lo, bb.hi);
   for (int k = 0; k < 3; ++k)
     bb.lo[k] -= grow, bb.hi[k] += grow;
   for (int k = 0; k < 3; ++k)

@@ -153,6 +153,27 @@ int BoxGeometry::closest_all(const Vec3& p, double reach, WallHit* hits) const
   return finish(p, q, reach, h) ? 1 : 0;
 }
 
+void MeshGeometry::bounds(Vec3& lo, Vec3& hi) const
+{
+  lo = vertices.empty() ? Vec3{} : vertices.front(), hi = lo;
+  for (const Vec3& v : vertices)
+  {
+    lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+    hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+  }
+}
+
+bool MeshGeometry::touches(const Vec3& x, double r, const Vec3& lo, const Vec3& hi) const
+{
+  if (x.x < lo.x - r || x.y < lo.y - r || x.z < lo.z - r || x.x > hi.x + r || x.y > hi.y + r ||
+      x.z > hi.z + r)
+    return false;
+  for (std::int32_t t = 0; t < static_cast<std::int32_t>(triangles.size()); ++t)
+    if (std::abs(closest_on_triangle(x, t).distance) < r)
+      return true;
+  return false;
+}
+
 WallHit MeshGeometry::closest_on_triangle(const Vec3& p, std::int32_t t) const
 {
   const Vec3& a = vertices[triangles[t][0]];

@@ -199,12 +199,8 @@ BladesAt::BladesAt(const Paper2SeparatorSpec& r, const SeparatorLayout& g, doubl
     m.vertices.clear();
     for (const dem::Vec3& v : body.body_vertices)
       m.vertices.push_back(pose.to_world(v));
-    dem::Vec3 lo = m.vertices.front(), hi = lo;
-    for (const dem::Vec3& v : m.vertices)
-    {
-      lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
-      hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
-    }
+    dem::Vec3 lo, hi;
+    m.bounds(lo, hi);
     blades_.push_back(std::move(m));
     lo_.push_back(lo), hi_.push_back(hi);
   }
@@ -213,15 +209,8 @@ BladesAt::BladesAt(const Paper2SeparatorSpec& r, const SeparatorLayout& g, doubl
 bool BladesAt::touches(const dem::Vec3& x, double radius) const
 {
   for (std::size_t k = 0; k < blades_.size(); ++k)
-  {
-    const dem::Vec3 &lo = lo_[k], &hi = hi_[k];
-    if (x.x < lo.x - radius || x.y < lo.y - radius || x.z < lo.z - radius ||
-        x.x > hi.x + radius || x.y > hi.y + radius || x.z > hi.z + radius)
-      continue;
-    for (std::int32_t t = 0; t < static_cast<std::int32_t>(blades_[k].triangles.size()); ++t)
-      if (std::abs(blades_[k].closest_on_triangle(x, t).distance) < radius)
-        return true;
-  }
+    if (blades_[k].touches(x, radius, lo_[k], hi_[k]))
+      return true;
   return false;
 }
 

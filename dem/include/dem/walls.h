@@ -122,6 +122,11 @@ struct MeshGeometry
 
   /// Closest point on triangle `t` to p (Ericson 2005, Real-Time Collision Detection, 5.1.5).
   WallHit closest_on_triangle(const Vec3& p, std::int32_t t) const;
+  /// Bounding box of the current vertices (of `vertices`; empty mesh: a point at the origin).
+  void bounds(Vec3& lo, Vec3& hi) const;
+  /// Whether a sphere (centre x, radius r) overlaps the mesh now: some triangle closer than r.
+  /// `lo`, `hi`: bounds() (a box test first, for callers asking for many spheres).
+  bool touches(const Vec3& x, double r, const Vec3& lo, const Vec3& hi) const;
 };
 
 /// Reads an STL file (ASCII or binary), merging coincident vertices. Throws InputError-style
