@@ -17,6 +17,7 @@ add_library(tuberflow_dem
   src/restitution.cc
   src/sensors.cc
   src/rigid_body.cc
+  src/rod_carriers.cc
   src/solver.cc
   src/tuber.cc
   src/walls.cc

@@ -122,7 +122,7 @@ void ChainPath::project(const Frame& f, const Vec3& x, double& s, double& distan
   }
 }
 
-Pose Kinematics::at(double t) const
+Pose Kinematics::motion_at(double t) const
 {
   Pose p;
   const double tau = t - start_time;
@@ -178,6 +178,20 @@ Pose Kinematics::at(double t) const
       return p;
     }
   }
+  return p;
+}
+
+Pose Kinematics::at(double t) const
+{
+  Pose p = motion_at(t);
+  if (!placed)
+    return p;
+  // x = R_m (R_0 X + c_0) + c_m: the body origin sits at R_m c_0 + c_m and moves with the
+  // motion's velocity field there, v_c + omega x (R_m c_0).
+  const Vec3 arm = p.R * placement_c;
+  p.R = p.R * placement_R;
+  p.c = arm + p.c;
+  p.v_c = p.v_c + cross(p.omega, arm);
   return p;
 }
 } // namespace tuberflow::dem

@@ -319,6 +319,8 @@ inline void wall_contact(const Law& law, ParticleStore& p, Wall& wall, const Pai
     if (wall.record_mesh_hits)
       wall.mesh_hits.push_back({static_cast<std::uint32_t>(i), hit.element, hit.bary, -1.0 * res.force_on_a});
   }
+  else if (wall.record_mesh_hits) // a rod belt on carriers: element = the rod (carry_rods)
+    wall.mesh_hits.push_back({static_cast<std::uint32_t>(i), hit.element, Vec3{}, -1.0 * res.force_on_a});
 }
 
 /// Finds the history of (i, element) in the previous list (cursor advances monotonically) and
@@ -355,7 +357,7 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
   std::size_t cursor = 0;
   const Vec3 omega = wall.pose().omega;
   WallHit hits[max_wall_hits];
-  if (wall.is_mesh() && wall.cand_tri.empty()) // no owned particle near any triangle
+  if (!wall.collides || (wall.is_mesh() && wall.cand_tri.empty())) // no owned particle near
   {
     std::swap(old, next);
     return;
@@ -686,6 +688,7 @@ void DemSolver::setup()
       throw std::invalid_argument("the periodic box length along axis " + std::to_string(d) +
                                   " must be at least twice the interaction range (" +
                                   std::to_string(2 * cutoff) + " m)");
+  carry_rods(); // the walls' positions of setup time (an observer may have set carriers)
   rebuild(true);
   if (!restarted_)
   {
@@ -914,6 +917,7 @@ void DemSolver::restore(std::int64_t step, std::int64_t dropped, ParticleStore o
   restarted_ = true;
   for (auto& w : walls_)
     w.move_to(time());
+  carry_rods();
 }
 
 void DemSolver::triangle_boxes(const MeshGeometry& m, MeshBins& bins)
@@ -999,6 +1003,8 @@ void DemSolver::build_mesh_candidates(Wall& w)
   MeshGeometry& m = w.mesh();
   w.cand_start.assign(p_.n_owned + 1, 0);
   w.cand_tri.clear();
+  if (!w.collides) // a rod carrier: touched by no particle
+    return;
   double r_max = 0;
   for (std::size_t i = 0; i < p_.n_owned; ++i)
     r_max = std::max(r_max, p_.radius[i]);
@@ -1078,6 +1084,7 @@ void DemSolver::compute_forces()
           wall_forces(law, p_, w, w.material(), materials_, local_wall_contacts_);
       },
       model_);
+  hand_rod_hits_to_carriers();
   // Gravity last, after all contact forces (fixed summation order). Clump members carry no
   // gravity of their own: their clump's weight acts at its centre of mass.
   for (std::size_t i = 0; i < p_.n_owned; ++i)
@@ -1155,6 +1162,7 @@ void DemSolver::step()
     o->before_wall_update(*this, t);
   for (auto& w : walls_)
     w.move_to(t);
+  carry_rods();
 
   if (rebuild_due())
     rebuild(false);

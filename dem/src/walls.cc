@@ -304,30 +304,22 @@ void RodBeltGeometry::rod_state(const ChainPath::Frame& f, int k, Vec3& centre, 
   path.at(f, s, centre, tangent);
   velocity = moving ? path.speed * tangent : Vec3{};
   omega = moving ? path.angular_velocity(f, s) : Vec3{};
+  if (!rod_offset.empty()) // carried on a deformable strap (DemSolver::carry_rods)
+  {
+    centre += rod_offset[k];
+    velocity += rod_offset_velocity[k];
+  }
 }
 
 int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int max_hits) const
 {
-  // A rod can touch the sphere only if its centre is within D = reach + rod_radius of p. Points
-  // outside the (convex) stadium: the nearest-point projection onto it is non-expansive, so such a
-  // rod lies within D of p's projection, i.e. within pi/2 D of its arc length. Inside the
-  // stadium (a particle pushed through the belt) every rod is checked.
+  // A rod can touch the sphere only if its centre is within D = reach + rod_radius of p.
   const double D = reach + rod_radius;
   const ChainPath::Frame f = current_frame(); // once per query, not once per rod
-  double s = 0, dist = 0;
-  path.project(f, p, s, dist);
-  if (dist > D || dist < -D)
-    return 0;
-  const double h = f.total / n_rods; // pitch()
-  const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : f.total;
+  const double h = f.total / n_rods;          // pitch()
   const double base = path.phase + offset;
-  long long k_lo = static_cast<long long>(std::ceil((s - half_window - base) / h));
-  long long k_hi = static_cast<long long>(std::floor((s + half_window - base) / h));
-  if (k_hi - k_lo + 1 > n_rods)
-    k_lo = 0, k_hi = n_rods - 1;
   int n = 0;
-  for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
-  {
+  const auto test = [&](long long kk) {
     const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
     Vec3 c, v, w;
     rod_state(f, k, c, v, w);
@@ -340,6 +332,52 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
       hit.omega = w;
       ++n;
     }
+  };
+  // Compliant belt: the upper strand's rods (arc length 0 <= s < L) may be displaced along the
+  // strand's normal m by up to max_offset, never along it, so a rod within D of p has its
+  // station within D of p's, sigma_p = (p - c1).u. They are found from that window; the rest of
+  // the chain (arcs, lower strand) as for a rigid belt below, skipping the upper strand.
+  const bool compliant = !rod_offset.empty();
+  bool rigid_part_near = true;
+  if (compliant)
+  {
+    const double sigma = dot(p - path.c1, f.u), height = dot(p - path.c1, f.m);
+    if (std::abs(height - path.radius) <= D + max_offset && sigma > -D && sigma < f.L + D)
+    {
+      const long long k_lo = static_cast<long long>(std::ceil((std::max(sigma - D, 0.0) - base) / h));
+      const long long k_hi = static_cast<long long>(std::floor((std::min(sigma + D, f.L) - base) / h));
+      for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
+        if (base + static_cast<double>(kk) * h < f.L) // s = L is the arc's (below)
+          test(kk);
+    }
+    // No arc or lower-strand rod within D: the point is farther than D from both sprockets'
+    // arcs along the strand and above the lower strand by more than D.
+    rigid_part_near = !(sigma >= D && sigma <= f.L - D && height >= D - path.radius);
+  }
+  if (!rigid_part_near)
+    return n;
+  // Rigid chain. Points outside the (convex) stadium: the nearest-point projection onto it is
+  // non-expansive, so a rod within D of p lies within D of p's projection, i.e. within pi/2 D of
+  // its arc length. Inside the stadium (a particle pushed through the belt) every rod is checked.
+  double s = 0, dist = 0;
+  path.project(f, p, s, dist);
+  if (dist > D || dist < -D)
+    return n;
+  const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : f.total;
+  long long k_lo = static_cast<long long>(std::ceil((s - half_window - base) / h));
+  long long k_hi = static_cast<long long>(std::floor((s + half_window - base) / h));
+  if (k_hi - k_lo + 1 > n_rods)
+    k_lo = 0, k_hi = n_rods - 1;
+  for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
+  {
+    if (compliant)
+    {
+      const double sk = std::fmod(base + static_cast<double>(kk) * h, f.total);
+      const double sp = sk < 0 ? sk + f.total : sk;
+      if (sp < f.L) // the upper strand: found above
+        continue;
+    }
+    test(kk);
   }
   return n;
 }
@@ -433,11 +471,11 @@ void Wall::update_bounds()
   {
     // World coordinates: the stadium of rod centres (both sprocket circles) widened by the rod
     // radius, and half_width along the plane normal.
-    const double r = belt->path.radius + belt->rod_radius;
+    const double r = belt->path.radius + belt->rod_radius + belt->offset_bound;
     const Vec3 n = belt->path.plane_normal;
     const Vec3 e{r * std::sqrt(std::max(0.0, 1 - n.x * n.x)), r * std::sqrt(std::max(0.0, 1 - n.y * n.y)),
                  r * std::sqrt(std::max(0.0, 1 - n.z * n.z))};
-    const Vec3 w = abs_extent(n, belt->half_width);
+    const Vec3 w = abs_extent(n, belt->half_width + belt->offset_bound);
     for (int k = 0; k < 3; ++k)
     {
       bound_lo_[k] = std::min(belt->path.c1[k], belt->path.c2[k]) - e[k] - w[k];

@@ -339,6 +339,58 @@ TEST(UnitWalls, RodBeltWindowedSearchEqualsCheckingEveryRod)
   EXPECT_GT(total, 1000) << "the sample must exercise rods";
 }
 
+TEST(UnitWalls, CompliantRodBeltSearchEqualsCheckingEveryRod)
+{
+  // The same invariant for a compliant belt (rods of the upper strand displaced along the
+  // strand's normal by up to 40 mm, both ways, as carry_rods does): the strand window and the
+  // rigid window together find exactly the rods a brute-force loop finds, each once.
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {1.5, 0, 0.55}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.05, b.path.speed = 1.0, b.path.phase = 0.013;
+  b.rod_radius = 0.0055, b.half_width = 0.3, b.n_rods = 120, b.offset = 0.37, b.moving = true;
+  const ChainPath::Frame f = b.path.frame();
+  b.rod_offset.assign(b.n_rods, Vec3{});
+  b.rod_offset_velocity.assign(b.n_rods, Vec3{});
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> uh(-0.04, 0.01);
+  for (int k = 0; k < b.n_rods; ++k)
+  {
+    Vec3 c, t;
+    b.path.at(f, b.path.phase + b.offset + k * b.pitch(), c, t);
+    if (dot(t, f.u) > 1 - 1e-12) // the upper strand
+    {
+      const double hk = uh(rng);
+      b.rod_offset[k] = hk * f.m;
+      b.max_offset = std::max(b.max_offset, std::abs(hk));
+    }
+  }
+  std::uniform_real_distribution<double> ux(-0.2, 1.8), uy(-0.4, 0.4), uz(-0.2, 0.8);
+  const double reach = 0.03;
+  int total = 0;
+  for (int k = 0; k < 40000; ++k)
+  {
+    const Vec3 p{ux(rng), uy(rng), uz(rng)};
+    WallHit hits[32];
+    const int n = b.closest_all(p, reach, hits, 32);
+    std::vector<int> brute;
+    for (int r = 0; r < b.n_rods; ++r)
+    {
+      Vec3 c, v, w;
+      b.rod_state(r, c, v, w);
+      WallHit h;
+      if (CylinderGeometry{c, b.path.plane_normal, b.rod_radius, b.half_width}.closest(p, reach, h))
+        brute.push_back(r);
+    }
+    std::vector<int> found;
+    for (int i = 0; i < n; ++i)
+      found.push_back(hits[i].element);
+    std::sort(found.begin(), found.end());
+    ASSERT_EQ(found, brute) << "at " << p.x << ", " << p.y << ", " << p.z;
+    total += n;
+  }
+  EXPECT_GT(total, 1000) << "the sample must exercise rods";
+}
+
 TEST(UnitStl, ReadsAsciiAndBinaryAndMergesVertices)
 {
   const char* ascii = "/tmp/tuberflow_test_square.stl";

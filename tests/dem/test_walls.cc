@@ -327,3 +327,118 @@ TEST(Walls, MeshCandidatesAreTheTrianglesWithinReachAfterAnyMotion)
     }
   }
 }
+
+// Compliant rod belt (RodBeltGeometry::carriers): rods riding on a deformable strap, a mesh
+// wall laid under the upper strand by a placement. The carrier is stretched and deflected,
+// x = X + (eps X, 0, g X) in the strand's coordinates, and moves with a uniform velocity w_z.
+// Theory (Eulerian strand): the strap top at station sigma is at height g sigma / (1 + eps), so
+// every rod on the upper strand is displaced by that along z (no axial offset) and moves with
+// V + w_z + V g / (1 + eps) (its rate along the moving rod); rods elsewhere stay rigid; a sphere
+// resting on a carried rod hands its whole contact force to the carrier.
+TEST(Walls, CarriedRodsFollowTheirStrapAndHandItTheirLoads)
+{
+  const double L = 1.0, V = 0.4, g = 0.01, eps = 0.05, wz = 0.05;
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {L, 0, 0}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.05, b.path.speed = V, b.rod_radius = 0.005, b.half_width = 0.1;
+  b.n_rods = 44, b.start_time = 0;
+  b.carriers = {1}, b.carrier_reach = 0.02, b.offset_bound = 0.05;
+  // Strand: z = radius (upper, "up" = plane_normal x u = +z). Strap top at the rods' bottom; its
+  // rest length L / (1 + eps) is stretched to L. Top face and bottom face (10 mm lower).
+  MeshGeometry strap;
+  const int nx = 10;
+  for (int z = 0; z <= 1; ++z)
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= 1; ++j)
+        strap.body_vertices.push_back({L / (1 + eps) * i / nx, -0.05 + 0.1 * j, -0.01 * z});
+  for (int z = 0; z <= 1; ++z)
+    for (int i = 0; i < nx; ++i)
+    {
+      const int a = z * 2 * (nx + 1) + 2 * i, c = a + 2;
+      strap.triangles.push_back({a, c, c + 1});
+      strap.triangles.push_back({a, c + 1, a + 1});
+    }
+  strap.externally_driven = true;
+  Kinematics placed;
+  placed.placed = true;
+  placed.placement_c = {0, 0, b.path.radius - b.rod_radius}; // identity rotation
+  System s = ball_and_wall(b, 0.3, 0.5);
+  s.walls.emplace_back("strap", strap, 1, placed);
+  s.walls.back().collides = false;
+  s.domain = {{-1, -1, -1}, {2, 1, 1}, {false, false, false}};
+  // A ball pressed 0.1 mm onto carried rod 8.
+  Vec3 c8, t8;
+  b.path.at(8 * b.pitch(), c8, t8);
+  s.sphere(1, 0, R, c8 + Vec3{0, 0, g * c8.x / (1 + eps) + b.rod_radius + R - 1e-4});
+  auto solver = s.build();
+  Wall& carrier = solver->walls()[1];
+  std::vector<Vec3> x, v;
+  for (const Vec3& X : carrier.mesh().body_vertices)
+  {
+    const Vec3 rest = carrier.pose().to_world(X);
+    x.push_back(rest + Vec3{eps * rest.x, 0, g * rest.x});
+    v.push_back({0, 0, wz});
+  }
+  carrier.set_vertices(x, v);
+  carrier.record_mesh_hits = true;
+  solver->setup();
+  const auto& belt = std::get<RodBeltGeometry>(solver->walls()[0].geometry());
+  const ChainPath::Frame f = belt.path.frame();
+  int carried = 0;
+  for (int k = 0; k < belt.n_rods; ++k)
+  {
+    Vec3 c, t;
+    belt.path.at(f, belt.path.phase + belt.offset + k * belt.pitch(), c, t);
+    const bool over = c.z > 0 && t.x == 1.0; // the upper strand
+    Vec3 cc, vc, om;
+    belt.rod_state(k, cc, vc, om);
+    if (!over)
+    {
+      EXPECT_EQ(norm2(cc - c), 0.0) << "rod " << k << " off the strap stays rigid";
+      continue;
+    }
+    ++carried;
+    EXPECT_NEAR(cc.z - c.z, g * c.x / (1 + eps), 1e-15) << "rod " << k << ": strap height";
+    EXPECT_EQ(cc.x, c.x) << "rod " << k << ": no axial offset";
+    EXPECT_NEAR(vc.z, wz + V * g / (1 + eps), 1e-14) << "rod " << k << ": rate along the rod";
+    EXPECT_NEAR(vc.x, V, 1e-14);
+  }
+  EXPECT_GT(carried, 15) << "the upper strand's rods";
+  const Wall& bw = solver->walls()[0];
+  ASSERT_GT(bw.mesh_hits.size(), 0u) << "the ball touches a rod";
+  Vec3 handed;
+  for (const MeshHit& h : carrier.mesh_hits)
+  {
+    const auto& tri = carrier.mesh().triangles[h.triangle];
+    EXPECT_EQ(carrier.mesh().body_vertices[tri[0]].z, 0.0) << "handed to the top face";
+    handed += h.force;
+  }
+  for (int d = 0; d < 3; ++d)
+    EXPECT_NEAR(handed[d], bw.force[d], 1e-12 * (1 + std::abs(bw.force[d])))
+        << "the carrier receives the rods' load";
+  EXPECT_LT(handed.z, 0.0) << "the ball presses the strap down";
+}
+
+TEST(Walls, CarriedRodDisplacedBeyondItsBoundIsAnError)
+{
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {1, 0, 0}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.05, b.rod_radius = 0.005, b.half_width = 0.1, b.n_rods = 20;
+  b.carriers = {1}, b.carrier_reach = 0.02, b.offset_bound = 0.01;
+  MeshGeometry strap;
+  strap.body_vertices = {{0, -0.05, 0.045}, {1, -0.05, 0.045}, {1, 0.05, 0.045}, {0, 0.05, 0.045}};
+  strap.triangles = {{0, 1, 2}, {0, 2, 3}};
+  strap.externally_driven = true;
+  System s = ball_and_wall(b, 0.3, 0.5);
+  s.walls.emplace_back("strap", strap, 1, Kinematics{});
+  s.walls.back().collides = false;
+  s.domain = {{-1, -1, -1}, {2, 1, 1}, {false, false, false}};
+  s.sphere(1, 0, R, {0.5, 0, 0.5});
+  auto solver = s.build();
+  Wall& carrier = solver->walls()[1];
+  std::vector<Vec3> x = carrier.mesh().body_vertices, v(x.size());
+  for (Vec3& p : x)
+    p.z -= 0.02; // sagged by 20 mm > the 10 mm bound
+  carrier.set_vertices(x, v);
+  EXPECT_THROW(solver->setup(), std::runtime_error);
+}

@@ -87,8 +87,16 @@ struct Kinematics
   bool cyclic = false;                  ///< sequence: repeat the segments forever
   ChainPath chain;                      ///< chain
   Vec3 surface_velocity;                ///< conveyor belt: tangential surface speed added to v [m/s]
+  /// Optional fixed placement applied before the motion: x = P(t) (R_0 X + c_0) for a body point X,
+  /// P(t) the motion above (a part whose body frame is not the world's, e.g. a coupled belt strap
+  /// generated along x and laid along an inclined conveyor). Unset: x = P(t) X.
+  bool placed = false;
+  Mat3 placement_R;                     ///< R_0 [-]
+  Vec3 placement_c;                     ///< c_0 [m]
 
   Pose at(double t) const;
+  /// The motion alone, without the placement.
+  Pose motion_at(double t) const;
   /// Velocity of the wall material at world point x at time t (rigid field + surface velocity).
   Vec3 velocity(const Pose& p, const Vec3& xw) const { return p.velocity(xw) + surface_velocity; }
 };

@@ -218,6 +218,11 @@ private:
   /// Whether a neighbour rebuild is due this step (collective: an all-reduce of the criterion).
   bool rebuild_due();
   void compute_forces();
+  /// Compliant rod belts (RodBeltGeometry::carriers): each rod's offset and velocity from its
+  /// carrier's displacement at the rod's station (dem/src/rod_carriers.cc), after the walls move.
+  void carry_rods();
+  /// Their rods' contact forces, recorded as the belt's mesh hits, handed to the carriers.
+  void hand_rod_hits_to_carriers();
   double ghost_cutoff();
   void notify_after_forces();
 

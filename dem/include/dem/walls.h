@@ -97,6 +97,45 @@ struct RodBeltGeometry
   ChainPath::Frame frame{};
   bool framed = false;
 
+  /// Compliant belt: the rods ride on deformable straps, mesh walls of the same solver (indices
+  /// in `carriers`, typically coupled FEM surfaces that touch no particle themselves, see
+  /// Wall::collides). DemSolver::carry_rods() moves, every step, each rod of the upper strand
+  /// whose rigid centre lies within `carrier_reach` of a carrier's rest (placed, undeformed)
+  /// extent across and normal to the strand, normal to the strand by
+  /// the strap's deflection at the rod's station: the height of the deformed strap's top surface
+  /// there (Eulerian: the chain keeps setting the rod's place along the strand, so a stretched
+  /// strap is no axial offset), and with its rate along the moving rod. The rods' contact forces
+  /// are handed to the carrier as mesh hits at the strap point under the rod
+  /// (Wall::record_mesh_hits). Empty: the rigid chain of the other members.
+  std::vector<int> carriers;
+  double carrier_reach = 0; ///< largest distance of a carried rigid rod centre from its strap at rest [m]
+  /// Bound on |offset| [m], checked by carry_rods (an error, never a missed contact): it widens
+  /// the wall's bounding box (the sphere candidates kept between neighbour rebuilds).
+  double offset_bound = 0;
+  double max_offset = 0; ///< largest |offset| now (carry_rods): widens the rod window of a query [m]
+  std::vector<Vec3> rod_offset, rod_offset_velocity; ///< per rod [m], [m/s]; empty: rigid
+  /// Where rod k's station lies on its carrier (wall < 0: not carried this step).
+  struct CarrierPoint
+  {
+    int wall = -1;
+    std::int32_t triangle = 0;
+    Vec3 bary;
+  };
+  std::vector<CarrierPoint> rod_carrier;
+  /// Per carrier: its rest box and, every step, its deformed triangles projected onto the strand
+  /// plane (station sigma along the strand from path.c1, eta across, height w along "up"),
+  /// binned by sigma (carry_rods).
+  struct CarrierIndex
+  {
+    Vec3 lo, hi;                       ///< rest extent (y: eta, z: w), widened by carrier_reach [m]
+    std::vector<double> sigma, eta, w; ///< per vertex [m]
+    double sigma0 = 0, bin = 0;        ///< first bin's start and bin width [m]
+    std::vector<std::uint32_t> start;  ///< CSR over bins
+    std::vector<std::int32_t> tri;
+    std::vector<std::uint32_t> fill;   ///< scratch
+  };
+  std::vector<CarrierIndex> carrier_index;
+
   double pitch() const { return path.length() / n_rods; }
   /// Centre, velocity and angular velocity of rod k at the current offset.
   void rod_state(int k, Vec3& centre, Vec3& velocity, Vec3& omega) const
@@ -220,8 +259,12 @@ public:
   bool record_touches = false;
   std::vector<std::uint32_t> touched;
 
+  /// False: the wall touches no particle (a carrier of a rod belt's rods, RodBeltGeometry::
+  /// carriers); its mesh hits are the rods' contacts handed on.
+  bool collides = true;
+
   /// Meshes (DEM-FEM coupling): when set, `mesh_hits` lists every contact of this rank's owned
-  /// particles in the last force evaluation, in the order of the force loop (ascending particle,
+  /// particles in the last force evaluation (rod belts with carriers: `triangle` = the rod), in the order of the force loop (ascending particle,
   /// then the wall loop's hit order). Cleared by each force evaluation, capacity kept (no
   /// allocation per contact once warmed up).
   bool record_mesh_hits = false;
