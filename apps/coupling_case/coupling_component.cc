@@ -394,7 +394,7 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   o.override_gravity = true;
   // A wall with a prescribed motion (a machine's blade on its hub) carries the part's clamped
   // boundary: the part's reference configuration is the wall's body frame.
-  if (wall.motion().type != dem::Kinematics::Type::fixed)
+  if (wall.motion().type != dem::Kinematics::Type::fixed || wall.motion().placed)
   {
     const dem::Kinematics motion = wall.motion();
     o.boundary_motion = [motion](double t) { return rigid_motion(motion.at(t)); };
@@ -504,6 +504,8 @@ util::Json CouplingComponent::part_summary(const CoupledPart& p) const
   k["fem_kinetic_J"] = p.final_energies.kinetic;
   k["fem_strain_J"] = p.final_energies.strain;
   k["fem_support_reaction_N"] = {p.final_reaction[0], p.final_reaction[1], p.final_reaction[2]};
+  // Steps whose Newton failed whole and were retaken in substeps (fem_part_integrated.cc).
+  k["fem_substepped_steps"] = static_cast<double>(p.fem->statistics().substepped_steps);
   return k;
 }
 
@@ -532,7 +534,8 @@ void CouplingComponent::report(const CaseRun& run) const
     std::cout << "coupling" << (p.name.empty() ? "" : " " + p.name) << ": "
               << p.observer->windows() << " windows of " << p.params.ratio << " DEM steps ("
               << coupling::to_string(p.params.scheme) << "), max deflection "
-              << r.max_deflection << " m at the end; " << run.output_dir() << "/coupling"
+              << r.max_deflection << " m, deformation " << r.max_deformation
+              << " m (without the rigid motion) at the end; " << run.output_dir() << "/coupling"
               << p.suffix() << ".csv, fem" << p.suffix() << ".pvd" << std::endl;
   }
 }

@@ -38,14 +38,19 @@ DirichletMaps part_dirichlet_maps(const fem::BoundaryParameters& bc, const doubl
   return maps;
 }
 
-DirichletMaps rigid_motion_maps(const fem::BoundaryParameters& bc, const RigidMotion& motion)
+DirichletMaps rigid_motion_maps(const fem::BoundaryParameters& bc, const RigidMotion& motion,
+                                const double t, const double part_scale)
 {
-  const dealii::Tensor<2, 3> R = rotation_matrix(motion);
+  // The part's own condition u_p = G_p X + h_p (scaled by part_scale), then the rigid motion:
+  // x = R (X + u_p - p) + p + T, i.e. G = R (I + G_p) - I, h = p + T - R (p - h_p).
+  const dealii::Tensor<2, 3> R = rotation_matrix(motion), I = dealii::unit_symmetric_tensor<3>();
   const dealii::Tensor<1, 3> p = vec(motion.pivot), T = vec(motion.translation);
-  const AffineDisplacement map{R - dealii::unit_symmetric_tensor<3>(), p + T - R * p};
-  DirichletMaps maps;
-  for (const auto id : bc.dirichlet_ids())
-    maps[id] = map;
+  DirichletMaps maps = part_dirichlet_maps(bc, t);
+  for (auto& [id, map] : maps)
+  {
+    const AffineDisplacement own{part_scale * map.G, part_scale * map.h};
+    map = AffineDisplacement{R * (I + own.G) - I, p + T - R * (p - own.h)};
+  }
   return maps;
 }
 

@@ -4,8 +4,9 @@
 //   clamped:                 G = 0,      h = 0;
 //   prescribed displacement: G = 0,      h = r(t) u_p          (ramp r, boundary_conditions.h);
 //   hub rotation:            G = R - I,  h = c - R c           (x = R (X - c) + c);
-//   rigid motion (FemPartOptions::boundary_motion, all Dirichlet ids):
-//                            G = R - I,  h = p + T - R p       (x = R (X - p) + p + T),
+//   rigid motion (FemPartOptions::boundary_motion) composed with each of the above (G_p, h_p):
+//                            G = R (I + G_p) - I,  h = p + T - R (p - h_p)
+//                            (x = R (X + u_p - p) + p + T; clamped ids: the rigid motion alone),
 // and the Q_p interpolation of an affine field is exact, so evaluating it at the nodes is the
 // same as deal.II's interpolate_boundary_values. With the linear model a finite rotation is not
 // strain-free (its linearised strain is sym(R) - I = (cos(theta) - 1)(I - a a^T)): large rotations
@@ -31,8 +32,10 @@ using DirichletMaps = std::map<dealii::types::boundary_id, AffineDisplacement>;
 
 /// The part file's own conditions at time t.
 DirichletMaps part_dirichlet_maps(const fem::BoundaryParameters& bc, double t);
-/// Every Dirichlet boundary of `bc` following the rigid motion.
-DirichletMaps rigid_motion_maps(const fem::BoundaryParameters& bc, const RigidMotion& motion);
+/// Every Dirichlet boundary of `bc` with its own condition at time t, scaled by part_scale (the
+/// load steps of a static start), carried by the rigid motion.
+DirichletMaps rigid_motion_maps(const fem::BoundaryParameters& bc, const RigidMotion& motion,
+                                double t, double part_scale = 1.0);
 
 /// The displacement x - X and velocity of a rigid motion at a reference point X.
 dealii::Tensor<1, 3> rigid_displacement(const RigidMotion& motion, const dealii::Point<3>& X);

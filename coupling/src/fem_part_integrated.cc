@@ -96,8 +96,13 @@ private:
   /// Full-dof external load at t with the given surface forces (the support reaction).
   void dof_external_load(double t, const std::vector<double>& surface_forces, FullVector& f) const;
   void scatter_surface_forces(const std::vector<double>& forces, FullVector& f) const;
+  /// A step whose Newton failed, again in 2, 4, ... substeps; returns the Newton iterations.
+  unsigned int advance_in_substeps(const Vector& f_n, const Vector& f_np1, const std::string& first_error);
+  static constexpr unsigned int max_substep_halvings = 4; ///< at most 16 substeps
   /// The values stay valid until the next call.
-  const fem::DirichletValues& dirichlet_values(double t) const;
+  /// part_scale: the part's own conditions scaled (load steps of a static start of a part
+  /// whose clamp moves; the rigid motion itself is never scaled).
+  const fem::DirichletValues& dirichlet_values(double t, double part_scale = 1.0) const;
   fem::DirichletValues nodal_dirichlet_values(const DirichletMaps& maps) const;
   /// The last maps and their nodal values: a clamp at rest (or a finished pre-stretch ramp) gives
   /// the same maps every step, and evaluating them at every Dirichlet node was a tenth of the
@@ -293,12 +298,16 @@ void IntegratedFemPart<Solver>::set_initial_state()
       const unsigned int n_load = setup_.parameters.newton.load_steps;
       for (unsigned int k = 1; k <= n_load; ++k)
       {
-        const double s = double(k) / n_load;
+        double s = 0, s_load = 0;
+        setup_.parameters.newton.load_factors(k, s, s_load);
         Vector f_k = f;
-        f_k *= s;
-        fem::DirichletValues d_k = dirichlet;
-        for (auto& [dof, value] : d_k)
-          value *= s;
+        f_k *= s_load;
+        // A moving clamp keeps its rigid motion in every load step; only the part's own
+        // conditions (a pre-stretch) are stepped.
+        fem::DirichletValues d_k = setup_.options.boundary_motion ? dirichlet_values(0.0, s) : dirichlet;
+        if (!setup_.options.boundary_motion)
+          for (auto& [dof, value] : d_k)
+            value *= s;
         solver_->solve_nonlinear(0.0, 0.0, 1.0, f_k, d_k, state_.u);
       }
     }
@@ -312,11 +321,12 @@ void IntegratedFemPart<Solver>::set_initial_state()
 }
 
 template <class Solver>
-const fem::DirichletValues& IntegratedFemPart<Solver>::dirichlet_values(const double t) const
+const fem::DirichletValues& IntegratedFemPart<Solver>::dirichlet_values(const double t,
+                                                                         const double part_scale) const
 {
   const fem::BoundaryParameters& bc = setup_.parameters.boundary;
   const DirichletMaps maps = setup_.options.boundary_motion
-                               ? rigid_motion_maps(bc, setup_.options.boundary_motion(t))
+                               ? rigid_motion_maps(bc, setup_.options.boundary_motion(t), t, part_scale)
                                : part_dirichlet_maps(bc, t);
   const auto same = [](const DirichletMaps& a, const DirichletMaps& b) {
     if (a.size() != b.size())
@@ -482,8 +492,17 @@ void IntegratedFemPart<Solver>::advance()
   {
     Vector f_n = solver_->make_vector();
     external_load(t_n, f_n);
-    const fem::SolveStatistics s = integrator_->advance(state_, f_n, f_np1, dirichlet);
-    statistics_.iterations = linear ? s.iterations : s.newton_iterations;
+    try
+    {
+      const fem::SolveStatistics s = integrator_->advance(state_, f_n, f_np1, dirichlet);
+      statistics_.iterations = linear ? s.iterations : s.newton_iterations;
+    }
+    catch (const fem::NewtonError& e)
+    {
+      if (linear)
+        throw;
+      statistics_.iterations = advance_in_substeps(f_n, f_np1, e.what());
+    }
   }
   else
   {
@@ -501,6 +520,52 @@ void IntegratedFemPart<Solver>::advance()
     state_.time = t_np1;
   }
   statistics_.solve_seconds = timer.wall_time();
+}
+
+template <class Solver>
+unsigned int IntegratedFemPart<Solver>::advance_in_substeps(const Vector& f_n, const Vector& f_np1,
+                                                           const std::string& first_error)
+{
+  // Newton failed on the whole step (a load change too large for one step of the finite-strain
+  // part): the step is taken again from its start in 2, 4, ... 2^max_substep_halvings equal
+  // substeps of the same scheme, the load interpolated linearly in time (the coupled surface
+  // load is constant over the step, so the impulse handed to the part is the same). Every rank
+  // fails and retries alike (replicated arithmetic). The DEM sees only the step's end.
+  const double t_n = previous_.time;
+  for (unsigned int level = 1; level <= max_substep_halvings; ++level)
+  {
+    const unsigned int n_sub = 1u << level;
+    const double h = dt_ / n_sub;
+    state_ = previous_;
+    fem::TimeIntegratorT<Solver> sub(*solver_, setup_.coefficients(),
+                                     setup_.parameters.time.rayleigh_alpha,
+                                     setup_.parameters.time.rayleigh_beta, h);
+    unsigned int iterations = 0;
+    try
+    {
+      Vector f_a = f_n, f_b = solver_->make_vector();
+      for (unsigned int k = 1; k <= n_sub; ++k)
+      {
+        const double w = double(k) / n_sub;
+        f_b = f_n;
+        f_b *= 1.0 - w;
+        f_b.add(w, f_np1);
+        const double t_k = k == n_sub ? t_n + dt_ : t_n + k * h;
+        iterations += sub.advance(state_, f_a, f_b, dirichlet_values(t_k)).newton_iterations;
+        f_a = f_b;
+      }
+      state_.time = t_n + dt_;
+      ++statistics_.substepped_steps;
+      return iterations;
+    }
+    catch (const fem::NewtonError&)
+    {
+      if (level == max_substep_halvings)
+        throw fem::NewtonError(first_error + "; the step (t = " + std::to_string(t_n) + " s) also "
+                               "failed in " + std::to_string(n_sub) + " substeps");
+    }
+  }
+  throw std::logic_error("advance_in_substeps: unreachable");
 }
 
 template <class Solver>

@@ -151,6 +151,7 @@ dem::Wall make_coupled_wall(const dem::Wall& declared, const SurfaceTriangles& s
   dem::Wall w(declared.name(), surface.mesh, declared.material(), declared.motion());
   w.mesh().externally_driven = true;
   w.record_mesh_hits = true;
+  w.collides = declared.collides; // a rod belt's carrier keeps touching no particle
   return w;
 }
 } // namespace tuberflow::coupling

@@ -156,14 +156,17 @@ SolveStatistics solve_static(ElasticSolver& solver, const DirichletBoundary& dir
   VectorType f_k = solver.make_vector();
   for (unsigned int k = 1; k <= n_load; ++k)
   {
-    const double s = double(k) / n_load, s_previous = double(k - 1) / n_load;
-    if (dirichlet.hub_only())
+    double s = 0, s_load = 0, s_previous = 0, unused = 0;
+    solver.newton_parameters().load_factors(k, s, s_load);
+    if (k > 1)
+      solver.newton_parameters().load_factors(k - 1, s_previous, unused);
+    if (dirichlet.hub_only() && s != s_previous)
     {
       const HubRotation hub_k = dirichlet.hub(s), hub_previous = dirichlet.hub(s_previous);
       rotate_configuration(solver, hub_k.rotation(time) * transpose(hub_previous.rotation(time)),
                            hub_k.axis_point(), u);
     }
-    f_k.equ(s, f);
+    f_k.equ(s_load, f);
     NewtonStatistics newton;
     try
     {

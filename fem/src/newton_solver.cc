@@ -1,6 +1,9 @@
 #include "fem/newton_solver.h"
 
+#include <algorithm>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace tuberflow::fem
 {
@@ -18,6 +21,13 @@ void NewtonParameters::declare_parameters(dealii::ParameterHandler& prm)
   prm.declare_entry("Load steps", "1", Integer(1, 1000),
                     "Static scheme: loads and prescribed displacements / hub angle are applied "
                     "in this many equal increments, each solved by Newton [-], 1..1000");
+  prm.declare_entry("Load path", "proportional", Selection("proportional|displacements first"),
+                    "Static solves: proportional = loads and prescribed displacements in equal "
+                    "increments together; displacements first = the prescribed displacements in "
+                    "the first half of the load steps (no load), then the loads in the second "
+                    "half (a pre-tensioned strap or cable, whose tension must exist before its "
+                    "weight is put on it; needs Load steps >= 2). The end state is the same for a "
+                    "hyperelastic part; the path decides whether Newton gets there.");
   prm.declare_entry("Tangent update contraction", "0.25", Double(0.0, 1.0),
                     "Replicated (direct) solver of a coupled part: the factorised tangent is "
                     "reused while each correction reduces ||R|| by at least this factor, else "
@@ -32,6 +42,11 @@ void NewtonParameters::parse_parameters(dealii::ParameterHandler& prm)
   residual_tolerance = prm.get_double("Residual tolerance");
   increment_tolerance = prm.get_double("Increment tolerance");
   load_steps = prm.get_integer("Load steps");
+  displacements_first = prm.get("Load path") == "displacements first";
+  if (displacements_first && load_steps < 2)
+    throw std::invalid_argument("Nonlinear solver/Load steps = " + std::to_string(load_steps) +
+                                ": Load path = displacements first needs at least 2 (allowed "
+                                "2..1000)");
   tangent_update_contraction = prm.get_double("Tangent update contraction");
   prm.leave_subsection();
 }
@@ -43,5 +58,18 @@ bool NewtonParameters::converged(const double residual, const double residual_re
   return (residual <= residual_tolerance * residual_reference &&
           increment <= increment_tolerance * solution) ||
          increment <= round_off_increment * solution;
+}
+
+void NewtonParameters::load_factors(const unsigned int k, double& s_dirichlet, double& s_load) const
+{
+  const double n = load_steps;
+  if (!displacements_first)
+  {
+    s_dirichlet = s_load = double(k) / n;
+    return;
+  }
+  const unsigned int n_d = load_steps / 2; // >= 1
+  s_dirichlet = std::min(1.0, double(k) / n_d);
+  s_load = k <= n_d ? 0.0 : double(k - n_d) / (n - n_d);
 }
 } // namespace tuberflow::fem

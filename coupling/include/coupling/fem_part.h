@@ -71,6 +71,8 @@ struct FemStepStatistics
   double solve_seconds = 0;    ///< wall time of the last advance() [s]
   unsigned iterations = 0;     ///< linear (or Newton) iterations of the last advance() [-]
   unsigned long long dofs = 0; ///< number of unknowns [-]
+  /// Steps whose Newton solve failed whole and were taken again in substeps, since the start [-]
+  unsigned long long substepped_steps = 0;
 };
 
 struct FemPartOptions

@@ -41,6 +41,9 @@ struct NewtonParameters
   double increment_tolerance = 1e-8; ///< tol_u [-]
   /// Static solves apply loads and Dirichlet data in this many equal increments [-].
   unsigned int load_steps = 1;
+  /// Load path = displacements first: the prescribed displacements in the first half of the
+  /// load steps, then the loads (load_factors()).
+  bool displacements_first = false;
   /// Replicated model only (modified Newton, replicated_solver.h): the factorised tangent is kept
   /// across iterations and time steps while every correction reduces the residual at least by
   /// this factor, ||R_{k+1}|| <= theta_max ||R_k||; otherwise it is reassembled and refactorised
@@ -51,6 +54,9 @@ struct NewtonParameters
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Reads subsection "Nonlinear solver".
   void parse_parameters(dealii::ParameterHandler& prm);
+
+  /// Factors of the prescribed displacements and of the loads in static load step k = 1..n.
+  void load_factors(unsigned int k, double& s_dirichlet, double& s_load) const;
 
   /// The convergence test above.
   bool converged(double residual, double residual_reference, double increment,
