@@ -45,7 +45,12 @@ DirichletMaps rigid_motion_maps(const fem::BoundaryParameters& bc, const RigidMo
   // x = R (X + u_p - p) + p + T, i.e. G = R (I + G_p) - I, h = p + T - R (p - h_p).
   const dealii::Tensor<2, 3> R = rotation_matrix(motion), I = dealii::unit_symmetric_tensor<3>();
   const dealii::Tensor<1, 3> p = vec(motion.pivot), T = vec(motion.translation);
-  DirichletMaps maps = part_dirichlet_maps(bc, t);
+  // The hub rotation is the part file's own motion model, replaced by the rigid motion: its
+  // boundaries follow the rigid motion alone (clamped).
+  fem::BoundaryParameters own = bc;
+  own.clamped_ids.insert(own.clamped_ids.end(), bc.hub_ids.begin(), bc.hub_ids.end());
+  own.hub_ids.clear();
+  DirichletMaps maps = part_dirichlet_maps(own, t);
   for (auto& [id, map] : maps)
   {
     const AffineDisplacement own{part_scale * map.G, part_scale * map.h};

@@ -4,7 +4,9 @@
 //   clamped:                 G = 0,      h = 0;
 //   prescribed displacement: G = 0,      h = r(t) u_p          (ramp r, boundary_conditions.h);
 //   hub rotation:            G = R - I,  h = c - R c           (x = R (X - c) + c);
-//   rigid motion (FemPartOptions::boundary_motion) composed with each of the above (G_p, h_p):
+//   rigid motion (FemPartOptions::boundary_motion) composed with the clamped and prescribed
+//   conditions above (G_p, h_p; hub boundaries count as clamped: the rigid motion replaces the
+//   part file's own hub motion):
 //                            G = R (I + G_p) - I,  h = p + T - R (p - h_p)
 //                            (x = R (X + u_p - p) + p + T; clamped ids: the rigid motion alone),
 // and the Q_p interpolation of an affine field is exact, so evaluating it at the nodes is the
