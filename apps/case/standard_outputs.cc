@@ -17,6 +17,16 @@ namespace tuberflow::apps
 {
 namespace
 {
+/// A rod belt whose rods ride on carriers (a compliant belt): its sag goes into the series.
+const dem::RodBeltGeometry* carried_rods(const dem::Wall& w)
+{
+  const auto* belt = std::get_if<dem::RodBeltGeometry>(&w.geometry());
+  return belt && !belt->carriers.empty() ? belt : nullptr;
+}
+} // namespace
+
+namespace
+{
 /// Rows of timeseries.csv without Output/time series interval.
 constexpr long long default_time_series_steps = 100;
 
@@ -44,6 +54,9 @@ void TimeSeriesCsv::start(CaseRun& run)
     h << "," << w.name() << "_Fx_N," << w.name() << "_Fy_N," << w.name() << "_Fz_N";
   for (const auto& b : run.solver().parameters().bonds.classes)
     h << ",bonds_" << b.name << "_intact,bonds_" << b.name << "_broken";
+  for (const auto& w : run.solver().walls())
+    if (carried_rods(w))
+      h << "," << w.name() << "_sag_m";
   const std::string header = h.str();
   // A restart into the directory of the run it continues continues its series: the rows before
   // the checkpoint's step S and the one at S if it is on the interval grid (the rows an
@@ -86,6 +99,17 @@ void TimeSeriesCsv::row(const dem::SolverStats& st)
     out << "," << w.total_force.x << "," << w.total_force.y << "," << w.total_force.z;
   for (std::size_t k = 0; k < st.bonds.intact.size(); ++k)
     out << "," << st.bonds.intact[k] << "," << st.bonds.broken[k];
+  for (const auto& w : s.walls())
+    if (const dem::RodBeltGeometry* belt = carried_rods(w))
+    {
+      // Sag: the largest displacement of a rod below its rigid place (along the strand's "up";
+      // rod offsets are replicated, the same on every rank).
+      double sag = 0;
+      const dem::Vec3 up = belt->path.frame().m;
+      for (const dem::Vec3& o : belt->rod_offset)
+        sag = std::max(sag, -dot(o, up));
+      out << "," << sag;
+    }
   out << "\n";
   file_.end_row();
 }

@@ -2,7 +2,9 @@
 // The outputs every kind of case can use, as observers of the run (case_run.h):
 //   TimeSeriesCsv   DIR/timeseries.csv: a row per Output/time series interval (0: every 100
 //                   steps), at the start and at the last step (step, time, particles, contacts,
-//                   kinetic energies, max overlap, the force on every wall, bonds per class),
+//                   kinetic energies, max overlap, the force on every wall, bonds per class,
+//                   the sag of every compliant rod belt: its rods' largest displacement below
+//                   their rigid place [m]),
 //                   and the progress line; each row is in the file when written (series_file.h),
 //                   and a restart into the same DIR continues the file
 //   Snapshots       DIR/snapshots/particles_NNNNNN.h5 + DIR/particles.xdmf per Output/snapshot

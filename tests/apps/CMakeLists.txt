@@ -290,6 +290,20 @@ if(TARGET tuberflow_fem_plugin)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coupled_moving_wall.sh "${MPI_CMD}" ${EXE} ${WORK}/coupled_moving_wall)
   set_tests_properties(coupling_moving_wall PROPERTIES LABELS "coupling;mpi;regression" PROCESSORS 2)
   coupling_bad_input(overlap_at_start_value "Coupling/overlap at start" --set "Coupling/overlap at start=maybe")
+  # The Paper 1 rig's compliant belt (issue 13; inputs/paper1/compliant_belt.prm): the rods ride
+  # on a coupled FEM strap. Its sag at t = 0 against beam-string theory (tests/apps/
+  # compliant_sag.py: 36 and 72 cells, extrapolated, 1.5 %); 12 tubers settling on it for 0.8 s,
+  # bitwise at 1, 2 and 3 ranks (the tubers, the coupling series, the rods' sag series).
+  add_test(NAME rig_compliant_belt_sag
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_sag.sh ${EXE} ${WORK}/compliant_sag)
+  set_tests_properties(rig_compliant_belt_sag PROPERTIES LABELS "coupling;rig;verification")
+  add_test(NAME mpi_bitwise_rig_compliant_belt
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_ranks.sh "${MPI_CMD}" ${EXE} ${WORK}/rig_compliant)
+  set_tests_properties(mpi_bitwise_rig_compliant_belt PROPERTIES LABELS "coupling;mpi;regression;rig" PROCESSORS 2)
+  bad_input(rig_compliant_no_surface "Paper1 rig/strap surface file is empty"
+            ${DATA}/rig_compliant.prm --set "Paper1 rig/strap surface file=")
+  bad_input(rig_compliant_wrong_surface "must start at x = 0"
+            ${DATA}/rig_compliant.prm --set "Paper1 rig/strap surface file=${CMAKE_SOURCE_DIR}/inputs/paper2/blade_surface.stl")
   # FEM part placement (Geometry/Rotation axis, Rotation angle, Offset): a rigid map of the mesh.
   add_test(NAME fem_part_rotation
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_rotation.sh ${EXE} ${CMAKE_SOURCE_DIR} ${WORK}/fem_rotation)

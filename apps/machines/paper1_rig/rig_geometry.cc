@@ -2,6 +2,7 @@
 #include "util/angles.h"
 
 #include "util/input_error.h"
+#include "util/text.h"
 
 #include "dem/rigid_body.h"
 
@@ -46,6 +47,48 @@ RigLayout rig_layout(const Paper1RigSpec& r)
   const double z_hi = g.head_axis.z + reach + r.side_wall_height + 0.6;
   g.domain = {{x_lo, -half_y, 0.0}, {x_hi, half_y, z_hi}};
   return g;
+}
+
+dem::Wall strap_wall(const Paper1RigSpec& r, int material)
+{
+  const std::string key = "Paper1 rig/strap surface file = '" + r.strap_surface_file + "'";
+  dem::MeshGeometry m;
+  try
+  {
+    m = dem::read_stl(r.strap_surface_file);
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw InputError(key + ": " + e.what());
+  }
+  dem::Vec3 lo, hi;
+  m.bounds(lo, hi);
+  // The strap is clamped at both sprockets: it starts at the tail's (1 mm) and its unstretched
+  // length is at most the strand's (the part's pre-stretch brings its end to the head's).
+  constexpr double fit = 1e-3;           // [m]
+  constexpr double least_length = 0.9;   // of the strand: a pre-stretch below 11 %
+  if (std::abs(lo.x) > fit || hi.x > r.belt_length + fit || hi.x < least_length * r.belt_length ||
+      std::abs(hi.z) > fit)
+    throw InputError(key + ": the strap spans x = " + util::num(lo.x) + " .. " + util::num(hi.x) +
+                     " m with its top at z = " + util::num(hi.z) + " m; it must start at x = 0 "
+                     "and reach 0.9 to 1 x belt length = " + util::num(r.belt_length) +
+                     " m (unstretched), with its top face at z = 0 (within 1 mm)");
+  if (hi.y - lo.y > r.belt_width + fit)
+    throw InputError(key + ": the strap is " + util::num(hi.y - lo.y) +
+                     " m wide, wider than the belt (" + util::num(r.belt_width) + " m)");
+  const RigLayout g = rig_layout(r);
+  // Body x -> along, y -> y, z -> up (a proper rotation: y x up = along); origin at the tail
+  // sprocket's upper tangent point lowered by a rod radius (the rods' lowest line).
+  dem::Kinematics placed;
+  placed.placed = true;
+  const dem::Vec3 ey{0, 1, 0};
+  for (int i = 0; i < 3; ++i)
+    placed.placement_R.m[i][0] = g.along[i], placed.placement_R.m[i][1] = ey[i],
+    placed.placement_R.m[i][2] = g.up[i];
+  placed.placement_c = g.tail_axis + (r.sprocket_radius - 0.5 * r.rod_diameter) * g.up;
+  dem::Wall w(Paper1RigSpec::strap_wall, std::move(m), material, placed);
+  w.collides = false;
+  return w;
 }
 
 RigWalls rig_walls(const Paper1RigSpec& r, int belt_material, int plate_material, int box_material)

@@ -45,6 +45,13 @@ struct RigWalls
 };
 RigWalls rig_walls(const Paper1RigSpec& r, int belt_material, int plate_material, int box_material);
 
+/// Compliant belt: the strap under the upper strand's rods, a mesh wall named
+/// Paper1RigSpec::strap_wall read from strap_surface_file (body frame: x along the strand from
+/// the tail sprocket's upper tangent point, y across, top face z = 0), placed under the rods
+/// (top face at the rods' lowest line) and touching no particle itself (dem::Wall::collides).
+/// Throws InputError when the surface does not span the strand or its top is not at z = 0.
+dem::Wall strap_wall(const Paper1RigSpec& r, int material);
+
 /// The tubers compactly placed on the belt (same on every rank): clumps and members, ids from
 /// first_body / first_sphere. Masses from Eq. 1's spread with the set's mean (reproducible).
 /// Throws InputError when the fill region cannot hold the set.

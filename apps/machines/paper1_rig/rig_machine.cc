@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 
@@ -78,6 +79,14 @@ void Paper1Rig::configure(CaseSetup& c)
   c.use_wall_material("Paper1 rig/plate material", spec_.plate_material);
   c.use_wall_material("Paper1 rig/box material", spec_.box_material);
   c.set_closed_domain(rig_layout(spec_).domain);
+  if (spec_.compliant_belt)
+  {
+    const std::string given = spec_.strap_surface_file;
+    spec_.strap_surface_file = c.resolve(given);
+    if (!std::ifstream(spec_.strap_surface_file).good())
+      throw InputError("Paper1 rig/strap surface file = '" + given +
+                       "': file not found (looked for " + spec_.strap_surface_file + ")");
+  }
 }
 
 void Paper1Rig::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
@@ -86,8 +95,19 @@ void Paper1Rig::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
   RigWalls rw =
       rig_walls(spec_, c.material_index(spec_.belt_material),
                 c.material_index(spec_.plate_material), c.material_index(spec_.box_material));
+  const int belt = static_cast<int>(walls.size()); // rig_walls: the rod belt first
   for (auto& w : rw.walls)
     walls.push_back(std::move(w));
+  if (spec_.compliant_belt)
+  {
+    walls.push_back(strap_wall(spec_, c.material_index(spec_.belt_material)));
+    auto& rods = std::get<dem::RodBeltGeometry>(walls[static_cast<std::size_t>(belt)].geometry());
+    rods.carriers = {static_cast<int>(walls.size()) - 1};
+    rods.offset_bound = spec_.strap_offset_bound;
+    // A rod centre on the upper strand is a rod radius above the strap's top face; the strap's
+    // bottom face and the lower strand are farther (thickness, sprocket diameter).
+    rods.carrier_reach = spec_.rod_diameter;
+  }
 }
 
 InitialState Paper1Rig::initial_state(const CaseSetup& c)

@@ -54,6 +54,20 @@ void declare_geometry(ParameterHandler& prm)
                     "The box starts this far (x) before the plate's lower edge [m].");
   prm.declare_entry("check interval", "0.05", Patterns::Double(1e-4, 10),
                     "Time between checks whether every tuber is retained or gone [s].");
+  prm.declare_entry(
+      "compliant belt", "false", Patterns::Bool(),
+      "false: rigid rod chain. true: the rods of the upper strand ride on a rubber strap, a "
+      "coupled FEM part (a `Coupling` section naming mesh wall belt_strap; include "
+      "inputs/paper1/compliant_belt.prm): each rod is displaced with the strap under it and "
+      "hands its contact forces to it; elsewhere the chain is rigid as before.");
+  prm.declare_entry("strap surface file", "", Patterns::Anything(),
+                    "compliant belt: STL of the strap's FEM surface in its body frame (x along "
+                    "the upper strand from the tail sprocket's tangent point, y across, the top "
+                    "face at z = 0, under the rods), relative to the case file; "
+                    "`tuberflow fem-surface` writes it from the part file.");
+  prm.declare_entry("strap offset bound", "0.1", Patterns::Double(1e-4, 1),
+                    "compliant belt: largest displacement of a rod by the strap [m]; a larger "
+                    "one stops the run with an error (it bounds the rod search, never silently).");
 }
 } // namespace
 
@@ -154,8 +168,14 @@ Paper1RigSpec Paper1RigSpec::parse_parameters(Section& s)
   r.box_floor_height = s.real("box floor height");
   r.box_overhang = s.real("box overhang");
   r.check_interval = s.real("check interval");
+  r.compliant_belt = s.boolean("compliant belt");
+  r.strap_surface_file = s.text("strap surface file");
+  r.strap_offset_bound = s.real("strap offset bound");
   if (r.enabled)
   {
+    if (r.compliant_belt && r.strap_surface_file.empty())
+      throw InputError(s.path("strap surface file") + " is empty: " + s.path("compliant belt") +
+                       " = true needs the strap's surface (inputs/paper1/strap_surface.stl)");
     if (!(r.tuber.mass_std < 0.5 * r.tuber.mean_mass))
       throw InputError(s.path("tuber mass std") + " = " + s.text("tuber mass std") +
                        " must be below half the mean mass (" + s.text("tuber mean mass") + ")");

@@ -51,6 +51,11 @@ struct Paper1RigSpec
   double box_floor_height = 0.02; ///< box floor above the floor (the domain's bottom) [m]
   double box_overhang = 0.15;     ///< the box starts this far before the plate's lower edge [m]
   double check_interval = 0.05;   ///< [s] between checks whether every tuber is settled
+  // --- compliant belt (issue 13; assumptions C1-C4 in inputs/paper1/compliant_belt.prm) ---
+  bool compliant_belt = false;     ///< the upper strand's rods ride on a coupled FEM strap
+  std::string strap_surface_file;  ///< STL of the strap's surface in its body frame (resolved)
+  double strap_offset_bound = 0;   ///< largest rod displacement by the strap allowed [m]
+  static constexpr const char* strap_wall = "belt_strap"; ///< the strap's mesh wall (Coupling)
 
   static void declare_parameters(prm::ParameterHandler& prm);
   /// Reads subsection `Paper1 rig` (the caller has not entered it). Throws InputError.
