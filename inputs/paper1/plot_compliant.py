@@ -36,31 +36,39 @@ if not cases:
     sys.exit("plot_compliant: no setting in both sweeps")
 x = range(len(cases))
 
-fig, ax = plt.subplots(figsize=(12, 4.5))
-ax.bar([i - 0.2 for i in x], [rigid[c]["relative_throughput"] for c in cases], 0.4, label="rigid belt")
-ax.bar([i + 0.2 for i in x], [compliant[c]["relative_throughput"] for c in cases], 0.4,
-       label="compliant belt (C1-C4)")
-ax.set_xticks(list(x))
-ax.set_xticklabels(cases, rotation=70, fontsize=8)
-ax.set_ylabel("T_rel by mass [%]")
-ax.set_title("Paper 1 rig: relative throughput, rigid and compliant belt")
-ax.legend()
-fig.tight_layout()
-fig.savefig(os.path.join(out, "compliant_throughput.png"), dpi=110)
 
-fig, ax = plt.subplots(figsize=(12, 4.5))
-for rows, dx, label in ((rigid, -0.15, "rigid belt"), (compliant, 0.15, "compliant belt")):
-    xs = [i + dx for i, c in enumerate(cases) if rows[c]["omega_samples"] >= 2]
-    ys = [rows[c]["omega_mean"] for c in cases if rows[c]["omega_samples"] >= 2]
-    es = [rows[c]["omega_std"] for c in cases if rows[c]["omega_samples"] >= 2]
-    ax.errorbar(xs, ys, yerr=es, fmt="o", capsize=3, label=label)
-ax.set_xticks(list(x))
-ax.set_xticklabels(cases, rotation=70, fontsize=8)
-ax.set_ylabel("omega after impact [rad/s]")
-ax.set_title("Angular velocity after the plate impact (mean +- std, settings with >= 2 tubers)")
-ax.legend()
-fig.tight_layout()
-fig.savefig(os.path.join(out, "compliant_omega.png"), dpi=110)
+def per_setting(draw, ylabel, title, name):
+    """One figure with a value per setting along x: draw(ax) plots, the rest is shared."""
+    fig, ax = plt.subplots(figsize=(12, 4.5))
+    draw(ax)
+    ax.set_xticks(list(x))
+    ax.set_xticklabels(cases, rotation=70, fontsize=8)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=110)
+
+
+def throughput(ax):
+    ax.bar([i - 0.2 for i in x], [rigid[c]["relative_throughput"] for c in cases], 0.4,
+           label="rigid belt")
+    ax.bar([i + 0.2 for i in x], [compliant[c]["relative_throughput"] for c in cases], 0.4,
+           label="compliant belt (C1-C4)")
+
+
+def omega(ax):
+    for rows, dx, label in ((rigid, -0.15, "rigid belt"), (compliant, 0.15, "compliant belt")):
+        shown = [(i, c) for i, c in enumerate(cases) if rows[c]["omega_samples"] >= 2]
+        ax.errorbar([i + dx for i, _ in shown], [rows[c]["omega_mean"] for _, c in shown],
+                    yerr=[rows[c]["omega_std"] for _, c in shown], fmt="o", capsize=3, label=label)
+
+
+per_setting(throughput, "T_rel by mass [%]", "Paper 1 rig: relative throughput, rigid and compliant belt",
+            "compliant_throughput.png")
+per_setting(omega, "omega after impact [rad/s]",
+            "Angular velocity after the plate impact (mean +- std, settings with >= 2 tubers)",
+            "compliant_omega.png")
 
 fig, ax = plt.subplots(figsize=(9, 4.5))
 max_sag = {}

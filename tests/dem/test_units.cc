@@ -304,18 +304,16 @@ TEST(UnitKinematics, ChainPathProjectionInvertsThePath)
   }
 }
 
-TEST(UnitWalls, RodBeltWindowedSearchEqualsCheckingEveryRod)
+namespace
 {
-  // Invariant: the O(1) arc-length window finds exactly the rods a brute-force loop finds.
-  RodBeltGeometry b;
-  b.path.c1 = {0, 0, 0}, b.path.c2 = {1.5, 0, 0.55}, b.path.plane_normal = {0, -1, 0};
-  b.path.radius = 0.05, b.path.speed = 1.0, b.path.phase = 0.013;
-  b.rod_radius = 0.0055, b.half_width = 0.3, b.n_rods = 120, b.offset = 0.37, b.moving = true;
-  std::mt19937_64 rng(5);
+/// Invariant: the rod belt's windowed search (closest_all) finds exactly the rods a brute-force
+/// loop over every rod finds, at `samples` random points around the belt; returns the hits.
+int expect_windowed_search_equals_brute_force(const RodBeltGeometry& b, std::mt19937_64& rng, int samples)
+{
   std::uniform_real_distribution<double> ux(-0.2, 1.8), uy(-0.4, 0.4), uz(-0.2, 0.8);
   const double reach = 0.03;
   int total = 0;
-  for (int k = 0; k < 20000; ++k)
+  for (int k = 0; k < samples; ++k)
   {
     const Vec3 p{ux(rng), uy(rng), uz(rng)};
     WallHit hits[32];
@@ -333,10 +331,30 @@ TEST(UnitWalls, RodBeltWindowedSearchEqualsCheckingEveryRod)
     for (int i = 0; i < n; ++i)
       found.push_back(hits[i].element);
     std::sort(found.begin(), found.end());
-    ASSERT_EQ(found, brute) << "at " << p.x << ", " << p.y << ", " << p.z;
+    EXPECT_EQ(found, brute) << "at " << p.x << ", " << p.y << ", " << p.z;
+    if (found != brute)
+      return total;
     total += n;
   }
-  EXPECT_GT(total, 1000) << "the sample must exercise rods";
+  return total;
+}
+
+RodBeltGeometry test_belt()
+{
+  RodBeltGeometry b;
+  b.path.c1 = {0, 0, 0}, b.path.c2 = {1.5, 0, 0.55}, b.path.plane_normal = {0, -1, 0};
+  b.path.radius = 0.05, b.path.speed = 1.0, b.path.phase = 0.013;
+  b.rod_radius = 0.0055, b.half_width = 0.3, b.n_rods = 120, b.offset = 0.37, b.moving = true;
+  return b;
+}
+} // namespace
+
+TEST(UnitWalls, RodBeltWindowedSearchEqualsCheckingEveryRod)
+{
+  // Invariant: the O(1) arc-length window finds exactly the rods a brute-force loop finds.
+  std::mt19937_64 rng(5);
+  EXPECT_GT(expect_windowed_search_equals_brute_force(test_belt(), rng, 20000), 1000)
+      << "the sample must exercise rods";
 }
 
 TEST(UnitWalls, CompliantRodBeltSearchEqualsCheckingEveryRod)
@@ -344,10 +362,7 @@ TEST(UnitWalls, CompliantRodBeltSearchEqualsCheckingEveryRod)
   // The same invariant for a compliant belt (rods of the upper strand displaced along the
   // strand's normal by up to 40 mm, both ways, as carry_rods does): the strand window and the
   // rigid window together find exactly the rods a brute-force loop finds, each once.
-  RodBeltGeometry b;
-  b.path.c1 = {0, 0, 0}, b.path.c2 = {1.5, 0, 0.55}, b.path.plane_normal = {0, -1, 0};
-  b.path.radius = 0.05, b.path.speed = 1.0, b.path.phase = 0.013;
-  b.rod_radius = 0.0055, b.half_width = 0.3, b.n_rods = 120, b.offset = 0.37, b.moving = true;
+  RodBeltGeometry b = test_belt();
   const ChainPath::Frame f = b.path.frame();
   b.rod_offset.assign(b.n_rods, Vec3{});
   b.rod_offset_velocity.assign(b.n_rods, Vec3{});
@@ -364,31 +379,8 @@ TEST(UnitWalls, CompliantRodBeltSearchEqualsCheckingEveryRod)
       b.max_offset = std::max(b.max_offset, std::abs(hk));
     }
   }
-  std::uniform_real_distribution<double> ux(-0.2, 1.8), uy(-0.4, 0.4), uz(-0.2, 0.8);
-  const double reach = 0.03;
-  int total = 0;
-  for (int k = 0; k < 40000; ++k)
-  {
-    const Vec3 p{ux(rng), uy(rng), uz(rng)};
-    WallHit hits[32];
-    const int n = b.closest_all(p, reach, hits, 32);
-    std::vector<int> brute;
-    for (int r = 0; r < b.n_rods; ++r)
-    {
-      Vec3 c, v, w;
-      b.rod_state(r, c, v, w);
-      WallHit h;
-      if (CylinderGeometry{c, b.path.plane_normal, b.rod_radius, b.half_width}.closest(p, reach, h))
-        brute.push_back(r);
-    }
-    std::vector<int> found;
-    for (int i = 0; i < n; ++i)
-      found.push_back(hits[i].element);
-    std::sort(found.begin(), found.end());
-    ASSERT_EQ(found, brute) << "at " << p.x << ", " << p.y << ", " << p.z;
-    total += n;
-  }
-  EXPECT_GT(total, 1000) << "the sample must exercise rods";
+  EXPECT_GT(expect_windowed_search_equals_brute_force(b, rng, 40000), 1000)
+      << "the sample must exercise rods";
 }
 
 TEST(UnitStl, ReadsAsciiAndBinaryAndMergesVertices)
