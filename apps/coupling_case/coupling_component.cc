@@ -410,6 +410,8 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
   p.observer->record_energies = true;
   p.observer->checkpoint_name = "coupling" + p.suffix();
+  if (!p.name.empty()) // several parts: say which one failed
+    p.observer->part_label = "coupled part '" + p.name + "' (wall " + p.params.mesh_wall + ")";
 }
 
 void CouplingComponent::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)

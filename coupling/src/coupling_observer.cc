@@ -292,7 +292,16 @@ void CouplingObserver::advance_fem(const std::vector<double>& load)
 {
   const auto t0 = clock::now();
   fem_.set_surface_forces(load);
-  fem_.advance();
+  try
+  {
+    fem_.advance();
+  }
+  catch (const std::runtime_error& e)
+  {
+    if (part_label.empty())
+      throw;
+    throw std::runtime_error(part_label + ": " + e.what());
+  }
   fem_.surface_displacement(u_);
   current_.fem_seconds += seconds_since(t0);
   current_.fem_iterations += fem_.statistics().iterations;

@@ -135,6 +135,9 @@ public:
 
   /// Prefix of its checkpoint tables (NAME_state, NAME_window_sums): one per coupled part.
   std::string checkpoint_name = "coupling";
+  /// Names the part in the errors of its FEM steps ("coupled part 'b3' (wall blade_3): ..."),
+  /// empty: no prefix.
+  std::string part_label;
   /// Called (on every rank) when a window is complete, e.g. with SeriesWriter::add. It runs inside
   /// after_forces() of the window's last step (particle velocities half a step behind).
   std::function<void(const WindowRecord&)> on_window;
