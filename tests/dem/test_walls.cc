@@ -335,6 +335,30 @@ TEST(Walls, MeshCandidatesAreTheTrianglesWithinReachAfterAnyMotion)
 // every rod on the upper strand is displaced by that along z (no axial offset) and moves with
 // V + w_z + V g / (1 + eps) (its rate along the moving rod); rods elsewhere stay rigid; a sphere
 // resting on a carried rod hands its whole contact force to the carrier.
+namespace
+{
+/// A strap [0, length] x [-0.05, 0.05] m: its top face z = 0 and bottom face z = -0.01 m, ten
+/// cells of two triangles each along x; externally driven (its vertices set by the test).
+MeshGeometry strap_mesh(double length)
+{
+  MeshGeometry strap;
+  const int nx = 10;
+  for (int z = 0; z <= 1; ++z)
+    for (int i = 0; i <= nx; ++i)
+      for (int j = 0; j <= 1; ++j)
+        strap.body_vertices.push_back({length * i / nx, -0.05 + 0.1 * j, -0.01 * z});
+  for (int z = 0; z <= 1; ++z)
+    for (int i = 0; i < nx; ++i)
+    {
+      const int a = z * 2 * (nx + 1) + 2 * i, c = a + 2;
+      strap.triangles.push_back({a, c, c + 1});
+      strap.triangles.push_back({a, c + 1, a + 1});
+    }
+  strap.externally_driven = true;
+  return strap;
+}
+} // namespace
+
 TEST(Walls, CarriedRodsFollowTheirStrapAndHandItTheirLoads)
 {
   const double L = 1.0, V = 0.4, g = 0.01, eps = 0.05, wz = 0.05;
@@ -344,21 +368,8 @@ TEST(Walls, CarriedRodsFollowTheirStrapAndHandItTheirLoads)
   b.n_rods = 44, b.start_time = 0;
   b.carriers = {1}, b.carrier_reach = 0.02, b.offset_bound = 0.05;
   // Strand: z = radius (upper, "up" = plane_normal x u = +z). Strap top at the rods' bottom; its
-  // rest length L / (1 + eps) is stretched to L. Top face and bottom face (10 mm lower).
-  MeshGeometry strap;
-  const int nx = 10;
-  for (int z = 0; z <= 1; ++z)
-    for (int i = 0; i <= nx; ++i)
-      for (int j = 0; j <= 1; ++j)
-        strap.body_vertices.push_back({L / (1 + eps) * i / nx, -0.05 + 0.1 * j, -0.01 * z});
-  for (int z = 0; z <= 1; ++z)
-    for (int i = 0; i < nx; ++i)
-    {
-      const int a = z * 2 * (nx + 1) + 2 * i, c = a + 2;
-      strap.triangles.push_back({a, c, c + 1});
-      strap.triangles.push_back({a, c + 1, a + 1});
-    }
-  strap.externally_driven = true;
+  // rest length L / (1 + eps) is stretched to L.
+  const MeshGeometry strap = strap_mesh(L / (1 + eps));
   Kinematics placed;
   placed.placed = true;
   placed.placement_c = {0, 0, b.path.radius - b.rod_radius}; // identity rotation

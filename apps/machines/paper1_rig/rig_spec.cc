@@ -54,6 +54,11 @@ void declare_geometry(ParameterHandler& prm)
                     "The box starts this far (x) before the plate's lower edge [m].");
   prm.declare_entry("check interval", "0.05", Patterns::Double(1e-4, 10),
                     "Time between checks whether every tuber is retained or gone [s].");
+}
+
+/// The compliant belt (issue 13; inputs/paper1/compliant_belt.prm): declared and read together.
+void declare_compliant_belt(ParameterHandler& prm)
+{
   prm.declare_entry(
       "compliant belt", "false", Patterns::Bool(),
       "false: rigid rod chain. true: the rods of the upper strand ride on a rubber strap, a "
@@ -68,6 +73,16 @@ void declare_geometry(ParameterHandler& prm)
   prm.declare_entry("strap offset bound", "0.1", Patterns::Double(1e-4, 1),
                     "compliant belt: largest displacement of a rod by the strap [m]; a larger "
                     "one stops the run with an error (it bounds the rod search, never silently).");
+}
+
+void parse_compliant_belt(Section& s, Paper1RigSpec& r)
+{
+  r.compliant_belt = s.boolean("compliant belt");
+  r.strap_surface_file = s.text("strap surface file");
+  r.strap_offset_bound = s.real("strap offset bound");
+  if (r.compliant_belt && r.strap_surface_file.empty())
+    throw InputError(s.path("strap surface file") + " is empty: " + s.path("compliant belt") +
+                     " = true needs the strap's surface (inputs/paper1/strap_surface.stl)");
 }
 } // namespace
 
@@ -116,6 +131,7 @@ void Paper1RigSpec::declare_parameters(ParameterHandler& prm)
   prm.declare_entry("box material", "", Required(Patterns::Anything()),
                     "Material of the retention box.");
   declare_geometry(prm);
+  declare_compliant_belt(prm);
   prm.leave_subsection();
 }
 
@@ -168,14 +184,9 @@ Paper1RigSpec Paper1RigSpec::parse_parameters(Section& s)
   r.box_floor_height = s.real("box floor height");
   r.box_overhang = s.real("box overhang");
   r.check_interval = s.real("check interval");
-  r.compliant_belt = s.boolean("compliant belt");
-  r.strap_surface_file = s.text("strap surface file");
-  r.strap_offset_bound = s.real("strap offset bound");
   if (r.enabled)
   {
-    if (r.compliant_belt && r.strap_surface_file.empty())
-      throw InputError(s.path("strap surface file") + " is empty: " + s.path("compliant belt") +
-                       " = true needs the strap's surface (inputs/paper1/strap_surface.stl)");
+    parse_compliant_belt(s, r);
     if (!(r.tuber.mass_std < 0.5 * r.tuber.mean_mass))
       throw InputError(s.path("tuber mass std") + " = " + s.text("tuber mass std") +
                        " must be below half the mean mass (" + s.text("tuber mean mass") + ")");
