@@ -39,13 +39,23 @@ void rest_box(const Wall& carrier, const Vec3& origin, const Vec3& e, const Vec3
     ix.lo.y = std::min(ix.lo.y, eta - reach), ix.hi.y = std::max(ix.hi.y, eta + reach);
     ix.lo.z = std::min(ix.lo.z, w - reach), ix.hi.z = std::max(ix.hi.z, w + reach);
   }
+  ix.facing.clear();
+  for (std::size_t q = 0; q < m.triangles.size(); ++q)
+  {
+    const auto& tri = m.triangles[q];
+    const Vec3 a = carrier.pose().to_world(m.body_vertices[tri[0]]);
+    const Vec3 b = carrier.pose().to_world(m.body_vertices[tri[1]]);
+    const Vec3 c = carrier.pose().to_world(m.body_vertices[tri[2]]);
+    if (dot(cross(b - a, c - a), n) > 0) // either winding: its projection decides in locate()
+      ix.facing.push_back(static_cast<std::int32_t>(q));
+  }
 }
 
 /// The deformed carrier projected onto the strand plane and binned by station.
 void project_and_bin(const MeshGeometry& m, const Vec3& origin, const Vec3& t, const Vec3& e,
                      const Vec3& n, CarrierIndex& ix)
 {
-  const std::size_t nv = m.vertices.size(), nt = m.triangles.size();
+  const std::size_t nv = m.vertices.size();
   ix.sigma.resize(nv), ix.eta.resize(nv), ix.w.resize(nv);
   double s_min = 1e300, s_max = -1e300;
   for (std::size_t v = 0; v < nv; ++v)
@@ -55,8 +65,9 @@ void project_and_bin(const MeshGeometry& m, const Vec3& origin, const Vec3& t, c
     s_min = std::min(s_min, ix.sigma[v]), s_max = std::max(s_max, ix.sigma[v]);
   }
   double width = 0;
-  for (const auto& tri : m.triangles)
+  for (const std::int32_t q : ix.facing)
   {
+    const auto& tri = m.triangles[q];
     const double a = ix.sigma[tri[0]], b = ix.sigma[tri[1]], c = ix.sigma[tri[2]];
     width = std::max(width, std::max({a, b, c}) - std::min({a, b, c}));
   }
@@ -67,8 +78,9 @@ void project_and_bin(const MeshGeometry& m, const Vec3& origin, const Vec3& t, c
     return std::min(n_bins - 1, static_cast<std::size_t>(std::max(0.0, (s - s_min) / ix.bin)));
   };
   ix.start.assign(n_bins + 1, 0);
-  for (const auto& tri : m.triangles)
+  for (const std::int32_t q : ix.facing)
   {
+    const auto& tri = m.triangles[q];
     const double a = ix.sigma[tri[0]], b = ix.sigma[tri[1]], c = ix.sigma[tri[2]];
     for (std::size_t k = bin_of(std::min({a, b, c})); k <= bin_of(std::max({a, b, c})); ++k)
       ++ix.start[k + 1];
@@ -77,12 +89,12 @@ void project_and_bin(const MeshGeometry& m, const Vec3& origin, const Vec3& t, c
     ix.start[k + 1] += ix.start[k];
   ix.tri.resize(ix.start.back());
   ix.fill.assign(ix.start.begin(), ix.start.end() - 1);
-  for (std::size_t q = 0; q < nt; ++q)
+  for (const std::int32_t q : ix.facing)
   {
     const auto& tri = m.triangles[q];
     const double a = ix.sigma[tri[0]], b = ix.sigma[tri[1]], c = ix.sigma[tri[2]];
     for (std::size_t k = bin_of(std::min({a, b, c})); k <= bin_of(std::max({a, b, c})); ++k)
-      ix.tri[ix.fill[k]++] = static_cast<std::int32_t>(q);
+      ix.tri[ix.fill[k]++] = q;
   }
 }
 
@@ -162,6 +174,9 @@ void DemSolver::carry_rods()
     for (std::size_t k = 0; k < n; ++k)
     {
       const double s = belt->path.phase + belt->offset + static_cast<double>(k) * (f.total / belt->n_rods);
+      const double s_wrapped = std::fmod(s, f.total);
+      if ((s_wrapped < 0 ? s_wrapped + f.total : s_wrapped) >= f.L)
+        continue; // not on the upper strand (0 <= s < L): rigid, as the search (walls.cc)
       Vec3 c, tangent;
       belt->path.at(f, s, c, tangent);
       if (dot(tangent, t) < 1.0 - 1e-9) // on a sprocket arc or the lower strand: rigid

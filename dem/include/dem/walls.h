@@ -129,6 +129,9 @@ struct RodBeltGeometry
   {
     Vec3 lo, hi;                       ///< rest extent (y: eta, z: w), widened by carrier_reach [m]
     std::vector<double> sigma, eta, w; ///< per vertex [m]
+    /// The triangles facing up (rest normal . up > 0): the top face the rods sit on; side and
+    /// bottom faces are never the highest, so only these are binned.
+    std::vector<std::int32_t> facing;
     double sigma0 = 0, bin = 0;        ///< first bin's start and bin width [m]
     std::vector<std::uint32_t> start;  ///< CSR over bins
     std::vector<std::int32_t> tri;
