@@ -288,6 +288,15 @@ SolveStatistics ReplicatedElasticSolver::solve_mass(const double c_M, const Vect
 
 bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f) const
 {
+  if (linearised_) // f_int(u_0) + K_T(u_0) (u - u_0)
+  {
+    Vector du = u;
+    du -= linear_u0_;
+    f.reinit(dof_handler_.n_dofs());
+    linear_tangent_.vmult(f, du);
+    f += linear_f0_;
+    return true;
+  }
   f.reinit(dof_handler_.n_dofs());
   const QGauss<3> quadrature(fe_.degree + 1);
   FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
@@ -313,6 +322,11 @@ bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f
 
 bool ReplicatedElasticSolver::assemble_tangent(const Vector& u)
 {
+  if (linearised_)
+  {
+    tangent_matrix_.copy_from(linear_tangent_);
+    return true;
+  }
   tangent_matrix_ = 0.0;
   const QGauss<3> quadrature(fe_.degree + 1);
   FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
@@ -387,6 +401,56 @@ void ReplicatedElasticSolver::refactorise_tangent(const double c_M, const double
   tangent_.version = ++next_tangent_version_;
 }
 
+void ReplicatedElasticSolver::linearise_about(const Vector& u0)
+{
+  AssertThrow(model_ == MaterialModel::neo_hookean,
+              ExcMessage("linearise_about() needs Material model/Model = neo-Hookean"));
+  linearised_ = false;
+  if (!assemble_internal_force(u0, linear_f0_) || !assemble_tangent(u0))
+    throw NewtonError("fem: the state to linearise about has an inverted element (det F <= 0)");
+  linear_w0_ = strain_energy(u0);
+  linear_tangent_.reinit(pattern_);
+  linear_tangent_.copy_from(tangent_matrix_);
+  linear_u0_ = u0;
+  linear_g0_ = linear_f0_;
+  Vector t = make_vector();
+  linear_tangent_.vmult(t, u0);
+  linear_g0_ -= t;
+  linearised_ = true;
+  ++linearisation_version_;
+  tangent_ = TangentState(); // the next solve factorises J with K_T(u_0)
+}
+
+void ReplicatedElasticSolver::restore_linearisation(const Vector& u0, const unsigned long long version)
+{
+  if (version == linearisation_version_)
+    return;
+  linearise_about(u0);
+  linearisation_version_ = version;
+}
+
+NewtonStatistics ReplicatedElasticSolver::solve_linearised(const double c_M, const double c_D,
+                                                           const double c_int, const Vector& b,
+                                                           const Vector& u_D, Vector& u)
+{
+  // c_M M u + c_D K_0 u + c_int (f_0 + K_T0 (u - u_0)) = b  <=>  J u = b - c_int g_0,
+  // g_0 = f_0 - K_T0 u_0: one solve with the factorised J, no residual needed.
+  if (tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D || tangent_.c_int != c_int)
+    refactorise_tangent(c_M, c_D, c_int, u);
+  Vector r = b;
+  r.add(-c_int, linear_g0_);
+  Vector u_new = make_vector();
+  tangent_operator_.solve(r, u_D, u_new);
+  Vector du = u_new;
+  du -= u;
+  u.swap(u_new);
+  NewtonStatistics stats;
+  stats.iterations = 1;
+  stats.step_lengths.push_back(1.0);
+  stats.increment_norms.push_back(du.l2_norm());
+  return stats;
+}
+
 void ReplicatedElasticSolver::restore_tangent(const TangentState& state)
 {
   if (state.version == tangent_.version)
@@ -451,6 +515,8 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
     stats.residual_norms.push_back(res);
     stats.residual_reference = std::max(b_free.l2_norm(), res);
   };
+  if (linearised_)
+    return solve_linearised(c_M, c_D, c_int, b, u_D, u);
   start();
   const double theta_max = newton_.tangent_update_contraction;
   bool refresh = theta_max == 0.0; // full Newton: a new tangent at every iterate, the first too
@@ -520,6 +586,12 @@ double ReplicatedElasticSolver::strain_energy(const Vector& u) const
 {
   if (model_ == MaterialModel::linear)
     return 0.5 * stiffness_.matrix_scalar_product(u, u);
+  if (linearised_) // W(u_0) + f_0.du + 1/2 du.K_T(u_0) du
+  {
+    Vector du = u;
+    du -= linear_u0_;
+    return linear_w0_ + linear_f0_ * du + 0.5 * linear_tangent_.matrix_scalar_product(du, du);
+  }
   const QGauss<3> quadrature(fe_.degree + 1);
   FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
   std::vector<Tensor<2, 3>> grad_u(quadrature.size());

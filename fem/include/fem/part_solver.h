@@ -26,6 +26,14 @@ struct PartSolverParameters
 {
   PartSolver solver = PartSolver::direct;
   unsigned int modes = 20; ///< k, eigenmodes of the modal model [-]
+  /// Dynamics = linearised: a neo-Hookean part started from its static solution moves by the
+  /// linearisation about that prestressed state (ReplicatedElasticSolver::linearise_about);
+  /// Solver = direct only, Dirichlet data constant in time.
+  bool linearised = false;
+  /// Dynamics = linearised: the expansion point moves to the current state when a displacement
+  /// component has changed by more than this since the last one [m]; 0 = never (the static
+  /// state for the whole run).
+  double relinearisation_distance = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   /// Reads subsection "Coupled part".

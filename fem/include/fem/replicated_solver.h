@@ -145,6 +145,28 @@ public:
   /// Refactorises the tangent at `state` unless it is the current one.
   void restore_tangent(const TangentState& state);
 
+  /// Neo-Hookean model only: from now on the internal force is its first-order expansion about
+  /// the state u_0 (a prestressed static equilibrium),
+  ///   f_int(u) ~ f_int(u_0) + K_T(u_0) (u - u_0),
+  /// with K_T(u_0) its consistent tangent (material and geometric - prestress - stiffness), and
+  /// the stored energy W(u_0) + f_int(u_0).du + 1/2 du.K_T(u_0) du, du = u - u_0: small
+  /// vibrations about u_0 (Bathe 2014, "Finite Element Procedures", sec. 6.3 and 9.1; Wriggers
+  /// 2008, sec. 4.2). The equations are linear, so the step matrix J = c_M M + c_D K_0 +
+  /// c_int K_T(u_0) is factorised once for a fixed time step and solve_nonlinear() is one exact
+  /// correction: a step costs mat-vecs and two triangular solves instead of Newton iterations
+  /// with a cell loop each. Valid while the motion about u_0 is small against the part's size
+  /// and the Dirichlet data keep their values of u_0 (coupling/README.md, "Linearised
+  /// dynamics"). Throws NewtonError if u_0 has an inverted element.
+  /// Called again (Coupled part/Relinearisation distance), it moves the expansion point to the
+  /// current state: a piecewise linearisation that follows the slow change of the prestress.
+  void linearise_about(const Vector& u0);
+  bool linearised() const { return linearised_; }
+  const Vector& linearisation_point() const { return linear_u0_; }
+  /// Increases with every linearise_about() (a saved state restores its expansion point).
+  unsigned long long linearisation_version() const { return linearisation_version_; }
+  /// linearise_about(u0) unless `version` is the current one; the version is then `version`.
+  void restore_linearisation(const Vector& u0, unsigned long long version);
+
 private:
   /// A_ff factorised, with the free-row entries of A's Dirichlet columns for the lifting.
   struct FactorisedOperator
@@ -172,6 +194,9 @@ private:
   double newton_correction(double c_M, double c_D, double c_int, const Vector& b,
                            const Vector& u_D, unsigned int k, Vector& u, Vector& R, Vector& R_new,
                            Vector& du);
+  /// solve_nonlinear() of the linearised model: one solve with the factorised step matrix.
+  NewtonStatistics solve_linearised(double c_M, double c_D, double c_int, const Vector& b,
+                                    const Vector& u_D, Vector& u);
   Vector dirichlet_vector(const DirichletValues& dirichlet) const;
   void collect_dirichlet_dofs(const std::set<dealii::types::boundary_id>& ids);
   SparseRows restrict_rows(const Matrix& A, bool free_columns_only) const;
@@ -194,6 +219,12 @@ private:
   double operator_c_M_ = -1.0, operator_c_K_ = -1.0;
   FactorisedOperator tangent_operator_;
   TangentState tangent_;
+  /// linearise_about(): u_0, f_int(u_0), W(u_0) and K_T(u_0) (unconstrained).
+  bool linearised_ = false;
+  Vector linear_u0_, linear_f0_, linear_g0_; ///< g_0 = f_0 - K_T(u_0) u_0
+  double linear_w0_ = 0.0;
+  Matrix linear_tangent_;
+  unsigned long long linearisation_version_ = 0;
   unsigned long long next_tangent_version_ = 0; ///< every factorisation gets a new version
   FactorisationStatistics factorisation_;
 };
