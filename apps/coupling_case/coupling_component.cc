@@ -398,6 +398,7 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   {
     const dem::Kinematics motion = wall.motion();
     o.boundary_motion = [motion](double t) { return rigid_motion(motion.at(t)); };
+    o.steady_boundary_motion = motion.type == dem::Kinematics::Type::fixed;
   }
   try
   {
@@ -508,6 +509,7 @@ util::Json CouplingComponent::part_summary(const CoupledPart& p) const
   k["fem_support_reaction_N"] = {p.final_reaction[0], p.final_reaction[1], p.final_reaction[2]};
   // Steps whose Newton failed whole and were retaken in substeps (fem_part_integrated.cc).
   k["fem_substepped_steps"] = static_cast<double>(p.fem->statistics().substepped_steps);
+  k["fem_relinearisations"] = static_cast<double>(p.fem->statistics().relinearisations);
   return k;
 }
 

@@ -78,6 +78,8 @@ private:
     std::vector<double> surface_forces;
     FemStepStatistics statistics;
     fem::ReplicatedElasticSolver::TangentState tangent;
+    dealii::Vector<double> linearisation_point; ///< Dynamics = linearised (direct solver)
+    unsigned long long linearisation_version = 0;
   };
 
   void create_solver();
@@ -120,6 +122,9 @@ private:
   double sum(double local) const;
   MPI_Comm mesh_comm() const { return is_replicated<Solver> ? MPI_COMM_SELF : comm_; }
   State make_state() const;
+  /// Dynamics = linearised: a new expansion point at u_n once u_n is farther than Coupled
+  /// part/Relinearisation distance from the last one (max norm over the dofs).
+  void relinearise_if_moved();
   Snapshot snapshot() const;
   void restore(const Snapshot& s);
   std::string kind() const;
@@ -312,6 +317,9 @@ void IntegratedFemPart<Solver>::set_initial_state()
       }
     }
   }
+  if constexpr (std::is_same_v<Solver, fem::ReplicatedElasticSolver>)
+    if (setup_.parameters.coupled.linearised) // small motions about the static start
+      solver_->linearise_about(state_.u);
   if (setup_.dynamic())
   {
     integrator_ = std::make_unique<fem::TimeIntegratorT<Solver>>(
@@ -481,6 +489,7 @@ void IntegratedFemPart<Solver>::advance()
 {
   Timer timer;
   const double t_n = state_.time, t_np1 = t_n + dt_;
+  relinearise_if_moved();
   const fem::DirichletValues& dirichlet = dirichlet_values(t_np1); // no copy per step
   previous_ = state_;
   has_previous_ = true;
@@ -691,11 +700,37 @@ void IntegratedFemPart<Solver>::write_output()
 }
 
 template <class Solver>
+void IntegratedFemPart<Solver>::relinearise_if_moved()
+{
+  if constexpr (std::is_same_v<Solver, fem::ReplicatedElasticSolver>)
+  {
+    const double distance = setup_.parameters.coupled.relinearisation_distance;
+    if (!solver_->linearised() || distance == 0.0)
+      return;
+    const Vector& u0 = solver_->linearisation_point();
+    for (unsigned int i = 0; i < state_.u.size(); ++i)
+      if (std::abs(state_.u[i] - u0[i]) > distance)
+      {
+        solver_->linearise_about(state_.u);
+        ++statistics_.relinearisations;
+        return;
+      }
+  }
+}
+
+template <class Solver>
 typename IntegratedFemPart<Solver>::Snapshot IntegratedFemPart<Solver>::snapshot() const
 {
-  Snapshot s{state_, previous_, step_surface_forces_, has_previous_, surface_forces_, statistics_, {}};
+  Snapshot s{state_, previous_, step_surface_forces_, has_previous_, surface_forces_, statistics_, {}, {}, 0};
   if constexpr (std::is_same_v<Solver, fem::ReplicatedElasticSolver>)
+  {
     s.tangent = solver_->tangent_state();
+    if (solver_->linearised())
+    {
+      s.linearisation_point = solver_->linearisation_point();
+      s.linearisation_version = solver_->linearisation_version();
+    }
+  }
   return s;
 }
 
@@ -711,7 +746,11 @@ void IntegratedFemPart<Solver>::restore(const Snapshot& s)
   apply_surface_forces();
   if constexpr (std::is_same_v<Solver, fem::ReplicatedElasticSolver>)
     if (solver_->model() != fem::MaterialModel::linear)
+    {
+      if (solver_->linearised()) // first the expansion point the tangent belongs to
+        solver_->restore_linearisation(s.linearisation_point, s.linearisation_version);
       solver_->restore_tangent(s.tangent); // the same factor: bitwise the same continuation
+    }
 }
 
 template <class Solver>
@@ -760,7 +799,8 @@ void IntegratedFemPart<Solver>::from_global(const std::vector<double>& values, V
 template <class Solver>
 std::string IntegratedFemPart<Solver>::kind() const
 {
-  return setup_.parameters.coupled.solver_name() + " " + fem::material_model_name(solver_->model());
+  return setup_.parameters.coupled.solver_name() + " " + fem::material_model_name(solver_->model()) +
+         (setup_.parameters.coupled.linearised ? " linearised" : "");
 }
 
 template <class Solver>
@@ -788,6 +828,9 @@ void IntegratedFemPart<Solver>::write_checkpoint(const std::string& file) const
     const auto& t = s.tangent;
     w.add("tangent u", t.version == 0 ? std::vector<double>() : to_global(t.u));
     w.add("tangent coefficients", {t.c_M, t.c_D, t.c_int, t.version == 0 ? 0.0 : 1.0});
+    w.add("linearisation point", s.linearisation_version == 0 ? std::vector<double>()
+                                                              : to_global(s.linearisation_point));
+    w.add("relinearisations", double(s.statistics.relinearisations));
   }
   w.add_text("output records", writer_ ? pack_records(writer_->records()) : std::string());
   if (Utilities::MPI::this_mpi_process(comm_) == 0)
@@ -809,7 +852,7 @@ void IntegratedFemPart<Solver>::read_checkpoint(const std::string& file)
   require_same("ranks", is_replicated<Solver> ? 1.0 : double(Utilities::MPI::n_mpi_processes(comm_)));
   require_same("time step", dt_);
   const std::size_t n = statistics_.dofs;
-  Snapshot s{make_state(), make_state(), {}, false, {}, {}, {}};
+  Snapshot s{make_state(), make_state(), {}, false, {}, {}, {}, {}, 0};
   const auto read_state = [&](const std::string& name, State& st) {
     from_global(r.get(name + " u", n), st.u);
     from_global(r.get(name + " v", n), st.v);
@@ -838,6 +881,13 @@ void IntegratedFemPart<Solver>::read_checkpoint(const std::string& file)
       // The restarted part refactorises the checkpoint's tangent (the same numbers as the
       // interrupted run's factor): a version no factor of this solver has forces it.
       s.tangent.version = ~0ull;
+    }
+    if (solver_->linearised())
+    {
+      s.linearisation_point = solver_->make_vector();
+      from_global(r.get("linearisation point", n), s.linearisation_point);
+      s.linearisation_version = ~0ull; // as the tangent: re-expanded at the checkpoint's point
+      s.statistics.relinearisations = static_cast<unsigned long long>(r.scalar("relinearisations"));
     }
   }
   restore(s);

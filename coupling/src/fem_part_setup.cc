@@ -38,6 +38,29 @@ double PartSetup::traction_factor(const double t) const
   return fem::ramp_factor(t, parameters.boundary.ramp_time);
 }
 
+namespace
+{
+/// Coupled part/Dynamics = linearised: InputError unless the part can be linearised about its
+/// static start (ReplicatedElasticSolver::linearise_about).
+void require_linearisable(const PartSetup& setup)
+{
+  const std::string key = setup.options.part_file + ": Coupled part/Dynamics";
+  const fem::CaseParameters& p = setup.parameters;
+  fem::require(p.materials.model == fem::MaterialModel::neo_hookean, key, "linearised",
+               "nonlinear with Material model/Model = linear (that model is linear already)");
+  fem::require(p.coupled.solver == fem::PartSolver::direct, key, "linearised",
+               "nonlinear unless Coupled part/Solver = direct");
+  fem::require(setup.dynamic() && p.time.start_from_static, key, "linearised",
+               "nonlinear unless the part is dynamic with Time/Start from static solution = true "
+               "(the state it is linearised about)");
+  fem::require(!p.boundary.time_dependent(), key, "linearised",
+               "nonlinear unless Boundary conditions/Ramp time = 0 and Hub angular velocity = 0 "
+               "(Dirichlet data constant in time)");
+  fem::require(!setup.options.boundary_motion || setup.options.steady_boundary_motion, key,
+               "linearised", "nonlinear for a part on a moving wall (its clamp moves)");
+}
+} // namespace
+
 PartSetup read_part_setup(const FemPartOptions& options)
 {
   PartSetup setup;
@@ -68,6 +91,11 @@ PartSetup read_part_setup(const FemPartOptions& options)
                options.part_file + ": Coupled part/Solver", "modal",
                "direct | iterative with Material model/Model = neo-Hookean (the modal model is "
                "linear)");
+  if (solver.linearised)
+    require_linearisable(setup);
+  fem::require(solver.linearised || solver.relinearisation_distance == 0.0,
+               options.part_file + ": Coupled part/Relinearisation distance",
+               solver.relinearisation_distance, "0 unless Coupled part/Dynamics = linearised");
   return setup;
 }
 

@@ -73,6 +73,8 @@ struct FemStepStatistics
   unsigned long long dofs = 0; ///< number of unknowns [-]
   /// Steps whose Newton solve failed whole and were taken again in substeps, since the start [-]
   unsigned long long substepped_steps = 0;
+  /// Coupled part/Dynamics = linearised: moves of the expansion point since the start [-]
+  unsigned long long relinearisations = 0;
 };
 
 struct FemPartOptions
@@ -84,6 +86,8 @@ struct FemPartOptions
   std::string output_name = "fem";    ///< their base name: NAME.pvd, NAME_0000.vtu, ...
   /// Optional rigid motion of the clamped boundary (overrides the part file's own motion).
   std::function<RigidMotion(double t)> boundary_motion;
+  /// boundary_motion gives the same motion at every t (a fixed placement of the part).
+  bool steady_boundary_motion = false;
   /// With override_gravity: g [m/s^2] instead of the part file's Boundary conditions/Gravity
   /// (a coupled run gives its parts the DEM case's gravity).
   bool override_gravity = false;
