@@ -11,7 +11,12 @@
 //   velocity = (sum_a lambda_a n.v_a + (V - sum_a lambda_a t.v_a) dw/dsigma) n,
 // the total rate of w along the rod (V: rod speed along the strand; the strap's own axial
 // velocity t.v_a carries its shape with it). The rod stays rigid and straight: it translates
-// along n only (no tilt across the belt, no axial offset).
+// along n only (no tilt across the belt, no axial offset). It lies across the strap's whole
+// width, so w_k, dw/dsigma and the strap's velocity are the 3-point Gauss averages over the
+// stations eta_j = eta_mid + xi_j b/2 across (RodBeltGeometry::carrier_stations), and its force
+// goes to the strap as the matching uniform line load: weight_j of it at station j. (A point
+// load on the strap's centre line dented the 10 mm strap locally, a compressed spot that made
+// every Newton step of the full model strongly nonlinear and a linearised one unstable.)
 #include "dem/solver.h"
 
 #include <algorithm>
@@ -24,6 +29,13 @@ namespace tuberflow::dem
 namespace
 {
 using CarrierIndex = RodBeltGeometry::CarrierIndex;
+
+/// Gauss-Legendre stations across the strap (RodBeltGeometry::carrier_stations): xi of the half
+/// width and weights (summing to 1).
+constexpr double station_xi[RodBeltGeometry::carrier_stations] = {0.0, -0.77459666924148338,
+                                                                  0.77459666924148338};
+constexpr double station_weight[RodBeltGeometry::carrier_stations] = {8.0 / 18.0, 5.0 / 18.0,
+                                                                      5.0 / 18.0};
 
 /// The carrier's rest extent across the strand (eta) and normal to it (w), widened by reach;
 /// along the strand its deformed projection decides (a stretched strap reaches farther).
@@ -39,6 +51,8 @@ void rest_box(const Wall& carrier, const Vec3& origin, const Vec3& e, const Vec3
     ix.lo.y = std::min(ix.lo.y, eta - reach), ix.hi.y = std::max(ix.hi.y, eta + reach);
     ix.lo.z = std::min(ix.lo.z, w - reach), ix.hi.z = std::max(ix.hi.z, w + reach);
   }
+  ix.eta_mid = 0.5 * (ix.lo.y + ix.hi.y);
+  ix.half_width = 0.5 * (ix.hi.y - ix.lo.y) - reach;
   ix.facing.clear();
   for (std::size_t q = 0; q < m.triangles.size(); ++q)
   {
@@ -189,15 +203,28 @@ void DemSolver::carry_rods()
         if (eta < ix.lo.y || eta > ix.hi.y || height < ix.lo.z || height > ix.hi.z)
           continue;
         const MeshGeometry& m = walls_[belt->carriers[j]].mesh();
-        const Station st = locate(m, ix, dot(d, t), eta);
-        if (st.triangle < 0)
+        // The rod across the strap's width: its height and rate the Gauss average over the
+        // stations across (all on the strap, or the rod is not carried by it).
+        RodBeltGeometry::CarrierPoint cp;
+        double w_mean = 0, dw_mean = 0, vn = 0, vt = 0;
+        bool on_strap = true;
+        for (int a = 0; a < RodBeltGeometry::carrier_stations && on_strap; ++a)
+        {
+          const Station st = locate(m, ix, dot(d, t), ix.eta_mid + station_xi[a] * ix.half_width);
+          on_strap = st.triangle >= 0;
+          if (!on_strap)
+            break;
+          const auto& tri = m.triangles[st.triangle];
+          for (int b = 0; b < 3; ++b)
+            vn += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], up),
+            vt += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], t);
+          w_mean += station_weight[a] * st.w;
+          dw_mean += station_weight[a] * st.dw_dsigma;
+          cp.triangle[a] = st.triangle, cp.bary[a] = st.lambda;
+        }
+        if (!on_strap)
           continue;
-        const auto& tri = m.triangles[st.triangle];
-        double vn = 0, vt = 0;
-        for (int a = 0; a < 3; ++a)
-          vn += st.lambda[a] * dot(m.vertex_velocities[tri[a]], up),
-          vt += st.lambda[a] * dot(m.vertex_velocities[tri[a]], t);
-        const double h = st.w - (height - belt->rod_radius);
+        const double h = w_mean - (height - belt->rod_radius);
         if (!(std::abs(h) <= belt->offset_bound))
           throw std::runtime_error(
             "rod belt '" + w.name() + "': rod " + std::to_string(k) + " is displaced by " +
@@ -206,8 +233,9 @@ void DemSolver::carry_rods()
             " m: raise the bound (or stiffen the strap)");
         belt->rod_offset[k] = h * up;
         belt->max_offset = std::max(belt->max_offset, std::abs(h));
-        belt->rod_offset_velocity[k] = (vn + (V - vt) * st.dw_dsigma) * up;
-        belt->rod_carrier[k] = {belt->carriers[j], st.triangle, st.lambda};
+        belt->rod_offset_velocity[k] = (vn + (V - vt) * dw_mean) * up;
+        cp.wall = belt->carriers[j];
+        belt->rod_carrier[k] = cp;
         break;
       }
     }
@@ -228,11 +256,15 @@ void DemSolver::hand_rod_hits_to_carriers()
         continue;
       Wall& carrier = walls_[static_cast<std::size_t>(cp.wall)];
       MeshGeometry& m = carrier.mesh();
-      for (int a = 0; a < 3; ++a)
-        m.vertex_forces[m.triangles[cp.triangle][a]] += cp.bary[a] * h.force;
+      for (int a = 0; a < RodBeltGeometry::carrier_stations; ++a) // a line load across the strap
+      {
+        const Vec3 f = station_weight[a] * h.force;
+        for (int b = 0; b < 3; ++b)
+          m.vertex_forces[m.triangles[cp.triangle[a]][b]] += cp.bary[a][b] * f;
+        if (carrier.record_mesh_hits)
+          carrier.mesh_hits.push_back({h.particle, cp.triangle[a], cp.bary[a], f});
+      }
       carrier.force += h.force;
-      if (carrier.record_mesh_hits)
-        carrier.mesh_hits.push_back({h.particle, cp.triangle, cp.bary, h.force});
     }
   }
 }

@@ -347,8 +347,16 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
       const long long k_lo = static_cast<long long>(std::ceil((std::max(sigma - D, 0.0) - base) / h));
       const long long k_hi = static_cast<long long>(std::floor((std::min(sigma + D, f.L) - base) / h));
       for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
-        if (base + static_cast<double>(kk) * h < f.L) // s = L is the arc's (below)
-          test(kk);
+      {
+        if (base + static_cast<double>(kk) * h >= f.L) // s = L is the arc's (below)
+          continue;
+        // The rod's centre is at height R + offset_k along m: farther than D in height alone
+        // (the common case on a sagging strap, whose max_offset widened the gate above) is no hit.
+        const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
+        if (std::abs(height - path.radius - dot(rod_offset[k], f.m)) > D)
+          continue;
+        test(kk);
+      }
     }
     // No arc or lower-strand rod within D: the point is farther than D from both sprockets'
     // arcs along the strand and above the lower strand by more than D.

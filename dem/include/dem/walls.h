@@ -104,9 +104,11 @@ struct RodBeltGeometry
   /// extent across and normal to the strand, normal to the strand by
   /// the strap's deflection at the rod's station: the height of the deformed strap's top surface
   /// there (Eulerian: the chain keeps setting the rod's place along the strand, so a stretched
-  /// strap is no axial offset), and with its rate along the moving rod. The rods' contact forces
-  /// are handed to the carrier as mesh hits at the strap point under the rod
-  /// (Wall::record_mesh_hits). Empty: the rigid chain of the other members.
+  /// strap is no axial offset), and with its rate along the moving rod. The rod lies across the
+  /// strap's whole width: its height is the 3-point Gauss average of the strap's top across the
+  /// width, and its contact forces are handed to the carrier as a uniform line load across it
+  /// (mesh hits at those Gauss points, Wall::record_mesh_hits). Empty: the rigid chain of the
+  /// other members.
   std::vector<int> carriers;
   double carrier_reach = 0; ///< largest distance of a carried rigid rod centre from its strap at rest [m]
   /// Bound on |offset| [m], checked by carry_rods (an error, never a missed contact): it widens
@@ -114,12 +116,16 @@ struct RodBeltGeometry
   double offset_bound = 0;
   double max_offset = 0; ///< largest |offset| now (carry_rods): widens the rod window of a query [m]
   std::vector<Vec3> rod_offset, rod_offset_velocity; ///< per rod [m], [m/s]; empty: rigid
-  /// Where rod k's station lies on its carrier (wall < 0: not carried this step).
+  /// Stations across the strap's width under a rod: Gauss-Legendre, xi = 0, -+sqrt(3/5) of the
+  /// half width, weights 8/18, 5/18, 5/18 (exact for a quadratic variation across, the Q2 strap).
+  static constexpr int carrier_stations = 3;
+  /// Where rod k lies on its carrier (wall < 0: not carried this step): per station the
+  /// triangle and barycentric coordinates in it.
   struct CarrierPoint
   {
     int wall = -1;
-    std::int32_t triangle = 0;
-    Vec3 bary;
+    std::array<std::int32_t, carrier_stations> triangle{};
+    std::array<Vec3, carrier_stations> bary{};
   };
   std::vector<CarrierPoint> rod_carrier;
   /// Per carrier: its rest box and, every step, its deformed triangles projected onto the strand
@@ -128,6 +134,7 @@ struct RodBeltGeometry
   struct CarrierIndex
   {
     Vec3 lo, hi;                       ///< rest extent (y: eta, z: w), widened by carrier_reach [m]
+    double eta_mid = 0, half_width = 0; ///< rest extent across, not widened [m]
     std::vector<double> sigma, eta, w; ///< per vertex [m]
     /// The triangles facing up (rest normal . up > 0): the top face the rods sit on; side and
     /// bottom faces are never the highest, so only these are binned.
