@@ -54,7 +54,7 @@ def throughput(ax):
     ax.bar([i - 0.2 for i in x], [rigid[c]["relative_throughput"] for c in cases], 0.4,
            label="rigid belt")
     ax.bar([i + 0.2 for i in x], [compliant[c]["relative_throughput"] for c in cases], 0.4,
-           label="compliant belt (C1-C4)")
+           label="compliant belt (C1-C5)")
 
 
 def omega(ax):

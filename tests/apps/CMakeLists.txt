@@ -300,6 +300,14 @@ if(TARGET tuberflow_fem_plugin)
   add_test(NAME mpi_bitwise_rig_compliant_belt
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_ranks.sh "${MPI_CMD}" ${EXE} ${WORK}/rig_compliant)
   set_tests_properties(mpi_bitwise_rig_compliant_belt PROPERTIES LABELS "coupling;mpi;regression;rig" PROCESSORS 2)
+  # Coupled part/Dynamics = linearised needs the static state it is linearised about.
+  bad_input(rig_compliant_linearised_not_static
+            "Coupled part/Dynamics = linearised is invalid: allowed nonlinear unless the part is dynamic with Time/Start from static solution = true"
+            ${DATA}/rig_compliant.prm --set "Coupling/part file=${DATA}/bad/strap_linearised_not_static.prm")
+  # The re-linearised strap continued from a checkpoint on another rank count (compliant_restart.sh).
+  add_test(NAME restart_rig_compliant_belt
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_restart.sh "${MPI_CMD}" ${EXE} ${WORK}/restart_rig_compliant)
+  set_tests_properties(restart_rig_compliant_belt PROPERTIES LABELS "coupling;mpi;regression;rig" PROCESSORS 2)
   bad_input(rig_compliant_no_surface "Paper1 rig/strap surface file is empty"
             ${DATA}/rig_compliant.prm --set "Paper1 rig/strap surface file=")
   bad_input(rig_compliant_wrong_surface "must start at x = 0"

@@ -4,7 +4,11 @@
 # the same tubers (final checkpoints), coupling series (timing columns aside) and time series
 # (with the rods' sag column); and the rods' load reached the strap: its time-averaged force
 # over the last 0.4 s is the settled tubers' weight (momentum balance, 3 %; the rest is the
-# tubers' and the strap's own oscillation).
+# tubers' and the strap's own oscillation). The same strap linearised about its static state
+# (Coupled part/Dynamics = linearised, inputs/paper1/belt_strap.prm C5; 1 rank): the sag the
+# tubers add (mean over the last 0.4 s minus the sag at t = 0) must match the full model's within
+# 5 % (the tension's change the linearisation drops is 0.2 % here; the rest is the two runs'
+# different oscillations).
 set -euo pipefail
 mpi=$1 exe=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
@@ -26,5 +30,21 @@ sag = [float(r["belt_sag_m"]) for r in csv.DictReader(open(d + "/timeseries.csv"
 print("strap load %.3f N against the tubers' weight %.3f N; sag %.2f mm at t = 0, %.2f mm at the end"
       % (-fz, weight, 1e3 * sag[0], 1e3 * sag[-1]))
 sys.exit(0 if abs(-fz / weight - 1) < 0.03 and sag[-1] > sag[0] else 1)
+PY
+sed 's/^\( *set Dynamics *=\).*/\1 linearised/' "$here/../../inputs/paper1/belt_strap.prm" > "$work/strap_linearised.prm"
+grep -q "Dynamics = linearised" "$work/strap_linearised.prm" || fail "no Dynamics key in belt_strap.prm"
+(cd "$here/../data" && "$exe" run rig_compliant.prm --output "$work/linearised" \
+  --set "Coupling/part file=$work/strap_linearised.prm" > "$work/linearised.log" 2>&1) ||
+  { cat "$work/linearised.log"; fail "the linearised strap's run"; }
+python3 - "$work/linearised" "$work/np1" <<'PY' || fail "the linearised strap's sag differs from the full model's"
+import csv, sys
+def added_sag(d):
+    rows = list(csv.DictReader(open(d + "/timeseries.csv")))
+    s = [float(r["belt_sag_m"]) for r in rows if float(r["time_s"]) > 0.4]
+    return sum(s) / len(s) - float(rows[0]["belt_sag_m"])
+lin, full = added_sag(sys.argv[1]), added_sag(sys.argv[2])
+print("sag added by the tubers (last 0.4 s): linearised %.4f mm, nonlinear %.4f mm (%+.2f %%, allowed 5 %%)"
+      % (1e3 * lin, 1e3 * full, 100 * (lin / full - 1)))
+sys.exit(0 if full > 0 and abs(lin / full - 1) < 0.05 else 1)
 PY
 echo PASS
