@@ -153,6 +153,38 @@ Station locate(const MeshGeometry& m, const CarrierIndex& ix, double sigma, doub
   }
   return st;
 }
+
+/// The strap under a rod lying across it at station sigma: the Gauss averages over the stations
+/// across the width of the top's height w, slope dw/dsigma and velocity (normal vn, along the
+/// strand vt); `cp` gets the stations' triangles. on_strap = false if a station is off the strap.
+struct StrapUnderRod
+{
+  bool on_strap = true;
+  double w = 0, dw_dsigma = 0, vn = 0, vt = 0;
+};
+
+StrapUnderRod strap_under_rod(const MeshGeometry& m, const CarrierIndex& ix, double sigma,
+                              const Vec3& t, const Vec3& up, RodBeltGeometry::CarrierPoint& cp)
+{
+  StrapUnderRod r;
+  for (int a = 0; a < RodBeltGeometry::carrier_stations; ++a)
+  {
+    const Station st = locate(m, ix, sigma, ix.eta_mid + station_xi[a] * ix.half_width);
+    if (st.triangle < 0)
+    {
+      r.on_strap = false;
+      return r;
+    }
+    const auto& tri = m.triangles[st.triangle];
+    for (int b = 0; b < 3; ++b)
+      r.vn += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], up),
+      r.vt += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], t);
+    r.w += station_weight[a] * st.w;
+    r.dw_dsigma += station_weight[a] * st.dw_dsigma;
+    cp.triangle[a] = st.triangle, cp.bary[a] = st.lambda;
+  }
+  return r;
+}
 } // namespace
 
 void DemSolver::carry_rods()
@@ -203,28 +235,11 @@ void DemSolver::carry_rods()
         if (eta < ix.lo.y || eta > ix.hi.y || height < ix.lo.z || height > ix.hi.z)
           continue;
         const MeshGeometry& m = walls_[belt->carriers[j]].mesh();
-        // The rod across the strap's width: its height and rate the Gauss average over the
-        // stations across (all on the strap, or the rod is not carried by it).
         RodBeltGeometry::CarrierPoint cp;
-        double w_mean = 0, dw_mean = 0, vn = 0, vt = 0;
-        bool on_strap = true;
-        for (int a = 0; a < RodBeltGeometry::carrier_stations && on_strap; ++a)
-        {
-          const Station st = locate(m, ix, dot(d, t), ix.eta_mid + station_xi[a] * ix.half_width);
-          on_strap = st.triangle >= 0;
-          if (!on_strap)
-            break;
-          const auto& tri = m.triangles[st.triangle];
-          for (int b = 0; b < 3; ++b)
-            vn += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], up),
-            vt += station_weight[a] * st.lambda[b] * dot(m.vertex_velocities[tri[b]], t);
-          w_mean += station_weight[a] * st.w;
-          dw_mean += station_weight[a] * st.dw_dsigma;
-          cp.triangle[a] = st.triangle, cp.bary[a] = st.lambda;
-        }
-        if (!on_strap)
+        const StrapUnderRod st = strap_under_rod(m, ix, dot(d, t), t, up, cp);
+        if (!st.on_strap)
           continue;
-        const double h = w_mean - (height - belt->rod_radius);
+        const double h = st.w - (height - belt->rod_radius);
         if (!(std::abs(h) <= belt->offset_bound))
           throw std::runtime_error(
             "rod belt '" + w.name() + "': rod " + std::to_string(k) + " is displaced by " +
@@ -233,7 +248,7 @@ void DemSolver::carry_rods()
             " m: raise the bound (or stiffen the strap)");
         belt->rod_offset[k] = h * up;
         belt->max_offset = std::max(belt->max_offset, std::abs(h));
-        belt->rod_offset_velocity[k] = (vn + (V - vt) * dw_mean) * up;
+        belt->rod_offset_velocity[k] = (st.vn + (V - st.vt) * st.dw_dsigma) * up;
         cp.wall = belt->carriers[j];
         belt->rod_carrier[k] = cp;
         break;
