@@ -409,7 +409,8 @@ void ReplicatedElasticSolver::linearise_about(const Vector& u0)
   if (!assemble_internal_force(u0, linear_f0_) || !assemble_tangent(u0))
     throw NewtonError("fem: the state to linearise about has an inverted element (det F <= 0)");
   linear_w0_ = strain_energy(u0);
-  linear_tangent_.reinit(pattern_);
+  if (linear_tangent_.empty()) // storage once; a re-linearisation only copies the values
+    linear_tangent_.reinit(pattern_);
   linear_tangent_.copy_from(tangent_matrix_);
   linear_u0_ = u0;
   linear_g0_ = linear_f0_;
@@ -437,17 +438,17 @@ NewtonStatistics ReplicatedElasticSolver::solve_linearised(const double c_M, con
   // g_0 = f_0 - K_T0 u_0: one solve with the factorised J, no residual needed.
   if (tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D || tangent_.c_int != c_int)
     refactorise_tangent(c_M, c_D, c_int, u);
-  Vector r = b;
-  r.add(-c_int, linear_g0_);
-  Vector u_new = make_vector();
-  tangent_operator_.solve(r, u_D, u_new);
-  Vector du = u_new;
-  du -= u;
-  u.swap(u_new);
+  linear_rhs_ = b; // work vectors kept between steps (no allocation per step)
+  linear_rhs_.add(-c_int, linear_g0_);
+  tangent_operator_.solve(linear_rhs_, u_D, linear_solution_);
+  double increment = 0.0;
+  for (unsigned int i = 0; i < u.size(); ++i)
+    increment += (linear_solution_[i] - u[i]) * (linear_solution_[i] - u[i]);
+  u.swap(linear_solution_);
   NewtonStatistics stats;
   stats.iterations = 1;
   stats.step_lengths.push_back(1.0);
-  stats.increment_norms.push_back(du.l2_norm());
+  stats.increment_norms.push_back(std::sqrt(increment));
   return stats;
 }
 

@@ -222,6 +222,7 @@ private:
   /// linearise_about(): u_0, f_int(u_0), W(u_0) and K_T(u_0) (unconstrained).
   bool linearised_ = false;
   Vector linear_u0_, linear_f0_, linear_g0_; ///< g_0 = f_0 - K_T(u_0) u_0
+  Vector linear_rhs_, linear_solution_;      ///< solve_linearised's work vectors
   double linear_w0_ = 0.0;
   Matrix linear_tangent_;
   unsigned long long linearisation_version_ = 0;
