@@ -280,6 +280,8 @@ void DemSolver::hand_rod_hits_to_carriers()
           carrier.mesh_hits.push_back({h.particle, cp.triangle[a], cp.bary[a], f});
       }
       carrier.force += h.force;
+      for (int d = 0; d < 3; ++d) // the same rounding as the belt's copy (walls.h)
+        carrier.force_fixed[d] += std::llround(h.force[d] * Wall::force_fixed_scale);
     }
   }
 }

@@ -310,7 +310,10 @@ inline void wall_contact(const Law& law, ParticleStore& p, Wall& wall, const Pai
   wall.force -= res.force_on_a;
   for (int d = 0; d < 3; ++d) // exact, partition-independent copy (walls.h)
     wall.force_fixed[d] -= std::llround(res.force_on_a[d] * Wall::force_fixed_scale);
-  wall.torque += cross(hit.point - wall.pose().c, -res.force_on_a) - res.rolling_torque_on_a;
+  const Vec3 torque_on_wall = cross(hit.point - wall.pose().c, -res.force_on_a) - res.rolling_torque_on_a;
+  wall.torque += torque_on_wall;
+  for (int d = 0; d < 3; ++d)
+    wall.torque_fixed[d] += std::llround(torque_on_wall[d] * Wall::force_fixed_scale);
   if (mesh)
   {
     const auto& tri = mesh->triangles[hit.element];
@@ -1064,7 +1067,7 @@ void DemSolver::compute_forces()
   for (auto& w : walls_)
   {
     w.force = {}, w.torque = {};
-    w.force_fixed = {};
+    w.force_fixed = {}, w.torque_fixed = {};
     if (w.is_mesh())
       std::fill(w.mesh().vertex_forces.begin(), w.mesh().vertex_forces.end(), Vec3{});
   }
@@ -1237,12 +1240,20 @@ SolverStats DemSolver::stats()
   std::int64_t cg[7];
   MPI_Allreduce(c, cg, 7, MPI_INT64_T, MPI_SUM, comm_);
   const double mo = mg[0];
-  for (auto& w : walls_)
+  // Wall totals from the per-contact fixed-point copies: integer sums, so bitwise the same at any
+  // rank count (a sum of the per-rank double partials rounds differently per decomposition).
+  std::vector<std::int64_t> fixed_local(6 * walls_.size()), fixed_global(6 * walls_.size());
+  for (std::size_t k = 0; k < walls_.size(); ++k)
+    for (int d = 0; d < 3; ++d)
+      fixed_local[6 * k + d] = walls_[k].force_fixed[d], fixed_local[6 * k + 3 + d] = walls_[k].torque_fixed[d];
+  MPI_Allreduce(fixed_local.data(), fixed_global.data(), static_cast<int>(fixed_local.size()),
+                MPI_INT64_T, MPI_SUM, comm_);
+  const auto unfix = [](std::int64_t v) { return static_cast<double>(v) / Wall::force_fixed_scale; };
+  for (std::size_t k = 0; k < walls_.size(); ++k)
   {
-    double l[6] = {w.force.x, w.force.y, w.force.z, w.torque.x, w.torque.y, w.torque.z}, gsum[6];
-    MPI_Allreduce(l, gsum, 6, MPI_DOUBLE, MPI_SUM, comm_);
-    w.total_force = {gsum[0], gsum[1], gsum[2]};
-    w.total_torque = {gsum[3], gsum[4], gsum[5]};
+    const std::int64_t* g = &fixed_global[6 * k];
+    walls_[k].total_force = {unfix(g[0]), unfix(g[1]), unfix(g[2])};
+    walls_[k].total_torque = {unfix(g[3]), unfix(g[4]), unfix(g[5])};
   }
   const double eg[2] = {et.value(cg[3], cg[4]), er.value(cg[5], cg[6])};
   s.particles = cg[0], s.contacts = cg[1], s.wall_contacts = cg[2];

@@ -8,8 +8,7 @@
 # rows (exit 3, a checkpoint_<step>.h5) and its directory is continued on 3 ranks from the
 # checkpoint, beside an uninterrupted 2-rank run. The continuation's summary.json must equal
 # the uninterrupted run's, key for key, but for what a checkpoint does not hold (the rank count,
-# the timing keys (a coupled case's too), the counts of neighbour rebuilds and rebalances; the
-# walls' force totals to 1e-12 of the largest: their MPI_SUM depends on the rank count), and the
+# the timing keys (a coupled case's too), the counts of neighbour rebuilds and rebalances), and the
 # files named in SERIES (comma-separated: time series, samples) byte for byte. The checkpoint is
 # copied with the files beside it (CHECKPOINT*: a coupled run's CHECKPOINT.fem).
 set -euo pipefail
@@ -63,21 +62,6 @@ def strip(c):  # the coupling keys of one part, or of several ({part: keys})
             strip(c[k])
 for j in (a, b):
     strip(j.get("coupling", {}))
-# The walls' force and torque totals are an MPI_SUM of per-rank partial sums (DemSolver stats):
-# their last bits depend on the rank count, so they agree to 1e-12 of the largest, not bitwise.
-def close(x, y, scale):
-    if isinstance(x, dict) and isinstance(y, dict):
-        return x.keys() == y.keys() and all(close(x[k], y[k], scale) for k in x)
-    if isinstance(x, list) and isinstance(y, list):
-        return len(x) == len(y) and all(close(u, v, scale) for u, v in zip(x, y))
-    return abs(x - y) <= 1e-12 * scale
-def largest(x):
-    return max(map(largest, x.values() if isinstance(x, dict) else x)) if isinstance(x, (dict, list)) else abs(x)
-if "walls" in a and "walls" in b and a["walls"] != b["walls"]:
-    scale = max(largest(a["walls"]), 1e-300)
-    if close(a["walls"], b["walls"], scale):
-        print("ok  summary.json walls agree to 1e-12 of %.3g (rank-count rounding of the sums)" % scale)
-        b["walls"] = a["walls"]
 diff = [k for k in sorted(set(a) | set(b)) if k not in volatile and a.get(k) != b.get(k)]
 for k in diff:
     print("FAIL: summary.json %s: uninterrupted %s, restarted %s" % (k, a.get(k), b.get(k)))

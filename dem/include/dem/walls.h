@@ -248,7 +248,8 @@ public:
   }
 
   // Sensors: force and torque (about the pose centre) this rank's particles exert on the wall in
-  // the last force evaluation, and their sums over all ranks (set by DemSolver::stats()).
+  // the last force evaluation, and their sums over all ranks (set by DemSolver::stats() from the
+  // exact fixed-point copies below: bitwise the same at any rank count).
   Vec3 force, torque;
   Vec3 total_force, total_torque;
   /// Sensors: the same force as `force`, accumulated per contact in fixed point (units of
@@ -258,6 +259,9 @@ public:
   /// the partition. Resolution 2^-32 N ~ 2.3e-10 N; range +-2^31 N per wall and rank.
   static constexpr double force_fixed_scale = 4294967296.0; ///< 2^32 [1/N]
   std::array<std::int64_t, 3> force_fixed{};
+  /// The torque the same way (units of 1 / force_fixed_scale N m; range +-2^31 N m per wall and
+  /// rank): the exact total_torque.
+  std::array<std::int64_t, 3> torque_fixed{};
 
   /// Analytic walls moved from outside every step by changing their geometry (e.g. a servo
   /// plane, dem/servo.h): the velocity of the wall material [m/s], added to that of its motion in
