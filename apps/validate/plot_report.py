@@ -424,6 +424,21 @@ def write_html(report, out, images):
     parts.append("<h3>chi^2 per observable</h3>" + table(
         ["stage", "observable", "kind", "chi^2", "terms", "chi^2/term", "p-value"], rows))
 
+    rows = []
+    for s in report["stages"]:
+        for e in s["comparison"].get("model_form_error", []):
+            stat = "" if e["statistic"] == "value" else " " + e["statistic"]
+            rows.append([esc(s["name"]), esc(e["observable"] + stat), e["terms"], esc(e["chi2"]),
+                         esc(e["delta"]), f"[{esc(e['lower'])}, {esc(e['upper'])}]" +
+                         (" (chi^2 below chance: the stated uncertainties look too large)"
+                          if e.get("below_chance") else "")])
+    if rows:
+        parts.append("<h3>Model-form error</h3><p>The discrepancy, in the observable's unit, that each "
+                     "statistic needs beside its stated uncertainties for its chi^2 to equal its number "
+                     "of terms (0: the uncertainties cover the residual), with its 95 % interval "
+                     "(apps/validate/README.md, section 2).</p>" + table(
+                         ["stage", "observable", "terms", "chi^2", "model-form error", "95 % interval"], rows))
+
     parts.append("<h2>Failures</h2>")
     th = report["thresholds"]
     parts.append(f"<p>A setting is flagged when a residual has |r| &gt; {esc(th['residual_threshold'])} or the "

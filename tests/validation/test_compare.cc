@@ -2,6 +2,7 @@
 // degrees of freedom, KS/W1 of the sampled observable, flags, and input errors.
 #include "util/input_error.h"
 #include "validate/compare.h"
+#include "validate/random.h"
 #include "validate/statistics.h"
 #include "test_helpers.h"
 
@@ -146,4 +147,79 @@ TEST(UnitCompare, MissingModelObservableAndEmptySamples)
   }
   o.pop_back();
   EXPECT_THROW(compare(data, o, CompareOptions()), std::runtime_error);
+}
+
+namespace
+{
+/// A comparison of n terms of one statistic: d_i ~ N(0, sigma_i^2 + delta^2) with sigma_i
+/// spread over [1, 3] (unequal errors, as real data have).
+Comparison discrepant(std::size_t n, double delta, Random& rng)
+{
+  Comparison c;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    Residual r;
+    r.setting = i;
+    r.observable = "T";
+    r.sigma = 1.0 + 2.0 * double(i % 7) / 6.0;
+    r.measured = 50;
+    r.simulated = 50 + std::sqrt(r.sigma * r.sigma + delta * delta) * rng.normal();
+    r.r = (r.simulated - r.measured) / r.sigma;
+    c.chi2 += r.r * r.r;
+    c.residuals.push_back(r);
+  }
+  c.terms = n;
+  return c;
+}
+} // namespace
+
+// The model-form error estimate (ModelFormError) against its definition on data with a known
+// discrepancy: with many terms it recovers delta (its spread there is about 2 %, tolerance 5 %);
+// the equation it solves holds; without a discrepancy it is 0 or small. Over 2,000 data sets of
+// 12 terms its 95 % interval covers a true delta of 1.5 in 95 % of them, and a true 0 in 97.5 %:
+// 0 lies outside only when Q(0) exceeds the upper critical value, one tail of the two (binomial
+// sd 0.5 % and 0.35 %; tolerance 1.5 %, 3-4 sd).
+TEST(UnitCompare, ModelFormErrorRecoversAKnownDiscrepancy)
+{
+  Random rng(4242);
+  const Comparison big = discrepant(20000, 2.0, rng);
+  const auto e = model_form_error(big);
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].terms, 20000u);
+  EXPECT_NEAR(e[0].delta, 2.0, 0.05 * 2.0);
+  EXPECT_LT(e[0].lower, e[0].delta);
+  EXPECT_GT(e[0].upper, e[0].delta);
+  double q = 0;
+  for (const auto& r : big.residuals)
+  {
+    const double d = r.simulated - r.measured;
+    q += d * d / (r.sigma * r.sigma + e[0].delta * e[0].delta);
+  }
+  EXPECT_NEAR(q, 20000.0, 1e-6 * 20000.0);
+
+  const auto none = model_form_error(discrepant(20000, 0.0, rng));
+  EXPECT_LT(none[0].delta, 0.15); // 3 sd of the estimate near 0
+  EXPECT_EQ(none[0].lower, 0.0);
+
+  // residuals at a tenth of their sigmas: chi^2 far below chance, the interval {0}
+  Comparison tight = discrepant(50, 0.0, rng);
+  for (auto& r : tight.residuals)
+    r.simulated = r.measured + 0.1 * (r.simulated - r.measured);
+  const auto t = model_form_error(tight);
+  EXPECT_TRUE(t[0].below_chance);
+  EXPECT_FALSE(none[0].below_chance);
+  EXPECT_EQ(t[0].delta, 0.0);
+  EXPECT_EQ(t[0].upper, 0.0);
+
+  for (const auto& [delta, coverage] : {std::pair{0.0, 0.975}, std::pair{1.5, 0.95}})
+  {
+    int covered = 0;
+    const int sets = 2000;
+    for (int k = 0; k < sets; ++k)
+    {
+      const auto f = model_form_error(discrepant(12, delta, rng));
+      covered += f[0].lower <= delta && delta <= f[0].upper;
+    }
+    EXPECT_NEAR(double(covered) / sets, coverage, 0.015) << "delta " << delta;
+  }
 }

@@ -337,6 +337,63 @@ std::vector<ErrorBudget> error_budget(const Comparison& c)
   return out;
 }
 
+namespace
+{
+/// The delta >= 0 with sum d_i^2 / (sigma_i^2 + delta^2) = target (ModelFormError); 0 when the
+/// sum at delta = 0 is already at or below the target. The sum falls monotonically in delta, so
+/// bisection on [0, hi] with hi doubled until the sum is below the target.
+double excess_sigma(const std::vector<std::pair<double, double>>& d_sigma, double target)
+{
+  auto q = [&](double delta)
+  {
+    double sum = 0;
+    for (const auto& [d, sigma] : d_sigma)
+      sum += d * d / (sigma * sigma + delta * delta);
+    return sum;
+  };
+  if (!(target > 0) || q(0) <= target)
+    return 0.0;
+  double hi = 0;
+  for (const auto& [d, sigma] : d_sigma)
+    hi = std::max({hi, std::abs(d), sigma});
+  while (q(hi) > target)
+    hi *= 2;
+  double lo = 0;
+  for (int i = 0; i < 200 && hi - lo > 1e-12 * hi; ++i)
+  {
+    const double mid = 0.5 * (lo + hi);
+    (q(mid) > target ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+} // namespace
+
+std::vector<ModelFormError> model_form_error(const Comparison& c, double level)
+{
+  std::map<std::pair<std::string, Statistic>, std::vector<std::pair<double, double>>> terms;
+  for (const auto& r : c.residuals)
+    terms[{r.observable, r.statistic}].push_back({r.simulated - r.measured, r.sigma});
+  const double alpha = 1.0 - level;
+  std::vector<ModelFormError> out;
+  for (const auto& [key, d_sigma] : terms)
+  {
+    ModelFormError e;
+    e.observable = key.first;
+    e.statistic = key.second;
+    e.terms = d_sigma.size();
+    const double n = static_cast<double>(e.terms);
+    for (const auto& [d, sigma] : d_sigma)
+      e.chi2 += d * d / (sigma * sigma);
+    e.delta = excess_sigma(d_sigma, n);
+    e.lower = excess_sigma(d_sigma, stats::chi2_critical(0.5 * alpha, n));
+    const double lower_critical = stats::chi2_critical(1.0 - 0.5 * alpha, n);
+    e.upper = excess_sigma(d_sigma, lower_critical);
+    e.below_chance = e.chi2 < lower_critical;
+    out.push_back(e);
+  }
+  return out;
+}
+
 std::vector<double> residual_vector(const Comparison& c)
 {
   std::vector<double> r;

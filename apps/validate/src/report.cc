@@ -109,6 +109,10 @@ Json to_json(const Comparison& c, const MeasurementSet& data)
   for (const auto& b : error_budget(c))
     budget.push_back(Json{{"observable", b.observable}, {"statistic", to_string(b.statistic)}, {"terms", b.terms}, {"rms_measured_sigma", b.rms_measured_sigma}, {"rms_simulated_sigma", b.rms_simulated_sigma}, {"model_share", b.model_share}});
   j["error_budget"] = budget;
+  Json form = Json::array();
+  for (const auto& e : model_form_error(c))
+    form.push_back(Json{{"observable", e.observable}, {"statistic", to_string(e.statistic)}, {"terms", e.terms}, {"chi2", e.chi2}, {"delta", e.delta}, {"lower", e.lower}, {"upper", e.upper}, {"below_chance", e.below_chance}, {"level", 0.95}});
+  j["model_form_error"] = form;
   return j;
 }
 

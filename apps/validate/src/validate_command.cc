@@ -671,6 +671,20 @@ std::string budget_line(const Comparison& c)
   return t.empty() ? t : "error budget (rms sigma, measurement | model): " + t + "\n";
 }
 
+/// "model-form error beyond the stated uncertainties (95 %): relative_throughput 0 [0, 2.1]; ..."
+/// (ModelFormError): what the final model still misses, in the observables' own units.
+std::string model_form_line(const Comparison& c)
+{
+  std::string t;
+  for (const auto& e : model_form_error(c))
+    t += (t.empty() ? "" : "; ") + e.observable +
+         (e.statistic == Statistic::value ? "" : std::string(" ") + to_string(e.statistic)) + " " +
+         fmt(e.delta) + " [" + fmt(e.lower) + ", " + fmt(e.upper) + "]" +
+         (e.below_chance ? " (chi2 below chance: the stated uncertainties look too large)" : "");
+  return t.empty() ? t
+                   : "model-form error beyond the stated uncertainties (95 % interval): " + t + "\n";
+}
+
 /// "; strongest residual trend: OBS against VAR (corr +0.96)" for a residual nothing explains.
 std::string trend_hint(const Comparison& c, const MeasurementSet& data)
 {
@@ -707,7 +721,7 @@ int compare_cmd(Session& s)
   in.summary = std::string(c.passes ? "the model passes" : "the model fails") + ": chi2/dof " +
                fmt(c.chi2_per_dof()) + " (p = " + fmt(c.p_value) + "), " +
                std::to_string(c.flags.size()) + " flagged setting/observable pairs";
-  s.print(comparison_line("baseline", c) + budget_line(c));
+  s.print(comparison_line("baseline", c) + budget_line(c) + model_form_line(c));
   s.write(in);
   return c.passes ? 0 : 1;
 }
@@ -824,6 +838,7 @@ int calibrate_cmd(Session& s)
       << fmt(cal.final.chi2_per_dof()) << " (p = " << fmt(cal.final.p_value)
       << (ok ? ")" : ", still fails)");
   in.summary = sum.str();
+  s.print(model_form_line(cal.final));
   s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
   return ok ? 0 : 1;
 }
@@ -1038,6 +1053,7 @@ int loop_cmd(Session& s)
   {
     in.verdict = to_string(d.verdict);
     in.summary = d.message + (d.verdict == Verdict::nothing_missing ? nuisance_note(st) : "");
+    s.print(model_form_line(c0));
     s.write(in);
     return d.verdict == Verdict::nothing_missing ? 0 : 1;
   }
@@ -1067,6 +1083,7 @@ int loop_cmd(Session& s)
                    numbers + " (p = " + fmt(cal.final.p_value) + ")" +
                    trend_hint(cal.final, s.data) +
                    (significant(d, s.o.diagnose) ? budget_spent(s.o.max_effects, cal.final) : "");
+    s.print(model_form_line(cal.final));
     s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
     return 1;
   }
@@ -1082,6 +1099,7 @@ int loop_cmd(Session& s)
   const bool found = joint.final.p_value >= s.o.diagnose.compare.fail_p_value;
   in.verdict = to_string(found ? Verdict::effect_found : Verdict::no_candidate);
   in.summary = accepted_summary(s, d, c0, accepted, joint, stop);
+  s.print(model_form_line(joint.final));
   s.write(in, {{"calibrated.prm", fragment(joint, s.o, in.verdict)}});
   return found ? 0 : 1;
 }

@@ -142,6 +142,32 @@ struct ErrorBudget
 };
 std::vector<ErrorBudget> error_budget(const Comparison& c);
 
+/// The model-form error of one statistic of one observable: the discrepancy delta, in the
+/// observable's own unit, that the terms need beside their stated sigmas for their chi^2 to be
+/// what chance gives. With d_i = sim_i - meas_i over the n terms,
+///   Q(delta) = sum_i d_i^2 / (sigma_i^2 + delta^2),
+/// delta solves Q(delta) = n (0 when Q(0) <= n: the stated errors cover the residual). This is
+/// the method-of-moments (Paule-Mandel) estimate of an extra variance component, with the mean
+/// known (the model's prediction) rather than fitted, hence n, not n - 1 (R. C. Paule and
+/// J. Mandel, J. Res. Natl. Bur. Stand. 87 (1982) 377). The interval inverts the chi^2 test
+/// (the Q-profile, W. Viechtbauer, Stat. Med. 26 (2007) 37): Q(lower) = chi2_critical(a/2, n) and
+/// Q(upper) = chi2_critical(1 - a/2, n), a = 1 - level; a bound is 0 where Q(0) lies below it.
+/// A fitted parameter's degree of freedom is not subtracted per observable (the chi^2 of a fit
+/// of p parameters to N terms is low by about p of N, so delta is slightly low).
+struct ModelFormError
+{
+  std::string observable;
+  Statistic statistic = Statistic::value;
+  std::size_t terms = 0;
+  double chi2 = 0;                      ///< Q(0), the statistic's share of the comparison's chi^2
+  double delta = 0, lower = 0, upper = 0; ///< [the observable's unit]
+  /// Q(0) below the lower critical value: the residuals scatter less than the stated sigmas
+  /// allow by chance, so the interval is {0} and the sigmas look too large (Viechtbauer 2007).
+  bool below_chance = false;
+};
+/// Per (observable, statistic) of the comparison; level: of the interval (0.95).
+std::vector<ModelFormError> model_form_error(const Comparison& c, double level = 0.95);
+
 /// The normalised residuals r in term order (stable for a given data set and term set).
 std::vector<double> residual_vector(const Comparison& c);
 
