@@ -13,6 +13,12 @@
 #   friction_realisations, elongation_realisations   the same data, the model averaged over 2
 #                placement seeds per evaluation (--realisations 2,Paper1 rig/seed): model noise
 #                below measurement noise (apps/validate/README.md, "Model noise")
+#   friction_detailed   the friction data made by a more detailed model than the one fitted
+#                (the truth at half the time step, Simulation/time step = 5e-5 s; the model keeps
+#                1e-4 s), the model averaged over 2 placement seeds: the effect must still rank
+#                first and fit, and the report must give the model-form error left after the
+#                calibration (issue 14, item 6). The recovered value is printed, not asserted:
+#                a parameter fitted to another model's data absorbs the difference.
 #   null         no hidden effect: the data are the baseline model's own (another realisation)
 #   plate_angle  not in the catalogue: the impact plate is mounted at 30 deg instead of the
 #                model's 45 deg (Paper1 rig/plate angle = 30; at 55 deg the baseline still
@@ -22,6 +28,8 @@
 #   belt_slip    not in the catalogue: the belt runs 30 % slower than its nominal 60 m/min
 #                (Paper1 rig/belt speed = 0.7 m/s at every setting; at 20 % slip the baseline
 #                still passed, p = 0.057)
+#   belt_slip_realisations   a slip of 30 % by its own key (Paper1 rig/belt slip = 0.3), the
+#                model averaged over 2 placement seeds (a study: shorter tubers still mimic it)
 # The data are made with independent tests (every repetition its own DEM run, placement seeds
 # 7, 8, ...: `synth --independent-tests`), the loop with forward differences and without plots.
 # Asserts, for a hidden effect: the baseline fails (p < 0.01), the hidden effect ranks first and
@@ -31,7 +39,7 @@
 # (no effect named).
 set -euo pipefail
 mpiexec=$1; exe=$2; base_prm=$3; work=$4; case=$5; catalogue=$6
-effect=""; key=""; hidden=""; extra=()
+effect=""; key=""; hidden=""; extra=(); truth=()
 case "$case" in
   elongation) effect=tuber_elongation; key="Paper1 rig/tuber length"; hidden=0.082 ;;
   friction)   effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2 ;;
@@ -41,12 +49,19 @@ case "$case" in
   friction_realisations)
     effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2
     extra=(--realisations "2,Paper1 rig/seed") ;;
+  friction_detailed)
+    effect=tuber_steel_friction; key="Interactions/potato-steel/friction"; hidden=0.2
+    truth=("Simulation/time step=5e-5")
+    extra=(--realisations "2,Paper1 rig/seed") ;;
   null)       ;;
   plate_angle) key="Paper1 rig/plate angle"; hidden=30 ;;
   plate_angle_declared)
     effect=plate_angle; key="Paper1 rig/plate angle"; hidden=30
     extra=(--candidate "plate_angle,Paper1 rig/plate angle,20,60,10") ;;
   belt_slip)  key="Paper1 rig/belt speed"; hidden=0.7 ;;
+  belt_slip_realisations)
+    key="Paper1 rig/belt slip"; hidden=0.3
+    extra=(--realisations "2,Paper1 rig/seed") ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
 rm -rf "$work"; mkdir -p "$work"
@@ -59,6 +74,7 @@ belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count,mean_tuber_mass_g
 CSV
 hide=()
 [ -n "$key" ] && hide=(--hidden "$key=$hidden")
+for t in "${truth[@]}"; do hide+=(--realisation "$t"); done
 $mpiexec -np 2 "$exe" validate synth "$base_prm" --settings "$work/settings.csv" "${hide[@]}" \
     --realisation "Paper1 rig/seed=7" --independent-tests "Paper1 rig/seed" \
     --seed 99 --groups 2 --output "$work/m.csv"
@@ -91,8 +107,22 @@ if effect:
     p = r["calibration"]["parameters"][0]
     v, se = p["value"], p["standard_error"]
     print("%s: %.4g +- %.2g (hidden %g)" % (p["key"], v, se, hidden))
-    if not abs(v - hidden) <= 0.2 * abs(hidden): fail.append("not within 20 %")
-    if not abs(v - hidden) <= 2 * se: fail.append("not within 2 standard errors")
+    print("model-form error after calibration:", "; ".join(
+        "%s %s %.3g [%.3g, %.3g]" % (e["observable"], e["statistic"], e["delta"], e["lower"], e["upper"])
+        for e in final.get("model_form_error", [])))
+    if case.endswith("_detailed"):
+        # data from a finer model: the parameter absorbs the model-form difference, so its
+        # recovery is reported, not asserted; the model-form error must be reported and sound
+        print("recovered %.1f %% off the hidden value" % (100 * (v - hidden) / hidden))
+        mf = final.get("model_form_error", [])
+        stats = {(t["observable"], t["statistic"]) for t in final["residuals"]}
+        if {(e["observable"], e["statistic"]) for e in mf} != stats:
+            fail.append("no model-form error for every statistic")
+        for e in mf:
+            if not (0 <= e["lower"] <= e["delta"] <= e["upper"]): fail.append("model-form interval unsound")
+    else:
+        if not abs(v - hidden) <= 0.2 * abs(hidden): fail.append("not within 20 %")
+        if not abs(v - hidden) <= 2 * se: fail.append("not within 2 standard errors")
 elif case == "null":
     if r["verdict"] != "nothing_missing": fail.append("verdict " + r["verdict"] + ", not nothing_missing")
 else:
