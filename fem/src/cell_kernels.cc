@@ -89,7 +89,9 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
   if (s.component.size() != n)
   {
     s.g.resize(n);
-    s.h.resize(n);
+    for (auto& h_c : s.h)
+      for (auto& h_cJ : h_c)
+        h_cJ.resize(n);
     s.eps.resize(n);
     s.N.resize(n);
     s.component.resize(n);
@@ -137,19 +139,19 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
           const Tensor<2, 3>& a = A[c][s.component[j]];
           const auto& g = s.g[j];
           for (unsigned int J = 0; J < 3; ++J)
-            s.h[j][c][J] = a[J][0] * g[0] + a[J][1] * g[1] + a[J][2] * g[2];
+            s.h[c][J][j] = a[J][0] * g[0] + a[J][1] * g[1] + a[J][2] * g[2];
         }
       const double w = c_int * JxW;
       for (unsigned int i = 0; i < n; ++i)
       {
         const auto& g = s.g[i];
         const unsigned int c_i = s.component[i];
-        double* row = &(*cell_matrix)(i, 0);
+        double* __restrict row = &(*cell_matrix)(i, 0);
+        const double* __restrict h0 = s.h[c_i][0].data();
+        const double* __restrict h1 = s.h[c_i][1].data();
+        const double* __restrict h2 = s.h[c_i][2].data();
         for (unsigned int j = 0; j <= i; ++j)
-        {
-          const auto& h = s.h[j][c_i];
-          row[j] += w * (g[0] * h[0] + g[1] * h[1] + g[2] * h[2]);
-        }
+          row[j] += w * (g[0] * h0[j] + g[1] * h1[j] + g[2] * h2[j]);
       }
     }
     if (!with_linear)

@@ -60,7 +60,9 @@ void add_cell_load(const CellIterator& cell, dealii::FEValues<3>& fe_values,
 struct HyperelasticScratch
 {
   std::vector<std::array<double, 3>> g;                   ///< grad N_i (of component c_i)
-  std::vector<std::array<std::array<double, 3>, 3>> h;    ///< A[c][c_j] grad N_j
+  /// h[c][J][j] = (A[c][c_j] grad N_j)_J, stored per (c, J) contiguous in j so that the
+  /// tangent's inner loop over j runs over contiguous arrays (and vectorises)
+  std::array<std::array<std::vector<double>, 3>, 3> h;
   std::vector<dealii::SymmetricTensor<2, 3>> eps;
   std::vector<double> N;
   std::vector<unsigned int> component;
