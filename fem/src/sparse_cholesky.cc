@@ -11,7 +11,11 @@ namespace tuberflow::fem
 struct SparseCholesky::Data
 {
   cholmod_common common;
-  cholmod_sparse* A = nullptr;   ///< upper triangle in CSC (only while factorising)
+  cholmod_sparse* A = nullptr;   ///< upper triangle in CSC, kept for a refactorisation
+  /// For every entry of the deal.II matrix in its iteration order (row by row), its place in
+  /// A's values, or -1 if A does not hold it (upper part, a fixed row or column): a
+  /// refactorisation of the same pattern only copies the values through it.
+  std::vector<std::ptrdiff_t> slot;
   cholmod_factor* L = nullptr;
   cholmod_dense* X = nullptr;    ///< solve2 workspaces, reused between solves
   cholmod_dense* Y = nullptr;
@@ -47,8 +51,43 @@ SparseCholesky::~SparseCholesky() = default;
 bool SparseCholesky::factorised() const { return data_->L != nullptr && data_->common.status == CHOLMOD_OK; }
 std::size_t SparseCholesky::n() const { return data_->n; }
 
+namespace
+{
+/// The values of M into A through `slot` (Data::slot): the same pattern as when it was built.
+void refill_values(const dealii::SparseMatrix<double>& M, const std::vector<std::ptrdiff_t>& slot,
+                   double* x)
+{
+  std::size_t o = 0;
+  for (std::size_t i = 0; i < M.m(); ++i)
+    for (auto it = M.begin(i); it != M.end(i); ++it, ++o)
+      if (slot[o] >= 0)
+        x[slot[o]] = it->value();
+}
+} // namespace
+
 void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std::vector<bool>* fixed,
                                const bool same_pattern)
+{
+  Data& d = *data_;
+  const std::size_t n = M.m();
+  const bool reuse = same_pattern && d.L != nullptr && d.A != nullptr && d.n == n &&
+                     d.slot.size() == M.n_nonzero_elements();
+  if (reuse)
+    refill_values(M, d.slot, static_cast<double*>(d.A->x));
+  else
+    build_upper_triangle(M, fixed);
+  if (!reuse)
+  {
+    d.L = cholmod_l_analyze(d.A, &d.common);
+    d.check("analysis");
+  }
+  cholmod_l_factorize(d.A, d.L, &d.common);
+  d.check("factorisation");
+  d.flops = d.common.fl;
+}
+
+void SparseCholesky::build_upper_triangle(const dealii::SparseMatrix<double>& M,
+                                          const std::vector<bool>* fixed)
 {
   Data& d = *data_;
   const std::size_t n = M.m();
@@ -63,51 +102,38 @@ void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std:
     for (auto it = M.begin(i); it != M.end(i); ++it)
       nnz += it->column() < i && kept(i, it->column()) ? 1 : 0;
   nnz += n;
-  const bool reuse = same_pattern && d.L != nullptr && d.n == n;
-  if (!reuse)
-    cholmod_l_free_factor(&d.L, &d.common);
+  cholmod_l_free_factor(&d.L, &d.common);
   cholmod_l_free_sparse(&d.A, &d.common);
   d.A = cholmod_l_allocate_sparse(n, n, nnz, /*sorted*/ 1, /*packed*/ 1, /*stype: upper*/ 1,
                                   CHOLMOD_REAL, &d.common);
   d.check("allocation");
   d.n = n;
+  d.slot.assign(M.n_nonzero_elements(), -1);
   auto* p = static_cast<SuiteSparse_long*>(d.A->p);
   auto* row = static_cast<SuiteSparse_long*>(d.A->i);
   auto* x = static_cast<double*>(d.A->x);
-  std::size_t k = 0;
+  std::size_t k = 0, o = 0;
   for (std::size_t i = 0; i < n; ++i)
   {
     p[i] = k;
-    double diagonal = 0.0;
-    bool has_diagonal = false;
-    for (auto it = M.begin(i); it != M.end(i); ++it)
+    std::ptrdiff_t diagonal = -1;
+    for (auto it = M.begin(i); it != M.end(i); ++it, ++o)
       if (it->column() < i && kept(i, it->column()))
       {
         row[k] = it->column();
-        x[k++] = it->value();
+        x[k] = it->value();
+        d.slot[o] = static_cast<std::ptrdiff_t>(k++);
       }
       else if (it->column() == i)
-      {
-        diagonal = it->value();
-        has_diagonal = true;
-      }
-    if (!has_diagonal)
+        diagonal = static_cast<std::ptrdiff_t>(o);
+    if (diagonal < 0)
       throw std::logic_error("fem::SparseCholesky: row " + std::to_string(i) +
                              " lacks its diagonal entry");
     row[k] = i;
-    x[k++] = diagonal;
+    d.slot[diagonal] = static_cast<std::ptrdiff_t>(k);
+    x[k++] = M.diag_element(i);
   }
   p[n] = k;
-
-  if (!reuse)
-  {
-    d.L = cholmod_l_analyze(d.A, &d.common);
-    d.check("analysis");
-  }
-  cholmod_l_factorize(d.A, d.L, &d.common);
-  d.check("factorisation");
-  d.flops = d.common.fl;
-  cholmod_l_free_sparse(&d.A, &d.common); // the factor is all the solves need
 }
 
 void SparseCholesky::solve(const dealii::Vector<double>& b, dealii::Vector<double>& x) const

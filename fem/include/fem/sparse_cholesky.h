@@ -56,6 +56,10 @@ public:
   double factorisation_flops() const;
 
 private:
+  /// A's upper triangle in CHOLMOD's CSC form (fixed rows and columns dropped), with the map of
+  /// every entry of M to its place (Data::slot) for a refactorisation of the same pattern.
+  void build_upper_triangle(const dealii::SparseMatrix<double>& M, const std::vector<bool>* fixed);
+
   struct Data;
   std::unique_ptr<Data> data_;
 };
