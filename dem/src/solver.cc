@@ -152,6 +152,146 @@ void contact_forces(const Law& law, ParticleStore& p, NeighborList& nl, const Ma
   }
 }
 
+// The pieces of the pair loop (pair_forces) are always inlined: the compiler sees one loop body,
+// as before they were split, whatever its unit-wide inlining budget would decide.
+
+/// What the pair loop reads and writes of the particles: the ParticleStore arrays' data, taken
+/// once per force evaluation.
+struct PairArrays
+{
+  const Vec3* x;
+  const Vec3* sh;
+  const Vec3* v;
+  const Vec3* w;
+  const double* R;
+  const double* m;
+  const double* inv_m;
+  const int* mat;
+  Vec3* f;
+  Vec3* t;
+};
+
+/// What a pair's contact and its bond share: the unit normal n from a to b, the overlap (< 0: the
+/// gap of a bond), the lever arms la, lb to the contact point and its relative velocity v_rel.
+struct PairGeometry
+{
+  Vec3 n;
+  double overlap;
+  double la, lb;
+  Vec3 v_rel;
+};
+
+/// The geometry of pair (i, j) at separation d = x_j - x_i, |d|^2 = r2, radius sum rs.
+[[gnu::always_inline]] inline PairGeometry pair_geometry(const PairArrays& ps, std::uint32_t i,
+                                                         std::uint32_t j, const Vec3& d, double r2,
+                                                         double rs)
+{
+  PairGeometry g;
+  const double dist = std::sqrt(r2);
+  g.n = (1.0 / dist) * d;
+  g.overlap = rs - dist;
+  // Lever arms to the contact point (the middle of the overlap, or of the gap of a bond).
+  g.la = ps.R[i] - 0.5 * g.overlap, g.lb = ps.R[j] - 0.5 * g.overlap;
+  g.v_rel = (ps.v[j] - g.lb * cross(ps.w[j], g.n)) - (ps.v[i] + g.la * cross(ps.w[i], g.n));
+  return g;
+}
+
+/// Discards the contact-law history h[0, W) of a pair that stopped touching (written only if set).
+template <int W>
+[[gnu::always_inline]] inline void discard_contact_history(double* h)
+{
+  bool stale = false;
+  for (int c = 0; c < W; ++c)
+    stale = stale || h[c] != 0.0;
+  if (stale)
+    for (int c = 0; c < W; ++c)
+      h[c] = 0.0;
+}
+
+/// Adds the load (F, M) on a of pair (i, j) to both members: f_a += F, t_a += la n x F + M,
+/// f_b -= F, t_b += lb n x F - M.
+[[gnu::always_inline]] inline void add_pair_load(const PairArrays& ps, std::uint32_t i,
+                                                 std::uint32_t j, const PairGeometry& g,
+                                                 const Vec3& F, const Vec3& M)
+{
+  const Vec3 nxF = cross(g.n, F);
+  ps.f[i] += F;
+  ps.t[i] += g.la * nxF + M;
+  ps.f[j] -= F;
+  ps.t[j] += g.lb * nxF - M;
+}
+
+/// Counts an interaction of pair (i, j) for each owned member in the cost-weighted balancing's
+/// per-particle counts (if kept).
+[[gnu::always_inline]] inline void count_pair_cost(const PairTally& tally, std::uint32_t i,
+                                                   std::uint32_t j)
+{
+  if (tally.contacts_of)
+  {
+    if (i < tally.n_owned)
+      ++(*tally.contacts_of)[i];
+    if (j < tally.n_owned)
+      ++(*tally.contacts_of)[j];
+  }
+}
+
+/// The contact law on the touching pair (i, j) (radius sum rs, contact-law history h) and its
+/// loads on both members; the contact is counted once, by the rank that owns a.
+template <class Law>
+[[gnu::always_inline]] inline void
+sphere_contact(const Law& law, const PairArrays& ps, const MaterialTable& mt, std::uint32_t i,
+               std::uint32_t j, const PairGeometry& g, double rs, double* h, PairTally& tally)
+{
+  constexpr int W = Law::history_size;
+  ContactKinematics ck;
+  ck.n = g.n;
+  ck.overlap = g.overlap;
+  ck.v_rel = g.v_rel;
+  ck.w_rel = ps.w[i] - ps.w[j];
+  ck.R_eff = ps.R[i] * ps.R[j] / rs;
+  ck.m_eff = 1.0 / (ps.inv_m[i] + ps.inv_m[j]);
+  if constexpr (W > 3)
+  {
+    // I + m R^2
+    const double Ia = 1.4 * ps.m[i] * ps.R[i] * ps.R[i], Ib = 1.4 * ps.m[j] * ps.R[j] * ps.R[j];
+    ck.I_roll_eff = Ia * Ib / (Ia + Ib);
+  }
+  const ContactResult res = law(ck, mt(ps.mat[i], ps.mat[j]), h);
+  add_pair_load(ps, i, j, g, res.force_on_a, res.rolling_torque_on_a);
+  if (i < tally.n_owned)
+  {
+    ++tally.contacts;
+    tally.max_ratio = std::max(tally.max_ratio, ck.overlap / std::min(ps.R[i], ps.R[j]));
+  }
+  count_pair_cost(tally, i, j);
+}
+
+/// Advances the parallel bond of pair (i, j) (state hb, dem/bonds.h) and adds its loads while it
+/// is intact; a bond that breaks is counted once, by the rank that owns a.
+[[gnu::always_inline]] inline void pair_bond(const BondParameters& bp, double dt,
+                                             const PairArrays& ps, std::uint32_t i, std::uint32_t j,
+                                             const PairGeometry& g, double* hb, PairTally& tally,
+                                             std::int64_t* broken)
+{
+  const int cls = bp.pair_class(ps.mat[i], ps.mat[j]);
+  BondKinematics bk;
+  bk.n = g.n;
+  bk.gap = -g.overlap;
+  bk.v_rel = g.v_rel;
+  bk.w_rel = ps.w[j] - ps.w[i];
+  bk.w_mean = 0.5 * (ps.w[i] + ps.w[j]);
+  bk.R_a = ps.R[i], bk.R_b = ps.R[j];
+  const BondResult res = advance_bond(bp, cls, bk, dt, hb);
+  count_pair_cost(tally, i, j); // a bond costs the force loop about as much as a contact
+  if (res.outcome != BondResult::Outcome::intact)
+  {
+    if (i < tally.n_owned) // counted once: by the rank that owns a
+      ++broken[cls];
+    return;
+  }
+  add_pair_load(ps, i, j, g, res.force_on_a, res.moment_on_a);
+}
+
 /// Sphere–sphere kinematics for the canonical pair (a, b) (input contract of the contact laws),
 /// and the parallel bond of the pair (dem/bonds.h), whose state follows the contact law's history
 /// in the pair's history. The bond acts whether or not the spheres touch, in addition to the
@@ -168,17 +308,10 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
   const std::uint32_t* A = nl.a.data();
   const std::uint32_t* B = nl.b.data();
   double* hist = nl.history.data();
-  const Vec3* x = p.x.data();
-  const Vec3* sh = p.shift.data();
-  const Vec3* v = p.v.data();
-  const Vec3* w = p.w.data();
-  const double* R = p.radius.data();
-  const double* m = p.mass.data();
-  const double* inv_m = p.inv_mass.data();
-  const int* mat = p.material.data();
-  Vec3* f = p.f.data();
-  Vec3* t = p.t.data();
-  const std::size_t n_owned = p.n_owned;
+  const PairArrays ps{p.x.data(),      p.shift.data(), p.v.data(),        p.w.data(),
+                      p.radius.data(), p.mass.data(),  p.inv_mass.data(), p.material.data(),
+                      p.f.data(),      p.t.data()};
+  PairTally tally{contacts, max_ratio, contacts_of, p.n_owned};
 
   const std::uint8_t* periodic = nl.periodic.data();
   constexpr std::size_t ahead = 8; // prefetch distance for the partner's data (latency bound)
@@ -187,102 +320,33 @@ inline void pair_forces(const Law& law, ParticleStore& p, NeighborList& nl,
     if (k + ahead < n_pairs)
     {
       const std::uint32_t jn = B[k + ahead];
-      __builtin_prefetch(&x[jn]), __builtin_prefetch(&v[jn]), __builtin_prefetch(&w[jn]);
+      __builtin_prefetch(&ps.x[jn]), __builtin_prefetch(&ps.v[jn]), __builtin_prefetch(&ps.w[jn]);
     }
     const std::uint32_t i = A[k], j = B[k];
     double* h = hist + k * stride;
     // (x_b - x_a) + (s_b - s_a): the shifts are added only for pairs across a periodic boundary;
     // for all others they are zero and the sum would be the same bits.
-    Vec3 d = x[j] - x[i];
+    Vec3 d = ps.x[j] - ps.x[i];
     if (periodic[k])
-      d += sh[j] - sh[i];
+      d += ps.sh[j] - ps.sh[i];
     const double r2 = norm2(d);
-    const double rs = R[i] + R[j];
+    const double rs = ps.R[i] + ps.R[j];
     const bool touching = r2 < rs * rs;
     bool bonded = false;
     if constexpr (Bonded)
       bonded = h[W + bond_slot::state] == bond_intact;
     if (!touching)
     {
-      bool stale = false; // contact ended: its history is discarded (written only if set)
-      for (int c = 0; c < W; ++c)
-        stale = stale || h[c] != 0.0;
-      if (stale)
-        for (int c = 0; c < W; ++c)
-          h[c] = 0.0;
+      discard_contact_history<W>(h); // contact ended
       if (!bonded)
         continue;
     }
-    const double dist = std::sqrt(r2);
-    const Vec3 n = (1.0 / dist) * d;
-    const double overlap = rs - dist;
-    // Lever arms to the contact point (the middle of the overlap, or of the gap of a bond).
-    const double la = R[i] - 0.5 * overlap, lb = R[j] - 0.5 * overlap;
-    const Vec3 v_rel = (v[j] - lb * cross(w[j], n)) - (v[i] + la * cross(w[i], n));
+    const PairGeometry g = pair_geometry(ps, i, j, d, r2, rs);
     if (touching)
-    {
-      ContactKinematics ck;
-      ck.n = n;
-      ck.overlap = overlap;
-      ck.v_rel = v_rel;
-      ck.w_rel = w[i] - w[j];
-      ck.R_eff = R[i] * R[j] / rs;
-      ck.m_eff = 1.0 / (inv_m[i] + inv_m[j]);
-      if constexpr (W > 3)
-      {
-        const double Ia = 1.4 * m[i] * R[i] * R[i], Ib = 1.4 * m[j] * R[j] * R[j]; // I + m R^2
-        ck.I_roll_eff = Ia * Ib / (Ia + Ib);
-      }
-      const ContactResult res = law(ck, mt(mat[i], mat[j]), h);
-      const Vec3 nxF = cross(ck.n, res.force_on_a);
-      f[i] += res.force_on_a;
-      t[i] += la * nxF + res.rolling_torque_on_a;
-      f[j] -= res.force_on_a;
-      t[j] += lb * nxF - res.rolling_torque_on_a;
-      if (i < n_owned)
-      {
-        ++contacts;
-        max_ratio = std::max(max_ratio, ck.overlap / std::min(R[i], R[j]));
-      }
-      if (contacts_of)
-      {
-        if (i < n_owned)
-          ++(*contacts_of)[i];
-        if (j < n_owned)
-          ++(*contacts_of)[j];
-      }
-    }
+      sphere_contact(law, ps, mt, i, j, g, rs, h, tally);
     if constexpr (Bonded)
       if (bonded)
-      {
-        const int cls = bp.pair_class(mat[i], mat[j]);
-        BondKinematics bk;
-        bk.n = n;
-        bk.gap = -overlap;
-        bk.v_rel = v_rel;
-        bk.w_rel = w[j] - w[i];
-        bk.w_mean = 0.5 * (w[i] + w[j]);
-        bk.R_a = R[i], bk.R_b = R[j];
-        const BondResult res = advance_bond(bp, cls, bk, dt, h + W);
-        if (contacts_of) // a bond costs the force loop about as much as a contact
-        {
-          if (i < n_owned)
-            ++(*contacts_of)[i];
-          if (j < n_owned)
-            ++(*contacts_of)[j];
-        }
-        if (res.outcome != BondResult::Outcome::intact)
-        {
-          if (i < n_owned) // counted once: by the rank that owns a
-            ++broken[cls];
-          continue;
-        }
-        const Vec3 nxF = cross(n, res.force_on_a);
-        f[i] += res.force_on_a;
-        t[i] += la * nxF + res.moment_on_a;
-        f[j] -= res.force_on_a;
-        t[j] += lb * nxF - res.moment_on_a;
-      }
+        pair_bond(bp, dt, ps, i, j, g, h + W, tally, broken);
   }
 }
 
