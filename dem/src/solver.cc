@@ -411,6 +411,95 @@ inline double* carry_history(const WallHistory& old, std::size_t& cursor, WallHi
   return next.data.data() + base;
 }
 
+// The pieces of the wall loop (wall_forces) are always inlined, as those of the pair loop.
+
+/// A sphere on an edge or vertex shared by several triangles touches the surface once: keeps an
+/// edge/vertex hit only if no face hit and no earlier hit has the same point (sphere radius r);
+/// returns the number kept, compacted in order.
+[[gnu::always_inline]] inline int distinct_mesh_hits(WallHit* hits, int n_hits, double r)
+{
+  int kept = 0;
+  for (int a = 0; a < n_hits; ++a)
+  {
+    bool duplicate = false;
+    for (int b = 0; b < n_hits && !duplicate; ++b)
+      if (b != a && !hits[a].face && (hits[b].face || b < a) &&
+          norm2(hits[a].point - hits[b].point) < 1e-18 + 1e-12 * r * r)
+        duplicate = true;
+    if (!duplicate)
+      hits[kept++] = hits[a];
+  }
+  return kept;
+}
+
+/// The hits of wall geometry g on owned sphere i (centre xi, radius r), at most max_wall_hits:
+/// meshes and rod belts in world coordinates, the primitives in the wall's body coordinates.
+template <class G>
+[[gnu::always_inline]] inline int wall_hits(const G& g, const Wall& wall, std::size_t i,
+                                            const Vec3& xi, double r, WallHit* hits)
+{
+  int n_hits = 0;
+  if constexpr (std::is_same_v<G, MeshGeometry>)
+  {
+    for (std::uint32_t c = wall.cand_start[i]; c < wall.cand_start[i + 1]; ++c)
+    {
+      const WallHit hh = g.closest_on_triangle(xi, wall.cand_tri[c]);
+      if (hh.distance < r && n_hits < max_wall_hits)
+        hits[n_hits++] = hh;
+    }
+    n_hits = distinct_mesh_hits(hits, n_hits, r);
+  }
+  else if constexpr (std::is_same_v<G, BoxGeometry>)
+    n_hits = g.closest_all(wall.pose().to_body(xi), r, hits);
+  else if constexpr (std::is_same_v<G, RodBeltGeometry>)
+    n_hits = g.closest_all(xi, r, hits, max_wall_hits);
+  else
+    n_hits = g.closest(wall.pose().to_body(xi), r, hits[0]) ? 1 : 0;
+  return n_hits;
+}
+
+/// The velocity of the wall's surface at a hit of geometry g; a primitive's hit is moved from
+/// body to world coordinates first.
+template <class G>
+[[gnu::always_inline]] inline Vec3 wall_velocity_at_hit(const G& g, const Wall& wall, WallHit& hit)
+{
+  Vec3 v_wall;
+  if constexpr (std::is_same_v<G, MeshGeometry>)
+  {
+    const auto& tri = g.triangles[hit.element];
+    v_wall = hit.bary[0] * g.vertex_velocities[tri[0]] +
+             hit.bary[1] * g.vertex_velocities[tri[1]] +
+             hit.bary[2] * g.vertex_velocities[tri[2]] + wall.motion().surface_velocity;
+  }
+  else if constexpr (std::is_same_v<G, RodBeltGeometry>)
+    v_wall = hit.velocity; // world coordinates already
+  else
+  {
+    // primitives work in body coordinates: back to world
+    hit.point = wall.pose().to_world(hit.point);
+    hit.normal = wall.pose().R * hit.normal;
+    v_wall = wall.velocity_at(hit.point) + wall.driven_velocity;
+  }
+  return v_wall;
+}
+
+/// The angular velocity of the wall's surface at a hit of geometry g (the wall's `omega`, but
+/// none for a deforming mesh and the rod's own for a rod belt).
+template <class G>
+[[gnu::always_inline]] inline Vec3 wall_omega_at_hit(const G& g, const WallHit& hit,
+                                                     const Vec3& omega)
+{
+  Vec3 om = omega;
+  if constexpr (std::is_same_v<G, MeshGeometry>)
+  {
+    if (g.externally_driven) // a deforming surface has no single angular velocity
+      om = Vec3{};
+  }
+  if constexpr (std::is_same_v<G, RodBeltGeometry>)
+    om = hit.omega;
+  return om;
+}
+
 template <class Law>
 void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material,
                  const MaterialTable& mt, std::int64_t& wall_contacts)
@@ -441,40 +530,11 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
         {
           const std::size_t i = cand ? (*cand)[c] : c;
           const double r = p.radius[i];
-          int n_hits = 0;
           const Vec3 xi = p.x[i];
           if constexpr (!std::is_same_v<G, MeshGeometry>)
             if (!wall.may_touch(xi, r)) // outside the wall's bounding box by more than r
               continue;
-          if constexpr (std::is_same_v<G, MeshGeometry>)
-          {
-            for (std::uint32_t c = wall.cand_start[i]; c < wall.cand_start[i + 1]; ++c)
-            {
-              const WallHit hh = g.closest_on_triangle(xi, wall.cand_tri[c]);
-              if (hh.distance < r && n_hits < max_wall_hits)
-                hits[n_hits++] = hh;
-            }
-            // A sphere on an edge or vertex shared by several triangles touches the surface once:
-            // keep an edge/vertex hit only if no face hit and no earlier hit has the same point.
-            int kept = 0;
-            for (int a = 0; a < n_hits; ++a)
-            {
-              bool duplicate = false;
-              for (int b = 0; b < n_hits && !duplicate; ++b)
-                if (b != a && !hits[a].face && (hits[b].face || b < a) &&
-                    norm2(hits[a].point - hits[b].point) < 1e-18 + 1e-12 * r * r)
-                  duplicate = true;
-              if (!duplicate)
-                hits[kept++] = hits[a];
-            }
-            n_hits = kept;
-          }
-          else if constexpr (std::is_same_v<G, BoxGeometry>)
-            n_hits = g.closest_all(wall.pose().to_body(xi), r, hits);
-          else if constexpr (std::is_same_v<G, RodBeltGeometry>)
-            n_hits = g.closest_all(xi, r, hits, max_wall_hits);
-          else
-            n_hits = g.closest(wall.pose().to_body(xi), r, hits[0]) ? 1 : 0;
+          const int n_hits = wall_hits(g, wall, i, xi, r, hits);
           if (n_hits == 0)
             continue;
           if (wall.record_touches)
@@ -483,34 +543,12 @@ void wall_forces(const Law& law, ParticleStore& p, Wall& wall, int wall_material
           for (int k = 0; k < n_hits; ++k)
           {
             WallHit hit = hits[k];
-            Vec3 v_wall;
-            if constexpr (std::is_same_v<G, MeshGeometry>)
-            {
-              const auto& tri = g.triangles[hit.element];
-              v_wall = hit.bary[0] * g.vertex_velocities[tri[0]] +
-                       hit.bary[1] * g.vertex_velocities[tri[1]] +
-                       hit.bary[2] * g.vertex_velocities[tri[2]] + wall.motion().surface_velocity;
-            }
-            else if constexpr (std::is_same_v<G, RodBeltGeometry>)
-              v_wall = hit.velocity; // world coordinates already
-            else
-            {
-              // primitives work in body coordinates: back to world
-              hit.point = wall.pose().to_world(hit.point);
-              hit.normal = wall.pose().R * hit.normal;
-              v_wall = wall.velocity_at(hit.point) + wall.driven_velocity;
-            }
+            const Vec3 v_wall = wall_velocity_at_hit(g, wall, hit);
             double* h = carry_history(old, cursor, next, static_cast<std::uint32_t>(i), hit.element);
             MeshGeometry* mesh = nullptr;
-            Vec3 om = omega;
             if constexpr (std::is_same_v<G, MeshGeometry>)
-            {
               mesh = &g;
-              if (g.externally_driven) // a deforming surface has no single angular velocity
-                om = Vec3{};
-            }
-            if constexpr (std::is_same_v<G, RodBeltGeometry>)
-              om = hit.omega;
+            const Vec3 om = wall_omega_at_hit(g, hit, omega);
             wall_contact(law, p, wall, pp, i, hit, v_wall, om, h, mesh);
             ++wall_contacts;
           }
