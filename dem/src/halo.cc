@@ -211,21 +211,14 @@ void unpack_particle(const double*& q, ParticleStore& p)
   p.shift.push_back({}), p.image.push_back(13);
   p.clump.push_back(unbits(*q++)), p.body_offset.push_back(get3(q));
 }
-} // namespace
 
-Halo::Halo(MPI_Comm comm) : comm_(comm)
+/// The destination rank of every owned particle (-1: dropped), wrapping the positions of all but
+/// clump members (which go where their clump goes, `member_dest`).
+std::vector<int> migration_destinations(ParticleStore& p, const Domain& domain,
+                                        const Decomposition& dec,
+                                        const std::vector<int>& member_dest, int rank,
+                                        const std::vector<int>& near_ranks)
 {
-  MPI_Comm_rank(comm_, &rank_);
-  MPI_Comm_size(comm_, &size_);
-}
-
-std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records,
-                          const Domain& domain, const Decomposition& dec,
-                          const std::vector<int>& member_dest, std::vector<GlobalId>* dropped_ids)
-{
-  // Drop ghosts; wrap; find destinations.
-  p.resize(p.n_owned);
-  std::size_t dropped = 0;
   std::vector<int> dest(p.n_owned);
   for (std::size_t i = 0; i < p.n_owned; ++i)
   {
@@ -243,10 +236,10 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     // The owner is the one box that contains x (half-open boxes tile the domain): this rank's
     // or a neighbour's for all but the rare long jump; Decomposition::owner() decides the rest.
     dest[i] = -1;
-    if (dec.box(rank_).contains(p.x[i]))
-      dest[i] = rank_;
+    if (dec.box(rank).contains(p.x[i]))
+      dest[i] = rank;
     else
-      for (const int r : near_ranks_)
+      for (const int r : near_ranks)
         if (r < dec.n_ranks() && dec.box(r).contains(p.x[i]))
         {
           dest[i] = r;
@@ -255,6 +248,80 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     if (dest[i] < 0)
       dest[i] = dec.owner(p.x[i]);
   }
+  return dest;
+}
+
+/// Copies the records of owner g (sorted records) to `keep` (one per record set).
+void keep_records(const std::vector<HistoryRecords*>& records, GlobalId g,
+                  std::vector<HistoryRecords>& keep)
+{
+  for (std::size_t s = 0; s < records.size(); ++s)
+  {
+    const HistoryRecords& r = *records[s];
+    for (std::size_t k = r.find_owner(g); k < r.size() && r.owner[k] == g; ++k)
+      keep[s].push_back(r.owner[k], r.key[k], r.data.data() + k * r.width);
+  }
+}
+
+/// Appends the records of owner g to a migrant's buffer: per record set their number, then
+/// (key, data) of each.
+void pack_records(const std::vector<HistoryRecords*>& records, GlobalId g, std::vector<double>& buf)
+{
+  for (auto* r : records)
+  {
+    const std::size_t first = r->find_owner(g);
+    std::size_t n = 0;
+    while (first + n < r->size() && r->owner[first + n] == g)
+      ++n;
+    buf.push_back(static_cast<double>(n));
+    for (std::size_t k = first; k < first + n; ++k)
+    {
+      buf.push_back(bits(r->key[k]));
+      buf.insert(buf.end(), r->data.begin() + k * r->width, r->data.begin() + (k + 1) * r->width);
+    }
+  }
+}
+
+/// Appends the arrived migrants (pack_particle, pack_records) to `keep` and their records to
+/// `keep_rec`, in order of arrival.
+void unpack_migrants(const std::vector<double>& in, ParticleStore& keep,
+                     std::vector<HistoryRecords>& keep_rec)
+{
+  const double* q = in.data();
+  const double* end = in.data() + in.size();
+  while (q < end)
+  {
+    const GlobalId g = unbits(q[0]);
+    unpack_particle(q, keep);
+    for (std::size_t s = 0; s < keep_rec.size(); ++s)
+    {
+      const auto n = static_cast<std::size_t>(*q++);
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        const std::int64_t key = unbits(*q++);
+        keep_rec[s].push_back(g, key, q);
+        q += keep_rec[s].width;
+      }
+    }
+  }
+}
+} // namespace
+
+Halo::Halo(MPI_Comm comm) : comm_(comm)
+{
+  MPI_Comm_rank(comm_, &rank_);
+  MPI_Comm_size(comm_, &size_);
+}
+
+std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records,
+                          const Domain& domain, const Decomposition& dec,
+                          const std::vector<int>& member_dest, std::vector<GlobalId>* dropped_ids)
+{
+  // Drop ghosts; wrap; find destinations.
+  p.resize(p.n_owned);
+  std::size_t dropped = 0;
+  const std::vector<int> dest =
+      migration_destinations(p, domain, dec, member_dest, rank_, near_ranks_);
   for (auto* r : records)
     r->sort();
 
@@ -276,51 +343,17 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     if (dest[i] == rank_)
     {
       keep.push_back_from(p, i);
-      for (std::size_t s = 0; s < records.size(); ++s)
-      {
-        const HistoryRecords& r = *records[s];
-        for (std::size_t k = r.find_owner(p.gid[i]); k < r.size() && r.owner[k] == p.gid[i]; ++k)
-          keep_rec[s].push_back(r.owner[k], r.key[k], r.data.data() + k * r.width);
-      }
+      keep_records(records, p.gid[i], keep_rec);
       continue;
     }
     auto& buf = out[dest[i]];
     ++traffic_.migrated;
     pack_particle(p, i, buf);
-    for (auto* r : records)
-    {
-      const std::size_t first = r->find_owner(p.gid[i]);
-      std::size_t n = 0;
-      while (first + n < r->size() && r->owner[first + n] == p.gid[i])
-        ++n;
-      buf.push_back(static_cast<double>(n));
-      for (std::size_t k = first; k < first + n; ++k)
-      {
-        buf.push_back(bits(r->key[k]));
-        buf.insert(buf.end(), r->data.begin() + k * r->width, r->data.begin() + (k + 1) * r->width);
-      }
-    }
+    pack_records(records, p.gid[i], buf);
   }
 
   std::vector<int> counts;
-  const std::vector<double> in = exchange(out, counts);
-  const double* q = in.data();
-  const double* end = in.data() + in.size();
-  while (q < end)
-  {
-    const GlobalId g = unbits(q[0]);
-    unpack_particle(q, keep);
-    for (std::size_t s = 0; s < records.size(); ++s)
-    {
-      const auto n = static_cast<std::size_t>(*q++);
-      for (std::size_t k = 0; k < n; ++k)
-      {
-        const std::int64_t key = unbits(*q++);
-        keep_rec[s].push_back(g, key, q);
-        q += keep_rec[s].width;
-      }
-    }
-  }
+  unpack_migrants(exchange(out, counts), keep, keep_rec);
 
   // Owned particles sorted by global id.
   keep.n_owned = keep.size();
