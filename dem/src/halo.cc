@@ -370,32 +370,39 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
   return dropped;
 }
 
-void Halo::build_ghosts(ParticleStore& p, const Domain& domain, const Decomposition& dec,
-                        double cutoff)
+namespace
 {
-  p.resize(p.n_owned);
-  const Box& mine = dec.box(rank_);
-  const Vec3 L = domain.length();
-  // The geometric neighbours (rank, image) of the region holding the owned particles (clump
-  // members may sit outside the box by their offset), then per destination the (owned index,
-  // image) pairs, in owned order and, per particle, ascending image.
+/// Record slots of a ghost (pack_ghost).
+constexpr int ghost_slots = 17;
+
+/// The periodic shift of image code `image` ((ix+1)*9 + (iy+1)*3 + (iz+1), 13: none) in a
+/// domain of lengths L.
+Vec3 image_shift(int image, const Vec3& L)
+{
+  const int ix = image / 9 - 1, iy = (image / 3) % 3 - 1, iz = image % 3 - 1;
+  return {ix * L.x, iy * L.y, iz * L.z};
+}
+
+/// The box `mine` grown to hold every owned particle (clump members may sit outside it by their
+/// offset).
+Box owned_extent(const ParticleStore& p, const Box& mine)
+{
   Box extent = mine;
   for (std::size_t i = 0; i < p.n_owned; ++i)
     for (int d = 0; d < 3; ++d)
       extent.lo[d] = std::min(extent.lo[d], p.x[i][d]), extent.hi[d] = std::max(extent.hi[d], p.x[i][d]);
-  const std::vector<std::pair<int, int>> near = neighbours(domain, dec, extent, rank_, cutoff);
-  near_ranks_.clear();
-  for (const auto& [r, image] : near)
-    near_ranks_.push_back(r);
-  std::sort(near_ranks_.begin(), near_ranks_.end());
-  near_ranks_.erase(std::unique(near_ranks_.begin(), near_ranks_.end()), near_ranks_.end());
-  std::vector<Vec3> near_shift(near.size());
-  for (std::size_t k = 0; k < near.size(); ++k)
-  {
-    const int image = near[k].second;
-    near_shift[k] = {(image / 9 - 1) * L.x, ((image / 3) % 3 - 1) * L.y, (image % 3 - 1) * L.z};
-  }
-  std::vector<std::vector<std::pair<std::uint32_t, int>>> to(size_);
+  return extent;
+}
+
+/// Per destination rank, the (owned index, image) pairs that become ghosts there: owned
+/// particles within `cutoff` of the neighbour's box shifted by the image (near, near_shift), in
+/// owned order and, per particle, ascending image (the order of `near`).
+std::vector<std::vector<std::pair<std::uint32_t, int>>>
+ghost_sends(const ParticleStore& p, const Box& mine, const Decomposition& dec,
+            const std::vector<std::pair<int, int>>& near, const std::vector<Vec3>& near_shift,
+            double cutoff, int size)
+{
+  std::vector<std::vector<std::pair<std::uint32_t, int>>> to(size);
   for (std::size_t i = 0; i < p.n_owned; ++i)
   {
     const Vec3& x = p.x[i];
@@ -411,56 +418,84 @@ void Halo::build_ghosts(ParticleStore& p, const Domain& domain, const Decomposit
         to[r].push_back({static_cast<std::uint32_t>(i), image});
     }
   }
-  // Ghost records: gid, material, radius, mass, inv_mass, inv_inertia, image, x, v, w.
-  std::vector<std::vector<double>> out(size_);
-  for (int r = 0; r < size_; ++r)
-    for (const auto& [i, image] : to[r])
-    {
-      auto& buf = out[r];
-      buf.push_back(bits(p.gid[i])), buf.push_back(p.material[i]), buf.push_back(p.radius[i]);
-      buf.push_back(p.mass[i]), buf.push_back(p.inv_mass[i]), buf.push_back(p.inv_inertia[i]);
-      buf.push_back(image);
-      put(buf, p.x[i]), put(buf, p.v[i]), put(buf, p.w[i]);
-      buf.push_back(bits(p.clump[i]));
-    }
-  constexpr int ghost_slots = 17;
-  std::vector<int> counts;
-  const std::vector<double> in = exchange(out, counts);
+  return to;
+}
 
-  const std::size_t n_ghost = in.size() / ghost_slots;
-  ParticleStore& g = p;
-  g.reserve(p.n_owned + n_ghost);
-  std::vector<int> source(n_ghost);
-  {
-    std::size_t k = 0;
-    for (int r = 0; r < size_; ++r)
-      for (int c = 0; c < counts[r] / ghost_slots; ++c)
-        source[k++] = r;
-  }
-  const double* q = in.data();
-  for (std::size_t k = 0; k < n_ghost; ++k, q += ghost_slots)
-  {
-    const int image = static_cast<int>(q[6]);
-    const int ix = image / 9 - 1, iy = (image / 3) % 3 - 1, iz = image % 3 - 1;
-    g.gid.push_back(unbits(q[0])), g.material.push_back(static_cast<int>(q[1]));
-    g.radius.push_back(q[2]), g.mass.push_back(q[3]), g.inv_mass.push_back(q[4]);
-    g.inv_inertia.push_back(q[5]), g.image.push_back(image);
-    g.shift.push_back({ix * L.x, iy * L.y, iz * L.z});
-    g.x.push_back({q[7], q[8], q[9]}), g.v.push_back({q[10], q[11], q[12]});
-    g.w.push_back({q[13], q[14], q[15]}), g.f.push_back({}), g.t.push_back({});
-    g.clump.push_back(unbits(q[16])), g.body_offset.push_back({});
-  }
-  // Sort ghosts by (gid, image); remember where each arrival went.
+/// Appends the ghost record of owned particle i seen through `image`: gid, material, radius,
+/// mass, inv_mass, inv_inertia, image, x, v, w, clump (ghost_slots doubles).
+void pack_ghost(const ParticleStore& p, std::size_t i, int image, std::vector<double>& buf)
+{
+  buf.push_back(bits(p.gid[i])), buf.push_back(p.material[i]), buf.push_back(p.radius[i]);
+  buf.push_back(p.mass[i]), buf.push_back(p.inv_mass[i]), buf.push_back(p.inv_inertia[i]);
+  buf.push_back(image);
+  put(buf, p.x[i]), put(buf, p.v[i]), put(buf, p.w[i]);
+  buf.push_back(bits(p.clump[i]));
+}
+
+/// Appends the ghost of record q (pack_ghost) to g, with the periodic shift of its image.
+void unpack_ghost(const double* q, const Vec3& L, ParticleStore& g)
+{
+  const int image = static_cast<int>(q[6]);
+  g.gid.push_back(unbits(q[0])), g.material.push_back(static_cast<int>(q[1]));
+  g.radius.push_back(q[2]), g.mass.push_back(q[3]), g.inv_mass.push_back(q[4]);
+  g.inv_inertia.push_back(q[5]), g.image.push_back(image);
+  g.shift.push_back(image_shift(image, L));
+  g.x.push_back({q[7], q[8], q[9]}), g.v.push_back({q[10], q[11], q[12]});
+  g.w.push_back({q[13], q[14], q[15]}), g.f.push_back({}), g.t.push_back({});
+  g.clump.push_back(unbits(q[16])), g.body_offset.push_back({});
+}
+
+/// Sorts the n_ghost ghosts after the owned particles by (gid, image); returns the slot each
+/// arrival went to.
+std::vector<std::uint32_t> sort_ghosts(ParticleStore& p, std::size_t n_ghost)
+{
   std::vector<std::size_t> order(n_ghost);
   std::iota(order.begin(), order.end(), 0);
   const std::size_t o = p.n_owned;
   std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
-    return g.gid[o + i] != g.gid[o + j] ? g.gid[o + i] < g.gid[o + j] : g.image[o + i] < g.image[o + j];
+    return p.gid[o + i] != p.gid[o + j] ? p.gid[o + i] < p.gid[o + j] : p.image[o + i] < p.image[o + j];
   });
   p.permute(o, order);
   std::vector<std::uint32_t> slot_of_arrival(n_ghost);
   for (std::size_t k = 0; k < n_ghost; ++k)
     slot_of_arrival[order[k]] = static_cast<std::uint32_t>(o + k);
+  return slot_of_arrival;
+}
+} // namespace
+
+void Halo::build_ghosts(ParticleStore& p, const Domain& domain, const Decomposition& dec,
+                        double cutoff)
+{
+  p.resize(p.n_owned);
+  const Box& mine = dec.box(rank_);
+  const Vec3 L = domain.length();
+  // The geometric neighbours (rank, image) of the region holding the owned particles (clump
+  // members may sit outside the box by their offset), then per destination the (owned index,
+  // image) pairs, in owned order and, per particle, ascending image.
+  const std::vector<std::pair<int, int>> near =
+      neighbours(domain, dec, owned_extent(p, mine), rank_, cutoff);
+  near_ranks_.clear();
+  for (const auto& [r, image] : near)
+    near_ranks_.push_back(r);
+  std::sort(near_ranks_.begin(), near_ranks_.end());
+  near_ranks_.erase(std::unique(near_ranks_.begin(), near_ranks_.end()), near_ranks_.end());
+  std::vector<Vec3> near_shift(near.size());
+  for (std::size_t k = 0; k < near.size(); ++k)
+    near_shift[k] = image_shift(near[k].second, L);
+  const auto to = ghost_sends(p, mine, dec, near, near_shift, cutoff, size_);
+  std::vector<std::vector<double>> out(size_);
+  for (int r = 0; r < size_; ++r)
+    for (const auto& [i, image] : to[r])
+      pack_ghost(p, i, image, out[r]);
+  std::vector<int> counts;
+  const std::vector<double> in = exchange(out, counts);
+
+  const std::size_t n_ghost = in.size() / ghost_slots;
+  p.reserve(p.n_owned + n_ghost);
+  for (std::size_t k = 0; k < n_ghost; ++k)
+    unpack_ghost(in.data() + k * ghost_slots, L, p);
+  // Sort ghosts by (gid, image); remember where each arrival went.
+  const std::vector<std::uint32_t> slot_of_arrival = sort_ghosts(p, n_ghost);
 
   links_.clear();
   std::size_t arrival = 0;
