@@ -23,6 +23,47 @@ std::size_t find_record(const HistoryRecords& rec, GlobalId owner, GlobalId part
       return r;
   return rec.size();
 }
+
+/// The two size classes of NeighborList::build(): spheres up to r_small are "small", r_max is the
+/// largest radius.
+struct SizeClasses
+{
+  double r_max, r_small;
+};
+
+/// r_max, and r_small = the 90th-percentile radius if r_max exceeds it by more than
+/// NeighborList::large_radius_ratio, else r_max (one class); `scratch` keeps its storage.
+SizeClasses size_classes(const ParticleStore& p, std::vector<double>& scratch)
+{
+  const std::size_t n = p.size();
+  double r_max = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    r_max = std::max(r_max, p.radius[i]);
+  double r_small = r_max;
+  scratch.assign(p.radius.begin(), p.radius.begin() + static_cast<std::ptrdiff_t>(n));
+  const auto q = scratch.begin() + static_cast<std::ptrdiff_t>((n - 1) * 9 / 10);
+  std::nth_element(scratch.begin(), q, scratch.end());
+  if (r_max > NeighborList::large_radius_ratio * *q)
+    r_small = *q;
+  return {r_max, r_small};
+}
+
+/// Whether pair (i, j) may carry an intact bond: every pair while bonds form (bonds.all), else
+/// those whose record (of the owned member) says intact. Always inlined into the candidate scan
+/// of build(), as the lambda it was.
+[[gnu::always_inline]] inline bool may_be_bonded(const BondReach& bonds, const ParticleStore& p,
+                                                 std::uint32_t i, std::uint32_t j)
+{
+  if (bonds.all)
+    return true;
+  if (!bonds.records || bonds.records->size() == 0)
+    return false;
+  const bool i_owned = p.is_owned(i);
+  const GlobalId owner = i_owned ? p.gid[i] : p.gid[j], partner = i_owned ? p.gid[j] : p.gid[i];
+  const std::size_t r = find_record(*bonds.records, owner, partner);
+  return r < bonds.records->size() &&
+         bonds.records->data[r * bonds.records->width + bonds.state_slot] == 1.0;
+}
 } // namespace
 
 NeighborList::Grid NeighborList::bin_particles(const ParticleStore& p, double cutoff)
@@ -153,17 +194,8 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
   // large sphere (a tuber member among soil spheres, say) is found by the large sphere, which
   // scans as many cells as its own reach needs. With one width for all (set by the largest
   // sphere) every small sphere would scan (r_max / r_small)^3 times too many candidates.
-  double r_max = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    r_max = std::max(r_max, p.radius[i]);
-  double r_small = r_max;
-  {
-    scratch_radius_.assign(p.radius.begin(), p.radius.begin() + static_cast<std::ptrdiff_t>(n));
-    const auto q = scratch_radius_.begin() + static_cast<std::ptrdiff_t>((n - 1) * 9 / 10);
-    std::nth_element(scratch_radius_.begin(), q, scratch_radius_.end());
-    if (r_max > large_radius_ratio * *q)
-      r_small = *q;
-  }
+  const SizeClasses sizes = size_classes(p, scratch_radius_);
+  const double r_max = sizes.r_max, r_small = sizes.r_small;
   auto is_large = [&](std::uint32_t i) { return p.radius[i] > r_small; };
   // Extra reach of a bonded pair: BondParameters::reach of its larger radius, i.e. for a pair of
   // small spheres that of r_small, for any other pair the global one (bonds.reach).
@@ -172,18 +204,6 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
     return is_large(i) || is_large(j) ? bonds.reach : small_bond_reach;
   };
   const double cutoff = 2.0 * r_small + skin + small_bond_reach;
-  // A pair beyond contact reach is listed if it may carry an intact bond.
-  auto bonded = [&](std::uint32_t i, std::uint32_t j) {
-    if (bonds.all)
-      return true;
-    if (!bonds.records || bonds.records->size() == 0)
-      return false;
-    const bool i_owned = p.is_owned(i);
-    const GlobalId owner = i_owned ? p.gid[i] : p.gid[j], partner = i_owned ? p.gid[j] : p.gid[i];
-    const std::size_t r = find_record(*bonds.records, owner, partner);
-    return r < bonds.records->size() &&
-           bonds.records->data[r * bonds.records->width + bonds.state_slot] == 1.0;
-  };
 
   const Grid grid = bin_particles(p, cutoff);
   const int* dims = grid.dims;
@@ -201,7 +221,8 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
     if (r2 < reach * reach)
       return true;
     const double extra = bonds.reach > 0 ? bond_reach(i, j) : 0.0;
-    return extra > 0 && r2 < (reach + extra) * (reach + extra) && bonded(i, j);
+    // A pair beyond contact reach is listed if it may carry an intact bond.
+    return extra > 0 && r2 < (reach + extra) * (reach + extra) && may_be_bonded(bonds, p, i, j);
   };
   // Pairs (lower gid first) in buckets by the canonical rank of their first member.
   found_a_.clear(), found_b_.clear();
