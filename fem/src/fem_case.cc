@@ -306,6 +306,136 @@ CaseParameters CaseParameters::parse(const std::string& text, const std::string&
   return p;
 }
 
+namespace
+{
+/// One run of a case on a set-up solver: the loads, the monitor, the VTU writer (if any) and
+/// the state, with the scheme's solves (static, or a time-stepping scheme) recorded in `summary`.
+class CaseRun
+{
+public:
+  CaseRun(const CaseParameters& parameters, const MPI_Comm comm, ElasticSolver& solver,
+          const DirichletBoundary& dirichlet, const std::string& output_directory,
+          CaseSummary& summary)
+    : parameters_(parameters), comm_(comm), solver_(solver), dirichlet_(dirichlet),
+      summary_(summary), loads_(solver, parameters.boundary, parameters.time.release_loads),
+      monitor_(solver, parameters.output),
+      writer_(parameters.output.write_vtu && !output_directory.empty()
+                ? std::make_unique<OutputWriter>(solver, output_directory, "solution")
+                : nullptr),
+      u_ghosted_(solver.make_ghosted_vector()), v_ghosted_(solver.make_ghosted_vector()),
+      state_{solver.make_vector(), solver.make_vector(), solver.make_vector(), 0.0},
+      f_n_(solver.make_vector()), f_np1_(solver.make_vector())
+  {
+  }
+
+  /// Time/Scheme = static: one static solve under the loads at the end time (0 if unset).
+  void run_static();
+  /// A time-stepping scheme: the initial state (from the static solution at t = 0 if asked),
+  /// then the steps up to the end time, and the frequency of the monitored displacement.
+  void run_dynamic();
+
+private:
+  /// Writes a VTU record of `s` (if VTU output is on).
+  void write(const DynamicState& s)
+  {
+    if (!writer_)
+      return;
+    u_ghosted_ = s.u;
+    v_ghosted_ = s.v;
+    summary_.output_files.push_back(writer_->write(u_ghosted_, v_ghosted_, s.time));
+  }
+
+  /// Adds the iterations of one solve to the summary's totals and maxima.
+  void count(const SolveStatistics& stats)
+  {
+    summary_.iterations_total += stats.iterations;
+    summary_.iterations_max = std::max(summary_.iterations_max, stats.iterations);
+    summary_.newton_iterations_total += stats.newton_iterations;
+    summary_.newton_iterations_max =
+      std::max(summary_.newton_iterations_max, stats.newton_iterations);
+  }
+
+  const CaseParameters& parameters_;
+  const MPI_Comm comm_;
+  ElasticSolver& solver_;
+  const DirichletBoundary& dirichlet_;
+  CaseSummary& summary_;
+  const LoadHistory loads_;
+  Monitor monitor_;
+  std::unique_ptr<OutputWriter> writer_;
+  VectorType u_ghosted_, v_ghosted_;
+  DynamicState state_;
+  VectorType f_n_, f_np1_;
+};
+
+void CaseRun::run_static()
+{
+  const TimeParameters& tp = parameters_.time;
+  state_.time = TimeParameters::is_set(tp.end_time) ? tp.end_time : 0.0; // loads constant if unset
+  Timer step_timer(comm_, true);
+  loads_.at(state_.time, f_n_, true);
+  NewtonStatistics newton;
+  count(solve_static(solver_, dirichlet_, f_n_, state_.time, state_.u, &newton));
+  summary_.last_newton_residuals = newton.residual_norms;
+  summary_.time_per_step = step_timer.wall_time();
+  summary_.iterations_per_step = summary_.iterations_total;
+  summary_.n_steps = 1;
+  monitor_.record(state_.u, state_.time, summary_);
+  summary_.energy_initial = summary_.energy_final = solver_.strain_energy(state_.u);
+  write(state_);
+}
+
+void CaseRun::run_dynamic()
+{
+  const TimeParameters& tp = parameters_.time;
+  if (tp.start_from_static)
+  {
+    loads_.at(0.0, f_n_, true);
+    NewtonStatistics newton;
+    count(solve_static(solver_, dirichlet_, f_n_, 0.0, state_.u, &newton));
+    summary_.last_newton_residuals = newton.residual_norms;
+  }
+  const GeneralizedAlphaCoefficients coefficients =
+    tp.scheme == TimeScheme::newmark ? GeneralizedAlphaCoefficients::newmark_average_acceleration()
+                                     : GeneralizedAlphaCoefficients::chung_hulbert(tp.rho_infinity);
+  TimeIntegrator integrator(solver_, coefficients, tp.rayleigh_alpha, tp.rayleigh_beta,
+                            tp.time_step);
+  loads_.at(0.0, f_n_);
+  if (tp.release_loads)
+    f_n_ = 0.0;
+  count(integrator.initialize(state_, f_n_));
+  summary_.energy_initial = integrator.energy(state_);
+  monitor_.record(state_.u, state_.time, summary_);
+  write(state_);
+
+  const unsigned int n_steps = static_cast<unsigned int>(std::lround(tp.end_time / tp.time_step));
+  Timer step_timer(comm_, true);
+  unsigned int step_iterations = 0;
+  for (unsigned int step = 1; step <= n_steps; ++step)
+  {
+    const double t_np1 = step * tp.time_step;
+    loads_.at(t_np1, f_np1_);
+    const SolveStatistics stats =
+      integrator.advance(state_, f_n_, f_np1_, dirichlet_.values(solver_.dof_handler(), t_np1));
+    count(stats);
+    if (stats.newton_iterations > 0)
+      summary_.last_newton_residuals = integrator.last_newton().residual_norms;
+    step_iterations += stats.iterations;
+    f_n_ = f_np1_;
+    monitor_.record(state_.u, state_.time, summary_);
+    if (step % parameters_.output.interval == 0)
+      write(state_);
+  }
+  step_timer.stop();
+  summary_.n_steps = n_steps;
+  summary_.time_per_step = n_steps > 0 ? step_timer.wall_time() / n_steps : 0.0;
+  summary_.iterations_per_step = n_steps > 0 ? double(step_iterations) / n_steps : 0.0;
+  summary_.energy_final = integrator.energy(state_);
+  summary_.first_frequency =
+    frequency_from_crossings(summary_.monitor_times, summary_.monitor_values);
+}
+} // namespace
+
 CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
                      const std::string& output_directory)
 {
@@ -333,94 +463,11 @@ CaseSummary run_case(const CaseParameters& parameters, const MPI_Comm comm,
         << summary.n_ranks << " rank(s), scheme " << summary.scheme << ", material model "
         << summary.material_model << std::endl;
 
-  const TimeParameters& tp = parameters.time;
-  const LoadHistory loads(solver, parameters.boundary, tp.release_loads);
-  Monitor monitor(solver, parameters.output);
-  std::unique_ptr<OutputWriter> writer;
-  if (parameters.output.write_vtu && !output_directory.empty())
-    writer = std::make_unique<OutputWriter>(solver, output_directory, "solution");
-  VectorType u_ghosted = solver.make_ghosted_vector(), v_ghosted = solver.make_ghosted_vector();
-  const auto write = [&](const DynamicState& s) {
-    if (!writer)
-      return;
-    u_ghosted = s.u;
-    v_ghosted = s.v;
-    summary.output_files.push_back(writer->write(u_ghosted, v_ghosted, s.time));
-  };
-  const auto count = [&](const SolveStatistics& stats) {
-    summary.iterations_total += stats.iterations;
-    summary.iterations_max = std::max(summary.iterations_max, stats.iterations);
-    summary.newton_iterations_total += stats.newton_iterations;
-    summary.newton_iterations_max =
-      std::max(summary.newton_iterations_max, stats.newton_iterations);
-  };
-
-  DynamicState state{solver.make_vector(), solver.make_vector(), solver.make_vector(), 0.0};
-  VectorType f_n = solver.make_vector(), f_np1 = solver.make_vector();
-
-  if (tp.scheme == TimeScheme::static_solve)
-  {
-    state.time = TimeParameters::is_set(tp.end_time) ? tp.end_time : 0.0; // loads constant if unset
-    Timer step_timer(comm, true);
-    loads.at(state.time, f_n, true);
-    NewtonStatistics newton;
-    count(solve_static(solver, dirichlet, f_n, state.time, state.u, &newton));
-    summary.last_newton_residuals = newton.residual_norms;
-    summary.time_per_step = step_timer.wall_time();
-    summary.iterations_per_step = summary.iterations_total;
-    summary.n_steps = 1;
-    monitor.record(state.u, state.time, summary);
-    summary.energy_initial = summary.energy_final = solver.strain_energy(state.u);
-    write(state);
-  }
+  CaseRun run(parameters, comm, solver, dirichlet, output_directory, summary);
+  if (parameters.time.scheme == TimeScheme::static_solve)
+    run.run_static();
   else
-  {
-    if (tp.start_from_static)
-    {
-      loads.at(0.0, f_n, true);
-      NewtonStatistics newton;
-      count(solve_static(solver, dirichlet, f_n, 0.0, state.u, &newton));
-      summary.last_newton_residuals = newton.residual_norms;
-    }
-    const GeneralizedAlphaCoefficients coefficients =
-      tp.scheme == TimeScheme::newmark ? GeneralizedAlphaCoefficients::newmark_average_acceleration()
-                                       : GeneralizedAlphaCoefficients::chung_hulbert(tp.rho_infinity);
-    TimeIntegrator integrator(solver, coefficients, tp.rayleigh_alpha, tp.rayleigh_beta,
-                              tp.time_step);
-    loads.at(0.0, f_n);
-    if (tp.release_loads)
-      f_n = 0.0;
-    count(integrator.initialize(state, f_n));
-    summary.energy_initial = integrator.energy(state);
-    monitor.record(state.u, state.time, summary);
-    write(state);
-
-    const unsigned int n_steps = static_cast<unsigned int>(std::lround(tp.end_time / tp.time_step));
-    Timer step_timer(comm, true);
-    unsigned int step_iterations = 0;
-    for (unsigned int step = 1; step <= n_steps; ++step)
-    {
-      const double t_np1 = step * tp.time_step;
-      loads.at(t_np1, f_np1);
-      const SolveStatistics stats =
-        integrator.advance(state, f_n, f_np1, dirichlet.values(solver.dof_handler(), t_np1));
-      count(stats);
-      if (stats.newton_iterations > 0)
-        summary.last_newton_residuals = integrator.last_newton().residual_norms;
-      step_iterations += stats.iterations;
-      f_n = f_np1;
-      monitor.record(state.u, state.time, summary);
-      if (step % parameters.output.interval == 0)
-        write(state);
-    }
-    step_timer.stop();
-    summary.n_steps = n_steps;
-    summary.time_per_step = n_steps > 0 ? step_timer.wall_time() / n_steps : 0.0;
-    summary.iterations_per_step = n_steps > 0 ? double(step_iterations) / n_steps : 0.0;
-    summary.energy_final = integrator.energy(state);
-    summary.first_frequency =
-      frequency_from_crossings(summary.monitor_times, summary.monitor_values);
-  }
+    run.run_dynamic();
   summary.wall_time = wall_timer.wall_time();
   pcout << "fem: " << summary.n_steps << " step(s), " << summary.iterations_total
         << " CG iterations, " << summary.newton_iterations_total << " Newton iterations, "
