@@ -36,6 +36,48 @@ constexpr unsigned int max_step_halvings = 8;
 constexpr const char* newton_advice =
     "raise Nonlinear solver/Max iterations, use more Nonlinear solver/Load steps (static) or a "
     "smaller Time/Time step";
+
+/// Throws a NewtonError if Newton iterate k has an inverted element (det F <= 0): the initial
+/// guess (k = 0), or a correction still inverting after max_step_halvings halvings.
+void require_no_inverted_element(const bool valid, const unsigned int k)
+{
+  if (!valid && k == 0)
+    throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
+                      "use more Nonlinear solver/Load steps (static) or a smaller Time/Time "
+                      "step");
+  if (!valid)
+    throw NewtonError("fem: Newton iteration " + std::to_string(k) +
+                      " reached an inverted element (det F <= 0) even after " +
+                      std::to_string(max_step_halvings) + " step halvings; " + newton_advice);
+}
+
+/// Prints ||R|| of Newton iterate k and, after the first, the length of the correction that led
+/// to it and its step s.
+void print_iterate(const ConditionalOStream& out, const unsigned int k, const double residual,
+                   const NewtonStatistics& stats)
+{
+  out << "  Newton " << k << ": ||R|| = " << residual << " N"
+      << (k > 0 ? ", ||s du|| = " + std::to_string(stats.increment_norms.back()) +
+                      " m, s = " + std::to_string(stats.step_lengths.back())
+                : "")
+      << std::endl;
+}
+
+/// The error of a Newton solve that reached Nonlinear solver/Max iterations: the last ||R|| and
+/// ||du|| against what convergence allows (u_norm = ||u||), and the ||R|| history.
+NewtonError not_converged(const NewtonParameters& newton, const double residual,
+                          const NewtonStatistics& stats, const double u_norm)
+{
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "fem: Newton-Raphson did not converge in Nonlinear solver/Max iterations = "
+      << newton.max_iterations << " iterations: ||R|| = " << residual
+      << " N (allowed <= " << newton.residual_tolerance * stats.residual_reference
+      << " N), last ||du|| = " << stats.increment_norms.back()
+      << " m (allowed <= " << newton.increment_tolerance * u_norm << " m); ||R|| history "
+      << history(stats.residual_norms) << "; " << newton_advice;
+  return NewtonError(msg.str());
+}
 } // namespace
 
 bool ElasticSolver::assemble_hyperelastic(const double c_M, const double c_D, const double c_int,
@@ -165,14 +207,7 @@ NewtonStatistics ElasticSolver::solve_nonlinear(const double c_M, const double c
       stats.increment_norms.back() = step * du.l2_norm();
       valid = assemble();
     }
-    if (!valid && k == 0)
-      throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
-                        "use more Nonlinear solver/Load steps (static) or a smaller Time/Time "
-                        "step");
-    if (!valid)
-      throw NewtonError("fem: Newton iteration " + std::to_string(k) +
-                        " reached an inverted element (det F <= 0) even after " +
-                        std::to_string(max_step_halvings) + " step halvings; " + newton_advice);
+    require_no_inverted_element(valid, k);
     force -= b_free; // R(u_k) on the free dofs
     rhs += b_free;
     const double residual = force.l2_norm();
@@ -183,26 +218,12 @@ NewtonStatistics ElasticSolver::solve_nonlinear(const double c_M, const double c
                         "); " + newton_advice);
     const double u_norm = u.l2_norm();
     if (newton_.verbose)
-      pcout_ << "  Newton " << k << ": ||R|| = " << residual << " N"
-             << (k > 0 ? ", ||s du|| = " + std::to_string(stats.increment_norms.back()) +
-                             " m, s = " + std::to_string(stats.step_lengths.back())
-                       : "")
-             << std::endl;
+      print_iterate(pcout_, k, residual, stats);
     if (k > 0 &&
         newton_.converged(residual, stats.residual_reference, stats.increment_norms.back(), u_norm))
       return stats;
     if (k == newton_.max_iterations)
-    {
-      std::ostringstream msg;
-      msg.precision(3);
-      msg << "fem: Newton-Raphson did not converge in Nonlinear solver/Max iterations = "
-          << newton_.max_iterations << " iterations: ||R|| = " << residual
-          << " N (allowed <= " << newton_.residual_tolerance * stats.residual_reference
-          << " N), last ||du|| = " << stats.increment_norms.back()
-          << " m (allowed <= " << newton_.increment_tolerance * u_norm << " m); ||R|| history "
-          << history(stats.residual_norms) << "; " << newton_advice;
-      throw NewtonError(msg.str());
-    }
+      throw not_converged(newton_, residual, stats, u_norm);
 
     // J(u_k) du = -R(u_k)
     attach_rigid_body_modes(tangent_, &u);
