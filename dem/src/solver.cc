@@ -82,6 +82,20 @@ struct Member
   double m;
 };
 
+/// Counts an interaction of pair (i, j) for each owned member in the cost-weighted balancing's
+/// per-particle counts (if kept).
+[[gnu::always_inline]] inline void count_pair_cost(const PairTally& tally, std::uint32_t i,
+                                                   std::uint32_t j)
+{
+  if (tally.contacts_of)
+  {
+    if (i < tally.n_owned)
+      ++(*tally.contacts_of)[i];
+    if (j < tally.n_owned)
+      ++(*tally.contacts_of)[j];
+  }
+}
+
 /// The contact law on the contacts of one block, in list order; the loads are added at once to
 /// both members (force on b = - force on a), so every particle sums its contacts in list order.
 template <class Law>
@@ -124,13 +138,7 @@ inline void block_contacts(const Law& law, const ContactBlock& cb, const std::ui
       ++tally.contacts;
       tally.max_ratio = std::max(tally.max_ratio, ck.overlap / std::min(a.R, b.R));
     }
-    if (tally.contacts_of)
-    {
-      if (i < tally.n_owned)
-        ++(*tally.contacts_of)[i];
-      if (j < tally.n_owned)
-        ++(*tally.contacts_of)[j];
-    }
+    count_pair_cost(tally, i, j);
   }
 }
 
@@ -219,20 +227,6 @@ template <int W>
   ps.t[i] += g.la * nxF + M;
   ps.f[j] -= F;
   ps.t[j] += g.lb * nxF - M;
-}
-
-/// Counts an interaction of pair (i, j) for each owned member in the cost-weighted balancing's
-/// per-particle counts (if kept).
-[[gnu::always_inline]] inline void count_pair_cost(const PairTally& tally, std::uint32_t i,
-                                                   std::uint32_t j)
-{
-  if (tally.contacts_of)
-  {
-    if (i < tally.n_owned)
-      ++(*tally.contacts_of)[i];
-    if (j < tally.n_owned)
-      ++(*tally.contacts_of)[j];
-  }
 }
 
 /// The contact law on the touching pair (i, j) (radius sum rs, contact-law history h) and its
