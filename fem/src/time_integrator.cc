@@ -133,6 +133,54 @@ SolveStatistics TimeIntegratorT<Solver>::initialize(State& state, const Vector& 
   return solver_.solve(1.0, 0.0, b, {}, state.a);
 }
 
+namespace
+{
+/// The right-hand side of a step's equation for u_{n+1} (the parts of a_{n+1}, v_{n+1}
+/// independent of u_{n+1}: a_star, v_star; Rayleigh damping alpha_R, beta_R).
+template <typename Solver, typename Vector>
+Vector step_rhs(Solver& solver, const GeneralizedAlphaCoefficients& c, const double alpha_R,
+                const double beta_R, const DynamicStateT<Vector>& state, const Vector& a_star,
+                const Vector& v_star, const Vector& f_n, const Vector& f_np1)
+{
+  const double am = c.alpha_m, af = c.alpha_f;
+  // rhs = f_{n+1-af} - M [ (1-am) a* + am a_n + alpha_R v~ ] - K [ af u_n + beta_R v~ ],
+  // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af};
+  // neo-Hookean: K af u_n -> af f_int(u_n), K beta_R v~ -> K_0 beta_R v~.
+  Vector v_tilde = solver.make_vector();
+  v_tilde.equ(1.0 - af, v_star);
+  v_tilde.add(af, state.v);
+
+  Vector m_arg = solver.make_vector(), k_arg = solver.make_vector();
+  m_arg.equ(1.0 - am, a_star);
+  m_arg.add(am, state.a, alpha_R, v_tilde);
+  const bool linear = solver.model() == MaterialModel::linear;
+  if (linear)
+  {
+    k_arg.equ(af, state.u);
+    k_arg.add(beta_R, v_tilde);
+  }
+  else
+    k_arg.equ(beta_R, v_tilde);
+
+  Vector rhs = solver.make_vector(), tmp = solver.make_vector();
+  rhs.equ(1.0 - af, f_np1);
+  rhs.add(af, f_n);
+  solver.mass_matrix().vmult(tmp, m_arg);
+  rhs.add(-1.0, tmp);
+  if (beta_R != 0.0 || (linear && af != 0.0)) // else k_arg = 0 (e.g. undamped Newmark)
+  {
+    solver.stiffness_matrix().vmult(tmp, k_arg);
+    rhs.add(-1.0, tmp);
+  }
+  if (!linear && af != 0.0)
+  {
+    solver.internal_force(state.u, tmp);
+    rhs.add(-af, tmp);
+  }
+  return rhs;
+}
+} // namespace
+
 template <typename Solver>
 SolveStatistics TimeIntegratorT<Solver>::advance(State& state, const Vector& f_n,
                                                  const Vector& f_np1,
@@ -152,40 +200,8 @@ SolveStatistics TimeIntegratorT<Solver>::advance(State& state, const Vector& f_n
   v_star = state.v;
   v_star.add(dt_ * (1.0 - gamma), state.a, dt_ * gamma, a_star);
 
-  // rhs = f_{n+1-af} - M [ (1-am) a* + am a_n + alpha_R v~ ] - K [ af u_n + beta_R v~ ],
-  // with v~ = (1-af) v* + af v_n the u_{n+1}-independent part of v_{n+1-af};
-  // neo-Hookean: K af u_n -> af f_int(u_n), K beta_R v~ -> K_0 beta_R v~.
-  Vector v_tilde = solver_.make_vector();
-  v_tilde.equ(1.0 - af, v_star);
-  v_tilde.add(af, state.v);
-
-  Vector m_arg = solver_.make_vector(), k_arg = solver_.make_vector();
-  m_arg.equ(1.0 - am, a_star);
-  m_arg.add(am, state.a, alpha_R_, v_tilde);
+  const Vector rhs = step_rhs(solver_, c_, alpha_R_, beta_R_, state, a_star, v_star, f_n, f_np1);
   const bool linear = solver_.model() == MaterialModel::linear;
-  if (linear)
-  {
-    k_arg.equ(af, state.u);
-    k_arg.add(beta_R_, v_tilde);
-  }
-  else
-    k_arg.equ(beta_R_, v_tilde);
-
-  Vector rhs = solver_.make_vector(), tmp = solver_.make_vector();
-  rhs.equ(1.0 - af, f_np1);
-  rhs.add(af, f_n);
-  solver_.mass_matrix().vmult(tmp, m_arg);
-  rhs.add(-1.0, tmp);
-  if (beta_R_ != 0.0 || (linear && af != 0.0)) // else k_arg = 0 (e.g. undamped Newmark)
-  {
-    solver_.stiffness_matrix().vmult(tmp, k_arg);
-    rhs.add(-1.0, tmp);
-  }
-  if (!linear && af != 0.0)
-  {
-    solver_.internal_force(state.u, tmp);
-    rhs.add(-af, tmp);
-  }
 
   // Initial guess of the solver: u_n + dt v_n + dt^2 / 2 a_n (linear: CG start only). Newton
   // linearises about its guess and needs a physical one: u_n itself (v_n, a_n carry the rough
