@@ -75,9 +75,8 @@ void SparseCholesky::factorise(const dealii::SparseMatrix<double>& M, const std:
   if (reuse)
     refill_values(M, d.slot, static_cast<double*>(d.A->x));
   else
-    build_upper_triangle(M, fixed);
-  if (!reuse)
   {
+    build_upper_triangle(M, fixed);
     d.L = cholmod_l_analyze(d.A, &d.common);
     d.check("analysis");
   }
