@@ -183,6 +183,14 @@ std::string case_key_value(const std::string& prm_file, const std::vector<std::s
                    " ('tuberflow run --print-parameters " + prm_file + "' lists them)");
 }
 
+std::vector<std::string> case_key_options(const std::string& prm_file, const std::string& key)
+{
+  case_key_value(prm_file, {}, key); // the key exists (or a message naming it)
+  ParameterHandler prm;
+  parse(prm, prm_file, {}, make_case_components());
+  return prm.selection_options(key);
+}
+
 void print_parameters(const std::string& prm_file, std::ostream& out)
 {
   const Components components = make_case_components();

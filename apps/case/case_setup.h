@@ -76,6 +76,11 @@ CaseSetup read_case(const std::string& prm_file, const std::vector<std::string>&
 std::string case_key_value(const std::string& prm_file, const std::vector<std::string>& overrides,
                            const std::string& key);
 
+/// The options of a selection key of a case ("Paper1 rig/tuber shape": clump, sphere), in
+/// declared order; empty when the key is numeric or another kind. Throws InputError naming the
+/// key when the case declares no such key.
+std::vector<std::string> case_key_options(const std::string& prm_file, const std::string& key);
+
 /// Writes every declared key with its documentation (for `tuberflow run --print-parameters`).
 void print_parameters(const std::string& prm_file, std::ostream& out);
 

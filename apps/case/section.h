@@ -33,6 +33,7 @@ public:
   Required(const Required& o) : inner_(o.inner_->clone()) {}
   bool match(const std::string& v) const override;
   std::string description() const override { return inner_->description(); }
+  std::vector<std::string> options() const override { return inner_->options(); }
   std::unique_ptr<prm::Pattern> clone() const override { return std::make_unique<Required>(*this); }
 
 private:

@@ -59,8 +59,20 @@ validate_bad_input(missing_setting_variable "has no variable 'head_angle_deg', w
                    compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/speed_only.csv --set "Analytic model/seed=2")
 validate_bad_input(missing_catalogue "no_such.prm: no such file"
                    diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --catalogue ${VALIDATION_WORK}/no_such.prm)
-validate_bad_input(short_candidate "expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got 3)"
+validate_bad_input(short_candidate "(5 fields) or, for a selection key, NAME,KEY,CHOICE[|CHOICE...] (3 fields); got 4"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/crowding,0,1")
+validate_bad_input(choices_of_numeric_key "key 'Analytic model/crowding': choices are given, but the model's key is not a selection"
                    diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/crowding,0")
+validate_bad_input(switch_unknown_choice "Analytic model/tuber shape = 'cube': not an option of this selection key (clump|sphere)"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/tuber shape,cube")
+validate_bad_input(switch_choice_is_baseline "choice 'clump' must be an option other than the baseline's 'clump'"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/tuber shape,clump")
+validate_bad_input(switch_with_bounds "a selection key (options clump|sphere): declare the options to try with 'choices'"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/tuber shape,0,1,1")
+validate_bad_input(set_unknown_option "--set Analytic model/tuber shape = 'cube': not an option of this selection key (clump|sphere)"
+                   compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --set "Analytic model/tuber shape=cube")
+validate_bad_input(set_text_on_numeric_key "--set Analytic model/crowding=many: 'many' is not a finite number, and the model's key is not a selection key"
+                   compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --set "Analytic model/crowding=many")
 validate_bad_input(candidate_key_unknown "key 'Analytic model/crowd': not a parameter of the analytic model"
                    diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --candidate "a,Analytic model/crowd,0,1,0.1")
 validate_bad_input(duplicate_candidate "effect 'mass_spread': the name appears twice"
@@ -73,6 +85,12 @@ add_test(NAME validate_declared_candidate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/declared_candidate.sh ${VALIDATE_EXE}
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/declared_candidate)
 set_tests_properties(validate_declared_candidate PROPERTIES LABELS "validation")
+
+# A selection key as a candidate (a switch): found alone and beside a numeric effect, and its power.
+add_test(NAME validate_switch_candidate
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/switch_candidate.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/switch_candidate)
+set_tests_properties(validate_switch_candidate PROPERTIES LABELS "validation")
 
 # Two hidden effects: both found by re-diagnosing, calibrated jointly, recovered within 20 %.
 add_test(NAME validate_two_hidden_effects
@@ -173,8 +191,12 @@ if(TARGET tuberflow)
   rig_candidate_bad_input(no_candidates "no candidate effects; this model has none built in")
   rig_candidate_bad_input(setting_key "set by the data's setting column belt_speed_m_per_min"
                           --candidate "v,Paper1 rig/belt speed,0.1,1,0.1")
-  rig_candidate_bad_input(selection_key "is not a number (only numeric keys"
+  rig_candidate_bad_input(selection_key "a selection key (options off|table|power): declare the options to try with 'choices'"
                           --candidate "law,Materials/potato/impact law,0,1,0.1")
+  rig_candidate_bad_input(selection_choice "Paper1 rig/tuber shape = 'cube': not an option of this selection key (clump|sphere)"
+                          --candidate "round,Paper1 rig/tuber shape,cube")
+  rig_candidate_bad_input(text_key_choices "choices are given, but the model's key is not a selection"
+                          --candidate "long,Paper1 rig/tuber length,long")
   rig_candidate_bad_input(not_a_key "'Paper1 rig/tuber lenght' is not a key of the case"
                           --candidate "l,Paper1 rig/tuber lenght,0.07,0.09,0.006")
   rig_candidate_bad_input(bound_rejected "Interactions/potato-steel/friction = -0.5 is outside the allowed range"

@@ -27,6 +27,7 @@ constexpr double omega_rolling_gain = 4.0, restitution_speed_ref = 3.0;
 constexpr double omega_damping_gain = 0.6;
 constexpr double omega_crowding_gain = 0.25, crowding_mass = 145.0, crowding_mass_scale = 25.0;
 constexpr double omega_cv = 0.22, omega_spread_gain = 0.8;
+constexpr double sphere_rolling_gain = 0.8, sphere_spin_gain = 0.3;
 /// Keeps the binomial standard error positive at 0 % and 100 %.
 constexpr double min_proportion = 0.5;
 
@@ -45,12 +46,14 @@ void check(const std::string& key, double v, const std::string& where)
                   : key == runs_key            ? v >= 1 && v == std::floor(v)
                   : key == sample_fraction_key ? v > 0 && v <= 10
                   : key == crowding_key        ? std::isfinite(v)
+                  : key == shape_key           ? v == 0 || v == 1
                                                : v >= 0;
   if (!ok)
     throw InputError(where + ": " + key + " = " + format_number(v) +
                      (key == seed_key              ? " must be a whole number >= 0"
                       : key == runs_key            ? " must be a whole number >= 1"
                       : key == sample_fraction_key ? " must lie in (0, 10]"
+                      : key == shape_key           ? " must be option 0 (clump) or 1 (sphere)"
                                                    : " must be >= 0"));
 }
 
@@ -67,7 +70,8 @@ Parameters default_parameters()
 {
   return {{seed_key, 1},     {runs_key, 40},      {sample_fraction_key, 0.25},
           {crowding_key, 0}, {rolling_key, 0},    {restitution_key, 0},
-          {spread_key, 0},   {compliance_key, 0}, {damping_key, 0}};
+          {spread_key, 0},   {compliance_key, 0}, {damping_key, 0},
+          {shape_key, 0}};
 }
 
 Parameters read_parameters(const std::string& prm_path)
@@ -83,7 +87,8 @@ Parameters read_parameters(const std::string& prm_path)
       throw InputError(prm_path + ": unknown key '" + key +
                        "' for the analytic model; known: " + known);
     }
-    const double v = number(key, text, prm_path);
+    const double v =
+        key == shape_key ? option_number(key, shape_options, text) : number(key, text, prm_path);
     check(key, v, prm_path);
     p[key] = v;
   }
@@ -105,6 +110,7 @@ std::vector<ModelOutput> evaluate(const Parameters& base, const std::vector<Sett
   const double runs = p.at(runs_key), fraction = p.at(sample_fraction_key);
   const double c_r = p.at(rolling_key), s_e = p.at(restitution_key), s_m = p.at(spread_key);
   const double k_c = p.at(compliance_key), d_c = p.at(damping_key), q = p.at(crowding_key);
+  const double S = p.at(shape_key);
 
   std::vector<ModelOutput> out;
   out.reserve(settings.size());
@@ -121,7 +127,8 @@ std::vector<ModelOutput> evaluate(const Parameters& base, const std::vector<Sett
     const double z = z0 + speed_gain * xv - angle_gain * xa +
                      rolling_gain * c_r * (a / angle_mid) * (a / angle_mid) -
                      spread_gain * s_m * s_m - compliance_gain * k_c * (v / 60) * (v / 60) -
-                     q * (N - crowding_count) / crowding_scale;
+                     q * (N - crowding_count) / crowding_scale -
+                     sphere_rolling_gain * S * (a / angle_mid) * (a / angle_mid);
     const double T = 100 / (1 + std::exp(-z));
 
     Random rng(setting_hash(seed, s));
@@ -141,7 +148,8 @@ std::vector<ModelOutput> evaluate(const Parameters& base, const std::vector<Sett
       const double w = w0 / (1 + omega_rolling_gain * c_r) *
                        (1 - s_e * (v_imp - restitution_speed_ref)) *
                        (1 - omega_damping_gain * d_c * v / 60) *
-                       (1 + omega_crowding_gain * q * (m - crowding_mass) / crowding_mass_scale);
+                       (1 + omega_crowding_gain * q * (m - crowding_mass) / crowding_mass_scale) *
+                       (1 + sphere_spin_gain * S);
       const double sd = std::abs(w) * std::hypot(omega_cv, omega_spread_gain * s_m);
       const auto n = static_cast<std::size_t>(std::max(2.0, std::round(fraction * tubers)));
       std::vector<double>& list = o.samples["omega_after_impact"];
@@ -192,6 +200,8 @@ Model make_model(const std::string& prm_path)
       throw InputError("not a parameter of the analytic model");
     check(key, v, "the analytic model");
   };
+  m.choices = [](const std::string& key)
+  { return key == shape_key ? shape_options : std::vector<std::string>{}; };
   return m;
 }
 

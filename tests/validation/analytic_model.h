@@ -11,15 +11,17 @@
 //
 //   x_v = (v - 40)/20,  x_a = (a - 22.5)/2.5
 //   z   = 0.4 + 0.9 x_v - 1.1 x_a + 6 c_r (a/22.5)^2 - 2 s_m^2 - 2.5 k_c (v/60)^2
-//         - q (N - 140)/20
+//         - q (N - 140)/20 - 0.8 S (a/22.5)^2
 //   T   = 100 / (1 + exp(-z))                                             [%]
 //   v_i = sqrt(2 g H + (v/60)^2)                                          impact speed [m/s]
 //   w0  = 14 (140/m)^(1/3) (1 + 0.08 x_v) v_i / 4.6                       [rad/s]
 //   w   = w0 / (1 + 4 c_r) (1 - s_e (v_i - 3)) (1 - 0.6 d_c v/60) (1 + 0.25 q (m - 145)/25)
+//         (1 + 0.3 S)
 //   sd  = w sqrt(0.22^2 + (0.8 s_m)^2)
 // Effects (catalogue; baseline 0 = off): rolling resistance c_r, velocity-dependent restitution
 // s_e, tuber mass spread s_m, belt compliance (k_c, d_c: two parameters). Not in the catalogue:
-// crowding q (the out-of-catalogue test).
+// crowding q (the out-of-catalogue test) and the selection key `tuber shape` (clump | sphere,
+// S = 0 | 1: round tubers roll back more and spin faster after impact; the switch test).
 //
 // Model noise (as from `simulated runs` R_s runs of N tubers each, common random numbers: the
 // noise depends on the seed and the setting, not on the parameters, so finite differences stay
@@ -32,6 +34,7 @@
 //     set simulated runs = 40
 //     set sample fraction = 0.25
 //     set crowding = 0
+//     set tuber shape = clump     # clump | sphere
 //   end
 //   subsection Interactions
 //     subsection potato-steel
@@ -62,6 +65,9 @@ inline const std::string seed_key = "Analytic model/seed";
 inline const std::string runs_key = "Analytic model/simulated runs";
 inline const std::string sample_fraction_key = "Analytic model/sample fraction";
 inline const std::string crowding_key = "Analytic model/crowding";
+/// A selection key: its value is the option number (0 clump, 1 sphere), validation.h.
+inline const std::string shape_key = "Analytic model/tuber shape";
+inline const std::vector<std::string> shape_options = {"clump", "sphere"};
 inline const std::string rolling_key = "Interactions/potato-steel/rolling friction";
 inline const std::string restitution_key = "Interactions/potato-steel/restitution velocity slope";
 inline const std::string spread_key = "Materials/potato/mass spread";

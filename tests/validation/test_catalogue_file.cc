@@ -147,10 +147,62 @@ TEST(ValidationCatalogueFile, CandidateOptionIsOneParameterEffect)
   EXPECT_EQ(d.parameters[0].upper, 0.5);
   EXPECT_EQ(d.parameters[0].probe_step, 0.05);
   expect_contains(input_error([] { parse_candidate("a,Walls/belt/compliance,0,1"); }),
-                  "expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got 4)");
+                  "expected NAME,KEY,LOWER,UPPER,STEP (5 fields) or, for a selection key, "
+                  "NAME,KEY,CHOICE[|CHOICE...] (3 fields); got 4");
   expect_contains(input_error([] { parse_candidate("a,Walls/belt/compliance,0,one,0.1"); }),
                   "UPPER 'one' is not a finite number");
   // upper below lower is caught when resolved
   expect_contains(input_error([] { resolve({parse_candidate("a,Walls/belt/compliance,0.5,0.2,0.1")}, analytic_model()); }),
                   "lower bound 0.5 must be below the upper bound 0.2");
+}
+
+// A selection key as a candidate (a switch): the options are the model's, the baseline is the
+// base case's option, the choices are option numbers; bounds and steps are not the way to
+// declare it, and wrong declarations say so.
+const char* const switch_catalogue = R"(subsection Candidate effects
+  set names = round
+  subsection round
+    set description = tubers as spheres
+    set keys        = Analytic model/tuber shape
+    set choices     = sphere
+  end
+end
+)";
+
+TEST(ValidationCatalogueFile, SelectionKeyIsASwitchWithTheModelsOptions)
+{
+  const std::string path = write_file("switch_catalogue.prm", switch_catalogue);
+  const EffectCatalogue c = resolve(read_catalogue_file(path), analytic_model());
+  ASSERT_EQ(c.size(), 1u);
+  ASSERT_TRUE(c[0].is_switch());
+  const EffectParameter& p = c[0].parameters[0];
+  EXPECT_EQ(p.options, (std::vector<std::string>{"clump", "sphere"}));
+  EXPECT_EQ(p.baseline, 0.0) << "analytic.prm leaves the shape at its default, clump";
+  EXPECT_EQ(p.alternatives, std::vector<double>{1.0});
+  EXPECT_EQ(p.value_text(1), "sphere");
+  EXPECT_NO_THROW(check_catalogue(c));
+  // the same from the command line
+  const EffectCatalogue d =
+      resolve({parse_candidate("round,Analytic model/tuber shape,sphere")}, analytic_model());
+  EXPECT_EQ(d[0].parameters[0].alternatives, std::vector<double>{1.0});
+
+  auto variant = [](const std::string& from, const std::string& to)
+  {
+    std::string text = switch_catalogue;
+    text.replace(text.find(from), from.size(), to);
+    const std::string file = write_file("switch_variant.prm", text);
+    return input_error([&] { check_catalogue(resolve(read_catalogue_file(file), analytic_model())); });
+  };
+  expect_contains(variant("set choices     = sphere", "set choices = sphere\n    set lower bounds = 0"),
+                  "Candidate effects/round/lower bounds is set together with choices");
+  expect_contains(variant("Analytic model/tuber shape", "Analytic model/tuber shape, Walls/belt/compliance"),
+                  "a switch (set choices) has exactly one selection key");
+  expect_contains(variant("= sphere", "= cube"),
+                  "'cube': not an option of this selection key (clump|sphere)");
+  expect_contains(variant("= sphere", "= clump"),
+                  "choice 'clump' must be an option other than the baseline's 'clump'");
+  expect_contains(variant("Analytic model/tuber shape", "Walls/belt/compliance"),
+                  "choices are given, but the model's key is not a selection");
+  expect_contains(variant("    set choices     = sphere\n", ""),
+                  "Candidate effects/round/lower bounds is not set");
 }

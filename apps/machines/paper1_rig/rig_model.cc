@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 namespace tuberflow::apps
@@ -40,9 +41,39 @@ std::string assignment(const std::string& key, double v)
   return key + "=" + std::string(buf, end);
 }
 
+/// The options of the case's selection keys, read once per key (validate::Model::choices).
+class SelectionKeys
+{
+public:
+  explicit SelectionKeys(std::string base_prm) : base_prm_(std::move(base_prm)) {}
+  const std::vector<std::string>& options(const std::string& key)
+  {
+    auto it = options_.find(key);
+    if (it == options_.end())
+      it = options_.emplace(key, case_key_options(base_prm_, key)).first;
+    return it->second;
+  }
+  /// "key=value", a selection key's option number as the option's name.
+  std::string assignment(const std::string& key, double v)
+  {
+    const auto& o = options(key);
+    if (o.empty())
+      return tuberflow::apps::assignment(key, v);
+    validate::EffectParameter p;
+    p.key = key;
+    p.options = o;
+    return key + "=" + p.value_text(v);
+  }
+
+private:
+  std::string base_prm_;
+  std::map<std::string, std::vector<std::string>> options_;
+};
+
 /// The overrides of one setting (its variables as Paper1 rig keys) and of the model parameters.
 std::vector<std::string> setting_overrides(const validate::Setting& s,
-                                           const validate::Overrides& overrides)
+                                           const validate::Overrides& overrides,
+                                           SelectionKeys& selections)
 {
   std::vector<std::string> o = {"Output/final checkpoint=false", "Output/snapshot interval=0"};
   for (const auto& [name, value] : s.variables)
@@ -63,7 +94,7 @@ std::vector<std::string> setting_overrides(const validate::Setting& s,
           "mean_tuber_mass_g)");
   }
   for (const auto& [key, value] : overrides)
-    o.push_back(assignment(key, value));
+    o.push_back(selections.assignment(key, value));
   return o;
 }
 
@@ -76,10 +107,12 @@ double base_value(const std::string& base_prm, const std::string& key)
       throw InputError("set by the data's setting column " + std::string(vk.variable) +
                        " in every run, so it cannot be a candidate parameter");
   const std::string text = case_key_value(base_prm, {}, key);
+  if (const auto options = case_key_options(base_prm, key); !options.empty())
+    return validate::option_number(key, options, text); // a selection: its option's number
   double v = 0;
   if (!util::parse_finite(text, v))
     throw InputError("its value '" + text +
-                     "' is not a number (only numeric keys can be candidate parameters)");
+                     "' is neither a number nor an option of a selection key");
   return v;
 }
 
@@ -107,8 +140,10 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
   validate::Model m;
   // no built-in candidates: they are declared (inputs/validation/catalogue.prm, --candidate)
   m.base_value = [base_prm](const std::string& key) { return base_value(base_prm, key); };
-  m.check_value = [base_prm](const std::string& key, double value)
-  { read_case(base_prm, {assignment(key, value)}); };
+  auto selections = std::make_shared<SelectionKeys>(base_prm);
+  m.check_value = [base_prm, selections](const std::string& key, double value)
+  { read_case(base_prm, {selections->assignment(key, value)}); };
+  m.choices = [selections](const std::string& key) { return selections->options(key); };
   // Scratch directory for the runs, the same on every rank of comm.
   long long pid = static_cast<long long>(getpid());
   MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
@@ -116,8 +151,9 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
       (std::filesystem::temp_directory_path() / ("tuberflow_validate_" + std::to_string(pid)))
           .string();
   auto counter = std::make_shared<long long>(0);
-  m.evaluate = [base_prm, comm, scratch, counter](const std::vector<validate::Setting>& settings,
-                                                  const validate::Overrides& overrides)
+  m.evaluate = [base_prm, comm, scratch, counter,
+                selections](const std::vector<validate::Setting>& settings,
+                            const validate::Overrides& overrides)
   {
     std::vector<validate::ModelOutput> out;
     for (const auto& s : settings)
@@ -127,7 +163,7 @@ validate::Model rig_model(const std::string& base_prm, MPI_Comm comm)
       o.quiet = true;
       o.keep_output = false;
       o.output_dir = scratch + "/run_" + std::to_string((*counter)++);
-      o.overrides = setting_overrides(s, overrides);
+      o.overrides = setting_overrides(s, overrides, *selections);
       const RunResult r = run_case(o, comm);
       if (r.interrupted) // a partial run is no model output: the evaluation ends here
         throw RunInterrupted("a model run was stopped by a signal; no result of it is used");

@@ -318,6 +318,18 @@ std::string ParameterHandler::pattern_description(const std::string& name) const
 
 const std::string* ParameterHandler::find(const std::string& path) const
 {
+  const Entry* e = find_entry(path);
+  return e ? &e->value : nullptr;
+}
+
+std::vector<std::string> ParameterHandler::selection_options(const std::string& path) const
+{
+  const Entry* e = find_entry(path);
+  return e ? e->pattern->options() : std::vector<std::string>{};
+}
+
+const ParameterHandler::Entry* ParameterHandler::find_entry(const std::string& path) const
+{
   std::vector<std::string> parts;
   std::string::size_type start = 0;
   for (std::string::size_type slash; (slash = path.find('/', start)) != std::string::npos;
@@ -333,7 +345,7 @@ const std::string* ParameterHandler::find(const std::string& path) const
     s = &it->second;
   }
   const auto it = s->entries.find(key);
-  return it == s->entries.end() ? nullptr : &it->second.value;
+  return it == s->entries.end() ? nullptr : &it->second;
 }
 double ParameterHandler::get_double(const std::string& name) const
 {

@@ -252,6 +252,14 @@ CalibrationMethod parse_calibration_method(const std::string& s)
   throw InputError("calibration method '" + s + "': use lm (Levenberg-Marquardt) or nelder-mead");
 }
 
+std::string CalibratedParameter::value_text() const
+{
+  EffectParameter p;
+  p.key = key;
+  p.options = options;
+  return p.value_text(value);
+}
+
 Overrides Calibration::overrides() const
 {
   Overrides o;
@@ -281,14 +289,13 @@ std::vector<std::vector<double>> Calibration::correlation() const
   return r;
 }
 
-Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, const Effect& effect,
-                      const std::vector<double>& initial, const CalibrateOptions& options,
-                      const Overrides& fixed)
+namespace
 {
-  if (initial.size() != effect.parameters.size())
-    throw InputError("calibrate '" + effect.name + "': " + std::to_string(initial.size()) +
-                     " initial values for " + std::to_string(effect.parameters.size()) +
-                     " parameters");
+/// The fit of an effect whose parameters are all numeric.
+Calibration calibrate_numeric(const MeasurementSet& data, const ModelCallback& model,
+                              const Effect& effect, const std::vector<double>& initial,
+                              const CalibrateOptions& options, const Overrides& fixed)
+{
   EffectProblem P(data, model, effect, options.compare, fixed);
   Calibration cal;
   cal.effect = effect.name;
@@ -297,7 +304,7 @@ Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, co
   for (std::size_t j = 0; j < theta.size(); ++j)
   {
     const auto& p = effect.parameters[j];
-    cal.parameters.push_back({p.key, theta[j], theta[j], nan, p.lower, p.upper, false});
+    cal.parameters.push_back({p.key, theta[j], theta[j], nan, p.lower, p.upper, false, {}});
   }
   cal.initial = P.evaluate(theta, P.size());
   cal.final = cal.initial;
@@ -318,6 +325,96 @@ Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, co
     p.at_bound = at_bound(p.value, p.lower, p.upper);
   uncertainties(P, cal, options);
   cal.model_runs = P.runs();
+  return cal;
+}
+
+/// The comparison with `more` fitted parameters than it was made with (held choices count).
+void count_fitted(Comparison& c, std::size_t more)
+{
+  c.fitted_parameters += more;
+  c.p_value = c.dof() > 0 ? stats::chi2_p_value(c.chi2, c.dof()) : nan;
+}
+
+/// cal (of the numeric parameters of `effect`) with the selection parameters put back in their
+/// places, held at their initial values: no standard error (NaN), NaN rows in the covariance.
+void merge_held(Calibration& cal, const Effect& effect, const std::vector<double>& initial,
+                const std::vector<bool>& held, std::size_t nheld)
+{
+  const std::size_t k = effect.parameters.size();
+  std::vector<CalibratedParameter> params;
+  std::vector<std::size_t> numeric; // position in cal of each numeric parameter of effect
+  for (std::size_t j = 0, q = 0; j < k; ++j)
+  {
+    const EffectParameter& p = effect.parameters[j];
+    if (held[j])
+      params.push_back({p.key, initial[j], initial[j], nan, p.lower, p.upper, false, p.options});
+    else
+      params.push_back(cal.parameters[q]), numeric.push_back(j), ++q;
+  }
+  std::vector<std::vector<double>> cov(k, std::vector<double>(k, nan));
+  for (std::size_t a = 0; a < numeric.size() && a < cal.covariance.size(); ++a)
+    for (std::size_t b = 0; b < numeric.size(); ++b)
+      cov[numeric[a]][numeric[b]] = cal.covariance[a][b];
+  for (auto& h : cal.history)
+  {
+    std::vector<double> v = initial;
+    for (std::size_t a = 0; a < numeric.size(); ++a)
+      v[numeric[a]] = h.values[a];
+    h.values = v;
+  }
+  cal.parameters = std::move(params);
+  cal.covariance = std::move(cov);
+  cal.effect = effect.name;
+  count_fitted(cal.initial, nheld);
+  count_fitted(cal.final, nheld);
+}
+} // namespace
+
+Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, const Effect& effect,
+                      const std::vector<double>& initial, const CalibrateOptions& options,
+                      const Overrides& fixed)
+{
+  if (initial.size() != effect.parameters.size())
+    throw InputError("calibrate '" + effect.name + "': " + std::to_string(initial.size()) +
+                     " initial values for " + std::to_string(effect.parameters.size()) +
+                     " parameters");
+  // A selection parameter (a switch) has no derivative: it is held at its initial choice (the
+  // diagnosis picked it) and the numeric parameters are fitted with it fixed.
+  Effect numeric = effect;
+  numeric.parameters.clear();
+  Overrides with_held = fixed;
+  std::vector<double> numeric_initial;
+  std::vector<bool> held;
+  std::size_t nheld = 0;
+  for (std::size_t j = 0; j < effect.parameters.size(); ++j)
+  {
+    const EffectParameter& p = effect.parameters[j];
+    held.push_back(p.is_selection());
+    if (p.is_selection())
+    {
+      p.value_text(initial[j]); // an option number (throws otherwise)
+      with_held.emplace_back(p.key, initial[j]);
+      ++nheld;
+    }
+    else
+      numeric.parameters.push_back(p), numeric_initial.push_back(initial[j]);
+  }
+  if (nheld == 0)
+    return calibrate_numeric(data, model, effect, initial, options, fixed);
+  Calibration cal;
+  if (numeric.parameters.empty())
+  {
+    EffectProblem P(data, model, numeric, options.compare, with_held);
+    cal.method = options.method;
+    cal.initial = cal.final = P.evaluate({}, 0);
+    cal.converged = true;
+    cal.stop_reason = "nothing to fit: the choice is held";
+    cal.history.push_back({0, cal.final.chi2, 0.0, {}, P.runs()});
+    cal.model_runs = P.runs();
+  }
+  else
+    cal = calibrate_numeric(data, model, numeric, numeric_initial, options, with_held);
+  merge_held(cal, effect, initial, held, nheld);
   return cal;
 }
 } // namespace tuberflow::validate

@@ -23,6 +23,8 @@ const char* const keys_key = "keys";
 const char* const lower_key = "lower bounds";
 const char* const upper_key = "upper bounds";
 const char* const step_key = "probe steps";
+// A switch's key instead of the three above (catalogue_file.h).
+const char* const choices_key = "choices";
 
 /// An effect name: letters, digits and '_' (it names files and report entries).
 bool valid_name(const std::string& n)
@@ -50,6 +52,9 @@ void declare_effect(ParameterHandler& prm, const std::string& name)
                     "finite-difference step of each parameter [the key's unit]: large against "
                     "the model's run-to-run noise, small against the range where the response "
                     "bends");
+  prm.declare_entry(choices_key, "", Patterns::Anything(),
+                    "a switch (one selection key) instead of bounds and steps: the options to try "
+                    "in place of the base case's, comma-separated");
   prm.leave_subsection();
 }
 
@@ -69,7 +74,10 @@ std::string required(const ParameterHandler& prm, const std::string& where,
 {
   const std::string v = prm.get(key);
   if (v.empty())
-    throw InputError(where + path + "/" + key + " is not set (every key of an effect is required)");
+    throw InputError(where + path + "/" + key + " is not set (every key of an effect is required" +
+                     (std::string(key) == description_key || std::string(key) == keys_key
+                          ? ")"
+                          : "; a selection key takes 'choices' instead of bounds and steps)"));
   return v;
 }
 
@@ -98,11 +106,26 @@ DeclaredEffect read_effect(const ParameterHandler& prm, const std::string& where
   e.origin = where + path;
   e.description = required(prm, where, path, description_key);
   const auto keys = prm::split_string_list(required(prm, where, path, keys_key));
+  if (const std::string choices = prm.get(choices_key); !choices.empty())
+  {
+    for (const char* k : {lower_key, upper_key, step_key})
+      if (!prm.get(k).empty())
+        throw InputError(where + path + "/" + k + " is set together with " + choices_key +
+                         ": a switch (a selection key) takes choices, not bounds or steps");
+    if (keys.size() != 1)
+      throw InputError(where + path + "/" + keys_key + " = " + prm.get(keys_key) +
+                       ": a switch (set " + choices_key + ") has exactly one selection key");
+    DeclaredParameter p;
+    p.key = keys.front();
+    p.choices = prm::split_string_list(choices);
+    e.parameters.push_back(p);
+    return e;
+  }
   const auto lo = numbers(where, path, lower_key, required(prm, where, path, lower_key), keys.size());
   const auto hi = numbers(where, path, upper_key, required(prm, where, path, upper_key), keys.size());
   const auto step = numbers(where, path, step_key, required(prm, where, path, step_key), keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
-    e.parameters.push_back({keys[i], lo[i], hi[i], step[i]});
+    e.parameters.push_back({keys[i], lo[i], hi[i], step[i], {}});
   return e;
 }
 } // namespace
@@ -143,25 +166,69 @@ DeclaredEffect parse_candidate(const std::string& text)
 {
   const std::string where = "--candidate " + text + ": ";
   const auto f = prm::split_string_list(text);
-  if (f.size() != 5)
-    throw InputError(where + "expected NAME,KEY,LOWER,UPPER,STEP (5 fields, got " +
-                     std::to_string(f.size()) + ")");
+  if (f.size() != 5 && f.size() != 3)
+    throw InputError(where + "expected NAME,KEY,LOWER,UPPER,STEP (5 fields) or, for a selection "
+                             "key, NAME,KEY,CHOICE[|CHOICE...] (3 fields); got " +
+                     std::to_string(f.size()));
   if (!valid_name(f[0]))
     throw InputError(where + "'" + f[0] + "' is not a name (letters, digits and '_')");
   DeclaredParameter p;
   p.key = f[1];
+  DeclaredEffect e;
+  e.name = f[0];
+  e.origin = "--candidate " + text;
+  if (f.size() == 3)
+  {
+    p.choices = prm::split_string_list(f[2], '|');
+    e.description = f[1] + ": " + f[2] + " instead of the base case's option (--candidate)";
+    e.parameters.push_back(p);
+    return e;
+  }
   const char* field[] = {"LOWER", "UPPER", "STEP"};
   double* value[] = {&p.lower, &p.upper, &p.probe_step};
   for (int i = 0; i < 3; ++i)
     if (!util::parse_finite(f[2 + i], *value[i]))
       throw InputError(where + field[i] + " '" + f[2 + i] + "' is not a finite number");
-  DeclaredEffect e;
-  e.name = f[0];
   e.description = f[1] + " in [" + f[2] + ", " + f[3] + "] (--candidate)";
-  e.origin = "--candidate " + text;
   e.parameters.push_back(p);
   return e;
 }
+
+namespace
+{
+/// A switch's parameter: option numbers of the model's selection key (EffectParameter::options).
+EffectParameter resolve_switch(const DeclaredParameter& p, const std::vector<std::string>& options,
+                               const Model& model, const std::string& at)
+{
+  std::string known;
+  for (const auto& o : options)
+    known += (known.empty() ? "" : "|") + o;
+  if (options.empty())
+    throw InputError(at + "choices are given, but the model's key is not a selection (a number: "
+                          "declare lower and upper bounds and a probe step)");
+  if (p.choices.empty())
+    throw InputError(at + "a selection key (options " + known +
+                     "): declare the options to try with 'choices' (NAME,KEY,CHOICE with "
+                     "--candidate), not bounds");
+  EffectParameter q;
+  q.key = p.key;
+  q.options = options;
+  q.lower = 0;
+  q.upper = static_cast<double>(options.size()) - 1;
+  q.probe_step = 1;
+  try
+  {
+    q.baseline = model.base_value(p.key);
+    for (const auto& c : p.choices)
+      q.alternatives.push_back(option_number(p.key, options, c));
+  }
+  catch (const InputError& err)
+  {
+    throw InputError(at + err.what());
+  }
+  return q;
+}
+} // namespace
 
 EffectCatalogue resolve(const std::vector<DeclaredEffect>& declared, const Model& model)
 {
@@ -174,6 +241,13 @@ EffectCatalogue resolve(const std::vector<DeclaredEffect>& declared, const Model
     for (const DeclaredParameter& p : d.parameters)
     {
       const std::string at = d.origin + ", effect '" + d.name + "', key '" + p.key + "': ";
+      const std::vector<std::string> options =
+          model.choices ? model.choices(p.key) : std::vector<std::string>{};
+      if (!options.empty() || !p.choices.empty())
+      {
+        e.parameters.push_back(resolve_switch(p, options, model, at));
+        continue;
+      }
       double baseline = 0;
       try
       {

@@ -84,11 +84,69 @@ Eigen::MatrixXd signature(EffectProblem& P, const std::vector<double>& theta0, c
   return J0;
 }
 
+/// A switch (a selection key): no derivative, no linear fit. Each alternative option is run;
+/// the best (lowest chi^2 change over the common terms) is the candidate's confirmed point and
+/// its own prediction (linear = confirmed). Its signature is the change of the normalised
+/// residuals, (sim_alt - sim_0) / sigma, the response the change in the observables' units.
+/// The criteria count the choice as one parameter (k = 1): it is selected by the data like a
+/// fitted value. Nuisance parameters stay at the baseline's fitted values (not refitted).
+CandidateResult evaluate_switch(EffectProblem& P, CandidateResult res, const Comparison& c0)
+{
+  const std::vector<double> theta0 = P.baseline();
+  const EffectParameter& s = P.effect().parameters.front();
+  const double N = static_cast<double>(c0.terms), k = 1;
+  std::vector<double> best_x;
+  Comparison best;
+  for (double a : s.alternatives)
+  {
+    std::vector<double> x = theta0;
+    x.front() = a;
+    Comparison c = P.evaluate(x, 1);
+    if (best_x.empty() || chi2_change(best, c) < 0)
+      best = std::move(c), best_x = x;
+  }
+  Eigen::VectorXd change(static_cast<Eigen::Index>(c0.residuals.size()));
+  std::vector<double> response(c0.residuals.size(), 0.0);
+  for (std::size_t i = 0; i < c0.residuals.size(); ++i)
+  {
+    const Residual& t = c0.residuals[i];
+    double d = 0; // a term the alternative's run lacks carries no signature
+    for (const Residual& u : best.residuals)
+      if (same_term(u, t))
+        d = u.simulated - t.simulated;
+    response[i] = d;
+    change[static_cast<Eigen::Index>(i)] = d / t.sigma;
+  }
+  res.response = {response};
+  res.signature = {std::vector<double>(change.data(), change.data() + change.size())};
+  for (std::size_t j = 1; j < P.size(); ++j) // nuisances: not refitted, no column
+    res.signature.emplace_back(c0.residuals.size(), 0.0), res.response.emplace_back(c0.residuals.size(), 0.0);
+  res.linear_change = res.signature.front();
+  const double delta = chi2_change(c0, best);
+  res.linear_values = res.confirmed_values = best_x;
+  res.linear_chi2 = res.confirmed_chi2 = best.chi2;
+  res.linear_explained_share = res.explained_share = share(c0.chi2, c0.chi2 + delta);
+  res.linear_delta_aic = res.delta_aic = delta + 2 * k;
+  res.linear_delta_bic = res.delta_bic = delta + k * std::log(N);
+  res.confirmed_p_value = best.p_value;
+  res.confirmed = std::move(best);
+  res.confirm_runs = P.runs();
+  res.model_runs = P.runs();
+  return res;
+}
+
 CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallback& model,
                                    const Effect& effect, const Comparison& c0,
                                    const DiagnoseOptions& o, const Overrides& fixed)
 {
   EffectProblem P(data, model, effect, o.compare, fixed);
+  if (effect.is_switch())
+  {
+    CandidateResult res;
+    res.effect = effect;
+    res.k = P.size();
+    return evaluate_switch(P, std::move(res), c0);
+  }
   CandidateResult res;
   res.effect = effect;
   res.k = P.size();
@@ -197,6 +255,15 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
   {
     // the effect's own parameters; its nuisances (--nuisance) are not a physical change
     const std::size_t own = c.effect.parameters.size() - c.effect.nuisance_parameters;
+    if (c.effect.is_switch())
+    {
+      // a switch has no size to shrink: does its own change reach the non-centrality?
+      const EffectParameter& p = c.effect.parameters.front();
+      t += (t.empty() ? "" : ", ") + c.effect.name + " (" + p.value_text(c.confirmed_values[0]) +
+           ") " + (c.switch_detectable ? "would be detected" : "would not be detected") +
+           " (shift " + fmt(c.switch_shift, 2) + ")";
+      continue;
+    }
     for (std::size_t j = 0; j < own && j < c.detectable_change.size(); ++j)
     {
       const EffectParameter& p = c.effect.parameters[j];
@@ -291,6 +358,13 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
   const double lambda =
       stats::noncentrality_for_power(baseline.dof(), options.compare.pass_p_value, options.power);
   for (CandidateResult& c : d.candidates)
+  {
+    if (c.effect.is_switch())
+    {
+      for (double x : c.signature.front())
+        c.switch_shift += x * x;
+      c.switch_detectable = c.switch_shift >= lambda;
+    }
     for (const auto& column : c.signature)
     {
       double norm2 = 0;
@@ -299,6 +373,7 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
       c.detectable_change.push_back(norm2 > 0 ? std::sqrt(lambda / norm2)
                                               : std::numeric_limits<double>::infinity());
     }
+  }
   std::stable_sort(d.candidates.begin(), d.candidates.end(),
                    [&](const CandidateResult& a, const CandidateResult& b)
                    { return a.criterion(options.ranking) < b.criterion(options.ranking); });

@@ -113,6 +113,13 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
   for (Eigen::Index j = 0; j < k; ++j)
   {
     const EffectParameter& p = effect_.parameters[static_cast<std::size_t>(j)];
+    if (p.is_selection()) // a choice has no derivative: a fit leaves it where it is
+    {
+      J.col(j).setZero();
+      if (response)
+        response->col(j).setZero();
+      continue;
+    }
     const double t = theta[static_cast<std::size_t>(j)], h = p.probe_step;
     double lo = t, hi = t;
     if (central && t - h >= p.lower && t + h <= p.upper)
@@ -209,6 +216,11 @@ std::vector<double> bounded_least_squares(const Eigen::MatrixXd& J, const Eigen:
       best_d.assign(d.data(), d.data() + d.size());
     }
   }
+  // a zero column (a selection parameter, a parameter the data do not see) changes nothing: the
+  // minimum-norm solution leaves it at 0, whichever face happened to be found first
+  for (std::size_t j = 0; j < k; ++j)
+    if (J.col(static_cast<Eigen::Index>(j)).isZero(0.0))
+      best_d[j] = 0;
   if (chi2)
     *chi2 = best;
   return best_d;

@@ -39,7 +39,7 @@ std::vector<std::string> split_path(const std::string& key)
 
 struct Node
 {
-  std::vector<std::pair<std::string, double>> entries;
+  std::vector<std::pair<std::string, std::string>> entries;
   std::vector<std::pair<std::string, Node>> children;
   Node& child(const std::string& name)
   {
@@ -55,7 +55,7 @@ void print(std::ostringstream& out, const Node& node, int depth)
 {
   const std::string pad(2 * static_cast<std::size_t>(depth), ' ');
   for (const auto& [k, v] : node.entries)
-    out << pad << "set " << k << " = " << format_number(v) << "\n";
+    out << pad << "set " << k << " = " << v << "\n";
   for (const auto& [name, c] : node.children)
   {
     out << pad << "subsection " << name << "\n";
@@ -65,12 +65,14 @@ void print(std::ostringstream& out, const Node& node, int depth)
 }
 } // namespace
 
-std::string prm_fragment(const Overrides& overrides, const std::vector<std::string>& comments)
+std::string prm_fragment(const Overrides& overrides, const std::vector<std::string>& comments,
+                         const SelectionOptions& selections)
 {
   Node root;
-  for (const auto& [key, value] : overrides)
+  for (const auto& kv : overrides)
   {
-    const auto parts = split_path(key);
+    const std::string value = override_text(kv, selections);
+    const auto parts = split_path(kv.first);
     Node* n = &root;
     for (std::size_t i = 0; i + 1 < parts.size(); ++i)
       n = &n->child(parts[i]);
@@ -145,13 +147,19 @@ std::map<std::string, std::string> read_prm_values(const std::string& path)
   return values;
 }
 
-Override parse_override(const std::string& text)
+std::pair<std::string, std::string> split_override(const std::string& text)
 {
   const auto eq = text.find('=');
   if (eq == std::string::npos)
     throw InputError("override '" + text + "': expected Section/key=value");
   const std::string key = trim(text.substr(0, eq)), value = trim(text.substr(eq + 1));
   split_path(key);
+  return {key, value};
+}
+
+Override parse_override(const std::string& text)
+{
+  const auto [key, value] = split_override(text);
   double v = 0;
   if (!util::parse_finite(value, v))
     throw InputError("override '" + text + "': '" + value + "' is not a finite number");

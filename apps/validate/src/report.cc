@@ -56,11 +56,17 @@ Json catalogue_json(const EffectCatalogue& catalogue)
   return effects;
 }
 
-Json overrides_json(const Overrides& o)
+/// Each override as key and value; a selection key's also as the option's name ("text").
+Json overrides_json(const Overrides& o, const SelectionOptions& selections)
 {
   Json j = Json::array();
-  for (const auto& [k, v] : o)
-    j.push_back(Json{{"key", k}, {"value", v}});
+  for (const auto& kv : o)
+  {
+    Json e{{"key", kv.first}, {"value", kv.second}};
+    if (selections.count(kv.first))
+      e["text"] = override_text(kv, selections);
+    j.push_back(e);
+  }
   return j;
 }
 
@@ -126,14 +132,25 @@ Json to_json(const Diagnosis& d)
     for (std::size_t j = 0; j < c.effect.parameters.size(); ++j)
     {
       const auto& p = c.effect.parameters[j];
-      params.push_back(Json{{"key", p.key}, {"baseline", p.baseline}, {"lower", p.lower}, {"upper", p.upper}, {"probe_step", p.probe_step}, {"linear_value", c.linear_values[j]}, {"confirmed_value", c.confirmed_values[j]}});
+      Json q{{"key", p.key}, {"baseline", p.baseline}, {"lower", p.lower}, {"upper", p.upper}, {"probe_step", p.probe_step}, {"linear_value", c.linear_values[j]}, {"confirmed_value", c.confirmed_values[j]}};
+      if (p.is_selection()) // a switch: option numbers, and their names
+      {
+        std::vector<std::string> tried;
+        for (double a : p.alternatives)
+          tried.push_back(p.value_text(a));
+        q["options"] = p.options;
+        q["choices"] = tried;
+        q["baseline_choice"] = p.value_text(p.baseline);
+        q["confirmed_choice"] = p.value_text(c.confirmed_values[j]);
+      }
+      params.push_back(q);
     }
     Json sig = Json::array(), resp = Json::array();
     for (const auto& col : c.signature)
       sig.push_back(Json(col));
     for (const auto& col : c.response)
       resp.push_back(Json(col));
-    cands.push_back(Json{{"rank", rank++}, {"name", c.effect.name}, {"description", c.effect.description}, {"k", c.k}, {"parameters", params}, {"linear_chi2", c.linear_chi2}, {"linear_explained_share", c.linear_explained_share}, {"linear_delta_aic", c.linear_delta_aic}, {"linear_delta_bic", c.linear_delta_bic}, {"confirmed_chi2", c.confirmed_chi2}, {"confirmed_dof", c.confirmed.dof()}, {"confirmed_chi2_per_dof", c.confirmed.chi2_per_dof()}, {"confirmed_p_value", c.confirmed_p_value}, {"explained_share", c.explained_share}, {"delta_aic", c.delta_aic}, {"delta_bic", c.delta_bic}, {"explains", c.explains}, {"detectable_change", finite_or_null(c.detectable_change)}, {"signature_dropped_terms", c.signature_dropped_terms}, {"confirm_runs", c.confirm_runs}, {"model_runs", c.model_runs}, {"confirmed", comparison_summary(c.confirmed)}, {"signature", sig}, {"response", resp}});
+    cands.push_back(Json{{"rank", rank++}, {"name", c.effect.name}, {"description", c.effect.description}, {"k", c.k}, {"parameters", params}, {"linear_chi2", c.linear_chi2}, {"linear_explained_share", c.linear_explained_share}, {"linear_delta_aic", c.linear_delta_aic}, {"linear_delta_bic", c.linear_delta_bic}, {"confirmed_chi2", c.confirmed_chi2}, {"confirmed_dof", c.confirmed.dof()}, {"confirmed_chi2_per_dof", c.confirmed.chi2_per_dof()}, {"confirmed_p_value", c.confirmed_p_value}, {"explained_share", c.explained_share}, {"delta_aic", c.delta_aic}, {"delta_bic", c.delta_bic}, {"explains", c.explains}, {"detectable_change", finite_or_null(c.detectable_change)}, {"switch", c.effect.is_switch()}, {"switch_shift", c.switch_shift}, {"switch_detectable", c.switch_detectable}, {"signature_dropped_terms", c.signature_dropped_terms}, {"confirm_runs", c.confirm_runs}, {"model_runs", c.model_runs}, {"confirmed", comparison_summary(c.confirmed)}, {"signature", sig}, {"response", resp}});
   }
   Json corr = Json::array();
   for (const auto& row : d.signature_correlation)
@@ -145,7 +162,12 @@ Json to_json(const Calibration& c)
 {
   Json params = Json::array();
   for (const auto& p : c.parameters)
-    params.push_back(Json{{"key", p.key}, {"initial", p.initial}, {"value", p.value}, {"standard_error", p.standard_error}, {"lower", p.lower}, {"upper", p.upper}, {"at_bound", p.at_bound}});
+  {
+    Json q{{"key", p.key}, {"initial", p.initial}, {"value", p.value}, {"standard_error", p.standard_error}, {"lower", p.lower}, {"upper", p.upper}, {"at_bound", p.at_bound}};
+    if (!p.options.empty()) // a held choice
+      q["choice"] = p.value_text();
+    params.push_back(q);
+  }
   Json cov = Json::array();
   for (const auto& row : c.covariance)
     cov.push_back(Json(row));
@@ -205,11 +227,11 @@ Json report_json(const ReportInput& in)
   Json stages = Json::array(), history = Json::array();
   for (const auto& s : in.stages)
   {
-    stages.push_back(Json{{"name", s.name}, {"overrides", overrides_json(s.overrides)}, {"comparison", to_json(s.comparison, data)}});
+    stages.push_back(Json{{"name", s.name}, {"overrides", overrides_json(s.overrides, in.selections)}, {"comparison", to_json(s.comparison, data)}});
     history.push_back(
         Json{{"stage", s.name}, {"chi2", s.comparison.chi2}, {"terms", s.comparison.terms}, {"fitted_parameters", s.comparison.fitted_parameters}, {"dof", s.comparison.dof()}, {"chi2_per_dof", s.comparison.chi2_per_dof()}, {"p_value", s.comparison.p_value}, {"chi2_per_dof_at_pass_p", stats::chi2_critical(co.pass_p_value, s.comparison.dof()) / s.comparison.dof()}, {"chi2_per_dof_at_fail_p", stats::chi2_critical(co.fail_p_value, s.comparison.dof()) / s.comparison.dof()}});
   }
-  Json j = Json{{"schema", "tuberflow-validation-report/1"}, {"command", in.command}, {"data", in.data_path}, {"model", in.model_path}, {"fixed_overrides", overrides_json(in.fixed)}, {"ranks", in.ranks}, {"groups", in.groups}, {"model_runs", in.model_runs}, {"verdict", in.verdict}, {"summary", in.summary}, {"thresholds", thresholds}, {"setting_variables", Json(data.variables)}, {"observables", observables}, {"settings", settings}, {"stages", stages}, {"error_history", history}};
+  Json j = Json{{"schema", "tuberflow-validation-report/1"}, {"command", in.command}, {"data", in.data_path}, {"model", in.model_path}, {"fixed_overrides", overrides_json(in.fixed, in.selections)}, {"ranks", in.ranks}, {"groups", in.groups}, {"model_runs", in.model_runs}, {"verdict", in.verdict}, {"summary", in.summary}, {"thresholds", thresholds}, {"setting_variables", Json(data.variables)}, {"observables", observables}, {"settings", settings}, {"stages", stages}, {"error_history", history}};
   j["catalogue"] = in.catalogue ? catalogue_json(*in.catalogue) : Json::array();
   j["diagnosis"] = in.diagnosis ? to_json(*in.diagnosis) : Json();
   Json further = Json::array();

@@ -136,6 +136,13 @@ struct Options
   int max_effects = 3;                    ///< loop: effects accepted at most (--max-effects)
   std::vector<DeclaredEffect> nuisances;  ///< --nuisance: fitted along with every candidate
   Overrides fixed, hidden, initial;
+  /// --set/--hidden/--initial KEY=TEXT whose value is not a number: an option of a selection key,
+  /// resolved against the model (resolve_text_overrides) into fixed/hidden/initial.
+  struct TextOverride
+  {
+    std::string option, key, text;
+  };
+  std::vector<TextOverride> text_overrides;
   int groups = 1;
   bool plots = true;
   DiagnoseOptions diagnose;
@@ -218,12 +225,16 @@ bool common_option(Options& o, const std::string& a, const Value& value)
                        "is a candidate (--candidate)");
     o.nuisances.push_back(n);
   }
-  else if (a == "--set")
-    o.fixed.push_back(parse_override(value()));
-  else if (a == "--hidden")
-    o.hidden.push_back(parse_override(value()));
-  else if (a == "--initial")
-    o.initial.push_back(parse_override(value()));
+  else if (a == "--set" || a == "--hidden" || a == "--initial")
+  {
+    const auto [key, text] = split_override(value());
+    Overrides& target = a == "--set" ? o.fixed : a == "--hidden" ? o.hidden : o.initial;
+    double v = 0;
+    if (util::parse_finite(text, v))
+      target.emplace_back(key, v);
+    else
+      o.text_overrides.push_back({a, key, text});
+  }
   else if (a == "--groups")
     o.groups = whole(a, value(), 1);
   else if (a == "--no-plots")
@@ -432,7 +443,46 @@ std::string fmt(double v, int prec = 3)
   return o.str();
 }
 
-/// Probe values: baseline + probe step, stepping inwards at an upper bound.
+/// The overrides with an option's name as value (a selection key) as option numbers of the
+/// model's key; InputError when the key is no selection key or the name none of its options.
+void resolve_text_overrides(Options& o, const Model& model)
+{
+  for (const auto& t : o.text_overrides)
+  {
+    const std::vector<std::string> options =
+        model.choices ? model.choices(t.key) : std::vector<std::string>{};
+    if (options.empty())
+      throw InputError(t.option + " " + t.key + "=" + t.text + ": '" + t.text +
+                       "' is not a finite number, and the model's key is not a selection key");
+    double v = 0;
+    try
+    {
+      v = option_number(t.key, options, t.text);
+    }
+    catch (const InputError& e)
+    {
+      throw InputError(t.option + " " + e.what());
+    }
+    (t.option == "--set" ? o.fixed : t.option == "--hidden" ? o.hidden : o.initial)
+        .emplace_back(t.key, v);
+  }
+  o.text_overrides.clear();
+}
+
+/// The selection keys among the catalogue's parameters and the overrides' keys (their options).
+SelectionOptions selections_of(const EffectCatalogue& catalogue, const Overrides& overrides,
+                               const Model& model)
+{
+  SelectionOptions s = selection_options(catalogue);
+  if (model.choices)
+    for (const auto& kv : overrides)
+      if (auto options = model.choices(kv.first); !options.empty())
+        s[kv.first] = std::move(options);
+  return s;
+}
+
+/// Probe values: baseline + probe step, stepping inwards at an upper bound; a switch's first
+/// choice.
 std::vector<double> probe_values(const Effect& e)
 {
   std::vector<double> v;
@@ -442,6 +492,8 @@ std::vector<double> probe_values(const Effect& e)
     const EffectParameter& p = e.parameters[j];
     if (j >= own) // a nuisance stays at its fitted value
       v.push_back(p.baseline);
+    else if (p.is_selection())
+      v.push_back(p.alternatives.front());
     else
       v.push_back(p.baseline + p.probe_step <= p.upper ? p.baseline + p.probe_step
                                                        : p.baseline - p.probe_step);
@@ -541,6 +593,7 @@ struct Session
   Effect nuisance;           ///< the --nuisance parameters as one effect (none: no parameters)
   RealisationSpec realisations; ///< --realisations, with its start value
   ModelCallback callback;
+  SelectionOptions selections; ///< selection keys of the catalogue and the --set overrides
 
   Comparison run(const Overrides& overrides, std::size_t fitted)
   {
@@ -557,6 +610,7 @@ struct Session
     in.data = &data;
     in.options = o.diagnose;
     in.fixed = o.fixed;
+    in.selections = selections;
     in.catalogue = &catalogue;
     in.ranks = size;
     in.groups = o.groups;
@@ -612,7 +666,11 @@ std::string ranking_table(const Diagnosis& d)
       << fmt(c.confirmed.chi2_per_dof()) << ", dAIC " << fmt(c.delta_aic) << ", dBIC "
       << fmt(c.delta_bic) << ", at";
     for (std::size_t j = 0; j < c.confirmed_values.size(); ++j)
-      s << " " << c.effect.parameters[j].key << " = " << fmt(c.confirmed_values[j], 4);
+    {
+      const EffectParameter& p = c.effect.parameters[j];
+      s << " " << p.key << " = "
+        << (p.is_selection() ? p.value_text(c.confirmed_values[j]) : fmt(c.confirmed_values[j], 4));
+    }
     if (c.signature_dropped_terms > 0)
       s << " (" << c.signature_dropped_terms << " term"
         << (c.signature_dropped_terms == 1 ? "" : "s")
@@ -626,6 +684,8 @@ std::string ranking_table(const Diagnosis& d)
 /// one: the data may want a value outside it (the error is then not a confidence interval).
 std::string parameter_text(const CalibratedParameter& p)
 {
+  if (!p.options.empty())
+    return p.key + " = " + p.value_text() + " (a choice)";
   std::string t = p.key + " = " + fmt(p.value, 4) + " +- " + fmt(p.standard_error, 2);
   if (p.at_bound)
     t += std::string(" (at its ") + (std::abs(p.value - p.lower) <= std::abs(p.value - p.upper)
@@ -700,16 +760,19 @@ std::string trend_hint(const Comparison& c, const MeasurementSet& data)
   return o.str();
 }
 
-std::string fragment(const Calibration& cal, const Options& o, const std::string& verdict)
+std::string fragment(const Calibration& cal, const Options& o, const std::string& verdict,
+                     const SelectionOptions& selections)
 {
   std::vector<std::string> comments = {
       "tuberflow validate " + o.sub + ": calibrated parameters of effect '" + cal.effect + "'",
       "base model " + o.prm + ", data " + o.data + "; " + verdict,
       "chi2/dof " + fmt(cal.final.chi2_per_dof()) + " (p = " + fmt(cal.final.p_value) + ")"};
   for (const auto& p : cal.parameters)
-    comments.push_back(p.key + " = " + format_number(p.value) + " +- " + fmt(p.standard_error) +
-                       (p.at_bound ? " (at a bound)" : ""));
-  return prm_fragment(with(o.fixed, cal.overrides()), comments);
+    comments.push_back(!p.options.empty()
+                           ? p.key + " = " + p.value_text() + " (a choice, held)"
+                           : p.key + " = " + format_number(p.value) + " +- " +
+                                 fmt(p.standard_error) + (p.at_bound ? " (at a bound)" : ""));
+  return prm_fragment(with(o.fixed, cal.overrides()), comments, selections);
 }
 
 int compare_cmd(Session& s)
@@ -839,7 +902,7 @@ int calibrate_cmd(Session& s)
       << (ok ? ")" : ", still fails)");
   in.summary = sum.str();
   s.print(model_form_line(cal.final));
-  s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
+  s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict, s.selections)}});
   return ok ? 0 : 1;
 }
 
@@ -910,12 +973,14 @@ std::string correlation_text(const Calibration& cal)
     return "";
   const auto r = cal.correlation();
   double worst = 0;
-  std::size_t wi = 0, wj = 1;
+  std::size_t wi = 0, wj = 1, pairs = 0; // pairs with a correlation (a held choice has none)
   for (std::size_t i = 0; i < k; ++i)
     for (std::size_t j = i + 1; j < k; ++j)
-      if (std::isfinite(r[i][j]) && std::abs(r[i][j]) >= std::abs(worst))
+      if (std::isfinite(r[i][j]) && ++pairs && std::abs(r[i][j]) >= std::abs(worst))
         worst = r[i][j], wi = i, wj = j;
-  if (k == 2)
+  if (pairs == 0)
+    return "";
+  if (pairs == 1)
     return "; correlation of the estimates " + fmt(worst, 2);
   return "; largest correlation of the estimates " + fmt(worst, 2) + " (" + cal.parameters[wi].key +
          ", " + cal.parameters[wj].key + ")";
@@ -998,7 +1063,7 @@ std::string further_effects(Session& s, const EffectCatalogue& catalogue,
     joint = calibrate(s.data, s.callback, j, joint_initial(j, joint, next), s.o.calibrate,
                       s.o.fixed);
     s.print("calibrated jointly: " + j.name + ", chi2/dof " +
-            fmt(joint.final.chi2_per_dof()) + " (p = " + fmt(joint.final.p_value) + ")");
+            fmt(joint.final.chi2_per_dof()) + " (p = " + fmt(joint.final.p_value) + ")\n");
     in.stages.push_back({"calibrated jointly", with(s.o.fixed, joint.overrides()), joint.final});
   }
   return "";
@@ -1084,7 +1149,7 @@ int loop_cmd(Session& s)
                    trend_hint(cal.final, s.data) +
                    (significant(d, s.o.diagnose) ? budget_spent(s.o.max_effects, cal.final) : "");
     s.print(model_form_line(cal.final));
-    s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict)}});
+    s.write(in, {{"calibrated.prm", fragment(cal, s.o, in.verdict, s.selections)}});
     return 1;
   }
   std::vector<Effect> accepted = {best};
@@ -1100,7 +1165,7 @@ int loop_cmd(Session& s)
   in.verdict = to_string(found ? Verdict::effect_found : Verdict::no_candidate);
   in.summary = accepted_summary(s, d, c0, accepted, joint, stop);
   s.print(model_form_line(joint.final));
-  s.write(in, {{"calibrated.prm", fragment(joint, s.o, in.verdict)}});
+  s.write(in, {{"calibrated.prm", fragment(joint, s.o, in.verdict, s.selections)}});
   return found ? 0 : 1;
 }
 
@@ -1258,11 +1323,13 @@ int design_cmd(Session& s)
   return 0;
 }
 
-int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
+int synth_cmd(Options o, MPI_Comm comm, const ModelFactory& factory)
 {
   std::vector<std::string> variables;
   std::vector<Setting> settings = read_settings(o.settings, &variables);
   DistributedModel model(factory, o.prm, comm, o.groups);
+  resolve_text_overrides(o, model.model());
+  const SelectionOptions selections = selections_of({}, o.hidden, model.model());
   const MeasurementSet data =
       synthesize(with_nuisance(without_variables(model.callback(), {o.noise.day_column}),
                                o.noise.day_column),
@@ -1270,8 +1337,8 @@ int synth_cmd(const Options& o, MPI_Comm comm, const ModelFactory& factory)
                  o.noise);
   const std::string rep = o.noise.repetitions_column;
   std::string hidden;
-  for (const auto& [k, v] : o.hidden)
-    hidden += (hidden.empty() ? "" : ", ") + k + " = " + format_number(v);
+  for (const auto& kv : o.hidden)
+    hidden += (hidden.empty() ? "" : ", ") + kv.first + " = " + override_text(kv, selections);
   if (hidden.empty())
     hidden = "none (baseline model)";
   // the drawn day offsets are part of the hidden truth: the header records them
@@ -1366,19 +1433,21 @@ const char* validate_usage()
 
 int validate_main(const apps::Args& args, MPI_Comm comm, const ModelFactory& factory)
 {
-  const Options o = parse(args);
+  Options o = parse(args);
   if (o.sub == "synth")
     return synth_cmd(o, comm, factory);
   Session s;
-  s.o = o;
   s.comm = comm;
   MPI_Comm_rank(comm, &s.rank);
   MPI_Comm_size(comm, &s.size);
   s.data = read_measurements(o.data);
   s.model = std::make_unique<DistributedModel>(factory, o.prm, comm, o.groups);
+  resolve_text_overrides(o, s.model->model());
+  s.o = o;
   const Model declarable = with_nuisance_keys(s.model->model());
   s.catalogue = with_fixed_baselines(candidate_effects(o, declarable), o.fixed);
   check_catalogue(s.catalogue);
+  s.selections = selections_of(s.catalogue, o.fixed, declarable);
   s.nuisance = nuisance_effect(o, declarable);
   s.realisations = realisations(s, declarable);
   // the day of a test is the measurement's, not the model's: the model never sees it

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <set>
+#include <stdexcept>
 
 namespace tuberflow::validate
 {
@@ -28,6 +29,51 @@ std::string Setting::label() const
   for (const auto& [k, v] : variables)
     s += (s.empty() ? "" : ", ") + k + "=" + format_number(v);
   return s;
+}
+
+std::string EffectParameter::value_text(double value) const
+{
+  if (!is_selection())
+    return format_number(value);
+  const auto i = static_cast<std::size_t>(value);
+  if (!(value >= 0) || value != std::floor(value) || i >= options.size())
+    throw std::logic_error("selection '" + key + "': option number " + format_number(value) +
+                           " of " + std::to_string(options.size()));
+  return options[i];
+}
+
+double option_number(const std::string& key, const std::vector<std::string>& options,
+                     const std::string& text)
+{
+  std::string known;
+  for (std::size_t i = 0; i < options.size(); ++i)
+  {
+    if (options[i] == text)
+      return static_cast<double>(i);
+    known += (known.empty() ? "" : "|") + options[i];
+  }
+  throw InputError(key + " = '" + text + "': not an option of this selection key (" + known + ")");
+}
+
+SelectionOptions selection_options(const EffectCatalogue& catalogue)
+{
+  SelectionOptions s;
+  for (const auto& e : catalogue)
+    for (const auto& p : e.parameters)
+      if (p.is_selection())
+        s[p.key] = p.options;
+  return s;
+}
+
+std::string override_text(const Override& o, const SelectionOptions& selections)
+{
+  const auto it = selections.find(o.first);
+  if (it == selections.end())
+    return format_number(o.second);
+  EffectParameter p;
+  p.key = o.first;
+  p.options = it->second;
+  return p.value_text(o.second);
 }
 
 const char* to_string(Kind k)
@@ -59,6 +105,33 @@ EffectCatalogue with_fixed_baselines(EffectCatalogue catalogue, const Overrides&
   return catalogue;
 }
 
+namespace
+{
+/// A selection parameter is the effect's only own parameter (a switch: one model choice against
+/// another; nuisances may follow), its values are option numbers and it tries at least one
+/// option other than its baseline.
+void check_selection(const Effect& e, std::size_t j, const std::string& at)
+{
+  const std::size_t own = e.parameters.size() - e.nuisance_parameters;
+  const EffectParameter& p = e.parameters[j];
+  if (j != 0 || own != 1)
+    throw InputError(at + "a selection key must be the only parameter of its effect (a switch); "
+                          "declare numeric parameters as an effect of their own");
+  const double last = static_cast<double>(p.options.size()) - 1;
+  auto is_option = [&](double v) { return v >= 0 && v <= last && v == std::floor(v); };
+  if (!is_option(p.baseline) || p.lower != 0 || p.upper != last || p.probe_step != 1)
+    throw std::logic_error(at + "selection parameter not in option numbers");
+  if (p.alternatives.empty())
+    throw InputError(at + "a selection candidate needs choices to try (other options than the "
+                          "baseline's '" + p.value_text(p.baseline) + "')");
+  for (double a : p.alternatives)
+    if (!is_option(a) || a == p.baseline)
+      throw InputError(at + "choice '" + (is_option(a) ? p.value_text(a) : format_number(a)) +
+                       "' must be an option other than the baseline's '" +
+                       p.value_text(p.baseline) + "'");
+}
+} // namespace
+
 void check_catalogue(const EffectCatalogue& catalogue)
 {
   std::set<std::string> names;
@@ -72,9 +145,12 @@ void check_catalogue(const EffectCatalogue& catalogue)
     if (e.parameters.empty())
       throw InputError(where + "has no parameter");
     std::set<std::string> keys;
-    for (const auto& p : e.parameters)
+    for (std::size_t j = 0; j < e.parameters.size(); ++j)
     {
+      const EffectParameter& p = e.parameters[j];
       const std::string at = where + "parameter '" + p.key + "': ";
+      if (p.is_selection())
+        check_selection(e, j, at);
       if (p.key.empty() || !keys.insert(p.key).second)
         throw InputError(where + "parameter keys must be non-empty and distinct");
       if (!(p.lower <= p.baseline && p.baseline <= p.upper) || !std::isfinite(p.lower) ||

@@ -23,6 +23,8 @@ public:
   virtual ~Pattern() = default;
   virtual bool match(const std::string& value) const = 0;
   virtual std::string description() const = 0;
+  /// The options of a selection pattern, in declared order; empty for any other pattern.
+  virtual std::vector<std::string> options() const { return {}; }
   virtual std::unique_ptr<Pattern> clone() const = 0;
 };
 
@@ -78,6 +80,7 @@ public:
   explicit Selection(const std::string& options);
   bool match(const std::string& v) const override;
   std::string description() const override;
+  std::vector<std::string> options() const override { return options_; }
   std::unique_ptr<Pattern> clone() const override { return std::make_unique<Selection>(*this); }
 
 private:
@@ -147,6 +150,9 @@ public:
   /// The value of a declared key by its full path from the top ("Section/Sub/key"), whatever the
   /// current subsection; nullptr when no such key is declared. Does not create subsections.
   const std::string* find(const std::string& path) const;
+  /// The options of the key at this full path if its pattern is a selection; empty otherwise
+  /// (also for an undeclared key).
+  std::vector<std::string> selection_options(const std::string& path) const;
 
   void clear();
   void print_parameters(std::ostream& out, OutputStyle style = PRM) const;
@@ -166,6 +172,8 @@ private:
   Section& current();
   const Section& current() const;
   const Entry& entry(const std::string& name) const;
+  /// The entry at a full path ("Section/Sub/key"); nullptr when none is declared.
+  const Entry* find_entry(const std::string& path) const;
   void print(std::ostream& out, const Section& s, int indent) const;
   /// One `set key = value` line (`where` prefixes messages); an undeclared key is skipped or an error.
   void set_from_file(const std::string& line, const std::string& where, bool skip_undefined);

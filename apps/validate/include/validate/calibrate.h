@@ -71,6 +71,12 @@ struct CalibratedParameter
   double standard_error = 0; ///< NaN when not identifiable (J^T J singular)
   double lower = 0, upper = 0;
   bool at_bound = false;
+  /// A selection parameter (a switch): its options; the value is an option number, held where
+  /// the calibration started (no standard error). Empty for a numeric parameter.
+  std::vector<std::string> options = {};
+
+  /// The value as the .prm reads it (the option's name for a selection).
+  std::string value_text() const;
 };
 
 struct CalibrationStep
@@ -102,7 +108,8 @@ struct Calibration
 };
 
 /// Calibrates the parameters of effect from initial (clamped to the bounds); fixed overrides
-/// are applied in every run.
+/// are applied in every run. A selection parameter is held at its initial option (a choice has
+/// no derivative; diagnose picks it) and counted as fitted in the degrees of freedom.
 Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, const Effect& effect,
                       const std::vector<double>& initial, const CalibrateOptions& options,
                       const Overrides& fixed = {});

@@ -20,6 +20,16 @@
 // An effect with several parameters lists several keys, and as many bounds and steps, in order.
 // Every key is required: there are no defaults. The baseline of a parameter is not written in
 // the file: it is the base case's value of the key (or the value a --set gives it).
+//
+// A selection key of the model (one with named options, e.g. Paper1 rig/tuber shape =
+// clump|sphere) is a switch: its effect has that one key and, instead of bounds and steps, the
+// options to try in place of the base case's:
+//
+//     subsection spherical_tubers
+//       set description = tubers as single spheres instead of six-sphere clumps
+//       set keys        = Paper1 rig/tuber shape
+//       set choices     = sphere
+//     end
 #include "validate/validation.h"
 
 #include <string>
@@ -32,6 +42,8 @@ struct DeclaredParameter
 {
   std::string key;
   double lower = 0, upper = 0, probe_step = 0;
+  /// A switch's options to try (names, in order); empty for a numeric parameter.
+  std::vector<std::string> choices = {};
 };
 
 /// An effect as declared; `origin` says where ("catalogue.prm:12", "--candidate ...").
@@ -45,12 +57,14 @@ struct DeclaredEffect
 /// what is allowed (an unknown key, a missing key, a bad number, lists of unequal length).
 std::vector<DeclaredEffect> read_catalogue_file(const std::string& path);
 
-/// One --candidate "NAME,KEY,LOWER,UPPER,STEP" (a one-parameter effect); throws InputError.
+/// One --candidate "NAME,KEY,LOWER,UPPER,STEP" (a one-parameter effect) or "NAME,KEY,CHOICE"
+/// (a switch; several choices separated by '|'); throws InputError.
 DeclaredEffect parse_candidate(const std::string& text);
 
 /// The catalogue of the declared effects: each parameter's baseline is model.base_value(key),
 /// and the model must accept both bounds (model.check_value). Throws InputError naming the
 /// effect, its origin and the key when the model has no such numeric key, rejects a bound, or the
-/// baseline lies outside the bounds.
+/// baseline lies outside the bounds; for a switch, when the key is no selection key of the model
+/// (model.choices), a choice is not one of its options or is the base case's own.
 EffectCatalogue resolve(const std::vector<DeclaredEffect>& declared, const Model& model);
 } // namespace tuberflow::validate

@@ -1,7 +1,9 @@
 #pragma once
 // Diagnose: which effect of the catalogue is missing from the baseline model?
 //
-// For each candidate effect with k parameters theta (baseline theta_0 = effect off):
+// A switch (a selection key, e.g. tuber shape clump -> sphere) has no derivative: each of its
+// alternatives is run, the best is its confirmed point, and it counts as k = 1 in the criteria.
+// For each other candidate effect with k parameters theta (baseline theta_0 = effect off):
 //  1. signature: the finite-difference response of every residual term to each parameter,
 //     J_0 = d r / d theta at theta_0 (one model run per parameter, forward step = probe step);
 //  2. linearised fit: d = argmin |r_0 + J_0 d|^2 within the bounds (weighted least squares, the
@@ -90,6 +92,10 @@ struct CandidateResult
   /// Infinite when the signature is zero. A signature made mostly of model noise makes it look
   /// smaller than it is.
   std::vector<double> detectable_change;
+  /// A switch (Effect::is_switch) has no size to shrink; its power: the non-centrality its own
+  /// change produces, |signature|^2, against the one the test needs at DiagnoseOptions::power.
+  double switch_shift = 0;
+  bool switch_detectable = false;
 
   double criterion(Criterion c) const { return c == Criterion::bic ? delta_bic : delta_aic; }
   Overrides overrides(const std::vector<double>& values) const;

@@ -40,7 +40,9 @@ public:
   /// The rows are the terms of `at`, matched by (setting, observable, statistic) in every probe
   /// run. A term that any run of this Jacobian lacks (a sample list with fewer than
   /// minimum_samples_per_setting samples there) is dropped from the Jacobian: its row is zero in
-  /// every column (see dropped_terms()); terms a probe run has beyond `at` are ignored.
+  /// every column (see dropped_terms()); terms a probe run has beyond `at` are ignored. The
+  /// column of a selection parameter (a switch) is zero, without a run: a choice has no
+  /// derivative, so Gauss-Newton steps and bounded least squares leave it where it is.
   Eigen::MatrixXd jacobian(const std::vector<double>& theta, const Comparison& at, bool central,
                            Eigen::MatrixXd* response = nullptr);
 

@@ -20,8 +20,10 @@ namespace tuberflow::validate
 {
 /// The fragment text; overrides with the same subsection path share one block, in order of
 /// first appearance. Comment lines (without '#') go on top. Throws InputError for a key path
-/// with an empty component, or a key containing '=' or '#'.
-std::string prm_fragment(const Overrides& overrides, const std::vector<std::string>& comments = {});
+/// with an empty component, or a key containing '=' or '#'. A key of `selections` is written
+/// as its option's name (its value is the option number, validation.h).
+std::string prm_fragment(const Overrides& overrides, const std::vector<std::string>& comments = {},
+                         const SelectionOptions& selections = {});
 
 /// Writes prm_fragment() to path (via path.tmp and a rename).
 void write_prm_fragment(const std::string& path, const Overrides& overrides,
@@ -34,4 +36,7 @@ std::map<std::string, std::string> read_prm_values(const std::string& path);
 
 /// "--set"-style text "Section/key=value" -> override; throws InputError naming the text.
 Override parse_override(const std::string& text);
+/// "Section/key=value" -> (key, value text), the value not interpreted (a selection's option is
+/// resolved against the model: option_number); throws InputError for a malformed key or text.
+std::pair<std::string, std::string> split_override(const std::string& text);
 } // namespace tuberflow::validate

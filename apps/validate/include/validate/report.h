@@ -33,6 +33,7 @@ struct ReportInput
   const MeasurementSet* data = nullptr;
   DiagnoseOptions options;   ///< thresholds (its compare member for compare-only runs)
   Overrides fixed;           ///< --set overrides of every run
+  SelectionOptions selections; ///< selection keys among the overrides (written with their text)
   const EffectCatalogue* catalogue = nullptr; ///< the candidates (diagnose, calibrate, loop)
   std::vector<Stage> stages; ///< in order; the error history
   const Diagnosis* diagnosis = nullptr;

@@ -11,7 +11,9 @@
 // once per parameter vector it wants to try, with every setting of the data set, and reads scalar
 // observables (value +- the model's own standard error) and lists of samples back. Overrides are
 // .prm key paths ("Interactions/potato-steel/rolling friction") with a value, the same syntax as
-// `tuberflow run --set`. See apps/validate/README.md.
+// `tuberflow run --set`. A selection key ("Paper1 rig/tuber shape", options clump|sphere) is
+// carried as the number of its option in the model's list (Model::choices: 0 = clump,
+// 1 = sphere); the model turns it back into the option's text. See apps/validate/README.md.
 #include <mpi.h>
 
 #include <cstddef>
@@ -36,7 +38,8 @@ struct Setting
   std::string label() const;
 };
 
-/// A .prm key path ("Section/Subsection/key") and the value to set it to.
+/// A .prm key path ("Section/Subsection/key") and the value to set it to (for a selection key,
+/// the option's number in Model::choices(key)).
 using Override = std::pair<std::string, double>;
 using Overrides = std::vector<Override>;
 
@@ -71,6 +74,18 @@ struct EffectParameter
   double upper = 0;
   double probe_step = 0; ///< finite-difference step: large against the model's noise, small
                          ///< against the range over which the response bends
+  /// A selection key: its options in the model's order (Model::choices); the parameter's values
+  /// are option numbers, lower = 0, upper = options - 1, probe_step = 1. Empty: a numeric key.
+  /// A selection has no derivative: diagnose runs each of `alternatives` instead of a signature
+  /// and a linear fit, and fits (Jacobians, calibration) hold it where it is.
+  std::vector<std::string> options = {};
+  /// The option numbers a selection candidate tries instead of its baseline (the catalogue's
+  /// `choices`), in declared order.
+  std::vector<double> alternatives = {};
+
+  bool is_selection() const { return !options.empty(); }
+  /// The value as the .prm reads it: the option's name for a selection, else the number.
+  std::string value_text(double value) const;
 };
 
 /// A switchable model feature that might be missing from the baseline model.
@@ -85,6 +100,9 @@ struct Effect
   /// (--nuisance): the baseline they are compared with was fitted with them too, so the
   /// information criteria do not count them.
   std::size_t nuisance_parameters = 0;
+
+  /// A switch: the effect's own parameter is one selection key (check_catalogue allows no more).
+  bool is_switch() const { return !parameters.empty() && parameters.front().is_selection(); }
 };
 
 using EffectCatalogue = std::vector<Effect>;
@@ -143,13 +161,27 @@ struct Model
 {
   ModelCallback evaluate;
   EffectCatalogue catalogue;
-  /// The base model's value of a numeric key (a declared candidate's baseline); throws
-  /// InputError when the model has no such key or its value is not a number.
+  /// The base model's value of a numeric key (a declared candidate's baseline), for a selection
+  /// key the number of its option in choices(key); throws InputError when the model has no such
+  /// key or its value is not a number.
   std::function<double(const std::string& key)> base_value;
   /// Throws InputError (the model's own message) when the model rejects this value of the key;
   /// checks what can be checked without running the model.
   std::function<void(const std::string& key, double value)> check_value;
+  /// The options of a selection key, in the order its value numbers them ("clump", "sphere");
+  /// empty for a numeric key. May be empty (a model without selection keys).
+  std::function<std::vector<std::string>(const std::string& key)> choices;
 };
+
+/// The option number of `text` among the options of a selection key; throws InputError naming
+/// the key, the text and the options when it is none of them.
+double option_number(const std::string& key, const std::vector<std::string>& options,
+                     const std::string& text);
+/// Selection keys and their options, for writing overrides as text.
+using SelectionOptions = std::map<std::string, std::vector<std::string>>;
+SelectionOptions selection_options(const EffectCatalogue& catalogue);
+/// An override's value as the .prm reads it (the option's name for a key of `selections`).
+std::string override_text(const Override& o, const SelectionOptions& selections);
 
 /// Builds a model from a base .prm file for the given communicator. The validation driver may
 /// split its communicator (MPI_Comm_split) and call the factory once per sub-communicator; the
