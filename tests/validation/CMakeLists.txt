@@ -219,6 +219,12 @@ endif()
 #    time step) than the one fitted, 2 placement seeds per evaluation: friction still ranks first
 #    and fits (chi2/dof 5.67 -> 0.42), and the report gives the model-form error left after the
 #    calibration; the recovered 0.243 (21 % off) is printed, not asserted. About 1.5-2.5 minutes.
+#  - validation_rig_tuber_shape_realisations: a selection key hidden (the tubers are single
+#    spheres, Paper1 rig/tuber shape = sphere), the switch declared with --candidate, 2 placement
+#    seeds per evaluation: the switch ranks first (dBIC -83.1, rolling resistance next at -67.9)
+#    and fits (chi2/dof 10.2 -> 0.89). About 40 s. With one run per evaluation (tuber_shape, a
+#    study) shorter tubers (elongation at its 69 mm bound, dBIC -29.3) mimic the round shape
+#    better than the noisy switch (-24.0): no effect found.
 #  The single-run cases friction and elongation and the out-of-catalogue belt_slip are studies,
 #  not tests (apps/validate/README.md gives their numbers and why): with one model run per
 #  setting the model's noise exceeds the measurement's, and the _realisations cases above are
@@ -228,7 +234,8 @@ endif()
 #         tests/validation/data/rig_full.prm /tmp/rig_friction friction \
 #         inputs/validation/catalogue.prm
 if(TARGET tuberflow)
-  foreach(case null plate_angle friction_realisations elongation_realisations friction_detailed)
+  foreach(case null plate_angle friction_realisations elongation_realisations friction_detailed
+               tuber_shape_realisations)
     add_test(NAME validation_rig_${case}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/rig_case.sh "${VALIDATE_MPI}"
                      $<TARGET_FILE:tuberflow> ${CMAKE_CURRENT_SOURCE_DIR}/data/rig_full.prm

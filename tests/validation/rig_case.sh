@@ -30,6 +30,10 @@
 #                still passed, p = 0.057)
 #   belt_slip_realisations   a slip of 30 % by its own key (Paper1 rig/belt slip = 0.3), the
 #                model averaged over 2 placement seeds (a study: shorter tubers still mimic it)
+#   tuber_shape  a selection key as the hidden effect: the tubers are single spheres
+#                (Paper1 rig/tuber shape = sphere, the model's clumps otherwise), the switch
+#                declared with --candidate beside the catalogue; asserts as for a hidden effect,
+#                the recovered value being the option (apps/validate/README.md, "Adding an effect")
 # The data are made with independent tests (every repetition its own DEM run, placement seeds
 # 7, 8, ...: `synth --independent-tests`), the loop with forward differences and without plots.
 # Asserts, for a hidden effect: the baseline fails (p < 0.01), the hidden effect ranks first and
@@ -62,6 +66,13 @@ case "$case" in
   belt_slip_realisations)
     key="Paper1 rig/belt slip"; hidden=0.3
     extra=(--realisations "2,Paper1 rig/seed") ;;
+  tuber_shape)
+    effect=spherical_tubers; key="Paper1 rig/tuber shape"; hidden=sphere
+    extra=(--candidate "spherical_tubers,Paper1 rig/tuber shape,sphere") ;;
+  tuber_shape_realisations)
+    effect=spherical_tubers; key="Paper1 rig/tuber shape"; hidden=sphere
+    extra=(--candidate "spherical_tubers,Paper1 rig/tuber shape,sphere"
+           --realisations "2,Paper1 rig/seed") ;;
   *) echo "unknown case '$case'"; exit 2 ;;
 esac
 rm -rf "$work"; mkdir -p "$work"
@@ -86,7 +97,11 @@ set -e
 echo "loop exit code $code"
 /usr/bin/python3 - "$work/report/report.json" "$case" "$effect" "${hidden:-0}" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); case, effect, hidden = sys.argv[2], sys.argv[3], float(sys.argv[4])
+r = json.load(open(sys.argv[1])); case, effect, hidden = sys.argv[2], sys.argv[3], sys.argv[4]
+try:
+    hidden, choice = float(hidden), False
+except ValueError:  # a switch: the hidden value is an option's name
+    choice = True
 fail = []
 stages = r["stages"]
 base = stages[0]["comparison"]
@@ -106,7 +121,10 @@ if effect:
     if not cpd <= 1.5: fail.append("calibrated chi2/dof %.3g > 1.5" % cpd)
     p = r["calibration"]["parameters"][0]
     v, se = p["value"], p["standard_error"]
-    print("%s: %.4g +- %.2g (hidden %g)" % (p["key"], v, se, hidden))
+    if choice:
+        print("%s: %s (hidden %s)" % (p["key"], p.get("choice", v), hidden))
+    else:
+        print("%s: %.4g +- %.2g (hidden %g)" % (p["key"], v, se, hidden))
     print("model-form error after calibration:", "; ".join(
         "%s %s %.3g [%.3g, %.3g]" % (e["observable"], e["statistic"], e["delta"], e["lower"], e["upper"])
         for e in final.get("model_form_error", [])))
@@ -120,6 +138,8 @@ if effect:
             fail.append("no model-form error for every statistic")
         for e in mf:
             if not (0 <= e["lower"] <= e["delta"] <= e["upper"]): fail.append("model-form interval unsound")
+    elif choice:
+        if p.get("choice") != hidden: fail.append("the choice is %s, not %s" % (p.get("choice", v), hidden))
     else:
         if not abs(v - hidden) <= 0.2 * abs(hidden): fail.append("not within 20 %")
         if not abs(v - hidden) <= 2 * se: fail.append("not within 2 standard errors")
