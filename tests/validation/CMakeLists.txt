@@ -86,6 +86,13 @@ add_test(NAME validate_declared_candidate
                  ${VALIDATE_DATA} ${VALIDATION_WORK}/declared_candidate)
 set_tests_properties(validate_declared_candidate PROPERTIES LABELS "validation")
 
+# Gross errors among the samples: the robust comparison (median, MAD scale) names no physics for
+# them and still finds a hidden effect under them.
+add_test(NAME validate_robust_samples
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/robust_samples.sh ${VALIDATE_EXE}
+                 ${VALIDATE_DATA} ${VALIDATION_WORK}/robust_samples)
+set_tests_properties(validate_robust_samples PROPERTIES LABELS "validation")
+
 # A selection key as a candidate (a switch): found alone and beside a numeric effect, and its power.
 add_test(NAME validate_switch_candidate
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/switch_candidate.sh ${VALIDATE_EXE}

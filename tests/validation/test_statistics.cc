@@ -119,3 +119,52 @@ TEST(UnitStatistics, MomentsAndStandardErrorOfTheStd)
   // pooled: {-1,1,-1,1}, s^2 = 4/3: 4 (3/4)^2; {-1,1}, s^2 = 2: 2 (1/2)^2; over 6 samples
   EXPECT_NEAR(pooled_kurtosis({-1, 1, -1, 1}, {-1, 1}), (4 * 0.5625 + 2 * 0.25) / 6, 1e-14);
 }
+
+// The robust statistics of --robust-samples: median and MAD scale by hand, their normal-theory
+// standard errors against simulation (4,000 sets of n = 201 normal samples: the asymptotic
+// formulas hold within 5 % there; the standard error of a simulated sd over 4,000 sets is 1.1 %),
+// and the breakdown that motivates them: 5 % gross errors (x2) move the mean and the std by
+// many standard errors, the median and MAD scale by no more than their maximum bias.
+TEST(UnitStatistics, RobustLocationAndScale)
+{
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4, 1, 3, 2}), 2.5);
+  EXPECT_TRUE(std::isnan(median({})));
+  // {1, 2, 3, 4, 100}: median 3, deviations {2, 1, 0, 1, 97}, MAD 1
+  EXPECT_NEAR(mad_sigma({1, 2, 3, 4, 100}), 1.482602218505602, 1e-12);
+  EXPECT_TRUE(std::isnan(mad_sigma({1.0})));
+
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> z(10.0, 2.0);
+  constexpr std::size_t n = 201, sets = 4000;
+  std::vector<double> medians, scales;
+  for (std::size_t s = 0; s < sets; ++s)
+  {
+    std::vector<double> x(n);
+    for (double& v : x)
+      v = z(rng);
+    medians.push_back(median(x));
+    scales.push_back(mad_sigma(x));
+  }
+  EXPECT_NEAR(mean(scales), 2.0, 0.02) << "consistent for the normal sigma";
+  EXPECT_NEAR(sample_std(medians) / std_error_of_median(2.0, n), 1.0, 0.05);
+  EXPECT_NEAR(sample_std(scales) / std_error_of_mad_sigma(2.0, n), 1.0, 0.05);
+
+  std::vector<double> clean(2000), dirty;
+  for (double& v : clean)
+    v = z(rng);
+  dirty = clean;
+  for (std::size_t i = 0; i < dirty.size(); i += 20) // 5 %: a half turn counted as a whole one
+    dirty[i] *= 2;
+  const double se_mean = 2.0 / std::sqrt(2000.0), se_std = 2.0 / std::sqrt(2 * 1999.0);
+  EXPECT_GT(std::abs(mean(dirty) - mean(clean)) / se_mean, 5.0);
+  EXPECT_GT(std::abs(sample_std(dirty) - sample_std(clean)) / se_std, 5.0);
+  // The robust shifts against their maximum bias under a fraction eps of gross errors on one
+  // side (Huber 1964): the median moves to the 1 / (2 (1 - eps)) quantile, Phi^-1(0.5263) =
+  // 0.066 sigma; the MAD's interval about it must hold half of all samples with none of the
+  // errors, (1 - eps) (2 Phi(c) - 1) = 1/2, c = 0.716 against 0.6745 sigma: +6.2 %. 20 % margin
+  // for the sample's own wiggle.
+  const double sigma = 2.0;
+  EXPECT_LT(std::abs(median(dirty) - median(clean)), 1.2 * 0.066 * sigma);
+  EXPECT_LT(std::abs(mad_sigma(dirty) - mad_sigma(clean)), 1.2 * 0.062 * sigma);
+}

@@ -45,6 +45,10 @@ const char* to_string(Statistic s)
     return "mean";
   case Statistic::std:
     return "std";
+  case Statistic::median:
+    return "median";
+  case Statistic::spread:
+    return "spread";
   }
   return "?";
 }
@@ -82,6 +86,8 @@ private:
   void samples(std::size_t i, const std::string& obs, const std::vector<double>& meas,
                const ModelOutput& out);
   void std_term(const DistributionComparison& d);
+  void moment_terms(const DistributionComparison& d);
+  void robust_terms(const DistributionComparison& d);
 
   const MeasurementSet& data_;
   const CompareOptions& o_;
@@ -157,9 +163,24 @@ void Comparer::samples(std::size_t i, const std::string& obs, const std::vector<
   d.w1 = stats::wasserstein1(meas, sim);
   d.measured = meas;
   d.simulated = sim;
+  if (o_.robust_samples)
+    robust_terms(d);
+  else
+    moment_terms(d);
+  if (d.ks_p < o_.ks_p_threshold)
+    flag(i, obs,
+         "KS p = " + fmt(d.ks_p) + " < " + fmt(o_.ks_p_threshold) + " (D = " + fmt(d.ks_d) + ")");
+  c_.distributions.push_back(std::move(d));
+}
+
+/// The mean's term, and the standard deviation's (std_term).
+void Comparer::moment_terms(const DistributionComparison& d)
+{
+  const std::vector<double>& meas = d.measured;
+  const std::vector<double>& sim = d.simulated;
   Residual rm;
-  rm.setting = i;
-  rm.observable = obs;
+  rm.setting = d.setting;
+  rm.observable = d.observable;
   rm.statistic = Statistic::mean;
   rm.measured = d.mean_measured;
   rm.measured_sigma = d.std_measured / std::sqrt(static_cast<double>(meas.size()));
@@ -168,10 +189,43 @@ void Comparer::samples(std::size_t i, const std::string& obs, const std::vector<
   add(rm);
   if (o_.compare_sample_std)
     std_term(d);
-  if (d.ks_p < o_.ks_p_threshold)
-    flag(i, obs,
-         "KS p = " + fmt(d.ks_p) + " < " + fmt(o_.ks_p_threshold) + " (D = " + fmt(d.ks_d) + ")");
-  c_.distributions.push_back(std::move(d));
+}
+
+/// The median's and the robust scale's terms (compare.h). The simulated scale is widened by the
+/// known error of each measured sample as in std_term; both standard errors use the pooled scale
+/// of the two samples, for the reason given there.
+void Comparer::robust_terms(const DistributionComparison& d)
+{
+  const std::vector<double>& meas = d.measured;
+  const std::vector<double>& sim = d.simulated;
+  const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
+  const double sm = stats::mad_sigma(meas), ss = stats::mad_sigma(sim);
+  double mean_sq = 0;
+  for (double x : sim)
+    mean_sq += x * x / ns;
+  const double eps = o_.sample_relative_error;
+  const double s_eff = std::sqrt(ss * ss + eps * eps * mean_sq);
+  const double s_pool = std::sqrt(((nm - 1) * sm * sm + (ns - 1) * s_eff * s_eff) / (nm + ns - 2));
+  Residual rm;
+  rm.setting = d.setting;
+  rm.observable = d.observable;
+  rm.statistic = Statistic::median;
+  rm.measured = stats::median(meas);
+  rm.measured_sigma = stats::std_error_of_median(s_pool, meas.size());
+  rm.simulated = stats::median(sim);
+  rm.simulated_sigma = stats::std_error_of_median(s_pool, sim.size());
+  add(rm);
+  if (!o_.compare_sample_std)
+    return;
+  Residual rs = rm;
+  rs.statistic = Statistic::spread;
+  rs.measured = sm;
+  rs.measured_sigma = stats::std_error_of_mad_sigma(s_pool, meas.size());
+  rs.simulated = s_eff;
+  // delta method: d s_eff / d s_sim = s_sim / s_eff
+  rs.simulated_sigma =
+      stats::std_error_of_mad_sigma(s_pool, sim.size()) * (s_eff > 0 ? ss / s_eff : 1.0);
+  add(rs);
 }
 
 /// The standard deviation's term, the simulated spread widened by the known measurement error of

@@ -212,7 +212,7 @@ Json report_json(const ReportInput& in)
 {
   const MeasurementSet& data = *in.data;
   const CompareOptions& co = in.options.compare;
-  Json thresholds = Json{{"residual_threshold", co.residual_threshold}, {"ks_p_threshold", co.ks_p_threshold}, {"pass_p_value", co.pass_p_value}, {"fail_p_value", co.fail_p_value}, {"sample_relative_error", co.sample_relative_error}, {"compare_sample_std", co.compare_sample_std}, {"significant_delta_bic", in.options.significant_delta_bic}, {"ambiguity_delta_bic", in.options.ambiguity_delta_bic}, {"power", in.options.power}};
+  Json thresholds = Json{{"residual_threshold", co.residual_threshold}, {"ks_p_threshold", co.ks_p_threshold}, {"pass_p_value", co.pass_p_value}, {"fail_p_value", co.fail_p_value}, {"sample_relative_error", co.sample_relative_error}, {"compare_sample_std", co.compare_sample_std}, {"robust_samples", co.robust_samples}, {"significant_delta_bic", in.options.significant_delta_bic}, {"ambiguity_delta_bic", in.options.ambiguity_delta_bic}, {"power", in.options.power}};
   Json settings = Json::array();
   for (std::size_t i = 0; i < data.settings.size(); ++i)
   {

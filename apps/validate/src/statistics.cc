@@ -47,6 +47,46 @@ double sample_std(const std::vector<double>& x)
   return std::sqrt(s / static_cast<double>(x.size() - 1));
 }
 
+double median(std::vector<double> x)
+{
+  if (x.empty())
+    return nan;
+  const std::size_t h = x.size() / 2;
+  std::nth_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(h), x.end());
+  const double upper = x[h];
+  if (x.size() % 2 == 1)
+    return upper;
+  const double lower = *std::max_element(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(h));
+  return 0.5 * (lower + upper);
+}
+
+double mad_sigma(const std::vector<double>& x)
+{
+  // 1 / Phi^-1(3/4): MAD -> sigma of a normal distribution
+  constexpr double normal_consistency = 1.482602218505602;
+  if (x.size() < 2)
+    return nan;
+  const double m = median(x);
+  std::vector<double> dev(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i)
+    dev[i] = std::abs(x[i] - m);
+  return normal_consistency * median(std::move(dev));
+}
+
+double std_error_of_median(double sigma, std::size_t n)
+{
+  constexpr double pi = 3.14159265358979323846;
+  return std::sqrt(pi / 2) * sigma / std::sqrt(static_cast<double>(n));
+}
+
+double std_error_of_mad_sigma(double sigma, std::size_t n)
+{
+  // asymptotic variance of the normalised MAD under normality: 1.3605 sigma^2 / n (Rousseeuw &
+  // Croux 1993, efficiency 36.75 %); sqrt(1.3605) = 1.1664
+  constexpr double mad_se_factor = 1.1664;
+  return mad_se_factor * sigma / std::sqrt(static_cast<double>(n));
+}
+
 double pooled_kurtosis(const std::vector<double>& a, const std::vector<double>& b)
 {
   double sum = 0;

@@ -100,6 +100,8 @@ const char* usage_text =
     "simulated\n"
     "                          spread; synth: the noise added; default 0.05 for synth)\n"
     "  --no-std                do not compare the standard deviation of sampled observables\n"
+    "  --robust-samples        compare sampled observables by median and MAD scale (robust to\n"
+    "                          gross errors among the samples) instead of mean and std\n"
     "calibrate:\n"
     "  --max-iterations 25     Levenberg-Marquardt iterations (Nelder-Mead: --max-evaluations "
     "200)\n"
@@ -284,6 +286,8 @@ bool threshold_option(Options& o, const std::string& a, const Value& value)
   }
   else if (a == "--no-std")
     co.compare_sample_std = false;
+  else if (a == "--robust-samples")
+    co.robust_samples = true;
   else
     return false;
   return true;

@@ -10,6 +10,12 @@
 //   std:  sigma^2 = SE(s_pool; n_meas)^2 + SE(s_pool; n_sim)^2
 //         (stats::std_error_of_std with the pooled spread s_pool and pooled kurtosis: weights
 //         that depended on each measured s would bias a fit of the spread low)
+// With robust_samples (gross errors among the samples: a half turn counted as a whole one) the
+// two terms are the median and the MAD scale sigma_hat = 1.4826 MAD instead of mean and s:
+//   median: sigma^2 = (pi/2) sigma_pool^2 (1/n_meas + 1/n_sim)
+//   spread: sigma^2 = 1.1664^2 sigma_pool^2 (1/n_meas + 1/n_sim)
+//         (normal-theory asymptotic standard errors, stats::std_error_of_median/_of_mad_sigma,
+//         with the pooled robust scale sigma_pool of both samples)
 // plus the two-sample Kolmogorov-Smirnov statistic with its p-value and the 1-Wasserstein
 // distance, which are reported but not summed into chi^2 (they are not Gaussian terms).
 //   chi^2 = sum r^2,  dof = terms - fitted parameters,  p = P(chi^2_dof >= chi^2).
@@ -41,13 +47,18 @@ struct CompareOptions
   double sample_relative_error = 0.0;
   /// Compare the standard deviation of sampled observables as a chi^2 term (besides the mean).
   bool compare_sample_std = true;
+  /// Compare sampled observables by median and MAD scale (robust to gross errors among the
+  /// samples: up to half of them) instead of mean and standard deviation.
+  bool robust_samples = false;
 };
 
 enum class Statistic
 {
   value, ///< a mean observable
-  mean,  ///< mean of a sampled observable
-  std    ///< standard deviation of a sampled observable
+  mean,   ///< mean of a sampled observable
+  std,    ///< standard deviation of a sampled observable
+  median, ///< median of a sampled observable (CompareOptions::robust_samples)
+  spread  ///< robust scale 1.4826 MAD of a sampled observable (robust_samples)
 };
 const char* to_string(Statistic s);
 

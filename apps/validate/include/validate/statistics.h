@@ -13,6 +13,22 @@ double mean(const std::vector<double>& x);
 /// Sample standard deviation s = sqrt(sum (x_i - mean)^2 / (n - 1)); NaN for n < 2.
 double sample_std(const std::vector<double>& x);
 
+/// Median (the mean of the two middle values for even n); NaN for an empty list.
+double median(std::vector<double> x);
+
+/// Robust scale: the median absolute deviation from the median times 1.4826, which estimates the
+/// standard deviation of a normal distribution (1 / Phi^-1(3/4) = 1.4826; Rousseeuw & Croux 1993,
+/// J. Am. Stat. Assoc. 88:1273). Its breakdown point is 50 %: a fraction of gross errors below
+/// half moves it by a bounded amount. NaN for n < 2.
+double mad_sigma(const std::vector<double>& x);
+
+/// Normal-theory standard errors of the two robust statistics of n samples of scale sigma:
+///   SE(median)    = sqrt(pi / 2) sigma / sqrt(n)    (asymptotic; Cramer 1946, section 28.5)
+///   SE(mad_sigma) = 1.1664 sigma / sqrt(n)          (asymptotic efficiency 36.75 % against s,
+///                                                    whose SE is sigma / sqrt(2 n))
+double std_error_of_median(double sigma, std::size_t n);
+double std_error_of_mad_sigma(double sigma, std::size_t n);
+
 /// Standardised fourth moment (kurtosis, 3 for a normal distribution) pooled over two samples,
 ///   kappa = (sum_a ((x - mean_a)/s_a)^4 + sum_b ((y - mean_b)/s_b)^4) / (n_a + n_b),
 /// which under the hypothesis "same distribution" estimates the common kurtosis better than
