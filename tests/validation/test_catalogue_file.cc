@@ -195,8 +195,12 @@ TEST(ValidationCatalogueFile, SelectionKeyIsASwitchWithTheModelsOptions)
   };
   expect_contains(variant("set choices     = sphere", "set choices = sphere\n    set lower bounds = 0"),
                   "Candidate effects/round/lower bounds is set together with choices");
+  // several keys switch together, one option each
   expect_contains(variant("Analytic model/tuber shape", "Analytic model/tuber shape, Walls/belt/compliance"),
-                  "a switch (set choices) has exactly one selection key");
+                  "choices = sphere: 1 choices for 2 keys");
+  expect_contains(variant("Analytic model/tuber shape\n    set choices     = sphere",
+                          "Analytic model/tuber shape, Walls/belt/compliance\n    set choices = sphere, 1"),
+                  "key 'Walls/belt/compliance': choices are given, but the model's key is not a selection");
   expect_contains(variant("= sphere", "= cube"),
                   "'cube': not an option of this selection key (clump|sphere)");
   expect_contains(variant("= sphere", "= clump"),

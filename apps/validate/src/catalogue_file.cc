@@ -53,8 +53,9 @@ void declare_effect(ParameterHandler& prm, const std::string& name)
                     "the model's run-to-run noise, small against the range where the response "
                     "bends");
   prm.declare_entry(choices_key, "", Patterns::Anything(),
-                    "a switch (one selection key) instead of bounds and steps: the options to try "
-                    "in place of the base case's, comma-separated");
+                    "a switch (selection keys) instead of bounds and steps: for one key the options "
+                    "to try in place of the base case's, for several keys one option each, "
+                    "comma-separated");
   prm.leave_subsection();
 }
 
@@ -112,13 +113,19 @@ DeclaredEffect read_effect(const ParameterHandler& prm, const std::string& where
       if (!prm.get(k).empty())
         throw InputError(where + path + "/" + k + " is set together with " + choices_key +
                          ": a switch (a selection key) takes choices, not bounds or steps");
-    if (keys.size() != 1)
-      throw InputError(where + path + "/" + keys_key + " = " + prm.get(keys_key) +
-                       ": a switch (set " + choices_key + ") has exactly one selection key");
-    DeclaredParameter p;
-    p.key = keys.front();
-    p.choices = prm::split_string_list(choices);
-    e.parameters.push_back(p);
+    const auto c = prm::split_string_list(choices);
+    if (keys.size() > 1 && c.size() != keys.size())
+      throw InputError(where + path + "/" + choices_key + " = " + choices + ": " +
+                       std::to_string(c.size()) + " choices for " + std::to_string(keys.size()) +
+                       " keys (a switch of several keys sets each to one option, in order)");
+    for (std::size_t i = 0; i < keys.size(); ++i)
+    {
+      DeclaredParameter p;
+      p.key = keys[i];
+      // one key: the options to try in turn; several keys: each key's one option
+      p.choices = keys.size() == 1 ? c : std::vector<std::string>{c[i]};
+      e.parameters.push_back(p);
+    }
     return e;
   }
   const auto lo = numbers(where, path, lower_key, required(prm, where, path, lower_key), keys.size());

@@ -92,15 +92,11 @@ Eigen::MatrixXd signature(EffectProblem& P, const std::vector<double>& theta0, c
 /// fitted value. Nuisance parameters stay at the baseline's fitted values (not refitted).
 CandidateResult evaluate_switch(EffectProblem& P, CandidateResult res, const Comparison& c0)
 {
-  const std::vector<double> theta0 = P.baseline();
-  const EffectParameter& s = P.effect().parameters.front();
   const double N = static_cast<double>(c0.terms), k = 1;
   std::vector<double> best_x;
   Comparison best;
-  for (double a : s.alternatives)
+  for (const std::vector<double>& x : P.effect().switch_configurations())
   {
-    std::vector<double> x = theta0;
-    x.front() = a;
     Comparison c = P.evaluate(x, 1);
     if (best_x.empty() || chi2_change(best, c) < 0)
       best = std::move(c), best_x = x;
@@ -119,7 +115,7 @@ CandidateResult evaluate_switch(EffectProblem& P, CandidateResult res, const Com
   }
   res.response = {response};
   res.signature = {std::vector<double>(change.data(), change.data() + change.size())};
-  for (std::size_t j = 1; j < P.size(); ++j) // nuisances: not refitted, no column
+  for (std::size_t j = 1; j < P.size(); ++j) // further keys, nuisances: no column of their own
     res.signature.emplace_back(c0.residuals.size(), 0.0), res.response.emplace_back(c0.residuals.size(), 0.0);
   res.linear_change = res.signature.front();
   const double delta = chi2_change(c0, best);
@@ -258,9 +254,11 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
     if (c.effect.is_switch())
     {
       // a switch has no size to shrink: does its own change reach the non-centrality?
-      const EffectParameter& p = c.effect.parameters.front();
-      t += (t.empty() ? "" : ", ") + c.effect.name + " (" + p.value_text(c.confirmed_values[0]) +
-           ") " + (c.switch_detectable ? "would be detected" : "would not be detected") +
+      std::string choice;
+      for (std::size_t j = 0; j < own; ++j)
+        choice += (j ? ", " : "") + c.effect.parameters[j].value_text(c.confirmed_values[j]);
+      t += (t.empty() ? "" : ", ") + c.effect.name + " (" + choice + ") " +
+           (c.switch_detectable ? "would be detected" : "would not be detected") +
            " (shift " + fmt(c.switch_shift, 2) + ")";
       continue;
     }

@@ -42,6 +42,28 @@ std::string EffectParameter::value_text(double value) const
   return options[i];
 }
 
+std::vector<std::vector<double>> Effect::switch_configurations() const
+{
+  std::vector<double> base;
+  for (const auto& p : parameters)
+    base.push_back(p.baseline);
+  const std::size_t own = parameters.size() - nuisance_parameters;
+  std::vector<std::vector<double>> c;
+  if (own == 1)
+    for (double a : parameters.front().alternatives)
+    {
+      c.push_back(base);
+      c.back().front() = a;
+    }
+  else
+  {
+    c.push_back(base);
+    for (std::size_t j = 0; j < own; ++j)
+      c.back()[j] = parameters[j].alternatives.front();
+  }
+  return c;
+}
+
 double option_number(const std::string& key, const std::vector<std::string>& options,
                      const std::string& text)
 {
@@ -107,16 +129,20 @@ EffectCatalogue with_fixed_baselines(EffectCatalogue catalogue, const Overrides&
 
 namespace
 {
-/// A selection parameter is the effect's only own parameter (a switch: one model choice against
-/// another; nuisances may follow), its values are option numbers and it tries at least one
-/// option other than its baseline.
+/// A switch's own parameters are all selections (numeric parameters are effects of their own;
+/// nuisances may follow); their values are option numbers. One key may try several options
+/// instead of its baseline; several keys switch together, one option each.
 void check_selection(const Effect& e, std::size_t j, const std::string& at)
 {
   const std::size_t own = e.parameters.size() - e.nuisance_parameters;
   const EffectParameter& p = e.parameters[j];
-  if (j != 0 || own != 1)
-    throw InputError(at + "a selection key must be the only parameter of its effect (a switch); "
-                          "declare numeric parameters as an effect of their own");
+  for (std::size_t q = 0; q < own; ++q)
+    if (!e.parameters[q].is_selection())
+      throw InputError(at + "a selection key cannot share an effect with the numeric key '" +
+                       e.parameters[q].key + "'; declare numeric parameters as an effect of their "
+                       "own");
+  if (j >= own)
+    throw InputError(at + "a selection key cannot be a nuisance parameter");
   const double last = static_cast<double>(p.options.size()) - 1;
   auto is_option = [&](double v) { return v >= 0 && v <= last && v == std::floor(v); };
   if (!is_option(p.baseline) || p.lower != 0 || p.upper != last || p.probe_step != 1)
@@ -124,8 +150,10 @@ void check_selection(const Effect& e, std::size_t j, const std::string& at)
   if (p.alternatives.empty())
     throw InputError(at + "a selection candidate needs choices to try (other options than the "
                           "baseline's '" + p.value_text(p.baseline) + "')");
+  if (own > 1 && p.alternatives.size() != 1)
+    throw InputError(at + "the keys of a switch that sets several keys take one choice each");
   for (double a : p.alternatives)
-    if (!is_option(a) || a == p.baseline)
+    if (!is_option(a) || (a == p.baseline && own == 1))
       throw InputError(at + "choice '" + (is_option(a) ? p.value_text(a) : format_number(a)) +
                        "' must be an option other than the baseline's '" +
                        p.value_text(p.baseline) + "'");

@@ -23,7 +23,8 @@ public:
   virtual ~Pattern() = default;
   virtual bool match(const std::string& value) const = 0;
   virtual std::string description() const = 0;
-  /// The options of a selection pattern, in declared order; empty for any other pattern.
+  /// The options of a selection pattern (a Bool: false, true), in declared order; empty for any
+  /// other pattern.
   virtual std::vector<std::string> options() const { return {}; }
   virtual std::unique_ptr<Pattern> clone() const = 0;
 };
@@ -62,6 +63,8 @@ class Bool : public Pattern
 public:
   bool match(const std::string& v) const override { return v == "true" || v == "false"; }
   std::string description() const override { return "[Bool]"; }
+  /// A Bool is a selection of two options (validate: a switch candidate).
+  std::vector<std::string> options() const override { return {"false", "true"}; }
   std::unique_ptr<Pattern> clone() const override { return std::make_unique<Bool>(*this); }
 };
 

@@ -30,6 +30,9 @@
 //       set keys        = Paper1 rig/tuber shape
 //       set choices     = sphere
 //     end
+//
+// A Bool key is a selection of false and true. Several keys switch together, one option each
+// (keys = Paper1 rig/compliant belt, Coupling/enable; choices = true, true).
 #include "validate/validation.h"
 
 #include <string>

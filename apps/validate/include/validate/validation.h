@@ -101,8 +101,13 @@ struct Effect
   /// information criteria do not count them.
   std::size_t nuisance_parameters = 0;
 
-  /// A switch: the effect's own parameter is one selection key (check_catalogue allows no more).
+  /// A switch: the effect's own parameters are selection keys (check_catalogue allows no numeric
+  /// one beside them): one key that tries its alternatives in turn, or several keys that switch
+  /// together, one alternative each ("compliant belt" and "Coupling/enable" both true).
   bool is_switch() const { return !parameters.empty() && parameters.front().is_selection(); }
+  /// The switch's configurations to try: one per alternative of a single key, else one with
+  /// every key at its alternative; each the full parameter vector (nuisances at their baselines).
+  std::vector<std::vector<double>> switch_configurations() const;
 };
 
 using EffectCatalogue = std::vector<Effect>;
