@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <cmath>
 #include <limits>
 
@@ -385,7 +386,7 @@ Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, co
   Overrides with_held = fixed;
   std::vector<double> numeric_initial;
   std::vector<bool> held;
-  std::size_t nheld = 0;
+  std::set<std::string> switches; // the keys of one switch are one choice in the dof
   for (std::size_t j = 0; j < effect.parameters.size(); ++j)
   {
     const EffectParameter& p = effect.parameters[j];
@@ -394,11 +395,12 @@ Calibration calibrate(const MeasurementSet& data, const ModelCallback& model, co
     {
       p.value_text(initial[j]); // an option number (throws otherwise)
       with_held.emplace_back(p.key, initial[j]);
-      ++nheld;
+      switches.insert(p.switch_name.empty() ? p.key : p.switch_name);
     }
     else
       numeric.parameters.push_back(p), numeric_initial.push_back(initial[j]);
   }
+  const std::size_t nheld = switches.size();
   if (nheld == 0)
     return calibrate_numeric(data, model, effect, initial, options, fixed);
   Calibration cal;

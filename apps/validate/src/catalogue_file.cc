@@ -253,6 +253,7 @@ EffectCatalogue resolve(const std::vector<DeclaredEffect>& declared, const Model
       if (!options.empty() || !p.choices.empty())
       {
         e.parameters.push_back(resolve_switch(p, options, model, at));
+        e.parameters.back().switch_name = d.name;
         continue;
       }
       double baseline = 0;

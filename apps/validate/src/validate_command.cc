@@ -910,6 +910,38 @@ int calibrate_cmd(Session& s)
   return ok ? 0 : 1;
 }
 
+/// The calibration of the best candidate of the first diagnosis (after a probe stage for the
+/// report). A switch with nothing numeric to fit (no nuisances) is its diagnosed point: the
+/// model is deterministic, so its probe and its calibration would rerun the diagnosis's runs (on
+/// the compliant rig, minutes each); they are taken from it instead.
+Calibration first_calibration(Session& s, const CandidateResult& c, ReportInput& in)
+{
+  const Effect& best = c.effect;
+  if (best.is_switch() && best.nuisance_parameters == 0)
+  {
+    Calibration cal;
+    cal.effect = best.name;
+    cal.method = s.o.calibrate.method;
+    for (std::size_t j = 0; j < best.parameters.size(); ++j)
+    {
+      const EffectParameter& p = best.parameters[j];
+      const double v = c.confirmed_values[j];
+      cal.parameters.push_back({p.key, v, v, std::nan(""), p.lower, p.upper, false, p.options});
+    }
+    const std::size_t k = cal.parameters.size();
+    cal.covariance.assign(k, std::vector<double>(k, std::nan("")));
+    cal.initial = cal.final = c.confirmed;
+    cal.converged = true;
+    cal.stop_reason = "nothing to fit: the choice is held (the diagnosis's runs)";
+    cal.history.push_back({0, cal.final.chi2, 0.0, c.confirmed_values, 0});
+    return cal;
+  }
+  const std::vector<double> probe = probe_values(best);
+  in.stages.push_back({"+" + best.name + " (probe)", with(s.o.fixed, effect_overrides(best, probe)),
+                       s.run(effect_overrides(best, probe), best.parameters.size())});
+  return calibrate(s.data, s.callback, best, c.confirmed_values, s.o.calibrate, s.o.fixed);
+}
+
 /// The candidates of the first diagnosis updated with the calibration of the best: the verdict
 /// rules are then applied to the calibrated (best confirmed) chi^2.
 void adopt_calibration(Diagnosis& d, const Comparison& c0, const Calibration& cal,
@@ -1127,11 +1159,7 @@ int loop_cmd(Session& s)
     return d.verdict == Verdict::nothing_missing ? 0 : 1;
   }
   const Effect best = d.candidates.front().effect;
-  const std::vector<double> probe = probe_values(best);
-  in.stages.push_back({"+" + best.name + " (probe)", with(s.o.fixed, effect_overrides(best, probe)),
-                       s.run(effect_overrides(best, probe), best.parameters.size())});
-  const Calibration cal = calibrate(s.data, s.callback, best, d.candidates.front().confirmed_values,
-                                    s.o.calibrate, s.o.fixed);
+  const Calibration cal = first_calibration(s, d.candidates.front(), in);
   in.stages.push_back({"calibrated", with(s.o.fixed, cal.overrides()), cal.final});
   in.calibration = &cal;
   adopt_calibration(d, c0, cal, s.o.diagnose);

@@ -82,6 +82,9 @@ struct EffectParameter
   /// The option numbers a selection candidate tries instead of its baseline (the catalogue's
   /// `choices`), in declared order.
   std::vector<double> alternatives = {};
+  /// The switch effect a selection parameter belongs to (its keys switch together and count as
+  /// one choice, also inside a joint calibration of several effects).
+  std::string switch_name = {};
 
   bool is_selection() const { return !options.empty(); }
   /// The value as the .prm reads it: the option's name for a selection, else the number.
