@@ -136,13 +136,6 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
                                    const DiagnoseOptions& o, const Overrides& fixed)
 {
   EffectProblem P(data, model, effect, o.compare, fixed);
-  if (effect.is_switch())
-  {
-    CandidateResult res;
-    res.effect = effect;
-    res.k = P.size();
-    return evaluate_switch(P, std::move(res), c0);
-  }
   CandidateResult res;
   res.effect = effect;
   res.k = P.size();
@@ -213,6 +206,19 @@ CandidateResult evaluate_candidate(const MeasurementSet& data, const ModelCallba
   res.confirmed = std::move(best);
   res.model_runs = P.runs();
   return res;
+}
+/// The candidate's result: a switch's (evaluate_switch) or a numeric effect's.
+CandidateResult candidate_result(const MeasurementSet& data, const ModelCallback& model,
+                                 const Effect& effect, const Comparison& c0,
+                                 const DiagnoseOptions& o, const Overrides& fixed)
+{
+  if (!effect.is_switch())
+    return evaluate_candidate(data, model, effect, c0, o, fixed);
+  EffectProblem P(data, model, effect, o.compare, fixed);
+  CandidateResult res;
+  res.effect = effect;
+  res.k = P.size();
+  return evaluate_switch(P, std::move(res), c0);
 }
 } // namespace
 
@@ -350,7 +356,7 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
   d.ranking = options.ranking;
   for (const Effect& e : catalogue)
   {
-    d.candidates.push_back(evaluate_candidate(data, model, e, baseline, options, fixed));
+    d.candidates.push_back(candidate_result(data, model, e, baseline, options, fixed));
     d.model_runs += d.candidates.back().model_runs;
   }
   const double lambda =
