@@ -59,10 +59,7 @@ public:
     const auto& o = options(key);
     if (o.empty())
       return tuberflow::apps::assignment(key, v);
-    validate::EffectParameter p;
-    p.key = key;
-    p.options = o;
-    return key + "=" + p.value_text(v);
+    return key + "=" + validate::option_text(key, o, v);
   }
 
 private:

@@ -3,6 +3,7 @@
 #include "util/input_error.h"
 #include "util/nelder_mead.h"
 #include "validate/effect_problem.h"
+#include "validate/measurement_csv.h"
 #include "validate/statistics.h"
 
 #include <algorithm>
@@ -255,10 +256,7 @@ CalibrationMethod parse_calibration_method(const std::string& s)
 
 std::string CalibratedParameter::value_text() const
 {
-  EffectParameter p;
-  p.key = key;
-  p.options = options;
-  return p.value_text(value);
+  return options.empty() ? format_number(value) : option_text(key, options, value);
 }
 
 Overrides Calibration::overrides() const

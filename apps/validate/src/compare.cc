@@ -55,6 +55,24 @@ const char* to_string(Statistic s)
 
 namespace
 {
+/// The simulated spread widened by the known relative error eps of each measured sample,
+///   s_eff = sqrt(s_sim^2 + eps^2 mean(x_sim^2)),  as Var(x (1 + eps z)) = Var(x) + eps^2 E[x^2].
+double widened_spread(double s_sim, const std::vector<double>& sim, double eps)
+{
+  const double ns = static_cast<double>(sim.size());
+  double mean_sq = 0;
+  for (double x : sim)
+    mean_sq += x * x / ns;
+  return std::sqrt(s_sim * s_sim + eps * eps * mean_sq);
+}
+
+/// The pooled spread of two samples, sqrt(((n_a - 1) s_a^2 + (n_b - 1) s_b^2) / (n_a + n_b - 2)).
+double pooled_spread(double s_a, std::size_t n_a, double s_b, std::size_t n_b)
+{
+  const double na = static_cast<double>(n_a), nb = static_cast<double>(n_b);
+  return std::sqrt(((na - 1) * s_a * s_a + (nb - 1) * s_b * s_b) / (na + nb - 2));
+}
+
 /// Builds one Comparison: the residual terms, the distributions, the flags.
 class Comparer
 {
@@ -198,14 +216,9 @@ void Comparer::robust_terms(const DistributionComparison& d)
 {
   const std::vector<double>& meas = d.measured;
   const std::vector<double>& sim = d.simulated;
-  const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
   const double sm = stats::mad_sigma(meas), ss = stats::mad_sigma(sim);
-  double mean_sq = 0;
-  for (double x : sim)
-    mean_sq += x * x / ns;
-  const double eps = o_.sample_relative_error;
-  const double s_eff = std::sqrt(ss * ss + eps * eps * mean_sq);
-  const double s_pool = std::sqrt(((nm - 1) * sm * sm + (ns - 1) * s_eff * s_eff) / (nm + ns - 2));
+  const double s_eff = widened_spread(ss, sim, o_.sample_relative_error);
+  const double s_pool = pooled_spread(sm, meas.size(), s_eff, sim.size());
   Residual rm;
   rm.setting = d.setting;
   rm.observable = d.observable;
@@ -234,19 +247,13 @@ void Comparer::std_term(const DistributionComparison& d)
 {
   const std::vector<double>& meas = d.measured;
   const std::vector<double>& sim = d.simulated;
-  const double nm = static_cast<double>(meas.size()), ns = static_cast<double>(sim.size());
-  double mean_sq = 0;
-  for (double x : sim)
-    mean_sq += x * x / ns;
-  const double eps = o_.sample_relative_error;
-  const double s_eff = std::sqrt(d.std_simulated * d.std_simulated + eps * eps * mean_sq);
+  const double s_eff = widened_spread(d.std_simulated, sim, o_.sample_relative_error);
   const double kappa = stats::pooled_kurtosis(meas, sim);
   // Both standard errors from the pooled spread (the best estimate of the common sigma if
   // the distributions agree), not each sample's own: weights 1/SE^2 that depend on the
   // measured s itself favour the settings where s came out low and bias a fit of the
   // spread downwards (Neyman's versus Pearson's chi^2).
-  const double s_pool = std::sqrt(
-      ((nm - 1) * d.std_measured * d.std_measured + (ns - 1) * s_eff * s_eff) / (nm + ns - 2));
+  const double s_pool = pooled_spread(d.std_measured, meas.size(), s_eff, sim.size());
   Residual rs;
   rs.setting = d.setting;
   rs.observable = d.observable;

@@ -31,15 +31,19 @@ std::string Setting::label() const
   return s;
 }
 
-std::string EffectParameter::value_text(double value) const
+std::string option_text(const std::string& key, const std::vector<std::string>& options,
+                        double value)
 {
-  if (!is_selection())
-    return format_number(value);
   const auto i = static_cast<std::size_t>(value);
   if (!(value >= 0) || value != std::floor(value) || i >= options.size())
     throw std::logic_error("selection '" + key + "': option number " + format_number(value) +
                            " of " + std::to_string(options.size()));
   return options[i];
+}
+
+std::string EffectParameter::value_text(double value) const
+{
+  return is_selection() ? option_text(key, options, value) : format_number(value);
 }
 
 std::vector<std::vector<double>> Effect::switch_configurations() const
@@ -90,12 +94,8 @@ SelectionOptions selection_options(const EffectCatalogue& catalogue)
 std::string override_text(const Override& o, const SelectionOptions& selections)
 {
   const auto it = selections.find(o.first);
-  if (it == selections.end())
-    return format_number(o.second);
-  EffectParameter p;
-  p.key = o.first;
-  p.options = it->second;
-  return p.value_text(o.second);
+  return it == selections.end() ? format_number(o.second)
+                                : option_text(o.first, it->second, o.second);
 }
 
 const char* to_string(Kind k)

@@ -181,6 +181,9 @@ struct Model
   std::function<std::vector<std::string>(const std::string& key)> choices;
 };
 
+/// The name of option number `value` of a selection key; std::logic_error when it is none.
+std::string option_text(const std::string& key, const std::vector<std::string>& options,
+                        double value);
 /// The option number of `text` among the options of a selection key; throws InputError naming
 /// the key, the text and the options when it is none of them.
 double option_number(const std::string& key, const std::vector<std::string>& options,
