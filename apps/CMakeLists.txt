@@ -14,6 +14,7 @@ add_subdirectory(validate)
 
 add_library(tuberflow_cases STATIC
   case/bond_spec.cc
+  case/case_model.cc
   case/case_names.cc
   case/case_run.cc
   case/case_setup.cc

@@ -252,3 +252,37 @@ if(TARGET tuberflow)
                          PROCESSORS 2 TIMEOUT 900)
   endforeach()
 endif()
+
+# The Paper 2 separator as the validation model (issue 15; separator_model.h): `validate compare`
+# on measurements written from direct `tuberflow separator` runs of the tiny separator finds
+# chi^2 = 0 at 1, 2 and 3 ranks (tests/validation/separator_model.sh). About 30 s.
+if(TARGET tuberflow)
+  set(P2_TINY_AGG ${CMAKE_BINARY_DIR}/tests/apps/work/paper2_tiny_agglomerate/checkpoint.h5)
+  set(P2_TINY ${CMAKE_CURRENT_SOURCE_DIR}/../data/paper2_tiny_separator.prm)
+  add_test(NAME validate_separator_model_is_the_direct_runs
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/separator_model.sh "${VALIDATE_MPI}"
+                   $<TARGET_FILE:tuberflow> ${P2_TINY} ${P2_TINY_AGG} ${VALIDATION_WORK}/separator_model)
+  set_tests_properties(validate_separator_model_is_the_direct_runs PROPERTIES
+                       LABELS "validation;mpi;paper2" PROCESSORS 2 FIXTURES_REQUIRED paper2_agglomerate)
+  file(WRITE ${VALIDATION_WORK}/separator_bad_column.csv
+       "head_angle_deg,observable,value,uncertainty,n,kind\n20,debris_removal_rate,90,1,1,mean\n")
+  file(WRITE ${VALIDATION_WORK}/separator_data.csv
+       "tilt_angle_deg,blade_speed_m_s,chain_speed_m_s,observable,value,uncertainty,n,kind\n45,0.6,0.302,debris_removal_rate,90,1,1,mean\n")
+  function(separator_bad_input name expected)
+    add_test(NAME validate_separator_bad_input_${name}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh $<TARGET_FILE:tuberflow>
+                     ${VALIDATION_WORK}/separator_bad_${name} "${expected}" validate ${ARGN})
+    set_tests_properties(validate_separator_bad_input_${name} PROPERTIES LABELS "unit;paper2")
+  endfunction()
+  separator_bad_input(unknown_column "the Paper2 separator model has no setting variable 'head_angle_deg' (known: tilt_angle_deg, blade_speed_m_s, chain_speed_m_s, rack_type)"
+                      compare ${P2_TINY} --data ${VALIDATION_WORK}/separator_bad_column.csv)
+  separator_bad_input(setting_key "set by the data's setting column tilt_angle_deg"
+                      diagnose ${P2_TINY} --data ${VALIDATION_WORK}/separator_data.csv
+                      --candidate "tilt,Paper2 separator/tilt angle,30,60,5")
+  separator_bad_input(realisation_step "STEP = '0' must be a finite non-zero number"
+                      compare ${P2_TINY} --data ${VALIDATION_WORK}/separator_data.csv
+                      --realisations "2,Paper2 separator/agglomerate start,0")
+  separator_bad_input(no_machine "the validation model is a machine of the case; enable one of Paper1 rig"
+                      compare ${CMAKE_CURRENT_SOURCE_DIR}/../data/dense_collide.prm
+                      --data ${VALIDATION_WORK}/separator_data.csv)
+endif()

@@ -103,6 +103,37 @@ TEST(UnitRealisations, SamplesArePooledAndSeedsAreCommon)
   EXPECT_THROW(parse_realisations("0,Analytic model/seed"), tuberflow::InputError);
   EXPECT_THROW(parse_realisations("2"), tuberflow::InputError);
   EXPECT_EQ(parse_realisations("5,Paper1 rig/seed").key, "Paper1 rig/seed");
+  EXPECT_EQ(parse_realisations("5,Paper1 rig/seed").step, 1.0);
+}
+
+// A placement key instead of a seed (R,KEY,STEP): realisation r runs with KEY = V0 + r STEP.
+TEST(UnitRealisations, StepSetsTheKeyAtEvenSpacing)
+{
+  const RealisationSpec p = parse_realisations("3,Paper2 separator/agglomerate start,0.002");
+  EXPECT_EQ(p.count, 3);
+  EXPECT_EQ(p.key, "Paper2 separator/agglomerate start");
+  EXPECT_EQ(p.step, 0.002);
+  EXPECT_THROW(parse_realisations("3,Paper2 separator/agglomerate start,0"), tuberflow::InputError);
+  EXPECT_THROW(parse_realisations("3,Paper2 separator/agglomerate start,x"), tuberflow::InputError);
+  EXPECT_THROW(parse_realisations("3,,0.002"), tuberflow::InputError);
+  // a model that records the key's values: V0, V0 + STEP, V0 + 2 STEP; the mean of its value
+  RealisationSpec spec = p;
+  spec.start = 0.03;
+  std::vector<double> seen;
+  const ModelCallback record = [&](const std::vector<Setting>& settings, const Overrides& o)
+  {
+    seen.push_back(o.back().second);
+    std::vector<ModelOutput> out(settings.size());
+    out[0].scalars["x"] = {o.back().second, 1.0};
+    return out;
+  };
+  const auto out = with_realisations(record, spec)({Setting{}}, {});
+  ASSERT_EQ(seen.size(), 3u);
+  EXPECT_EQ(seen[0], 0.03);
+  EXPECT_EQ(seen[1], 0.03 + 1 * 0.002);
+  EXPECT_EQ(seen[2], 0.03 + 2 * 0.002);
+  EXPECT_NEAR(out[0].scalars.at("x").value, 0.032, 1e-15);
+  EXPECT_NEAR(out[0].scalars.at("x").standard_error, std::sqrt(3.0) / 3.0, 1e-15);
 }
 
 TEST(UnitDesign, ExpectedMeasurementHasThePlannedUncertainty)

@@ -2,6 +2,7 @@
 tuberflow_case_component(paper2_separator
   separator_geometry.cc
   separator_machine.cc
+  separator_model.cc
   separator_sensors.cc
   separator_spec.cc
   soil_tracker.cc)

@@ -239,6 +239,28 @@ void Paper2Separator::report(const CaseRun& run) const
             << "/summary.json" << std::endl;
 }
 
+SeparatorResult Paper2Separator::result() const
+{
+  SeparatorResult r;
+  r.soil = start_.soil;
+  r.soil_removed = sensors_->census().soil_removed;
+  for (int q : {BondSpec::soil_soil, BondSpec::potato_soil})
+  {
+    r.bonds_at_start[q] = start_.bonds.intact[q];
+    r.bonds_at_end[q] = end_bonds_.intact[q];
+  }
+  return r;
+}
+
+const Paper2Separator& separator_of(const RunResult& r, const std::string& context)
+{
+  const auto* s = dynamic_cast<const Paper2Separator*>(r.machine.get());
+  if (!s)
+    throw InputError(context + ": the case does not enable the Paper 2 separator (Paper2 "
+                               "separator/enable = true)");
+  return *s;
+}
+
 std::shared_ptr<CaseComponent> make_paper2_separator()
 {
   return std::make_shared<Paper2Separator>();

@@ -18,6 +18,16 @@
 
 namespace tuberflow::apps
 {
+/// The counts behind the three responses of a finished run (Table 7's percentages).
+struct SeparatorResult
+{
+  long long soil = 0;         ///< soil spheres at the start
+  long long soil_removed = 0; ///< of them, removed (debris removal rate = 100 removed / soil)
+  /// Per bond class (BondSpec::soil_soil, BondSpec::potato_soil): intact at the start and at the
+  /// end (breakage = 100 (start - end) / start).
+  long long bonds_at_start[2] = {0, 0}, bonds_at_end[2] = {0, 0};
+};
+
 class Paper2Separator : public Machine
 {
 public:
@@ -39,6 +49,8 @@ public:
   void finish(CaseRun& run) override;
   void summary(const CaseRun& run, util::Json& j) const override;
   void report(const CaseRun& run) const override;
+  /// After finish().
+  SeparatorResult result() const;
 
 private:
   util::Json bonds_json(double breakage[2]) const;
@@ -51,4 +63,6 @@ private:
   dem::BondCounts end_bonds_;
   const SeparatorSensors* sensors_ = nullptr;
 };
+/// The separator of a finished run (InputError naming `context` if the case was not one).
+const Paper2Separator& separator_of(const RunResult& r, const std::string& context);
 } // namespace tuberflow::apps

@@ -15,13 +15,22 @@ RealisationSpec parse_realisations(const std::string& text)
   const auto comma = text.find(',');
   double r = 0;
   if (comma == std::string::npos || !util::parse_finite(text.substr(0, comma), r))
-    throw InputError(s.origin + ": expected R,KEY (R realisations per setting, KEY the .prm key "
-                                "of the seed, e.g. 4,Paper1 rig/seed)");
+    throw InputError(s.origin + ": expected R,KEY[,STEP] (R realisations per setting, KEY the "
+                                ".prm key of the seed, e.g. 4,Paper1 rig/seed)");
   if (r != std::floor(r) || r < 1 || r > 1000)
     throw InputError(s.origin + ": R = " + text.substr(0, comma) +
                      " must be a whole number in [1, 1000]");
   s.count = static_cast<int>(r);
   s.key = text.substr(comma + 1);
+  // an optional step after a second comma: KEY at V0 + r STEP (a placement, not a seed)
+  if (const auto second = s.key.rfind(','); second != std::string::npos)
+  {
+    const std::string step = s.key.substr(second + 1);
+    s.key = s.key.substr(0, second);
+    if (!util::parse_finite(step, s.step) || s.step == 0)
+      throw InputError(s.origin + ": STEP = '" + step +
+                       "' must be a finite non-zero number (KEY is set to V0 + r STEP)");
+  }
   if (s.key.empty())
     throw InputError(s.origin + ": no key after the comma");
   return s;
@@ -69,7 +78,7 @@ ModelCallback with_realisations(ModelCallback model, const RealisationSpec& spec
     for (int r = 0; r < spec.count; ++r)
     {
       Overrides o = overrides;
-      o.emplace_back(spec.key, spec.start + r);
+      o.emplace_back(spec.key, spec.start + r * spec.step);
       accumulate(sum, model(settings, o), r == 0);
     }
     const double R = spec.count;

@@ -241,7 +241,10 @@ Json report_json(const ReportInput& in)
   j["accepted_effects"] = Json(in.accepted_effects);
   j["calibration"] = in.calibration ? to_json(*in.calibration) : Json();
   j["design"] = in.design ? to_json(*in.design) : Json();
-  j["realisations"] = Json{{"count", in.realisations.count}, {"key", in.realisations.key}, {"start", in.realisations.start}};
+  j["realisations"] = Json{{"count", in.realisations.count},
+                           {"key", in.realisations.key},
+                           {"start", in.realisations.start},
+                           {"step", in.realisations.step}};
   if (in.design)
     j["design"]["grid_file"] = in.grid_path;
   return j;

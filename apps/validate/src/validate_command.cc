@@ -70,6 +70,8 @@ const char* usage_text =
     "  --realisations R,KEY    every model evaluation is R runs with KEY (a seed) = V0 .. V0+R-1,\n"
     "                          averaged (common random numbers: the same seeds for baseline and\n"
     "                          candidates); V0 = the base case's value of KEY or its --set value\n"
+    "  --realisations R,KEY,STEP  the same with KEY = V0 + r STEP (a placement: the separator's\n"
+    "                          3,Paper2 separator/agglomerate start,0.002)\n"
     "\n"
     "common:\n"
     "  --set KEY=V             override of the base model in every run (repeatable; KEY = "

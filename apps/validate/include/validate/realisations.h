@@ -13,6 +13,9 @@
 // the same R fills (common random numbers): a signature is then a difference of like with like,
 // and the noise common to both cancels as far as the model's chaos allows.
 //   --realisations R,KEY      e.g. --realisations 4,Paper1 rig/seed
+//   --realisations R,KEY,STEP the key at V0 + r STEP: a placement instead of a seed (the
+//                             separator's agglomerate moved by 2 mm per realisation:
+//                             3,Paper2 separator/agglomerate start,0.002)
 // V0 is the base case's value of KEY (or its --set value). Costs R model runs per evaluation.
 #include "validate/validation.h"
 
@@ -25,10 +28,12 @@ struct RealisationSpec
   int count = 1;    ///< R; 1 = the model as it is
   std::string key;  ///< the .prm key of the realisation (a seed)
   double start = 0; ///< V0
+  double step = 1;  ///< realisation r sets the key to V0 + r step
   std::string origin; ///< the option text, for messages
 };
 
-/// Parses "R,KEY" (R a whole number >= 1); throws InputError naming the option.
+/// Parses "R,KEY[,STEP]" (R a whole number >= 1, STEP finite and non-zero, 1 if not given);
+/// throws InputError naming the option.
 RealisationSpec parse_realisations(const std::string& text);
 
 /// The callback running every evaluation R times (see above). An override of the key in a call

@@ -1,0 +1,50 @@
+#include "machines/paper2_separator/separator_model.h"
+
+#include "case/bond_spec.h"
+#include "case/case_model.h"
+#include "machines/paper2_separator/separator_machine.h"
+
+namespace tuberflow::apps
+{
+namespace
+{
+/// A response of Table 7 from its count: 100 k / N with its binomial standard error.
+validate::ScalarOutput percentage(const char* name, long long k, long long N)
+{
+  if (N <= 0) // no soil or no bonds of a class: the response is undefined, not 0 %
+    throw InputError(std::string("the separator run has nothing to count for ") + name +
+                     " (0 soil spheres or bonds of the class at the start)");
+  return {100.0 * double(k) / double(N), binomial_percent_error(double(k), double(N))};
+}
+
+validate::ModelOutput model_output(const RunResult& run)
+{
+  const SeparatorResult r = separator_of(run, run.case_name).result();
+  validate::ModelOutput mo;
+  mo.scalars["debris_removal_rate"] = percentage("debris_removal_rate", r.soil_removed, r.soil);
+  const int ps = BondSpec::potato_soil, ss = BondSpec::soil_soil;
+  mo.scalars["bond_breakage_potato_soil"] =
+      percentage("bond_breakage_potato_soil", r.bonds_at_start[ps] - r.bonds_at_end[ps], r.bonds_at_start[ps]);
+  mo.scalars["bond_breakage_soil_soil"] =
+      percentage("bond_breakage_soil_soil", r.bonds_at_start[ss] - r.bonds_at_end[ss], r.bonds_at_start[ss]);
+  return mo;
+}
+} // namespace
+
+validate::Model separator_model(const std::string& base_prm, MPI_Comm comm)
+{
+  CaseModelSpec spec;
+  spec.base_prm = base_prm;
+  spec.machine_section = "Paper2 separator";
+  spec.wrong_case_message =
+      "the validation model is the Paper 2 separator; set Paper2 separator/enable = true";
+  spec.variables = {
+      {"tilt_angle_deg", "Paper2 separator/tilt angle", 1.0},
+      {"blade_speed_m_s", "Paper2 separator/blade speed", 1.0},
+      {"chain_speed_m_s", "Paper2 separator/chain speed", 1.0},
+      {"rack_type", "Paper2 separator/rack type", 1.0}, // the option's number
+  };
+  spec.output = model_output;
+  return case_model(spec, comm);
+}
+} // namespace tuberflow::apps
