@@ -251,16 +251,26 @@ std::vector<int> migration_destinations(ParticleStore& p, const Domain& domain,
   return dest;
 }
 
-/// Copies the records of owner g (sorted records) to `keep` (one per record set).
-void keep_records(const std::vector<HistoryRecords*>& records, GlobalId g,
-                  std::vector<HistoryRecords>& keep)
+/// Keeps, in place and in order, the records (sorted by owner) whose owner is among `staying`
+/// (sorted gids): the records of the particles that stay on this rank.
+void keep_records(HistoryRecords& r, const std::vector<GlobalId>& staying)
 {
-  for (std::size_t s = 0; s < records.size(); ++s)
+  const std::size_t w = static_cast<std::size_t>(r.width);
+  std::size_t kept = 0, s = 0;
+  for (std::size_t k = 0; k < r.size(); ++k)
   {
-    const HistoryRecords& r = *records[s];
-    for (std::size_t k = r.find_owner(g); k < r.size() && r.owner[k] == g; ++k)
-      keep[s].push_back(r.owner[k], r.key[k], r.data.data() + k * r.width);
+    while (s < staying.size() && staying[s] < r.owner[k])
+      ++s;
+    if (s == staying.size() || staying[s] != r.owner[k])
+      continue;
+    if (kept != k)
+    {
+      r.owner[kept] = r.owner[k], r.key[kept] = r.key[k];
+      std::copy_n(r.data.begin() + k * w, w, r.data.begin() + kept * w);
+    }
+    ++kept;
   }
+  r.owner.resize(kept), r.key.resize(kept), r.data.resize(kept * w);
 }
 
 /// Appends the records of owner g to a migrant's buffer: per record set their number, then
@@ -285,7 +295,7 @@ void pack_records(const std::vector<HistoryRecords*>& records, GlobalId g, std::
 /// Appends the arrived migrants (pack_particle, pack_records) to `keep` and their records to
 /// `keep_rec`, in order of arrival.
 void unpack_migrants(const std::vector<double>& in, ParticleStore& keep,
-                     std::vector<HistoryRecords>& keep_rec)
+                     const std::vector<HistoryRecords*>& keep_rec)
 {
   const double* q = in.data();
   const double* end = in.data() + in.size();
@@ -293,17 +303,28 @@ void unpack_migrants(const std::vector<double>& in, ParticleStore& keep,
   {
     const GlobalId g = unbits(q[0]);
     unpack_particle(q, keep);
-    for (std::size_t s = 0; s < keep_rec.size(); ++s)
+    for (auto* r : keep_rec)
     {
       const auto n = static_cast<std::size_t>(*q++);
       for (std::size_t k = 0; k < n; ++k)
       {
         const std::int64_t key = unbits(*q++);
-        keep_rec[s].push_back(g, key, q);
-        q += keep_rec[s].width;
+        r->push_back(g, key, q);
+        q += r->width;
       }
     }
   }
+}
+
+/// Sorts the owned particles [0, n) by global id (skipped when they already are).
+void sort_by_gid(ParticleStore& p)
+{
+  if (std::is_sorted(p.gid.begin(), p.gid.end()))
+    return;
+  std::vector<std::size_t> order(p.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return p.gid[i] < p.gid[j]; });
+  p.permute(0, order);
 }
 } // namespace
 
@@ -325,12 +346,11 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
   for (auto* r : records)
     r->sort();
 
+  // The migrants are packed, the particles that stay are compacted in place (in order), the
+  // arrivals appended, then all sorted by gid: no second copy of the store or of the records.
   std::vector<std::vector<double>> out(size_);
-  ParticleStore keep;
-  keep.reserve(p.n_owned);
-  std::vector<HistoryRecords> keep_rec(records.size());
-  for (std::size_t s = 0; s < records.size(); ++s)
-    keep_rec[s].width = records[s]->width;
+  std::vector<GlobalId> staying; // in store order
+  std::size_t kept = 0;
   for (std::size_t i = 0; i < p.n_owned; ++i)
   {
     if (dest[i] < 0)
@@ -342,8 +362,10 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     }
     if (dest[i] == rank_)
     {
-      keep.push_back_from(p, i);
-      keep_records(records, p.gid[i], keep_rec);
+      staying.push_back(p.gid[i]);
+      if (kept != i)
+        p.copy_within(kept, i);
+      ++kept;
       continue;
     }
     auto& buf = out[dest[i]];
@@ -351,22 +373,19 @@ std::size_t Halo::migrate(ParticleStore& p, std::vector<HistoryRecords*> records
     pack_particle(p, i, buf);
     pack_records(records, p.gid[i], buf);
   }
+  p.resize(kept);
+  std::sort(staying.begin(), staying.end());
+  for (auto* r : records)
+    keep_records(*r, staying);
 
   std::vector<int> counts;
-  unpack_migrants(exchange(out, counts), keep, keep_rec);
+  unpack_migrants(exchange(out, counts), p, records);
 
   // Owned particles sorted by global id.
-  keep.n_owned = keep.size();
-  std::vector<std::size_t> order(keep.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return keep.gid[i] < keep.gid[j]; });
-  keep.permute(0, order);
-  p = std::move(keep);
-  for (std::size_t s = 0; s < records.size(); ++s)
-  {
-    keep_rec[s].sort();
-    *records[s] = std::move(keep_rec[s]);
-  }
+  p.n_owned = p.size();
+  sort_by_gid(p);
+  for (auto* r : records)
+    r->sort();
   return dropped;
 }
 

@@ -27,6 +27,15 @@ void ParticleStore::push_back_from(const ParticleStore& o, std::size_t j)
   image.push_back(o.image[j]), clump.push_back(o.clump[j]), body_offset.push_back(o.body_offset[j]);
 }
 
+void ParticleStore::copy_within(std::size_t to, std::size_t from)
+{
+  gid[to] = gid[from], material[to] = material[from], radius[to] = radius[from];
+  mass[to] = mass[from], inv_mass[to] = inv_mass[from], inv_inertia[to] = inv_inertia[from];
+  x[to] = x[from], v[to] = v[from], w[to] = w[from], f[to] = f[from], t[to] = t[from];
+  shift[to] = shift[from], image[to] = image[from], clump[to] = clump[from];
+  body_offset[to] = body_offset[from];
+}
+
 void ParticleStore::push_back_sphere(GlobalId id, int mat, double r, double m, const Vec3& pos,
                                      const Vec3& vel, const Vec3& omega)
 {

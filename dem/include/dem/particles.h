@@ -46,6 +46,8 @@ struct ParticleStore
   void reserve(std::size_t n);
   /// Copies particle j of `other` to the end (all per-particle arrays).
   void push_back_from(const ParticleStore& other, std::size_t j);
+  /// Copies particle `from` over particle `to` (all per-particle arrays; compaction in place).
+  void copy_within(std::size_t to, std::size_t from);
   /// Appends a new particle at rest (sphere: I = 2/5 m R^2).
   void push_back_sphere(GlobalId id, int mat, double r, double m, const Vec3& pos, const Vec3& vel,
                         const Vec3& omega);
