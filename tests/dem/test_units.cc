@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -431,6 +432,42 @@ TEST(UnitHistory, RecordsSortAndFind)
   EXPECT_EQ(r.data[2], 5.0);
   EXPECT_EQ(r.find_owner(7), 1u);
   EXPECT_EQ(r.find_owner(5), r.size());
+}
+
+// The in-place sort (permutation cycles) against an independent reference: std::sort of
+// (owner, key, data) tuples, on shuffled records of several widths, with long and short cycles.
+TEST(UnitHistory, InPlaceSortMatchesAReferenceSort)
+{
+  std::mt19937 rng(5);
+  for (int width : {0, 1, 6})
+  {
+    HistoryRecords r;
+    r.width = width;
+    std::vector<std::tuple<GlobalId, std::int64_t, std::vector<double>>> ref;
+    for (int i = 0; i < 2000; ++i)
+    {
+      const GlobalId o = rng() % 300;
+      const std::int64_t k = static_cast<std::int64_t>(rng() % 100000) * 1000 + i; // unique
+      std::vector<double> h(width);
+      for (auto& x : h)
+        x = std::uniform_real_distribution<double>(-1, 1)(rng);
+      r.push_back(o, k, h.data());
+      ref.emplace_back(o, k, h);
+    }
+    r.sort();
+    std::sort(ref.begin(), ref.end());
+    ASSERT_EQ(r.size(), ref.size());
+    for (std::size_t i = 0; i < ref.size(); ++i)
+    {
+      ASSERT_EQ(r.owner[i], std::get<0>(ref[i]));
+      ASSERT_EQ(r.key[i], std::get<1>(ref[i]));
+      for (int c = 0; c < width; ++c)
+        ASSERT_EQ(r.data[i * width + c], std::get<2>(ref[i])[c]);
+    }
+    const auto sorted = r.data;
+    r.sort(); // already sorted: unchanged
+    EXPECT_EQ(r.data, sorted);
+  }
 }
 
 TEST(UnitDomain, WrapAndDecomposition)
