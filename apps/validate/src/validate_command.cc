@@ -95,6 +95,11 @@ const char* usage_text =
     "  --max-effects 3         loop: after an effect is found and calibrated, diagnose again while "
     "the\n"
     "                          model fails, accept up to this many, calibrate them jointly\n"
+    "  --refinement-steps 3    diagnose: Gauss-Newton re-linearisations of a candidate whose rerun\n"
+    "                          disagrees with its linear prediction (k + 1 evaluations each; 0\n"
+    "                          for an expensive model: the confirmed point is the linear fit)\n"
+    "  --backtracking-steps 3  diagnose: halvings of a confirmed step that is worse than the\n"
+    "                          baseline (one evaluation each)\n"
     "  --power 0.8             a nothing-missing verdict states the smallest change of each "
     "candidate\n"
     "                          that the baseline's chi^2 test would catch with this probability\n"
@@ -270,6 +275,10 @@ bool threshold_option(Options& o, const std::string& a, const Value& value)
     o.diagnose.ambiguity_delta_bic = positive(a, value());
   else if (a == "--max-effects")
     o.max_effects = whole(a, value(), 1);
+  else if (a == "--refinement-steps")
+    o.diagnose.refinement_steps = whole(a, value(), 0);
+  else if (a == "--backtracking-steps")
+    o.diagnose.backtracking_steps = whole(a, value(), 0);
   else if (a == "--power")
     o.diagnose.power = probability(a, value());
   else if (a == "--criterion")
