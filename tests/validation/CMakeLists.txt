@@ -148,6 +148,10 @@ validate_bad_input(design_missing_grid_file "no_such_grid.csv"
 
 validate_bad_input(realisations_of_a_candidate "'Interactions/potato-steel/rolling friction' is a parameter of candidate 'rolling_resistance'"
                    diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --realisations "2,Interactions/potato-steel/rolling friction")
+validate_bad_input(refinement_steps "--refinement-steps -1: must be a whole number >= 0"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --refinement-steps -1)
+validate_bad_input(backtracking_steps "--backtracking-steps 0.5: must be a whole number >= 0"
+                   diagnose ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --backtracking-steps 0.5)
 validate_bad_input(realisations_unknown_key "--realisations 2,Analytic model/sed: key 'Analytic model/sed'"
                    compare ${VALIDATE_DATA}/analytic.prm --data ${VALIDATION_WORK}/small.csv --realisations "2,Analytic model/sed")
 validate_bad_input(realisations_in_synth "synth's truth has --independent-tests"
