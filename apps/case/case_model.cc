@@ -102,14 +102,26 @@ double base_value(const CaseModelSpec& spec, const std::string& key)
   return v;
 }
 
-/// Scratch directory for the runs, the same on every rank of comm.
-std::string scratch_directory(MPI_Comm comm)
+/// Scratch directory for the runs, the same on every rank of comm. Each run removes its own
+/// output; the directory itself goes with the model (removed if empty, by every rank).
+struct ScratchDirectory
 {
-  long long pid = static_cast<long long>(getpid());
-  MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
-  return (std::filesystem::temp_directory_path() / ("tuberflow_validate_" + std::to_string(pid)))
-      .string();
-}
+  std::string path;
+  explicit ScratchDirectory(MPI_Comm comm)
+  {
+    long long pid = static_cast<long long>(getpid());
+    MPI_Bcast(&pid, 1, MPI_LONG_LONG, 0, comm);
+    path = (std::filesystem::temp_directory_path() / ("tuberflow_validate_" + std::to_string(pid)))
+               .string();
+  }
+  ~ScratchDirectory()
+  {
+    std::error_code ignored; // another rank may have removed it first
+    std::filesystem::remove(path, ignored);
+  }
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+};
 } // namespace
 
 double binomial_percent_error(double k, double N)
@@ -130,7 +142,7 @@ validate::Model case_model(const CaseModelSpec& spec, MPI_Comm comm)
   m.check_value = [spec, selections](const std::string& key, double value)
   { read_case(spec.base_prm, {selections->assignment(key, value)}); };
   m.choices = [selections](const std::string& key) { return selections->options(key); };
-  const std::string scratch = scratch_directory(comm);
+  auto scratch = std::make_shared<const ScratchDirectory>(comm);
   auto counter = std::make_shared<long long>(0);
   m.evaluate = [spec, comm, scratch, counter,
                 selections](const std::vector<validate::Setting>& settings,
@@ -143,7 +155,7 @@ validate::Model case_model(const CaseModelSpec& spec, MPI_Comm comm)
       o.case_file = spec.base_prm;
       o.quiet = true;
       o.keep_output = false;
-      o.output_dir = scratch + "/run_" + std::to_string((*counter)++);
+      o.output_dir = scratch->path + "/run_" + std::to_string((*counter)++);
       o.overrides = setting_overrides(spec, s, overrides, *selections);
       const RunResult r = run_case(o, comm);
       if (r.interrupted) // a partial run is no model output: the evaluation ends here
