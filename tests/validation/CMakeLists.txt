@@ -268,6 +268,10 @@ if(TARGET tuberflow)
                    $<TARGET_FILE:tuberflow> ${P2_TINY} ${P2_TINY_AGG} ${VALIDATION_WORK}/separator_model)
   set_tests_properties(validate_separator_model_is_the_direct_runs PROPERTIES
                        LABELS "validation;mpi;paper2" PROCESSORS 2 FIXTURES_REQUIRED paper2_agglomerate)
+  # the tiny separator on the tiny agglomerate of the fixture (a case that reads, in a clone
+  # without out/paper2/; the bad inputs must be named before any run)
+  file(WRITE ${VALIDATION_WORK}/separator_base.prm
+       "include ${P2_TINY}\nsubsection Paper2 separator\n  set agglomerate file = ${P2_TINY_AGG}\nend\n")
   file(WRITE ${VALIDATION_WORK}/separator_bad_column.csv
        "head_angle_deg,observable,value,uncertainty,n,kind\n20,debris_removal_rate,90,1,1,mean\n")
   file(WRITE ${VALIDATION_WORK}/separator_data.csv
@@ -276,15 +280,16 @@ if(TARGET tuberflow)
     add_test(NAME validate_separator_bad_input_${name}
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh $<TARGET_FILE:tuberflow>
                      ${VALIDATION_WORK}/separator_bad_${name} "${expected}" validate ${ARGN})
-    set_tests_properties(validate_separator_bad_input_${name} PROPERTIES LABELS "unit;paper2")
+    set_tests_properties(validate_separator_bad_input_${name} PROPERTIES LABELS "unit;paper2"
+                         FIXTURES_REQUIRED paper2_agglomerate)
   endfunction()
   separator_bad_input(unknown_column "the Paper2 separator model has no setting variable 'head_angle_deg' (known: tilt_angle_deg, blade_speed_m_s, chain_speed_m_s, rack_type)"
-                      compare ${P2_TINY} --data ${VALIDATION_WORK}/separator_bad_column.csv)
+                      compare ${VALIDATION_WORK}/separator_base.prm --data ${VALIDATION_WORK}/separator_bad_column.csv)
   separator_bad_input(setting_key "set by the data's setting column tilt_angle_deg"
-                      diagnose ${P2_TINY} --data ${VALIDATION_WORK}/separator_data.csv
+                      diagnose ${VALIDATION_WORK}/separator_base.prm --data ${VALIDATION_WORK}/separator_data.csv
                       --candidate "tilt,Paper2 separator/tilt angle,30,60,5")
   separator_bad_input(realisation_step "STEP = '0' must be a finite non-zero number"
-                      compare ${P2_TINY} --data ${VALIDATION_WORK}/separator_data.csv
+                      compare ${VALIDATION_WORK}/separator_base.prm --data ${VALIDATION_WORK}/separator_data.csv
                       --realisations "2,Paper2 separator/agglomerate start,0")
   separator_bad_input(no_machine "the validation model is a machine of the case; enable one of Paper1 rig"
                       compare ${CMAKE_CURRENT_SOURCE_DIR}/../data/dense_collide.prm
