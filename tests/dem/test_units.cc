@@ -434,9 +434,10 @@ TEST(UnitHistory, RecordsSortAndFind)
   EXPECT_EQ(r.find_owner(5), r.size());
 }
 
-// The in-place sort (permutation cycles) against an independent reference: std::sort of
-// (owner, key, data) tuples, on shuffled records of several widths, with long and short cycles.
-TEST(UnitHistory, InPlaceSortMatchesAReferenceSort)
+// HistoryRecords::sort against an independent reference: std::sort of (owner, key, data) tuples,
+// on shuffled records of several widths; a second sort (the already-ordered shortcut) changes
+// nothing.
+TEST(UnitHistory, SortMatchesAReferenceSort)
 {
   std::mt19937 rng(5);
   for (int width : {0, 1, 6})
