@@ -16,10 +16,6 @@ std::string fmt(double v, int digits = 4)
 {
   return util::significant(v, digits);
 }
-double percent(long long part, long long whole)
-{
-  return whole > 0 ? 100.0 * double(part) / double(whole) : 0.0;
-}
 } // namespace
 
 void Paper2Separator::configure(CaseSetup& c)
@@ -150,7 +146,7 @@ void Paper2Separator::finish(CaseRun& run)
   end_bonds_ = run.solver().bond_counts();
 }
 
-util::Json Paper2Separator::bonds_json(double breakage[2]) const
+util::Json Paper2Separator::bonds_json() const
 {
   util::Json bonds = util::Json::object();
   const dem::BondCounts& b0 = start_.bonds;
@@ -158,9 +154,7 @@ util::Json Paper2Separator::bonds_json(double breakage[2]) const
   {
     const long long start = b0.intact[q], intact = end_bonds_.intact[q],
                     broken = end_bonds_.broken[q] - b0.broken[q];
-    const double pct = percent(start - intact, start);
-    if (q < 2)
-      breakage[q] = pct;
+    const double pct = SeparatorResult::percent(start - intact, start);
     bonds[b0.names[q]] = {{"intact_at_start", start},
                           {"intact_at_end", intact},
                           {"broken_on_device", broken},
@@ -173,8 +167,8 @@ util::Json Paper2Separator::bonds_json(double breakage[2]) const
 void Paper2Separator::summary(const CaseRun& run, util::Json& j) const
 {
   const Census& k = sensors_->census();
-  double breakage[2] = {0, 0}; // soil_soil, potato_soil (BondSpec class indices)
-  const util::Json bonds = bonds_json(breakage);
+  const SeparatorResult r = result();
+  const util::Json bonds = bonds_json();
   j["steps"] = run.solver().step_count();
   j["end_time_s"] = run.solver().time();
   j["wall_time_s"] = run.timing().wall_time;
@@ -183,9 +177,9 @@ void Paper2Separator::summary(const CaseRun& run, util::Json& j) const
                   {"blade_speed_m_s", spec_.blade_speed},
                   {"chain_speed_m_s", spec_.chain_speed},
                   {"rack_type", rack_name(spec_.rack_type)}};
-  j["debris_removal_rate"] = percent(k.soil_removed, start_.soil);
-  j["bond_breakage_potato_soil"] = breakage[BondSpec::potato_soil];
-  j["bond_breakage_soil_soil"] = breakage[BondSpec::soil_soil];
+  j["debris_removal_rate"] = r.debris_removal_rate();
+  j["bond_breakage_potato_soil"] = r.bond_breakage(BondSpec::potato_soil);
+  j["bond_breakage_soil_soil"] = r.bond_breakage(BondSpec::soil_soil);
   j["soil"] = {{"total", start_.soil},
                {"removed", k.soil_removed},
                {"collected", k.soil_collected},
@@ -227,12 +221,10 @@ void Paper2Separator::report(const CaseRun& run) const
     std::cout << "warning: " << k.potatoes_lost << " potato(es) left the simulation box without "
               << "reaching the collection device (slid back off the chain's tail?) (summary.json: "
               << "potatoes.lost)" << std::endl;
-  double breakage[2] = {0, 0};
-  bonds_json(breakage);
-  std::cout << "separator: debris removal rate " << fmt(percent(k.soil_removed, start_.soil))
-            << " %, bond "
-            << "breakage potato-soil " << fmt(breakage[BondSpec::potato_soil]) << " %, soil-soil "
-            << fmt(breakage[BondSpec::soil_soil]) << " %; soil removed " << k.soil_removed
+  const SeparatorResult r = result();
+  std::cout << "separator: debris removal rate " << fmt(r.debris_removal_rate()) << " %, bond "
+            << "breakage potato-soil " << fmt(r.bond_breakage(BondSpec::potato_soil))
+            << " %, soil-soil " << fmt(r.bond_breakage(BondSpec::soil_soil)) << " %; soil removed " << k.soil_removed
             << ", collected " << k.soil_collected << ", on device " << k.soil_on_device << ", lost "
             << k.soil_lost << " of " << start_.soil << "; " << run.solver().step_count()
             << " steps, " << fmt(run.timing().wall_time) << " s wall -> " << run.output_dir()

@@ -26,6 +26,18 @@ struct SeparatorResult
   /// Per bond class (BondSpec::soil_soil, BondSpec::potato_soil): intact at the start and at the
   /// end (breakage = 100 (start - end) / start).
   long long bonds_at_start[2] = {0, 0}, bonds_at_end[2] = {0, 0};
+
+  /// 100 part / whole [%] (0 for an empty whole).
+  static double percent(long long part, long long whole)
+  {
+    return whole > 0 ? 100.0 * double(part) / double(whole) : 0.0;
+  }
+  /// The responses as summary.json and the validation model give them [%].
+  double debris_removal_rate() const { return percent(soil_removed, soil); }
+  double bond_breakage(int q) const
+  {
+    return percent(bonds_at_start[q] - bonds_at_end[q], bonds_at_start[q]);
+  }
 };
 
 class Paper2Separator : public Machine
@@ -53,7 +65,7 @@ public:
   SeparatorResult result() const;
 
 private:
-  util::Json bonds_json(double breakage[2]) const;
+  util::Json bonds_json() const;
   util::Json census_json() const;
 
   Paper2SeparatorSpec spec_;

@@ -4,29 +4,32 @@
 #include "case/case_model.h"
 #include "machines/paper2_separator/separator_machine.h"
 
+#include <utility>
+
 namespace tuberflow::apps
 {
 namespace
 {
-/// A response of Table 7 from its count: 100 k / N with its binomial standard error.
-validate::ScalarOutput percentage(const char* name, long long k, long long N)
+/// A response of Table 7 [%] as summary.json has it, with the binomial standard error of its
+/// count k of N.
+validate::ScalarOutput percentage(const char* name, double value, long long k, long long N)
 {
   if (N <= 0) // no soil or no bonds of a class: the response is undefined, not 0 %
     throw InputError(std::string("the separator run has nothing to count for ") + name +
                      " (0 soil spheres or bonds of the class at the start)");
-  return {100.0 * double(k) / double(N), binomial_percent_error(double(k), double(N))};
+  return {value, binomial_percent_error(double(k), double(N))};
 }
 
 validate::ModelOutput model_output(const RunResult& run)
 {
   const SeparatorResult r = separator_of(run, run.case_name).result();
   validate::ModelOutput mo;
-  mo.scalars["debris_removal_rate"] = percentage("debris_removal_rate", r.soil_removed, r.soil);
-  const int ps = BondSpec::potato_soil, ss = BondSpec::soil_soil;
-  mo.scalars["bond_breakage_potato_soil"] =
-      percentage("bond_breakage_potato_soil", r.bonds_at_start[ps] - r.bonds_at_end[ps], r.bonds_at_start[ps]);
-  mo.scalars["bond_breakage_soil_soil"] =
-      percentage("bond_breakage_soil_soil", r.bonds_at_start[ss] - r.bonds_at_end[ss], r.bonds_at_start[ss]);
+  mo.scalars["debris_removal_rate"] =
+      percentage("debris_removal_rate", r.debris_removal_rate(), r.soil_removed, r.soil);
+  for (const auto& [name, q] : {std::pair{"bond_breakage_potato_soil", BondSpec::potato_soil},
+                                std::pair{"bond_breakage_soil_soil", BondSpec::soil_soil}})
+    mo.scalars[name] = percentage(name, r.bond_breakage(q), r.bonds_at_start[q] - r.bonds_at_end[q],
+                                  r.bonds_at_start[q]);
   return mo;
 }
 } // namespace
