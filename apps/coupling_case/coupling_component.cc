@@ -51,7 +51,7 @@ struct CoupledPart
   InputError error(const std::exception& e) const
   {
     std::string m = e.what();
-    for (const char* key : {"mesh wall", "part file", "boundary ids"})
+    for (const char* key : {"mesh wall", "part file", "boundary ids", "part Young's modulus"})
     {
       const std::string bare = coupling::coupling_section + "/" + key;
       if (!name.empty() && m.rfind(bare, 0) == 0)
@@ -168,7 +168,8 @@ private:
 };
 
 /// The keys of one part, in the Coupling section or in a part's subsection.
-constexpr const char* part_keys[] = {"mesh wall", "part file", "boundary ids"};
+constexpr const char* part_keys[] = {"mesh wall", "part file", "boundary ids",
+                                     "part Young's modulus"};
 /// The scheme's keys, shared by all parts.
 constexpr const char* shared_keys[] = {"ratio", "scheme", "load predictor", "Aitken initial factor",
                                        "relative tolerance", "absolute tolerance",
@@ -186,6 +187,12 @@ void declare_part_keys(prm::ParameterHandler& prm)
   prm.declare_entry("boundary ids", "", Patterns::Anything(),
                     "Comma-separated FEM boundary ids of the surface the particles touch "
                     "(integers in [0, 255]). Required.");
+  prm.declare_entry("part Young's modulus", "", Patterns::Anything(),
+                    "E of the part's material [Pa], in (0, 1e12], instead of the part file's "
+                    "(a part of one material); empty: the part file's. What follows from E "
+                    "follows it: a part pre-stretched by its Dirichlet data (the Paper 1 rig's "
+                    "strap) has its tension scale with E. A numeric key for the validation "
+                    "workflow's compliance candidates.");
 }
 
 class CouplingComponent final : public CaseComponent
@@ -386,6 +393,7 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   o.part_file = p.params.part_file;
   o.coupled_boundary_ids = p.params.boundary_ids;
   o.time_step = static_cast<double>(p.params.ratio) * time_step_;
+  o.youngs_modulus = p.params.part_youngs_modulus;
   o.output_directory = output_dir_;
   o.output_name = "fem" + p.suffix();
   // One gravity field for particles and parts: the case's (or its machine's, e.g. the
@@ -406,7 +414,10 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   }
   catch (const std::invalid_argument& e)
   {
-    throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + e.what());
+    const std::string m = e.what();
+    if (m.rfind("part Young's modulus", 0) == 0) // a key of the case, not of the part file
+      throw InputError(p.key_path() + m);
+    throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + m);
   }
   p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
   p.observer->record_energies = true;
@@ -497,6 +508,8 @@ util::Json CouplingComponent::part_summary(const CoupledPart& p) const
   util::Json k = util::Json::object();
   k["mesh_wall"] = p.params.mesh_wall;
   k["part_file"] = p.params.part_file;
+  if (p.params.part_youngs_modulus)
+    k["part_youngs_modulus_Pa"] = *p.params.part_youngs_modulus;
   k["scheme"] = coupling::to_string(p.params.scheme);
   k["load_predictor"] = coupling::to_string(p.params.predictor);
   k["ratio"] = p.params.ratio;

@@ -88,6 +88,10 @@ void validate(const CouplingParameters& p)
   for (int id : p.boundary_ids)
     if (id < 0)
       fail("boundary ids", std::to_string(id), "is outside the allowed range [0, inf)");
+  if (const auto& E = p.part_youngs_modulus;
+      E && !(*E > 0 && *E <= CouplingParameters::max_part_youngs_modulus))
+    fail("part Young's modulus", num(*E),
+         "is outside the allowed range (0, 1e12] Pa (leave it empty for the part file's)");
   if (p.ratio < 1 || p.ratio > CouplingParameters::max_ratio)
     fail("ratio", std::to_string(p.ratio),
          "is outside the allowed range [1, " + std::to_string(CouplingParameters::max_ratio) +
@@ -155,6 +159,7 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e,
 {
   static const std::set<std::string> known = {"mesh wall",
                                               "part file",
+                                              "part Young's modulus",
                                               "boundary ids",
                                               "ratio",
                                               "scheme",
@@ -177,6 +182,8 @@ CouplingParameters from_entries(const std::map<std::string, std::string>& e,
   if (!p.part_file.empty() && p.part_file[0] != '/' && !base.empty())
     p.part_file = base + "/" + p.part_file;
   p.boundary_ids = parse_boundary_ids(e.at("boundary ids"), key_name("boundary ids"));
+  if (auto it = e.find("part Young's modulus"); it != e.end())
+    p.part_youngs_modulus = parse_double("part Young's modulus", it->second);
   p.ratio = parse_integer("ratio", e.at("ratio"));
   if (auto it = e.find("scheme"); it != e.end())
   {

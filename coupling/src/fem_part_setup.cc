@@ -70,6 +70,17 @@ PartSetup read_part_setup(const FemPartOptions& options)
                "> 0 s, or 0 for the part file's Time/Time step");
   if (options.time_step > 0.0)
     setup.parameters.time.time_step = options.time_step;
+  if (options.youngs_modulus)
+  {
+    fem::MaterialTable& materials = setup.parameters.materials.materials;
+    fem::require(materials.size() == 1, "part Young's modulus", *options.youngs_modulus,
+                 "empty for " + options.part_file + ", a part of " +
+                     std::to_string(materials.size()) +
+                     " materials (the key replaces the E of a part's one material)");
+    materials.begin()->second.youngs_modulus = *options.youngs_modulus;
+    materials.begin()->second.validate("Material " +
+                                       std::to_string(materials.begin()->first));
+  }
   if (options.override_gravity)
     for (unsigned int d = 0; d < 3; ++d)
       setup.parameters.boundary.gravity[d] = options.gravity[d];

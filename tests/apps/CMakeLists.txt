@@ -258,6 +258,14 @@ if(TARGET tuberflow_fem_plugin)
   coupling_bad_input(no_such_wall "Coupling/mesh wall = 'roller'" --set "Coupling/mesh wall=roller")
   coupling_bad_input(missing_part "Coupling/part file" --set "Coupling/part file=no_such_part.prm")
   coupling_bad_input(ratio_fraction "Coupling/ratio" --set "Coupling/ratio=2.5")
+  # The part's modulus as a case key (issue 13): a number in (0, 1e12] Pa, for a part of one
+  # material (belt_part.prm has two: rubber and rod steel).
+  coupling_bad_input(part_modulus_negative "Coupling/part Young's modulus = -1 is outside the allowed range (0, 1e12] Pa"
+                     --set "Coupling/part Young's modulus=-1")
+  coupling_bad_input(part_modulus_text "Coupling/part Young's modulus = 'stiff' is not a finite number"
+                     --set "Coupling/part Young's modulus=stiff")
+  coupling_bad_input(part_modulus_two_materials "Coupling/part Young's modulus = 1e+08 is invalid: allowed empty for"
+                     --set "Coupling/part Young's modulus=1e8")
   coupling_bad_input(ratio_zero "Coupling/ratio" --set "Coupling/ratio=0")
   coupling_bad_input(ratio_missing "Coupling/ratio is required" --set "Coupling/ratio=")
   coupling_bad_input(surface_mismatch "Coupling/mesh wall" --set "Walls/belt/scale=1.01")
@@ -297,6 +305,13 @@ if(TARGET tuberflow_fem_plugin)
   add_test(NAME rig_compliant_belt_sag
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_sag.sh ${EXE} ${WORK}/compliant_sag)
   set_tests_properties(rig_compliant_belt_sag PROPERTIES LABELS "coupling;rig;verification")
+  # The same with the strap's modulus halved by the case key Coupling/part Young's modulus (the
+  # validation workflow's numeric compliance parameter): the tension halves with it and the sag
+  # nearly doubles (39.7 against 20.5 mm in theory); a key that did not reach the FEM part would
+  # leave the sag at 20 mm, 49 % below the theory the test compares with.
+  add_test(NAME rig_compliant_belt_sag_modulus
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_sag.sh ${EXE} ${WORK}/compliant_sag_modulus 5e7)
+  set_tests_properties(rig_compliant_belt_sag_modulus PROPERTIES LABELS "coupling;rig;verification")
   add_test(NAME mpi_bitwise_rig_compliant_belt
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_ranks.sh "${MPI_CMD}" ${EXE} ${WORK}/rig_compliant)
   set_tests_properties(mpi_bitwise_rig_compliant_belt PROPERTIES LABELS "coupling;mpi;regression;rig" PROCESSORS 2)

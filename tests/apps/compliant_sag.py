@@ -1,7 +1,10 @@
 #!/usr/bin/env python3
 """Sag of the Paper 1 rig's compliant belt under its own weight at t = 0 against beam-string theory.
 
-usage: compliant_sag.py PART.prm HEAD_ANGLE_DEG SERIES_COARSE.csv SERIES_FINE.csv
+usage: compliant_sag.py PART.prm HEAD_ANGLE_DEG SERIES_COARSE.csv SERIES_FINE.csv [E_PA]
+
+E_PA: the Young's modulus the runs gave the strap (Coupling/part Young's modulus) instead of the
+part file's. The stretch is the part file's, so the tension scales with E and the sag with 1/E.
 
 The strap (inputs/paper1/belt_strap.prm) is a tensioned strip clamped at both sprockets' tangent
 points, pre-stretched from L0 to L and loaded by its weight normal to the strand, q = rho A0 g
@@ -37,7 +40,7 @@ def first_sag(path):
 def main():
     part, alpha_deg, coarse, fine = sys.argv[1], float(sys.argv[2]), sys.argv[3], sys.argv[4]
     text = open(part).read()
-    E = float(key(text, "Young's modulus"))
+    E = float(sys.argv[5]) if len(sys.argv) > 5 else float(key(text, "Young's modulus"))
     nu = float(key(text, "Poisson's ratio"))
     rho = float(key(text, "Density"))
     L0 = float(key(text, "Length"))
@@ -73,9 +76,9 @@ def main():
     # extrapolation is s(h/2) + (s(h/2) - s(h)); refining must move the sag towards theory.
     extrapolated = 2 * s_h2 - s_h
     err = (extrapolated - d) / d
-    print("compliant_sag: T = %.1f N, k L = %.1f, theory d = %.4f mm; FEM %.4f (h), %.4f (h/2) mm, "
+    print("compliant_sag: E = %.4g Pa, T = %.1f N, k L = %.1f, theory d = %.4f mm; FEM %.4f (h), %.4f (h/2) mm, "
           "extrapolated %.4f mm: %+.2f %% (allowed 1.5 %%)"
-          % (T, k * L, 1e3 * d, 1e3 * s_h, 1e3 * s_h2, 1e3 * extrapolated, 100 * err))
+          % (E, T, k * L, 1e3 * d, 1e3 * s_h, 1e3 * s_h2, 1e3 * extrapolated, 100 * err))
     if not (s_h < s_h2 < d * 1.015):
         print("compliant_sag: refining the strap must increase its sag towards theory")
         ok = False

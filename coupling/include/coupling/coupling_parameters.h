@@ -22,6 +22,7 @@
 #include "dem/walls.h"
 
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -48,6 +49,10 @@ struct CouplingParameters
   std::string mesh_wall;
   std::string part_file;
   std::set<int> boundary_ids;
+  /// `part Young's modulus` [Pa]: E of the part's one material instead of the part file's (a
+  /// candidate parameter of the validation workflow: the part's compliance); unset = the part
+  /// file's.
+  std::optional<double> part_youngs_modulus;
   long long ratio = 0;
   Scheme scheme = Scheme::explicit_staggered;
   Predictor predictor = Predictor::constant;
@@ -59,6 +64,8 @@ struct CouplingParameters
   bool allow_start_overlap = false; ///< `overlap at start = allow`
 
   static constexpr long long max_ratio = 100000;
+  /// Upper end of `part Young's modulus` [Pa] (diamond: ~1.2e12 Pa; a larger value is a typo).
+  static constexpr double max_part_youngs_modulus = 1e12;
   static constexpr int max_max_iterations = 1000;
 };
 

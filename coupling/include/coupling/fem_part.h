@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -82,6 +83,10 @@ struct FemPartOptions
   std::string part_file;              ///< FEM part .prm (inputs/fem/*.prm style)
   std::set<int> coupled_boundary_ids; ///< boundary ids of the surface the particles touch
   double time_step = 0;               ///< dt_FEM [s]: overrides the part file's time step
+  /// E [Pa] of the part's material instead of the part file's (the part must have one
+  /// material); unset: the part file's. Everything that follows from E (the static start's
+  /// stresses, e.g. a pre-stretched strap's tension) follows the new value.
+  std::optional<double> youngs_modulus;
   std::string output_directory;       ///< for write_output() (VTU/PVTU + PVD)
   std::string output_name = "fem";    ///< their base name: NAME.pvd, NAME_0000.vtu, ...
   /// Optional rigid motion of the clamped boundary (overrides the part file's own motion).
