@@ -199,6 +199,11 @@ function(separator_restart_test name case mode)
                    ${WORK}/${name} ${mode} separator_timeseries.csv --set "Paper2 separator/agglomerate file=${P2_AGG}/checkpoint.h5")
   set_tests_properties(${name} PROPERTIES LABELS "mpi;regression" PROCESSORS 2 FIXTURES_REQUIRED paper2_agglomerate)
 endfunction()
+# Every bundled case of inputs/ reads and validates (bundled_inputs.sh: run --check; the Paper 2
+# cases with the tiny agglomerate instead of the one a user generates first).
+add_test(NAME bundled_inputs_valid
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bundled_inputs.sh ${EXE} ${P2_AGG}/checkpoint.h5)
+set_tests_properties(bundled_inputs_valid PROPERTIES LABELS "apps;regression" FIXTURES_REQUIRED paper2_agglomerate)
 separator_restart_test(restart_separator_summary paper2_tiny_separator 0.5)
 separator_restart_test(restart_separator_sinks_summary paper2_tiny_separator_sinks 0.5)
 separator_restart_test(restart_separator_sinks_signal paper2_tiny_separator_sinks signal)
