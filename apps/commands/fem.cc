@@ -2,9 +2,9 @@
 // only by this command: deal.II and its ~200 libraries are mapped only when a finite-element part
 // is computed, so DEM runs keep their memory footprint small).
 #include "commands/commands.h"
+#include "coupling/fem_plugin_loader.h"
 
 #include <dlfcn.h>
-#include <unistd.h>
 
 #include <string>
 
@@ -12,15 +12,8 @@ namespace tuberflow::apps
 {
 int fem_via_plugin(const Args& args, MPI_Comm comm)
 {
-  char exe[4096] = {};
-  const ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-  std::string dir =
-      n > 0 ? std::string(exe, static_cast<std::size_t>(n)) : std::string("./tuberflow");
-  dir.resize(dir.find_last_of('/') + 1);
-  const std::string path = dir + "libtuberflow_fem_plugin.so";
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
-  if (!handle)
-    throw std::runtime_error("cannot load the FEM plugin " + path + ": " + dlerror());
+  const std::string path = coupling::default_fem_plugin_path();
+  void* handle = coupling::open_fem_plugin(path);
   using Main = int (*)(const std::vector<std::string>*, MPI_Comm);
   auto entry = reinterpret_cast<Main>(dlsym(handle, "tuberflow_fem_plugin_main"));
   if (!entry)

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace tuberflow::coupling
@@ -17,12 +18,25 @@ std::string default_fem_plugin_path()
   return dir + "libtuberflow_fem_plugin.so";
 }
 
+void* open_fem_plugin(const std::string& path)
+{
+  // libgomp reads its environment when it is loaded, i.e. with the plugin (the executable does
+  // not link it), so the limit must be in place before dlopen.
+  if (std::getenv("OMP_THREAD_LIMIT") == nullptr)
+  {
+    const char* threads = std::getenv("OMP_NUM_THREADS");
+    setenv("OMP_THREAD_LIMIT", threads != nullptr && *threads != '\0' ? threads : "1", 0);
+  }
+  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  if (!handle)
+    throw std::runtime_error("cannot load the FEM plugin " + path + ": " + dlerror());
+  return handle;
+}
+
 std::unique_ptr<FemPart> load_fem_part(const FemPartOptions& options, MPI_Comm comm,
                                          const std::string& plugin)
 {
-  void* handle = dlopen(plugin.c_str(), RTLD_NOW | RTLD_GLOBAL);
-  if (!handle)
-    throw std::runtime_error("cannot load the FEM plugin " + plugin + ": " + dlerror());
+  void* handle = open_fem_plugin(plugin);
   using Create = FemPart* (*)(const FemPartOptions*, MPI_Comm);
   auto create = reinterpret_cast<Create>(dlsym(handle, "tuberflow_create_fem_part"));
   if (!create)

@@ -12,7 +12,16 @@ namespace tuberflow::coupling
 /// `libtuberflow_fem_plugin.so` in the directory of the running executable (/proc/self/exe).
 std::string default_fem_plugin_path();
 
-/// dlopen()s `plugin` (RTLD_NOW | RTLD_GLOBAL; it stays loaded until exit, deal.II cannot be
+/// dlopen()s the FEM plugin at `path` (RTLD_NOW | RTLD_GLOBAL; loaded until exit) and returns
+/// its handle; a std::runtime_error if it cannot be loaded. One OpenMP thread per MPI rank:
+/// unless the user set OMP_THREAD_LIMIT, it is set to OMP_NUM_THREADS (1 if unset) before the
+/// plugin's libraries load. CHOLMOD (SuiteSparse 5, Debian 12) runs its supernodal
+/// factorisation on a compiled-in CHOLMOD_OMP_NUM_THREADS = 4 threads whatever OMP_NUM_THREADS
+/// says; only the thread limit caps it. Four threads per rank on a machine the ranks already
+/// fill cost a coupled rig run 20 % of its CPU time in futex wake-ups (results bitwise equal).
+void* open_fem_plugin(const std::string& path);
+
+/// open_fem_plugin(plugin) (RTLD_NOW | RTLD_GLOBAL; it stays loaded until exit, deal.II cannot be
 /// unloaded) and calls its tuberflow_create_fem_part(options, comm). Collective over comm.
 /// A missing plugin or entry point is a std::runtime_error; input errors of the part file
 /// propagate as std::invalid_argument (exit code 2).
