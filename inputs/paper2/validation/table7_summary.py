@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The separator against Table 7 from `tuberflow validate` reports (compare, diagnose, loop):
-per setting the paper's value and the model's (the first comparison of each report: e.g. a
-diagnosis's baseline, and a compare run with a candidate's values set), the rms distance per
+per setting the paper's value and the model's (every comparison of each report: e.g. a
+diagnosis's baseline and its run at the best candidate's values, or a compare run with a
+candidate's values set), the rms distance per
 response, and the main effects of the three factors (mean of the +1 level minus mean of the -1
 level over the Box-Behnken edge settings).
 
@@ -45,6 +46,11 @@ def main():
         label = "run%d" % k if fixed else "baseline"
         print("%s: %s %s" % (label, path, ", ".join("%s = %s" % (o["key"], o["value"]) for o in fixed)))
         runs.append((label, r["stages"][0]["comparison"]))
+        for stage in r["stages"][1:]:  # e.g. a diagnosis's run at its best candidate's values
+            if stage.get("comparison"):
+                print("  %s: %s" % (stage["name"], ", ".join(
+                    "%s = %s" % (o["key"], o["value"]) for o in stage.get("overrides") or [])))
+                runs.append((stage["name"].lstrip("+").split(" ")[0], stage["comparison"]))
     print()
     vals = [(label, values(c)) for label, c in runs]
     head = "| tilt / blade / chain | " + " | ".join(
