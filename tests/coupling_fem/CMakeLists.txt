@@ -25,6 +25,10 @@ add_test(NAME coupling_fem.ranks_3 COMMAND ${_mpirun} -np 3 $<TARGET_FILE:coupli
 set_tests_properties(coupling_fem.surface coupling_fem.part PROPERTIES LABELS "coupling;fem" TIMEOUT 300)
 set_tests_properties(coupling_fem.surface_3ranks coupling_fem.ranks_2 coupling_fem.ranks_3
                      PROPERTIES LABELS "coupling;fem;mpi" TIMEOUT 300 PROCESSORS 2)
+# One thread per rank, as the FEM plugin loader sets for the executable (these link deal.II
+# directly; CHOLMOD would run its compiled-in 4 OpenMP threads per rank).
+set_tests_properties(coupling_fem.surface coupling_fem.surface_3ranks coupling_fem.part
+                     coupling_fem.ranks_2 coupling_fem.ranks_3 PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=1")
 
 # Benchmark driver of tests/benchmarks/fem_belt.sh (not a test): per-step cost of a FemPart.
 add_executable(tuberflow_fem_part_bench fem_part_bench.cc)

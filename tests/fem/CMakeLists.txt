@@ -53,3 +53,11 @@ add_executable(tuberflow_fem_run fem_run.cc)
 target_link_libraries(tuberflow_fem_run tuberflow_fem_app tuberflow_fem)
 DEAL_II_SETUP_TARGET(tuberflow_fem_run)
 target_compile_options(tuberflow_fem_run PRIVATE ${TUBERFLOW_WARNINGS})
+
+# One thread per rank, as the FEM plugin loader sets for the executable (coupling/
+# fem_plugin_loader.h): these tests link deal.II directly, and CHOLMOD would otherwise factorise on
+# its compiled-in 4 OpenMP threads per rank (12 threads on 2 cores for the 3-rank test).
+set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
+                     fem.parameters fem.hyperelastic fem.linearised fem.surface_interface_2ranks
+                     fem.parallel_1_vs_2_ranks fem.parallel_1_vs_3_ranks
+                     PROPERTIES ENVIRONMENT "OMP_THREAD_LIMIT=1")
