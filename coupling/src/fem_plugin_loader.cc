@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 namespace tuberflow::coupling
 {
@@ -24,8 +25,14 @@ void* open_fem_plugin(const std::string& path)
   // not link it), so the limit must be in place before dlopen.
   if (std::getenv("OMP_THREAD_LIMIT") == nullptr)
   {
+    // OMP_NUM_THREADS may be a list (nested levels: "4,2"); its first level is the limit.
     const char* threads = std::getenv("OMP_NUM_THREADS");
-    setenv("OMP_THREAD_LIMIT", threads != nullptr && *threads != '\0' ? threads : "1", 0);
+    std::string first = threads != nullptr ? std::string(threads) : std::string();
+    first = first.substr(0, first.find(','));
+    const bool positive = !first.empty() &&
+                          first.find_first_not_of("0123456789 ") == std::string::npos &&
+                          std::atoi(first.c_str()) > 0;
+    setenv("OMP_THREAD_LIMIT", positive ? first.c_str() : "1", 0);
   }
   void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
   if (!handle)
