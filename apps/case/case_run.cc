@@ -253,8 +253,9 @@ void CaseRun::finish_and_write()
   if (interrupted_)
   {
     // Not the final state file (an incomplete state under that name would pass for a finished
-    // run's), but a numbered checkpoint to continue from, if the case can be continued.
-    if (!restart_refusal())
+    // run's), but a numbered checkpoint to continue from, if the case can be continued. A run
+    // whose output goes with it (a model run of validate) has nothing to continue from.
+    if (options_.keep_output && !restart_refusal())
     {
       stop_checkpoint_ = dir_ + "/checkpoint_" + std::to_string(solver_->step_count()) + ".h5";
       write_checkpoint(stop_checkpoint_);
@@ -266,7 +267,7 @@ void CaseRun::finish_and_write()
     return;
   write_summary();
   for_each_component(setup_, [&](CaseComponent& c) { c.report(*this); });
-  if (interrupted_)
+  if (interrupted_ && options_.keep_output)
     tell_how_to_continue();
 }
 

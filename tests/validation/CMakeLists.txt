@@ -257,6 +257,18 @@ if(TARGET tuberflow)
   endforeach()
 endif()
 
+# A validation stopped by SIGTERM during a model run (tests/validation/stopped_model.sh): exit 3,
+# no report, no checkpoint or "continue with" for the model run (its output goes with it), no
+# scratch directory left.
+if(TARGET tuberflow)
+  add_test(NAME validate_stopped_by_signal
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stopped_model.sh $<TARGET_FILE:tuberflow>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/validation/base.prm
+                   ${CMAKE_CURRENT_SOURCE_DIR}/../../inputs/validation/measurements.csv
+                   ${VALIDATION_WORK}/stopped_by_signal)
+  set_tests_properties(validate_stopped_by_signal PROPERTIES LABELS "reliability;validation")
+endif()
+
 # The Paper 2 separator as the validation model (issue 15; separator_model.h): `validate compare`
 # on measurements written from direct `tuberflow separator` runs of the tiny separator finds
 # chi^2 = 0 at 1, 2 and 3 ranks (tests/validation/separator_model.sh). About 30 s.
