@@ -5,8 +5,10 @@
 # bundled input broken unnoticed. Not cases, and not checked here: FEM part files (subsection
 # Discretisation; the coupled tests and fem-surface read them), validation catalogues (subsection
 # Candidate effects; tests/validation reads their format) and the fragments listed below, which
-# other inputs include and which are incomplete alone (checked through those). A Paper 2 case names the agglomerate a user generates first
-# (out/paper2/...); it gets the test's tiny one instead (the check reads its header).
+# other inputs include and which are incomplete alone (checked through those). A Paper 2 case
+# names the agglomerate a user generates first (out/paper2/...), directly or through an include;
+# every case gets the test's tiny one instead (the check reads its header), so that the result
+# does not depend on what the clone's out/ holds.
 set -euo pipefail
 exe=$1 agglomerate=$2
 repo=$(cd "$(dirname "$0")/../.." && pwd)
@@ -21,10 +23,9 @@ for f in "${files[@]}"; do
   if [[ "$fragments" == *" $f "* ]]; then
     continue
   fi
-  extra=()
-  if grep -q "agglomerate file" "$f"; then
-    extra=(--set "Paper2 separator/agglomerate file=$agglomerate")
-  fi
+  # every case gets it (a Paper 2 case may name the agglomerate through an include; the key
+  # exists in every case and is read only by the separator)
+  extra=(--set "Paper2 separator/agglomerate file=$agglomerate")
   checked=$((checked + 1))
   if ! out=$("$exe" run --check "$f" "${extra[@]}" 2>&1); then
     echo "FAIL: $f: $out (a fragment that is incomplete alone belongs in this script's list)"
