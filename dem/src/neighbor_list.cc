@@ -257,26 +257,66 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
   }
   emit_canonical(p);
   history.assign(a.size() * static_cast<std::size_t>(history_width), 0.0);
-  std::vector<Vec3>().swap(pos_); // scratch of the build only: not kept between rebuilds
+  // scratch of the build only, not kept between rebuilds (a few bytes per pair; rebuilds are rare)
+  std::vector<Vec3>().swap(pos_);
+  std::vector<std::uint32_t>().swap(found_a_);
+  std::vector<std::uint32_t>().swap(found_b_);
+  std::vector<std::uint32_t>().swap(scratch_);
 }
 
 void NeighborList::save_history(const ParticleStore& p, HistoryRecords& rec) const
 {
+  // Appends the records grouped by owner in gid order (owned particles are stored by gid), each
+  // owner's in list order. The list is in canonical order, (gid_a, gid_b) ascending, and
+  // gid_a < gid_b: an owner o first meets its pairs (x, o), x < o, by ascending x, then its
+  // pairs (o, y) by ascending y. So the records come out sorted by (owner, key) without a
+  // sort, and sized exactly: at a rebuild they are the largest temporary (issue 16, memory).
   rec.width = history_width;
   const int W = history_width;
-  for (std::size_t k = 0; k < a.size(); ++k)
-  {
+  const auto touching = [&](std::size_t k) {
     const double* h = history.data() + k * W;
-    bool active = false;
     for (int c = 0; c < W; ++c)
-      active = active || h[c] != 0.0;
-    if (!active)
-      continue;
-    if (p.is_owned(a[k]))
-      rec.push_back(p.gid[a[k]], p.gid[b[k]], h);
-    if (p.is_owned(b[k]))
-      rec.push_back(p.gid[b[k]], p.gid[a[k]], h);
-  }
+      if (h[c] != 0.0)
+        return true;
+    return false;
+  };
+  std::vector<std::size_t> start(p.n_owned + 1, 0); // records of owner i: [start[i], start[i+1])
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (touching(k))
+    {
+      if (p.is_owned(a[k]))
+        ++start[a[k] + 1];
+      if (p.is_owned(b[k]))
+        ++start[b[k] + 1];
+    }
+  const std::size_t base = rec.size();
+  start[0] = base;
+  for (std::size_t i = 0; i < p.n_owned; ++i)
+    start[i + 1] += start[i];
+  const std::size_t total = start[p.n_owned];
+  rec.owner.resize(total), rec.key.resize(total);
+  rec.data.resize(total * static_cast<std::size_t>(W));
+  const auto put = [&](std::uint32_t owner, std::uint32_t partner, std::size_t k) {
+    const std::size_t r = start[owner]++;
+    rec.owner[r] = p.gid[owner], rec.key[r] = p.gid[partner];
+    std::copy_n(history.data() + k * W, W, rec.data.data() + r * W);
+  };
+  for (std::size_t k = 0; k < a.size(); ++k)
+    if (touching(k))
+    {
+      if (p.is_owned(a[k]))
+        put(a[k], b[k], k);
+      if (p.is_owned(b[k]))
+        put(b[k], a[k], k);
+    }
+}
+
+void NeighborList::release()
+{
+  std::vector<std::uint32_t>().swap(a);
+  std::vector<std::uint32_t>().swap(b);
+  std::vector<std::uint8_t>().swap(periodic);
+  std::vector<double>().swap(history);
 }
 
 void NeighborList::restore_history(const ParticleStore& p, const HistoryRecords& rec,

@@ -833,6 +833,7 @@ void DemSolver::rebuild(bool force_balance, bool bond_formation)
     pairs = std::move(pending_pairs_);
     wrec = std::move(pending_walls_);
   }
+  nlist_.release(); // its states are in `pairs` now; the new list is built after migration
   p_.resize(p_.n_owned);
   balance_load(force_balance);
   remove_sunk();

@@ -43,8 +43,12 @@ public:
   /// Rebuilds the list over owned particles and ghosts (cell grid over their bounding box).
   void build(const ParticleStore& p, double skin, const BondReach& bonds = {});
 
-  /// Saves the state of every touching pair as records of its owned member(s).
+  /// Appends the state of every touching pair as records of its owned member(s), sorted by
+  /// (owner, key) when `rec` was empty.
   void save_history(const ParticleStore& p, HistoryRecords& rec) const;
+  /// Frees the pairs and their states (a rebuild, once the states are saved: the old list and
+  /// the new one never coexist).
+  void release();
   /// Restores pair states from records (sorted) after a rebuild. With `used`, marks every record
   /// that belongs to a listed pair (rec.size() flags).
   void restore_history(const ParticleStore& p, const HistoryRecords& rec,
