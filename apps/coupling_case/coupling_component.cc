@@ -412,12 +412,13 @@ void CouplingComponent::load_part(CoupledPart& p, const CaseSetup& c, const dem:
   {
     p.fem = coupling::load_fem_part(o, comm_);
   }
+  catch (const coupling::PartOptionError& e) // a key of the case, not of the part file
+  {
+    throw InputError(p.key_path() + e.what());
+  }
   catch (const std::invalid_argument& e)
   {
-    const std::string m = e.what();
-    if (m.rfind("part Young's modulus", 0) == 0) // a key of the case, not of the part file
-      throw InputError(p.key_path() + m);
-    throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + m);
+    throw InputError(p.key_path() + "part file = '" + p.params.part_file + "': " + e.what());
   }
   p.observer = std::make_unique<coupling::CouplingObserver>(*p.fem, p.params);
   p.observer->record_energies = true;

@@ -21,6 +21,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,13 @@ struct FemStepStatistics
   unsigned long long substepped_steps = 0;
   /// Coupled part/Dynamics = linearised: moves of the expansion point since the start [-]
   unsigned long long relinearisations = 0;
+};
+
+/// An invalid FemPartOptions value that comes from a key of the case (`part Young's modulus`),
+/// not from the part file: the caller names the case's key path, not the part file.
+struct PartOptionError : std::invalid_argument
+{
+  using std::invalid_argument::invalid_argument;
 };
 
 struct FemPartOptions
