@@ -245,7 +245,9 @@ void DemSolver::carry_rods()
             "rod belt '" + w.name() + "': rod " + std::to_string(k) + " is displaced by " +
             std::to_string(h) + " m by its carrier '" + walls_[belt->carriers[j]].name() +
             "', more than the offset bound " + std::to_string(belt->offset_bound) +
-            " m: raise the bound (or stiffen the strap)");
+            " m: raise the bound" +
+            (belt->offset_bound_key.empty() ? std::string() : " (" + belt->offset_bound_key + ")") +
+            " or stiffen the strap");
         belt->rod_offset[k] = h * up;
         belt->max_offset = std::max(belt->max_offset, std::abs(h));
         belt->rod_offset_velocity[k] = (st.vn + (V - st.vt) * st.dw_dsigma) * up;

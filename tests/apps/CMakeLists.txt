@@ -333,6 +333,14 @@ if(TARGET tuberflow_fem_plugin)
   add_test(NAME restart_rig_compliant_belt
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_restart.sh "${MPI_CMD}" ${EXE} ${WORK}/restart_rig_compliant)
   set_tests_properties(restart_rig_compliant_belt PROPERTIES LABELS "coupling;mpi;regression;rig" PROCESSORS 2)
+  # A rod that the strap displaces beyond the offset bound stops the run at once (exit 1, no
+  # output), and the message names the key that sets the bound (the strap sags ~20 mm at t = 0).
+  add_test(NAME rig_compliant_offset_bound_names_key
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} run ${WORK}/compliant_offset_bound
+                   "raise the bound (Paper1 rig/strap offset bound)"
+                   ${DATA}/rig_compliant.prm --set "Paper1 rig/strap offset bound=1e-3")
+  set_tests_properties(rig_compliant_offset_bound_names_key PROPERTIES LABELS "coupling;rig;apps"
+                       ENVIRONMENT "EXPECTED_EXIT=1;OMP_THREAD_LIMIT=1")
   bad_input(rig_compliant_no_surface "Paper1 rig/strap surface file is empty"
             ${DATA}/rig_compliant.prm --set "Paper1 rig/strap surface file=")
   bad_input(rig_compliant_wrong_surface "must start at x = 0"

@@ -104,6 +104,7 @@ void Paper1Rig::add_walls(const CaseSetup& c, std::vector<dem::Wall>& walls)
     auto& rods = std::get<dem::RodBeltGeometry>(walls[static_cast<std::size_t>(belt)].geometry());
     rods.carriers = {static_cast<int>(walls.size()) - 1};
     rods.offset_bound = spec_.strap_offset_bound;
+    rods.offset_bound_key = "Paper1 rig/strap offset bound";
     // A rod centre on the upper strand is a rod radius above the strap's top face; the strap's
     // bottom face and the lower strand are farther (thickness, sprocket diameter).
     rods.carrier_reach = spec_.rod_diameter;

@@ -114,6 +114,7 @@ struct RodBeltGeometry
   /// Bound on |offset| [m], checked by carry_rods (an error, never a missed contact): it widens
   /// the wall's bounding box (the sphere candidates kept between neighbour rebuilds).
   double offset_bound = 0;
+  std::string offset_bound_key; ///< the input key that sets offset_bound, named by its error
   double max_offset = 0; ///< largest |offset| now (carry_rods): widens the rod window of a query [m]
   std::vector<Vec3> rod_offset, rod_offset_velocity; ///< per rod [m], [m/s]; empty: rigid
   /// Stations across the strap's width under a rod: Gauss-Legendre, xi = 0, -+sqrt(3/5) of the
