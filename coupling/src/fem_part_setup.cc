@@ -73,14 +73,11 @@ PartSetup read_part_setup(const FemPartOptions& options)
   if (options.youngs_modulus)
   {
     fem::MaterialTable& materials = setup.parameters.materials.materials;
-    if (materials.size() != 1)
-    {
-      std::ostringstream msg;
-      msg << "part Young's modulus = " << *options.youngs_modulus
-          << " is invalid: allowed empty for " << options.part_file << ", a part of "
-          << materials.size() << " materials (the key replaces the E of a part's one material)";
-      throw PartOptionError(msg.str());
-    }
+    fem::require<PartOptionError>(materials.size() == 1, "part Young's modulus",
+                                  *options.youngs_modulus,
+                                  "empty for " + options.part_file + ", a part of " +
+                                      std::to_string(materials.size()) +
+                                      " materials (the key replaces the E of a part's one material)");
     materials.begin()->second.youngs_modulus = *options.youngs_modulus;
     materials.begin()->second.validate("Material " +
                                        std::to_string(materials.begin()->first));

@@ -257,7 +257,11 @@ void NeighborList::build(const ParticleStore& p, double skin, const BondReach& b
   }
   emit_canonical(p);
   history.assign(a.size() * static_cast<std::size_t>(history_width), 0.0);
-  // scratch of the build only, not kept between rebuilds (a few bytes per pair; rebuilds are rare)
+  free_build_scratch();
+}
+
+void NeighborList::free_build_scratch()
+{
   std::vector<Vec3>().swap(pos_);
   std::vector<std::uint32_t>().swap(found_a_);
   std::vector<std::uint32_t>().swap(found_b_);

@@ -78,6 +78,9 @@ private:
   void canonical_order(const ParticleStore& p);
   /// a, b, periodic from the found pairs, in the canonical order.
   void emit_canonical(const ParticleStore& p);
+  /// Frees what only build() uses (positions, candidate pairs: a few bytes per pair), so that
+  /// it is not kept between rebuilds, which are rare.
+  void free_build_scratch();
 
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::vector<std::uint32_t> order_, rank_of_, scratch_, bucket_start_, found_a_, found_b_;

@@ -17,15 +17,16 @@ struct InputError : std::invalid_argument
   using std::invalid_argument::invalid_argument;
 };
 
-/// Throws InputError "<key> = <value> is invalid: allowed <allowed>" unless `ok`.
-template <typename T>
+/// Throws Error (InputError unless the caller needs a type of its own) "<key> = <value> is
+/// invalid: allowed <allowed>" unless `ok`.
+template <typename Error = InputError, typename T>
 void require(const bool ok, const std::string& key, const T& value, const std::string& allowed)
 {
   if (!ok)
   {
     std::ostringstream msg;
     msg << key << " = " << value << " is invalid: allowed " << allowed;
-    throw InputError(msg.str());
+    throw Error(msg.str());
   }
 }
 
