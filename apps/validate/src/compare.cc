@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <tuple>
@@ -293,6 +294,49 @@ Comparison Comparer::result()
 }
 } // namespace
 
+namespace
+{
+/// Residual::simulated_realisations of every term of c: the outputs of each realisation compared
+/// alone (same data, same options), matched by term. Nothing when the outputs carry fewer than
+/// 2 realisations or not the same number at every setting.
+void attach_realisations(Comparison& c, const MeasurementSet& data,
+                         const std::vector<ModelOutput>& outputs, const CompareOptions& options)
+{
+  const std::size_t R = outputs.empty() ? 0 : outputs.front().realisations.size();
+  if (R < 2)
+    return;
+  for (const ModelOutput& o : outputs)
+    if (o.realisations.size() != R)
+      return;
+  std::map<std::tuple<std::size_t, std::string, Statistic>, Residual*> term;
+  for (Residual& t : c.residuals)
+  {
+    t.simulated_realisations.assign(R, std::numeric_limits<double>::quiet_NaN());
+    term[{t.setting, t.observable, t.statistic}] = &t;
+  }
+  std::vector<ModelOutput> one(outputs.size());
+  for (std::size_t r = 0; r < R; ++r)
+  {
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      one[i] = outputs[i].realisations[r];
+    Comparison cr;
+    try
+    {
+      cr = compare(data, one, options);
+    }
+    catch (const InputError&)
+    {
+      // a realisation without a sample list the pooled run has (it produced none): its terms
+      // stay NaN; the pooled comparison, which did not throw, is the one that counts
+      continue;
+    }
+    for (const Residual& t : cr.residuals)
+      if (const auto it = term.find({t.setting, t.observable, t.statistic}); it != term.end())
+        it->second->simulated_realisations[r] = t.simulated;
+  }
+}
+} // namespace
+
 Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& outputs,
                    const CompareOptions& options, std::size_t fitted_parameters)
 {
@@ -302,7 +346,9 @@ Comparison compare(const MeasurementSet& data, const std::vector<ModelOutput>& o
   Comparer c(data, options, fitted_parameters);
   for (std::size_t i = 0; i < data.settings.size(); ++i)
     c.setting(i, outputs[i]);
-  return c.result();
+  Comparison result = c.result();
+  attach_realisations(result, data, outputs, options);
+  return result;
 }
 
 std::vector<ResidualTrend> residual_trends(const Comparison& c, const MeasurementSet& data)
@@ -340,6 +386,21 @@ std::vector<ResidualTrend> residual_trends(const Comparison& c, const Measuremen
 bool same_term(const Residual& a, const Residual& b)
 {
   return a.setting == b.setting && a.statistic == b.statistic && a.observable == b.observable;
+}
+
+double paired_difference_variance(const Residual& a, const Residual& b)
+{
+  const std::size_t R = a.simulated_realisations.size();
+  if (R < 2 || b.simulated_realisations.size() != R)
+    return std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> d;
+  for (std::size_t r = 0; r < R; ++r)
+    if (const double x = a.simulated_realisations[r] - b.simulated_realisations[r]; std::isfinite(x))
+      d.push_back(x);
+  if (d.size() < 2)
+    return std::numeric_limits<double>::quiet_NaN();
+  const double s = stats::sample_std(d);
+  return s * s / static_cast<double>(d.size());
 }
 
 double chi2_change(const Comparison& from, const Comparison& to, std::size_t* common)

@@ -79,6 +79,7 @@ Eigen::MatrixXd signature(EffectProblem& P, const std::vector<double>& theta0, c
   Eigen::MatrixXd response;
   Eigen::MatrixXd J0 = P.jacobian(theta0, c0, false, &response);
   res.signature_dropped_terms = P.dropped_terms();
+  res.signature_noise = P.column_noise();
   res.signature = columns(J0);
   res.response = columns(response);
   return J0;
@@ -103,16 +104,24 @@ CandidateResult evaluate_switch(EffectProblem& P, CandidateResult res, const Com
   }
   Eigen::VectorXd change(static_cast<Eigen::Index>(c0.residuals.size()));
   std::vector<double> response(c0.residuals.size(), 0.0);
+  double noise = 0; // the share of |change|^2 that the model's scatter adds (NaN: not known)
+  bool noise_known = false;
   for (std::size_t i = 0; i < c0.residuals.size(); ++i)
   {
     const Residual& t = c0.residuals[i];
     double d = 0; // a term the alternative's run lacks carries no signature
     for (const Residual& u : best.residuals)
       if (same_term(u, t))
+      {
         d = u.simulated - t.simulated;
+        if (const double v = paired_difference_variance(u, t); std::isfinite(v))
+          noise += v / (t.sigma * t.sigma), noise_known = true;
+      }
     response[i] = d;
     change[static_cast<Eigen::Index>(i)] = d / t.sigma;
   }
+  res.signature_noise.assign(P.size(), 0.0);
+  res.signature_noise.front() = noise_known ? noise : std::numeric_limits<double>::quiet_NaN();
   res.response = {response};
   res.signature = {std::vector<double>(change.data(), change.data() + change.size())};
   for (std::size_t j = 1; j < P.size(); ++j) // further keys, nuisances: no column of their own
@@ -265,7 +274,11 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
         choice += (j ? ", " : "") + c.effect.parameters[j].value_text(c.confirmed_values[j]);
       t += (t.empty() ? "" : ", ") + c.effect.name + " (" + choice + ") " +
            (c.switch_detectable ? "would be detected" : "would not be detected") +
-           " (shift " + fmt(c.switch_shift, 2) + ")";
+           " (shift " + fmt(c.switch_shift, 2) +
+           (!c.probe_unresolved.empty() && c.probe_unresolved.front()
+                ? ": not resolved, its change is within the model's own scatter"
+                : "") +
+           ")";
       continue;
     }
     for (std::size_t j = 0; j < own && j < c.detectable_change.size(); ++j)
@@ -274,13 +287,45 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
       const double delta = c.detectable_change[j];
       t += (t.empty() ? "" : ", ") + c.effect.name +
            (own > 1 ? "[" + p.key + "]" : "") + " +-" + fmt(delta, 2);
-      if (!(delta <= p.upper - p.lower))
+      if (j < c.probe_unresolved.size() && c.probe_unresolved[j])
+        t += " (not resolved: its probe's change is within the model's own scatter; more "
+             "realisations or a larger probe step)";
+      else if (!(delta <= p.upper - p.lower))
         t += " (more than its range " + fmt(p.upper - p.lower, 2) + ")";
     }
   }
   if (t.empty())
     return t;
   return "; smallest changes these data detect (" + fmt(100 * o.power, 2) + " % power): " + t;
+}
+} // namespace
+
+namespace
+{
+/// The power statement of one candidate at the non-centrality lambda the test needs (diagnose.h:
+/// CandidateResult::detectable_change, switch_shift). The squared signature is corrected for the
+/// part the model's scatter adds to it, E|J_obs|^2 = |J|^2 + noise, where that is known.
+void state_power(CandidateResult& c, double lambda)
+{
+  c.probe_unresolved.assign(c.signature.size(), false);
+  for (std::size_t j = 0; j < c.signature.size(); ++j)
+  {
+    double norm2 = 0;
+    for (double x : c.signature[j])
+      norm2 += x * x;
+    const double noise = j < c.signature_noise.size() && std::isfinite(c.signature_noise[j])
+                             ? c.signature_noise[j]
+                             : 0.0;
+    const double signal = norm2 - noise;
+    c.probe_unresolved[j] = norm2 > 0 && !(signal > 0);
+    if (c.effect.is_switch() && j == 0)
+    {
+      c.switch_shift = std::max(signal, 0.0);
+      c.switch_detectable = c.switch_shift >= lambda;
+    }
+    c.detectable_change.push_back(signal > 0 ? std::sqrt(lambda / signal)
+                                             : std::numeric_limits<double>::infinity());
+  }
 }
 } // namespace
 
@@ -362,22 +407,7 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
   const double lambda =
       stats::noncentrality_for_power(baseline.dof(), options.compare.pass_p_value, options.power);
   for (CandidateResult& c : d.candidates)
-  {
-    if (c.effect.is_switch())
-    {
-      for (double x : c.signature.front())
-        c.switch_shift += x * x;
-      c.switch_detectable = c.switch_shift >= lambda;
-    }
-    for (const auto& column : c.signature)
-    {
-      double norm2 = 0;
-      for (double x : column)
-        norm2 += x * x;
-      c.detectable_change.push_back(norm2 > 0 ? std::sqrt(lambda / norm2)
-                                              : std::numeric_limits<double>::infinity());
-    }
-  }
+    state_power(c, lambda);
   std::stable_sort(d.candidates.begin(), d.candidates.end(),
                    [&](const CandidateResult& a, const CandidateResult& b)
                    { return a.criterion(options.ranking) < b.criterion(options.ranking); });

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace tuberflow::validate
 {
@@ -15,30 +16,56 @@ namespace
 /// Feasibility slack of the bounded solver, relative to the width of the box.
 constexpr double feasibility_slack = 1e-12;
 
-/// The simulated statistic of every term of `at` in comparison c, matched by term; NaN where c
-/// lacks the term (a sample list that has too few samples in that run).
-Eigen::VectorXd simulated_on_terms(const Comparison& at, const Comparison& c)
+/// The term of c that matches each term of `at` (nullptr where c lacks it: a sample list that
+/// has too few samples in that run).
+std::vector<const Residual*> matching_terms(const Comparison& at, const Comparison& c)
 {
-  Eigen::VectorXd s(static_cast<Eigen::Index>(at.residuals.size()));
+  std::vector<const Residual*> m(at.residuals.size(), nullptr);
   std::size_t j = 0; // both lists are in the same term order; c may lack or add terms
   for (std::size_t i = 0; i < at.residuals.size(); ++i)
   {
     const Residual& t = at.residuals[i];
-    double v = std::numeric_limits<double>::quiet_NaN();
     if (j < c.residuals.size() && same_term(c.residuals[j], t))
-      v = c.residuals[j++].simulated;
+      m[i] = &c.residuals[j++];
     else
       for (std::size_t q = 0; q < c.residuals.size(); ++q)
         if (same_term(c.residuals[q], t))
         {
-          v = c.residuals[q].simulated;
+          m[i] = &c.residuals[q];
           j = q + 1;
           break;
         }
-    s[static_cast<Eigen::Index>(i)] = v;
   }
+  return m;
+}
+
+/// The two points of a finite difference in parameter p at t: central (t - h, t + h) when asked
+/// for and inside the bounds, else forward (t, t + h), else backward (t - h, t), else from t to
+/// the farther bound.
+std::pair<double, double> probe_points(const EffectParameter& p, double t, bool central)
+{
+  const double h = p.probe_step;
+  if (central && t - h >= p.lower && t + h <= p.upper)
+    return {t - h, t + h};
+  if (t + h <= p.upper)
+    return {t, t + h};
+  if (t - h >= p.lower)
+    return {t - h, t};
+  if (p.upper - t >= t - p.lower)
+    return {t, p.upper};
+  return {p.lower, t};
+}
+
+/// The simulated statistic of the matched terms; NaN where a term is missing.
+Eigen::VectorXd simulated(const std::vector<const Residual*>& terms)
+{
+  Eigen::VectorXd s(static_cast<Eigen::Index>(terms.size()));
+  for (std::size_t i = 0; i < terms.size(); ++i)
+    s[static_cast<Eigen::Index>(i)] =
+        terms[i] ? terms[i]->simulated : std::numeric_limits<double>::quiet_NaN();
   return s;
 }
+
 } // namespace
 
 Eigen::VectorXd to_eigen(const std::vector<double>& v)
@@ -103,12 +130,14 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
   const auto n = static_cast<Eigen::Index>(at.residuals.size());
   const auto k = static_cast<Eigen::Index>(size());
   Eigen::MatrixXd J(n, k);
+  // per term and column: the variance of J_ij from the model's scatter (NaN: not known)
+  Eigen::MatrixXd noise = Eigen::MatrixXd::Constant(n, k, std::numeric_limits<double>::quiet_NaN());
   if (response)
     response->resize(n, k);
   Eigen::VectorXd sigma(n);
   for (Eigen::Index i = 0; i < n; ++i)
     sigma[i] = at.residuals[static_cast<std::size_t>(i)].sigma;
-  const Eigen::VectorXd s0 = simulated_on_terms(at, at);
+  const std::vector<const Residual*> terms0 = matching_terms(at, at);
 
   for (Eigen::Index j = 0; j < k; ++j)
   {
@@ -116,34 +145,33 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
     if (p.is_selection()) // a choice has no derivative: a fit leaves it where it is
     {
       J.col(j).setZero();
+      noise.col(j).setZero();
       if (response)
         response->col(j).setZero();
       continue;
     }
-    const double t = theta[static_cast<std::size_t>(j)], h = p.probe_step;
-    double lo = t, hi = t;
-    if (central && t - h >= p.lower && t + h <= p.upper)
-      lo = t - h, hi = t + h;
-    else if (t + h <= p.upper)
-      hi = t + h;
-    else if (t - h >= p.lower)
-      lo = t - h;
-    else if (p.upper - t >= t - p.lower)
-      hi = p.upper;
-    else
-      lo = p.lower;
+    const auto [lo, hi] = probe_points(p, theta[static_cast<std::size_t>(j)], central);
     auto run_at = [&](double v)
     {
       std::vector<double> th = theta;
       th[static_cast<std::size_t>(j)] = v;
-      return simulated_on_terms(at, evaluate(th, 0));
+      return evaluate(th, 0);
     };
-    const Eigen::VectorXd s_hi = hi == t ? s0 : run_at(hi);
-    const Eigen::VectorXd s_lo = lo == t ? s0 : run_at(lo);
-    const Eigen::VectorXd d = (s_hi - s_lo) / (hi - lo);
+    const double t = theta[static_cast<std::size_t>(j)];
+    const Comparison c_hi = hi == t ? Comparison{} : run_at(hi);
+    const Comparison c_lo = lo == t ? Comparison{} : run_at(lo);
+    const auto terms_hi = hi == t ? terms0 : matching_terms(at, c_hi);
+    const auto terms_lo = lo == t ? terms0 : matching_terms(at, c_lo);
+    const Eigen::VectorXd d = (simulated(terms_hi) - simulated(terms_lo)) / (hi - lo);
     J.col(j) = d.cwiseQuotient(sigma);
     if (response)
       response->col(j) = d;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (const Residual *a = terms_hi[static_cast<std::size_t>(i)],
+          *b = terms_lo[static_cast<std::size_t>(i)];
+          a && b)
+        noise(i, j) = paired_difference_variance(*a, *b) /
+                      ((hi - lo) * (hi - lo) * sigma[i] * sigma[i]);
   }
   // A term that some run of this Jacobian lacks (its sample list fell below the minimum) is
   // dropped from the whole Jacobian: its row is zero in every column, so it adds only the
@@ -153,10 +181,22 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
     if (!J.row(i).allFinite())
     {
       J.row(i).setZero();
+      noise.row(i).setZero();
       if (response)
         response->row(i).setZero();
       ++dropped_terms_;
     }
+  column_noise_.assign(static_cast<std::size_t>(k), std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index j = 0; j < k; ++j)
+  {
+    double sum = 0;
+    bool known = false; // terms without realisations count no noise
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (std::isfinite(noise(i, j)))
+        sum += noise(i, j), known = true;
+    if (known)
+      column_noise_[static_cast<std::size_t>(j)] = sum;
+  }
   return J;
 }
 

@@ -79,7 +79,10 @@ ModelCallback with_realisations(ModelCallback model, const RealisationSpec& spec
     {
       Overrides o = overrides;
       o.emplace_back(spec.key, spec.start + r * spec.step);
-      accumulate(sum, model(settings, o), r == 0);
+      std::vector<ModelOutput> run = model(settings, o);
+      accumulate(sum, run, r == 0);
+      for (std::size_t i = 0; i < run.size(); ++i) // kept for the scatter of differences
+        sum[i].realisations.push_back(std::move(run[i]));
     }
     const double R = spec.count;
     for (ModelOutput& m : sum)

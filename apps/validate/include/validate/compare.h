@@ -71,6 +71,10 @@ struct Residual
   double simulated = 0, simulated_sigma = 0;
   double sigma = 0; ///< combined, sqrt(measured_sigma^2 + simulated_sigma^2)
   double r = 0;     ///< (simulated - measured) / sigma
+  /// The simulated statistic of each realisation alone, when the outputs carry R >= 2
+  /// (ModelOutput::realisations); NaN for a realisation that lacks the term (too few samples in
+  /// it). Empty with one realisation.
+  std::vector<double> simulated_realisations;
 };
 
 struct DistributionComparison
@@ -184,6 +188,14 @@ std::vector<double> residual_vector(const Comparison& c);
 
 /// Identifies a residual term across comparisons: (setting, observable, statistic).
 bool same_term(const Residual& a, const Residual& b);
+
+/// The variance of the difference a - b of two pooled simulated statistics, from their
+/// realisations paired by index (the same seeds): the sample variance of a_r - b_r over R,
+/// divided by R. It holds whether the two runs share their random numbers (a small variance) or
+/// not (chaotic runs: about se_a^2 + se_b^2). NaN when either has fewer than 2 realisations,
+/// their counts differ, or fewer than 2 pairs are finite. For a pooled mean this is exact; for a
+/// pooled spread or median, the scatter of the per-realisation statistic stands in for it.
+double paired_difference_variance(const Residual& a, const Residual& b);
 
 /// chi^2(to) - chi^2(from) over the terms both comparisons have. Two runs of a model can differ in
 /// their terms (a sample list that is empty at one parameter value and not at another); comparing

@@ -86,14 +86,24 @@ struct CandidateResult
   int confirm_runs = 0; ///< reruns after the linear fit (1 + backtracking + refinements)
   int model_runs = 0;
   bool explains = false; ///< meets the effect_found thresholds by itself
+  /// Per signature column: the part of |J_j|^2 that the model's own scatter adds, the sum over
+  /// terms of the variance of each probe difference (from the paired realisations, compare.h:
+  /// paired_difference_variance) over (step sigma_i)^2 (EffectProblem::column_noise). NaN
+  /// when the model ran one realisation per evaluation (not known; no correction).
+  std::vector<double> signature_noise;
   /// Per parameter: the smallest change from the baseline [the parameter's unit] that these data
-  /// would detect with DiagnoseOptions::power, linearised: sqrt(lambda) / |J_j|, with lambda the
-  /// non-centrality at that power (stats::noncentrality_for_power) and J_j the signature column.
-  /// Infinite when the signature is zero. A signature made mostly of model noise makes it look
-  /// smaller than it is.
+  /// would detect with DiagnoseOptions::power, linearised: sqrt(lambda / (|J_j|^2 - noise_j)),
+  /// with lambda the non-centrality at that power (stats::noncentrality_for_power), J_j the
+  /// signature column and noise_j its signature_noise (0 when not known): E|J_obs|^2 is
+  /// |J|^2 + noise, so the uncorrected |J_obs| would overstate the power by the scatter. Infinite
+  /// when the signature is zero or does not exceed its noise (probe_unresolved).
   std::vector<double> detectable_change;
+  /// Per parameter: the probe's change is non-zero but within the model's scatter
+  /// (|J_j|^2 <= noise_j): the data's power to see this parameter is not known from this probe.
+  std::vector<bool> probe_unresolved;
   /// A switch (Effect::is_switch) has no size to shrink; its power: the non-centrality its own
-  /// change produces, |signature|^2, against the one the test needs at DiagnoseOptions::power.
+  /// change produces, |signature|^2 - noise, against the one the test needs at
+  /// DiagnoseOptions::power.
   double switch_shift = 0;
   bool switch_detectable = false;
 

@@ -46,6 +46,13 @@ public:
   Eigen::MatrixXd jacobian(const std::vector<double>& theta, const Comparison& at, bool central,
                            Eigen::MatrixXd* response = nullptr);
 
+  /// Per column of the last Jacobian: the expected |J_j|^2 that the model's own scatter adds,
+  /// sum_i Var(a_i - b_i) / ((hi - lo) sigma_i)^2 with the variance of each probe difference
+  /// from its paired realisations (compare.h: paired_difference_variance). NaN when no term had
+  /// realisations (one run per evaluation: the scatter of a difference is not known); 0 for a
+  /// selection column.
+  const std::vector<double>& column_noise() const { return column_noise_; }
+
   int runs() const { return runs_; }
   /// Terms dropped from the last Jacobian because a probe run lacked them.
   std::size_t dropped_terms() const { return dropped_terms_; }
@@ -59,6 +66,7 @@ private:
   std::vector<Setting> settings_;
   int runs_ = 0;
   std::size_t dropped_terms_ = 0;
+  std::vector<double> column_noise_;
 };
 
 /// Solves min |r + J d|^2 subject to lo <= d <= hi exactly, by enumerating which parameters sit

@@ -11,7 +11,11 @@
 //   samples: the R lists pooled (compare's standard errors follow from the pooled count).
 // The seeds are the same for every parameter vector, so the baseline and every candidate run on
 // the same R fills (common random numbers): a signature is then a difference of like with like,
-// and the noise common to both cancels as far as the model's chaos allows.
+// and the noise common to both cancels as far as the model's chaos allows. How far it cancels
+// is measured, not assumed: the pooled output keeps its R runs (ModelOutput::realisations), and
+// the scatter of a difference between two pooled runs is that of their paired per-realisation
+// differences (compare.h: paired_difference_variance). diagnose uses it for the noise in its
+// probe differences (diagnose.h: CandidateResult::signature_noise).
 //   --realisations R,KEY      e.g. --realisations 4,Paper1 rig/seed
 //   --realisations R,KEY,STEP the key at V0 + r STEP: a placement instead of a seed (the
 //                             separator's agglomerate moved by 2 mm per realisation:

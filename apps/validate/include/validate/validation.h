@@ -57,6 +57,11 @@ struct ModelOutput
 {
   std::map<std::string, ScalarOutput> scalars;
   std::map<std::string, std::vector<double>> samples;
+  /// With several realisations per setting (with_realisations): the R runs this output pools,
+  /// in realisation order (each without realisations of its own); empty otherwise. They give the
+  /// scatter of a difference between two pooled runs of the same realisations (compare.h:
+  /// Residual::simulated_realisations).
+  std::vector<ModelOutput> realisations;
 };
 
 /// Runs the model at every setting with the given overrides; returns one output per setting, in
