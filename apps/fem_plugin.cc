@@ -50,6 +50,11 @@ tuberflow_create_fem_part(const tuberflow::coupling::FemPartOptions* options, MP
   SlepcInitialized(&slepc_up);
   if (!slepc_up)
   {
+    // PETSc's initialisation is collective over PETSC_COMM_WORLD (by default MPI_COMM_WORLD),
+    // but only the ranks that compute this part arrive here: a `validate` model run on one
+    // group of ranks, while the other groups run other settings or none, would wait forever.
+    // PETSc runs on the part's communicator instead (set before initialising, as PETSc allows).
+    PETSC_COMM_WORLD = comm;
     SlepcInitializeNoArguments();
     int keyval = MPI_KEYVAL_INVALID;
     MPI_Comm_create_keyval(MPI_COMM_NULL_COPY_FN, finalise_slepc, &keyval, nullptr);
