@@ -84,6 +84,33 @@ std::vector<std::string> setting_overrides(const CaseModelSpec& spec, const vali
   return o;
 }
 
+/// run_case, and where the run stops with a runtime error (a rod sunk past its bound, a solver
+/// that diverged), the same error naming the setting and the model parameters it ran with, its
+/// scratch output removed. Bad input keeps its own message (it names the key).
+RunResult run_or_name_the_run(const RunOptions& o, const validate::Setting& s,
+                              const validate::Overrides& overrides, SelectionKeys& selections,
+                              MPI_Comm comm)
+{
+  try
+  {
+    return run_case(o, comm);
+  }
+  catch (const std::invalid_argument&)
+  {
+    throw;
+  }
+  catch (const std::runtime_error& e)
+  {
+    std::error_code ignored; // another rank of the run may have removed it first
+    std::filesystem::remove_all(o.output_dir, ignored);
+    std::string with;
+    for (const auto& [key, value] : overrides)
+      with += (with.empty() ? "" : ", ") + selections.assignment(key, value);
+    throw std::runtime_error("the model run at (" + s.label() + ")" +
+                             (with.empty() ? "" : " with " + with) + " failed: " + e.what());
+  }
+}
+
 /// The base case's value of a candidate's key. A key that a setting variable sets cannot be a
 /// candidate (every run would overwrite it), nor can a key whose value is not a number.
 double base_value(const CaseModelSpec& spec, const std::string& key)
@@ -157,7 +184,7 @@ validate::Model case_model(const CaseModelSpec& spec, MPI_Comm comm)
       o.keep_output = false;
       o.output_dir = scratch->path + "/run_" + std::to_string((*counter)++);
       o.overrides = setting_overrides(spec, s, overrides, *selections);
-      const RunResult r = run_case(o, comm);
+      const RunResult r = run_or_name_the_run(o, s, overrides, *selections, comm);
       if (r.interrupted) // a partial run is no model output: the evaluation ends here
         throw RunInterrupted("a model run was stopped by a signal; no result of it is used");
       out.push_back(spec.output(r));

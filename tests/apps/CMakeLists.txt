@@ -341,6 +341,19 @@ if(TARGET tuberflow_fem_plugin)
                    ${DATA}/rig_compliant.prm --set "Paper1 rig/strap offset bound=1e-3")
   set_tests_properties(rig_compliant_offset_bound_names_key PROPERTIES LABELS "coupling;rig;apps"
                        ENVIRONMENT "EXPECTED_EXIT=1;OMP_THREAD_LIMIT=1")
+  # The same stop inside a `validate` model run, on 2 ranks in 2 groups: the error names the
+  # setting and the parameters of the run, and both ranks exit with 1 together (no MPI_Abort).
+  # Group 1 has no setting: before, PETSc's initialisation on MPI_COMM_WORLD, which only the
+  # rank that ran the compliant strap reached, hung the run here.
+  file(WRITE ${WORK}/rig_one_setting.csv
+       "belt_speed_m_per_min,head_angle_deg,base_height_mm,tuber_count,mean_tuber_mass_g,observable,value,uncertainty,n,kind\n60,20,1050,126,140.3,relative_throughput,50,3,3,mean\n")
+  add_test(NAME validate_model_run_failure_names_the_run
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/expect_input_error.sh ${EXE} validate ${WORK}/validate_failure
+                   "the model run at (base_height_mm=1050, belt_speed_m_per_min=60, head_angle_deg=20, mean_tuber_mass_g=140.3, tuber_count=126) with Paper1 rig/strap offset bound=0.001 failed: rod belt 'belt'"
+                   compare ${DATA}/rig_compliant.prm --data ${WORK}/rig_one_setting.csv --groups 2
+                   --set "Paper1 rig/strap offset bound=1e-3")
+  set_tests_properties(validate_model_run_failure_names_the_run PROPERTIES LABELS "coupling;rig;apps;mpi"
+                       ENVIRONMENT "EXPECTED_EXIT=1;OMP_THREAD_LIMIT=1;LAUNCHER=${MPI_CMD} -np 2;UNEXPECTED=MPI_ABORT")
   bad_input(rig_compliant_no_surface "Paper1 rig/strap surface file is empty"
             ${DATA}/rig_compliant.prm --set "Paper1 rig/strap surface file=")
   bad_input(rig_compliant_wrong_surface "must start at x = 0"

@@ -25,7 +25,7 @@ endfunction()
 validation_suite(validate_unit_tests unit
   test_statistics.cc test_measurement_csv.cc test_compare.cc test_calibrate.cc test_synthesize.cc
   test_prm_fragment.cc test_driver.cc test_sparse_samples.cc test_verdict.cc test_catalogue_file.cc
-  test_realisations.cc test_probe_noise.cc
+  test_realisations.cc test_probe_noise.cc test_failed_candidate.cc
   test_main_mpi.cc)
 validation_suite(validate_validation_tests validation test_hidden_effects.cc test_main_mpi.cc)
 

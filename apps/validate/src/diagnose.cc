@@ -2,6 +2,7 @@
 
 #include "validate/effect_problem.h"
 #include "validate/statistics.h"
+#include "util/command.h"
 
 #include <algorithm>
 #include <cmath>
@@ -302,6 +303,18 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
 
 namespace
 {
+/// "; not evaluated (its model run failed): NAME (ERROR), ..." or "".
+std::string failed_text(const Diagnosis& d)
+{
+  std::string t;
+  for (const FailedCandidate& f : d.failed)
+    t += (t.empty() ? "" : "; ") + f.effect.name + " (" + f.error + ")";
+  return t.empty() ? t
+                   : "; not evaluated, the verdict holds without " +
+                         std::string(d.failed.size() == 1 ? "it" : "them") +
+                         " (a model run failed): " + t;
+}
+
 /// The power statement of one candidate at the non-centrality lambda the test needs (diagnose.h:
 /// CandidateResult::detectable_change, switch_shift). The squared signature is corrected for the
 /// part the model's scatter adds to it, E|J_obs|^2 = |J|^2 + noise, where that is known.
@@ -327,9 +340,9 @@ void state_power(CandidateResult& c, double lambda)
                                              : std::numeric_limits<double>::infinity());
   }
 }
-} // namespace
 
-void decide(Diagnosis& d, const DiagnoseOptions& o)
+/// The verdict rules of diagnose.h over the ranked candidates.
+void decide_ranked(Diagnosis& d, const DiagnoseOptions& o)
 {
   const Comparison& c0 = d.baseline;
   const std::string base = "chi2/dof " + fmt(c0.chi2_per_dof()) + " (p = " + fmt(c0.p_value) + ")";
@@ -349,7 +362,9 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
   if (d.candidates.empty())
   {
     d.verdict = Verdict::no_candidate;
-    d.message = "no candidate explains the residual: the catalogue is empty; baseline " + base;
+    d.message = std::string("no candidate explains the residual: ") +
+                (d.failed.empty() ? "the catalogue is empty" : "none could be evaluated") +
+                "; baseline " + base;
     return;
   }
   const CandidateResult& best = d.candidates.front();
@@ -390,6 +405,13 @@ void decide(Diagnosis& d, const DiagnoseOptions& o)
   d.verdict = Verdict::effect_found;
   d.message = "effect found: " + best_text + "; baseline " + base;
 }
+} // namespace
+
+void decide(Diagnosis& d, const DiagnoseOptions& o)
+{
+  decide_ranked(d, o);
+  d.message += failed_text(d);
+}
 
 Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
                    const EffectCatalogue& catalogue, const Comparison& baseline,
@@ -399,10 +421,27 @@ Diagnosis diagnose(const MeasurementSet& data, const ModelCallback& model,
   Diagnosis d;
   d.baseline = baseline;
   d.ranking = options.ranking;
+  // counts every run, also those of a candidate that failed part way
+  const ModelCallback counted = [&](const std::vector<Setting>& s, const Overrides& o)
+  {
+    ++d.model_runs;
+    return model(s, o);
+  };
   for (const Effect& e : catalogue)
   {
-    d.candidates.push_back(candidate_result(data, model, e, baseline, options, fixed));
-    d.model_runs += d.candidates.back().model_runs;
+    try
+    {
+      d.candidates.push_back(candidate_result(data, counted, e, baseline, options, fixed));
+    }
+    catch (const apps::RunInterrupted&)
+    {
+      throw; // stopped by a signal: the whole diagnosis ends
+    }
+    catch (const std::runtime_error& err)
+    {
+      // thrown on every rank together (DistributedModel), so every rank goes on alike
+      d.failed.push_back({e, err.what()});
+    }
   }
   const double lambda =
       stats::noncentrality_for_power(baseline.dof(), options.compare.pass_p_value, options.power);

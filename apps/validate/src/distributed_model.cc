@@ -127,7 +127,8 @@ ModelOutput deserialize(const std::string& bytes)
 }
 
 /// Collective: runs `work` on every rank; if it threw anywhere, every rank calls `cleanup` and
-/// throws the error of the lowest failing rank (InputError for bad input, else runtime_error), so
+/// throws the error of the lowest failing rank (InputError for bad input, RunInterrupted for a
+/// signal, else apps::CollectiveFailure), so
 /// no rank is left waiting in a collective the others never reach.
 static void collective_try(MPI_Comm comm, int rank, int size, const std::function<void()>& work,
                            const std::function<void()>& cleanup = {})
@@ -162,7 +163,7 @@ static void collective_try(MPI_Comm comm, int rank, int size, const std::functio
     throw InputError(message);
   if (code == interrupted)
     throw apps::RunInterrupted(message);
-  throw std::runtime_error(message);
+  throw apps::CollectiveFailure(message); // every rank throws it: no abort needed
 }
 
 DistributedModel::DistributedModel(const ModelFactory& factory, const std::string& base_prm,

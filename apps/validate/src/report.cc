@@ -152,10 +152,13 @@ Json to_json(const Diagnosis& d)
       resp.push_back(Json(col));
     cands.push_back(Json{{"rank", rank++}, {"name", c.effect.name}, {"description", c.effect.description}, {"k", c.k}, {"parameters", params}, {"linear_chi2", c.linear_chi2}, {"linear_explained_share", c.linear_explained_share}, {"linear_delta_aic", c.linear_delta_aic}, {"linear_delta_bic", c.linear_delta_bic}, {"confirmed_chi2", c.confirmed_chi2}, {"confirmed_dof", c.confirmed.dof()}, {"confirmed_chi2_per_dof", c.confirmed.chi2_per_dof()}, {"confirmed_p_value", c.confirmed_p_value}, {"explained_share", c.explained_share}, {"delta_aic", c.delta_aic}, {"delta_bic", c.delta_bic}, {"explains", c.explains}, {"detectable_change", finite_or_null(c.detectable_change)}, {"signature_noise", finite_or_null(c.signature_noise)}, {"probe_unresolved", c.probe_unresolved}, {"switch", c.effect.is_switch()}, {"switch_shift", c.switch_shift}, {"switch_detectable", c.switch_detectable}, {"signature_dropped_terms", c.signature_dropped_terms}, {"confirm_runs", c.confirm_runs}, {"model_runs", c.model_runs}, {"confirmed", comparison_summary(c.confirmed)}, {"signature", sig}, {"response", resp}});
   }
+  Json failed = Json::array();
+  for (const FailedCandidate& f : d.failed)
+    failed.push_back(Json{{"name", f.effect.name}, {"error", f.error}});
   Json corr = Json::array();
   for (const auto& row : d.signature_correlation)
     corr.push_back(Json(row));
-  return Json{{"verdict", to_string(d.verdict)}, {"message", d.message}, {"ranking", d.ranking == Criterion::bic ? "bic" : "aic"}, {"baseline_chi2", d.baseline.chi2}, {"terms", d.baseline.terms}, {"model_runs", d.model_runs}, {"candidates", cands}, {"signature_correlation", corr}};
+  return Json{{"verdict", to_string(d.verdict)}, {"message", d.message}, {"ranking", d.ranking == Criterion::bic ? "bic" : "aic"}, {"baseline_chi2", d.baseline.chi2}, {"terms", d.baseline.terms}, {"model_runs", d.model_runs}, {"candidates", cands}, {"failed_candidates", failed}, {"signature_correlation", corr}};
 }
 
 Json to_json(const Calibration& c)

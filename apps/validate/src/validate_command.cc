@@ -692,6 +692,8 @@ std::string ranking_table(const Diagnosis& d)
         << " left out of its signature: a probe run had too few samples there)";
     s << "\n";
   }
+  for (const FailedCandidate& f : d.failed)
+    s << "  not evaluated: " << f.effect.name << ": " << f.error << "\n";
   return s.str();
 }
 

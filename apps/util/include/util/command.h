@@ -39,9 +39,19 @@ struct RunInterrupted : std::runtime_error
   using std::runtime_error::runtime_error;
 };
 
+/// A runtime failure raised on every rank together, with the same message (validate's
+/// DistributedModel makes the error of a model run collective): rank 0 prints it and the exit
+/// code is 1, without MPI_Abort, so every rank unwinds and its destructors run (a scratch
+/// directory is removed, files are closed).
+struct CollectiveFailure : std::runtime_error
+{
+  using std::runtime_error::runtime_error;
+};
+
 /// Runs a subcommand with the exit-code conventions above: --help prints and returns 0, bad
-/// input (std::invalid_argument) prints "input error: ..." on rank 0 and returns 2, any other
-/// exception aborts all ranks with code 1. Shared by main() and test drivers.
+/// input (std::invalid_argument) prints "input error: ..." on rank 0 and returns 2, a
+/// CollectiveFailure prints on rank 0 and returns 1, any other exception aborts all ranks with
+/// code 1. Shared by main() and test drivers.
 inline int run_with_exit_codes(const std::function<int()>& command, MPI_Comm comm)
 {
   int rank = 0;
@@ -67,6 +77,12 @@ inline int run_with_exit_codes(const std::function<int()>& command, MPI_Comm com
     if (rank == 0)
       std::cerr << "input error: " << e.what() << std::endl;
     return 2;
+  }
+  catch (const CollectiveFailure& e)
+  {
+    if (rank == 0)
+      std::cerr << "error: " << e.what() << std::endl;
+    return 1;
   }
   catch (const std::exception& e)
   {

@@ -27,6 +27,8 @@
 //   ambiguous        as effect_found, but the runner-up also qualifies and its criterion is within
 //                    ambiguity_delta_bic of the best: the data cannot tell them apart;
 //   no_candidate     otherwise: "no candidate explains the residual" (never a guess).
+// A candidate whose model run fails at runtime is left out of the ranking (Diagnosis::failed)
+// and every verdict message names it: the verdict holds for the candidates that ran.
 #include "validate/compare.h"
 #include "validate/validation.h"
 
@@ -120,10 +122,20 @@ enum class Verdict
 };
 const char* to_string(Verdict v);
 
+/// A candidate whose evaluation stopped with a runtime error of the model (e.g. a rod sunk past
+/// its bound at a probe point, a solver that diverged): reported, not ranked, and the other
+/// candidates are evaluated as usual. Bad input and a stop by a signal end the diagnosis.
+struct FailedCandidate
+{
+  Effect effect;
+  std::string error;
+};
+
 struct Diagnosis
 {
   Comparison baseline;
   std::vector<CandidateResult> candidates; ///< ranked, best first
+  std::vector<FailedCandidate> failed;     ///< in catalogue order
   Verdict verdict = Verdict::no_candidate;
   std::string message;
   int model_runs = 0;
