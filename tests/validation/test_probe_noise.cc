@@ -10,6 +10,7 @@
 #include "validate/effect_problem.h"
 #include "validate/realisations.h"
 #include "validate/statistics.h"
+#include "util/input_error.h"
 
 #include <gtest/gtest.h>
 
@@ -230,4 +231,44 @@ TEST(UnitProbeNoise, CommonRandomNumbersCancelAndOneRunIsUnknown)
   EXPECT_NEAR(common.noise, 0.0, 1e-20);
   const Probe single = probe(data, toy(a, se, Noise::chaotic));
   EXPECT_TRUE(std::isnan(single.noise));
+}
+
+// The probe's points (effect_problem.h: probe_points): the sign of the probe step is the
+// direction of a one-sided probe, central differences take +-|step|, and at a bound the probe
+// turns round or, if neither way fits, goes to the farther bound.
+TEST(UnitProbePoints, SignIsTheDirectionOfTheOneSidedProbe)
+{
+  using P = std::pair<double, double>;
+  const EffectParameter up{theta_key, 5.0, 0.0, 10.0, 2.0}, down{theta_key, 5.0, 0.0, 10.0, -2.0},
+      wide{theta_key, 5.0, 0.0, 10.0, 6.0};
+  EXPECT_EQ(probe_points(up, 5.0, false), P(5.0, 7.0));
+  EXPECT_EQ(probe_points(down, 5.0, false), P(3.0, 5.0));
+  EXPECT_EQ(probe_points(up, 5.0, true), P(3.0, 7.0));
+  EXPECT_EQ(probe_points(down, 5.0, true), P(3.0, 7.0));
+  EXPECT_EQ(probe_points(up, 9.0, false), P(7.0, 9.0));   // turned round at the upper bound
+  EXPECT_EQ(probe_points(down, 1.0, false), P(1.0, 3.0)); // and at the lower one
+  EXPECT_EQ(probe_points(up, 9.0, true), P(7.0, 9.0));    // central does not fit: one-sided
+  EXPECT_EQ(probe_points(wide, 5.0, false), P(5.0, 10.0)); // neither fits: the farther bound
+  EXPECT_EQ(probe_points(wide, 7.0, false), P(1.0, 7.0)); // the other way fits
+
+  // the signature's runs go where the sign says, and the derivative is the same
+  std::vector<double> seen;
+  const ModelCallback record = [&](const std::vector<Setting>& s, const Overrides& o)
+  {
+    seen.push_back(value_of(o, theta_key));
+    return toy(1.5, 0.0, Noise::common)(s, o);
+  };
+  Effect e = toy_effect();
+  e.parameters[0] = EffectParameter{theta_key, 5.0, 0.0, 10.0, -2.0};
+  const MeasurementSet data = toy_data(4, 0.5);
+  EffectProblem problem(data, record, e, CompareOptions{});
+  const Comparison c0 = problem.evaluate({5.0}, 0);
+  const Eigen::MatrixXd J = problem.jacobian({5.0}, c0, false);
+  ASSERT_EQ(seen, (std::vector<double>{5.0, 3.0}));
+  for (Eigen::Index i = 0; i < J.rows(); ++i)
+    EXPECT_NEAR(J(i, 0), 1.5 * double(i + 1) / 4.0 / 0.5, 1e-12); // dy/dtheta = a x, sigma = u
+  e.parameters[0].probe_step = 0;
+  EXPECT_THROW(check_catalogue({e}), tuberflow::InputError);
+  e.parameters[0].probe_step = -11;
+  EXPECT_THROW(check_catalogue({e}), tuberflow::InputError);
 }

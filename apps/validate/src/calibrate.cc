@@ -140,7 +140,7 @@ bool lm_step(EffectProblem& P, Calibration& cal, const DampedSystem& S, std::vec
     bool small_step = true;
     for (std::size_t j = 0; j < k; ++j)
       small_step = small_step && std::abs(trial[j] - theta[j]) <
-                                     o.step_tolerance * P.effect().parameters[j].probe_step;
+                                     o.step_tolerance * std::abs(P.effect().parameters[j].probe_step);
     const double decrease = -change;
     theta = trial;
     c = std::move(ct);
@@ -218,7 +218,7 @@ void nelder_mead(EffectProblem& P, Calibration& cal, const std::vector<double>& 
   nm.lower = P.lower();
   nm.upper = P.upper();
   for (const auto& p : P.effect().parameters)
-    nm.step.push_back(p.probe_step);
+    nm.step.push_back(std::abs(p.probe_step)); // a simplex's size (the sign is the probe's)
   nm.scale = nm.step;
   nm.f_tolerance = o.simplex_chi2_tolerance;
   nm.size_tolerance = o.simplex_size_tolerance;

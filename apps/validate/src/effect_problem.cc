@@ -39,23 +39,6 @@ std::vector<const Residual*> matching_terms(const Comparison& at, const Comparis
   return m;
 }
 
-/// The two points of a finite difference in parameter p at t: central (t - h, t + h) when asked
-/// for and inside the bounds, else forward (t, t + h), else backward (t - h, t), else from t to
-/// the farther bound.
-std::pair<double, double> probe_points(const EffectParameter& p, double t, bool central)
-{
-  const double h = p.probe_step;
-  if (central && t - h >= p.lower && t + h <= p.upper)
-    return {t - h, t + h};
-  if (t + h <= p.upper)
-    return {t, t + h};
-  if (t - h >= p.lower)
-    return {t - h, t};
-  if (p.upper - t >= t - p.lower)
-    return {t, p.upper};
-  return {p.lower, t};
-}
-
 /// The simulated statistic of the matched terms; NaN where a term is missing.
 Eigen::VectorXd simulated(const std::vector<const Residual*>& terms)
 {
@@ -71,6 +54,21 @@ Eigen::VectorXd simulated(const std::vector<const Residual*>& terms)
 Eigen::VectorXd to_eigen(const std::vector<double>& v)
 {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+std::pair<double, double> probe_points(const EffectParameter& p, double t, bool central)
+{
+  const double h = std::abs(p.probe_step);
+  if (central && t - h >= p.lower && t + h <= p.upper)
+    return {t - h, t + h};
+  // the one-sided probe: toward the step's sign, else the other way, else the farther bound
+  const double forward = t + p.probe_step, backward = t - p.probe_step;
+  for (const double x : {forward, backward})
+    if (x >= p.lower && x <= p.upper)
+      return {std::min(t, x), std::max(t, x)};
+  if (p.upper - t >= t - p.lower)
+    return {t, p.upper};
+  return {p.lower, t};
 }
 
 EffectProblem::EffectProblem(const MeasurementSet& data, const ModelCallback& model,

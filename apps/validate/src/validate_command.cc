@@ -7,6 +7,7 @@
 #include "validate/compare.h"
 #include "validate/design.h"
 #include "validate/diagnose.h"
+#include "validate/effect_problem.h"
 #include "validate/distributed_model.h"
 #include "validate/measurement_csv.h"
 #include "validate/nuisance.h"
@@ -496,8 +497,8 @@ SelectionOptions selections_of(const EffectCatalogue& catalogue, const Overrides
   return s;
 }
 
-/// Probe values: baseline + probe step, stepping inwards at an upper bound; a switch's first
-/// choice.
+/// Probe values: the signature's forward probe (probe_points: baseline + probe step, the other
+/// way at a bound); a switch's first choice.
 std::vector<double> probe_values(const Effect& e)
 {
   std::vector<double> v;
@@ -510,8 +511,10 @@ std::vector<double> probe_values(const Effect& e)
     else if (p.is_selection())
       v.push_back(p.alternatives.front());
     else
-      v.push_back(p.baseline + p.probe_step <= p.upper ? p.baseline + p.probe_step
-                                                       : p.baseline - p.probe_step);
+    {
+      const auto [lo, hi] = probe_points(p, p.baseline, false); // the signature's probe
+      v.push_back(lo == p.baseline ? hi : lo);
+    }
   }
   return v;
 }

@@ -186,9 +186,10 @@ void check_catalogue(const EffectCatalogue& catalogue)
         throw InputError(at + "needs finite bounds lower <= baseline <= upper, got " +
                          format_number(p.lower) + " <= " + format_number(p.baseline) +
                          " <= " + format_number(p.upper));
-      if (!(p.probe_step > 0) || p.probe_step > p.upper - p.lower)
+      if (!(p.probe_step != 0) || !(std::abs(p.probe_step) <= p.upper - p.lower))
         throw InputError(at + "probe step " + format_number(p.probe_step) +
-                         " must be > 0 and fit into the bounds [" + format_number(p.lower) + ", " +
+                         " must be non-zero (negative: a probe toward the lower bound) and fit "
+                         "into the bounds [" + format_number(p.lower) + ", " +
                          format_number(p.upper) + "]");
     }
   }

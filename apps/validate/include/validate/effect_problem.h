@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include <utility>
 #include <vector>
 
 namespace tuberflow::validate
@@ -80,4 +81,10 @@ std::vector<double> bounded_least_squares(const Eigen::MatrixXd& J, const Eigen:
 constexpr std::size_t max_bounded_lsq_parameters = 10;
 
 Eigen::VectorXd to_eigen(const std::vector<double>& v);
+
+/// The two points (lo, hi) of a finite difference in parameter p at t: central (t - |h|,
+/// t + |h|) when asked for and inside the bounds; else one-sided, to t + h (h = probe_step: a
+/// negative step probes toward the lower bound), else to t - h, else from t to the farther
+/// bound.
+std::pair<double, double> probe_points(const EffectParameter& p, double t, bool central);
 } // namespace tuberflow::validate

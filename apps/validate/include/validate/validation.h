@@ -78,7 +78,9 @@ struct EffectParameter
   double lower = 0;    ///< bounds of the physically admissible range
   double upper = 0;
   double probe_step = 0; ///< finite-difference step: large against the model's noise, small
-                         ///< against the range over which the response bends
+                         ///< against the range over which the response bends; its sign is
+                         ///< the one-sided probe's direction (negative: toward the lower
+                         ///< bound; effect_problem.h: probe_points)
   /// A selection key: its options in the model's order (Model::choices); the parameter's values
   /// are option numbers, lower = 0, upper = options - 1, probe_step = 1. Empty: a numeric key.
   /// A selection has no derivative: diagnose runs each of `alternatives` instead of a signature
