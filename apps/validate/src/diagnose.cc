@@ -303,7 +303,7 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
 
 namespace
 {
-/// "; not evaluated (its model run failed): NAME (ERROR), ..." or "".
+/// "; not evaluated, the verdict holds without it (a model run failed): NAME (ERROR); ..." or "".
 std::string failed_text(const Diagnosis& d)
 {
   std::string t;
