@@ -6,11 +6,11 @@
 // as two DEM runs with different moduli do) or on the seed and the setting only (common random
 // numbers: the noise cancels in the difference). The squared signature the data see is
 // E|J_obs|^2 = |J|^2 + noise; the power statement must use |J|^2, not |J_obs|^2.
+#include "util/input_error.h"
 #include "validate/diagnose.h"
 #include "validate/effect_problem.h"
 #include "validate/realisations.h"
 #include "validate/statistics.h"
-#include "util/input_error.h"
 
 #include <gtest/gtest.h>
 
@@ -27,8 +27,8 @@ constexpr double step = 1.0; ///< the probe step of theta
 
 enum class Noise
 {
-  chaotic, ///< eps depends on (seed, theta, x)
-  common,  ///< eps depends on (seed, x): common random numbers
+  chaotic,    ///< eps depends on (seed, theta, x)
+  common,     ///< eps depends on (seed, x): common random numbers
   signed_pair ///< eps = +-1 by seed parity, the sign flipped at theta != 0 (exact variances)
 };
 
@@ -150,8 +150,8 @@ TEST(UnitProbeNoise, PairedVarianceIsExactAndTheStatementUsesIt)
   for (std::size_t i = 1; i <= N; ++i)
     sum_x2 += std::pow(double(i) / double(N), 2);
   DiagnoseOptions opt;
-  const double lambda = stats::noncentrality_for_power(double(N), opt.compare.pass_p_value,
-                                                       opt.power);
+  const double lambda =
+      stats::noncentrality_for_power(double(N), opt.compare.pass_p_value, opt.power);
   for (const double a : {0.5, 4.0}) // |J|^2 below and above the noise
   {
     const ModelCallback model = realised(toy(a, se, Noise::signed_pair), 2, 0);
@@ -160,7 +160,8 @@ TEST(UnitProbeNoise, PairedVarianceIsExactAndTheStatementUsesIt)
     EXPECT_NEAR(p.observed, J2, 1e-9 * J2);
     EXPECT_NEAR(p.noise, noise, 1e-9 * noise);
 
-    const Comparison c0 = compare(data, model(data.setting_list(), {{theta_key, 0.0}}), opt.compare);
+    const Comparison c0 =
+        compare(data, model(data.setting_list(), {{theta_key, 0.0}}), opt.compare);
     const Diagnosis d = diagnose(data, model, {toy_effect()}, c0, opt);
     ASSERT_EQ(d.verdict, Verdict::nothing_missing) << d.message;
     const CandidateResult& c = d.candidates.at(0);
@@ -245,11 +246,11 @@ TEST(UnitProbePoints, SignIsTheDirectionOfTheOneSidedProbe)
   EXPECT_EQ(probe_points(down, 5.0, false), P(3.0, 5.0));
   EXPECT_EQ(probe_points(up, 5.0, true), P(3.0, 7.0));
   EXPECT_EQ(probe_points(down, 5.0, true), P(3.0, 7.0));
-  EXPECT_EQ(probe_points(up, 9.0, false), P(7.0, 9.0));   // turned round at the upper bound
-  EXPECT_EQ(probe_points(down, 1.0, false), P(1.0, 3.0)); // and at the lower one
-  EXPECT_EQ(probe_points(up, 9.0, true), P(7.0, 9.0));    // central does not fit: one-sided
+  EXPECT_EQ(probe_points(up, 9.0, false), P(7.0, 9.0));    // turned round at the upper bound
+  EXPECT_EQ(probe_points(down, 1.0, false), P(1.0, 3.0));  // and at the lower one
+  EXPECT_EQ(probe_points(up, 9.0, true), P(7.0, 9.0));     // central does not fit: one-sided
   EXPECT_EQ(probe_points(wide, 5.0, false), P(5.0, 10.0)); // neither fits: the farther bound
-  EXPECT_EQ(probe_points(wide, 7.0, false), P(1.0, 7.0)); // the other way fits
+  EXPECT_EQ(probe_points(wide, 7.0, false), P(1.0, 7.0));  // the other way fits
 
   // the signature's runs go where the sign says, and the derivative is the same
   std::vector<double> seen;

@@ -139,8 +139,9 @@ bool lm_step(EffectProblem& P, Calibration& cal, const DampedSystem& S, std::vec
     }
     bool small_step = true;
     for (std::size_t j = 0; j < k; ++j)
-      small_step = small_step && std::abs(trial[j] - theta[j]) <
-                                     o.step_tolerance * std::abs(P.effect().parameters[j].probe_step);
+      small_step =
+          small_step && std::abs(trial[j] - theta[j]) <
+                            o.step_tolerance * std::abs(P.effect().parameters[j].probe_step);
     const double decrease = -change;
     theta = trial;
     c = std::move(ct);

@@ -395,7 +395,8 @@ double paired_difference_variance(const Residual& a, const Residual& b)
     return std::numeric_limits<double>::quiet_NaN();
   std::vector<double> d;
   for (std::size_t r = 0; r < R; ++r)
-    if (const double x = a.simulated_realisations[r] - b.simulated_realisations[r]; std::isfinite(x))
+    if (const double x = a.simulated_realisations[r] - b.simulated_realisations[r];
+        std::isfinite(x))
       d.push_back(x);
   if (d.size() < 2)
     return std::numeric_limits<double>::quiet_NaN();

@@ -1,8 +1,8 @@
 #include "validate/diagnose.h"
 
+#include "util/command.h"
 #include "validate/effect_problem.h"
 #include "validate/statistics.h"
-#include "util/command.h"
 
 #include <algorithm>
 #include <cmath>
@@ -274,8 +274,8 @@ std::string detectable_text(const Diagnosis& d, const DiagnoseOptions& o)
       for (std::size_t j = 0; j < own; ++j)
         choice += (j ? ", " : "") + c.effect.parameters[j].value_text(c.confirmed_values[j]);
       t += (t.empty() ? "" : ", ") + c.effect.name + " (" + choice + ") " +
-           (c.switch_detectable ? "would be detected" : "would not be detected") +
-           " (shift " + fmt(c.switch_shift, 2) +
+           (c.switch_detectable ? "would be detected" : "would not be detected") + " (shift " +
+           fmt(c.switch_shift, 2) +
            (!c.probe_unresolved.empty() && c.probe_unresolved.front()
                 ? ": not resolved, its change is within the model's own scatter"
                 : "") +

@@ -165,11 +165,11 @@ Eigen::MatrixXd EffectProblem::jacobian(const std::vector<double>& theta, const 
     if (response)
       response->col(j) = d;
     for (Eigen::Index i = 0; i < n; ++i)
-      if (const Residual *a = terms_hi[static_cast<std::size_t>(i)],
+      if (const Residual* a = terms_hi[static_cast<std::size_t>(i)],
           *b = terms_lo[static_cast<std::size_t>(i)];
           a && b)
-        noise(i, j) = paired_difference_variance(*a, *b) /
-                      ((hi - lo) * (hi - lo) * sigma[i] * sigma[i]);
+        noise(i, j) =
+            paired_difference_variance(*a, *b) / ((hi - lo) * (hi - lo) * sigma[i] * sigma[i]);
   }
   // A term that some run of this Jacobian lacks (its sample list fell below the minimum) is
   // dropped from the whole Jacobian: its row is zero in every column, so it adds only the
