@@ -51,7 +51,8 @@ void declare_effect(ParameterHandler& prm, const std::string& name)
   prm.declare_entry(step_key, "", Patterns::Anything(),
                     "finite-difference step of each parameter [the key's unit]: large against "
                     "the model's run-to-run noise, small against the range where the response "
-                    "bends");
+                    "bends; non-zero, its sign the direction of a one-sided probe (negative: "
+                    "toward the lower bound; central differences take +-|step|)");
   prm.declare_entry(choices_key, "", Patterns::Anything(),
                     "a switch (selection keys) instead of bounds and steps: for one key the options "
                     "to try in place of the base case's, for several keys one option each, "
