@@ -84,9 +84,10 @@ std::vector<std::string> setting_overrides(const CaseModelSpec& spec, const vali
   return o;
 }
 
-/// run_case, and where the run stops with a runtime error (a rod sunk past its bound, a solver
-/// that diverged), the same error naming the setting and the model parameters it ran with, its
-/// scratch output removed. Bad input keeps its own message (it names the key).
+/// run_case, and where the run stops with an error (a rod sunk past its bound, a solver that
+/// diverged, a deal.II exception of the FEM part, which is no std::runtime_error), a
+/// runtime_error naming the setting and the model parameters it ran with, its scratch output
+/// removed. Bad input keeps its own message (it names the key).
 RunResult run_or_name_the_run(const RunOptions& o, const validate::Setting& s,
                               const validate::Overrides& overrides, SelectionKeys& selections,
                               MPI_Comm comm)
@@ -99,7 +100,7 @@ RunResult run_or_name_the_run(const RunOptions& o, const validate::Setting& s,
   {
     throw;
   }
-  catch (const std::runtime_error& e)
+  catch (const std::exception& e)
   {
     std::error_code ignored; // another rank of the run may have removed it first
     std::filesystem::remove_all(o.output_dir, ignored);
