@@ -524,6 +524,9 @@ util::Json CouplingComponent::part_summary(const CoupledPart& p) const
   // Steps whose Newton failed whole and were retaken in substeps (fem_part_integrated.cc).
   k["fem_substepped_steps"] = static_cast<double>(p.fem->statistics().substepped_steps);
   k["fem_relinearisations"] = static_cast<double>(p.fem->statistics().relinearisations);
+  // The direct model's factorisations (a neo-Hookean part: how often its Newton tangent was
+  // renewed; fem/README.md, "Fast time steps for coupled parts").
+  k["fem_factorisations"] = static_cast<double>(p.fem->statistics().factorisations);
   return k;
 }
 

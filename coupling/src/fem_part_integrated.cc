@@ -57,7 +57,13 @@ public:
   void restore_state() override;
   FemEnergies energies() const override;
   std::array<double, 3> support_reaction() const override;
-  FemStepStatistics statistics() const override { return statistics_; }
+  FemStepStatistics statistics() const override
+  {
+    FemStepStatistics s = statistics_;
+    if constexpr (std::is_same_v<Solver, fem::ReplicatedElasticSolver>)
+      s.factorisations = solver_->factorisation_statistics().count;
+    return s;
+  }
   void write_output() override;
   void write_checkpoint(const std::string& file) const override;
   void read_checkpoint(const std::string& file) override;

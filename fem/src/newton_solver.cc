@@ -29,9 +29,10 @@ void NewtonParameters::declare_parameters(dealii::ParameterHandler& prm)
                     "weight is put on it; needs Load steps >= 2). The end state is the same for a "
                     "hyperelastic part; the path decides whether Newton gets there.");
   prm.declare_entry("Tangent update contraction", "0.25", Double(0.0, 1.0),
-                    "Replicated (direct) solver of a coupled part: the factorised tangent is "
-                    "reused while each correction reduces ||R|| by at least this factor, else "
-                    "refactorised; 0 = full Newton [-], [0, 1]");
+                    "Replicated (direct) solver of a coupled part: the factorised tangent J is "
+                    "reused while successive corrections contract in its energy norm, "
+                    "||du_{k+1}||_J <= value ||du_k||_J, else refactorised; 0 = full Newton "
+                    "[-], [0, 1]");
   prm.leave_subsection();
 }
 

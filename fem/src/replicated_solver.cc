@@ -465,18 +465,23 @@ void ReplicatedElasticSolver::restore_tangent(const TangentState& state)
   tangent_.version = state.version; // the very same factor (deterministic refactorisation)
 }
 
-double ReplicatedElasticSolver::newton_correction(const double c_M, const double c_D,
-                                                  const double c_int, const Vector& b,
-                                                  const Vector& u_D, const unsigned int k,
-                                                  Vector& u, Vector& R, Vector& R_new, Vector& du)
+void ReplicatedElasticSolver::newton_correction(const Vector& R, const Vector& u_D, const Vector& u,
+                                                Vector& du) const
 {
-  // J du = -R, du = u_D - u on the Dirichlet dofs; a correction that inverts an element is
-  // halved (u = u_k + s du).
-  Vector du_D = make_vector();
-  R *= -1.0;
+  // J du = -R on the free dofs, du = u_D - u on the Dirichlet dofs.
+  Vector minus_R = R, du_D = make_vector();
+  minus_R *= -1.0;
   for (const DirichletDof& d : dirichlet_dofs_)
     du_D[d.dof] = u_D[d.dof] - u[d.dof];
-  tangent_operator_.solve(R, du_D, du);
+  tangent_operator_.solve(minus_R, du_D, du);
+}
+
+double ReplicatedElasticSolver::apply_correction(const double c_M, const double c_D,
+                                                 const double c_int, const Vector& b,
+                                                 const Vector& du, const unsigned int k, Vector& u,
+                                                 Vector& R_new) const
+{
+  // u = u_k + s du; a correction that inverts an element is halved.
   double step = 1.0;
   u += du;
   bool valid = residual(c_M, c_D, c_int, b, u, R_new);
@@ -500,28 +505,38 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
 {
   AssertThrow(model_ == MaterialModel::neo_hookean,
               ExcMessage("solve_nonlinear() needs Material model/Model = neo-Hookean"));
+  if (linearised_)
+    return solve_linearised(c_M, c_D, c_int, b, dirichlet_vector(dirichlet), u);
   NewtonStatistics stats;
   Vector b_free = b;
   for (const DirichletDof& d : dirichlet_dofs_)
     b_free[d.dof] = 0.0;
   const Vector u_D = dirichlet_vector(dirichlet), u_start = u;
   Vector R = make_vector(), R_new = make_vector(), du = make_vector();
-  double res = 0.0;
+  // The contraction monitor (newton_solver.h, correction_norm()): the J-norm of the last
+  // correction and the version of the tangent J it was computed with (0: none to compare with,
+  // e.g. the first correction of a start, which carries the Dirichlet increment).
+  double last_norm = 0.0;
+  unsigned long long last_version = 0;
+  bool first_of_start = true;
   const auto start = [&]() { // from the initial guess, R_ref = max(||b||, ||R(u_start)||)
     u = u_start;
     if (!residual(c_M, c_D, c_int, b, u, R))
       throw NewtonError("fem: the initial guess of Newton has an inverted element (det F <= 0): "
                         "use a smaller Time/Time step");
-    res = R.l2_norm();
-    stats.residual_norms.push_back(res);
-    stats.residual_reference = std::max(b_free.l2_norm(), res);
+    stats.residual_norms.push_back(R.l2_norm());
+    stats.residual_reference = std::max(b_free.l2_norm(), stats.residual_norms.back());
+    last_version = 0;
+    first_of_start = true;
   };
-  if (linearised_)
-    return solve_linearised(c_M, c_D, c_int, b, u_D, u);
   start();
   const double theta_max = newton_.tangent_update_contraction;
-  bool refresh = theta_max == 0.0; // full Newton: a new tangent at every iterate, the first too
   bool restarted = false, tangent_of_this_step = false;
+  const auto refactorise_here = [&]()
+  {
+    refactorise_tangent(c_M, c_D, c_int, u);
+    tangent_of_this_step = true;
+  };
   for (unsigned int k = 0;; ++k)
   {
     if (k == newton_.max_iterations)
@@ -529,18 +544,35 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
       std::ostringstream msg;
       msg.precision(3);
       msg << "fem: modified Newton did not converge in Nonlinear solver/Max iterations = "
-          << newton_.max_iterations << " iterations: ||R|| = " << res << " N (allowed <= "
-          << newton_.residual_tolerance * stats.residual_reference << " N); ||R|| history "
-          << history(stats.residual_norms) << "; " << newton_advice;
+          << newton_.max_iterations << " iterations: ||R|| = " << stats.residual_norms.back()
+          << " N (allowed <= " << newton_.residual_tolerance * stats.residual_reference
+          << " N); ||R|| history " << history(stats.residual_norms) << "; " << newton_advice;
       throw NewtonError(msg.str());
     }
-    if (refresh || tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D ||
+    // Full Newton (theta_max = 0): a new tangent at every iterate, the first too.
+    if (theta_max == 0.0 || tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D ||
         tangent_.c_int != c_int)
+      refactorise_here();
+    newton_correction(R, u_D, u, du);
+    double norm = correction_norm(du, R);
+    // Poor contraction, ||du_k||_J > theta_max ||du_{k-1}||_J with one kept J: the kept tangent
+    // is too far from J(u). One kept from an earlier step may have led to a poor iterate: the
+    // step restarts from its initial guess with a tangent there (the full-Newton path), once; a
+    // tangent of this step is refactorised here and the correction recomputed.
+    if (last_version == tangent_.version && norm > theta_max * last_norm)
     {
-      refactorise_tangent(c_M, c_D, c_int, u);
-      tangent_of_this_step = true;
+      if (!tangent_of_this_step && !restarted)
+      {
+        restarted = true;
+        start();
+        refactorise_here();
+        continue;
+      }
+      refactorise_here();
+      newton_correction(R, u_D, u, du);
+      norm = correction_norm(du, R);
     }
-    const double step = newton_correction(c_M, c_D, c_int, b, u_D, k, u, R, R_new, du);
+    const double step = apply_correction(c_M, c_D, c_int, b, du, k, u, R_new);
     ++stats.iterations;
     stats.step_lengths.push_back(step);
     stats.increment_norms.push_back(step * du.l2_norm());
@@ -553,21 +585,11 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
     if (newton_.converged(res_new, stats.residual_reference, stats.increment_norms.back(),
                           u.l2_norm()))
       return stats;
-    // Poor contraction (not judged on the first correction, which also carries the step's
-    // Dirichlet increment): the kept tangent is too far from J(u). A tangent kept from an earlier
-    // step may have led to a poor iterate: the step restarts from its initial guess with a
-    // tangent there (the full-Newton path), once; a tangent of this step is refactorised at the
-    // current iterate.
-    const bool poor = k > 0 && res_new > theta_max * res;
-    if (poor && !tangent_of_this_step && !restarted)
-    {
-      restarted = true;
-      start();
-      refresh = true;
-      continue;
-    }
-    refresh = theta_max == 0.0 || poor;
-    res = res_new;
+    // The next correction is compared with this one, unless this one carried the Dirichlet
+    // increment (the first of a start) or was damped.
+    last_version = first_of_start || step != 1.0 ? 0 : tangent_.version;
+    last_norm = norm;
+    first_of_start = false;
     R.swap(R_new);
   }
 }

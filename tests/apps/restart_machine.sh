@@ -8,7 +8,8 @@
 # rows (exit 3, a checkpoint_<step>.h5) and its directory is continued on 3 ranks from the
 # checkpoint, beside an uninterrupted 2-rank run. The continuation's summary.json must equal
 # the uninterrupted run's, key for key, but for what a checkpoint does not hold (the rank count,
-# the timing keys (a coupled case's too), the counts of neighbour rebuilds and rebalances), and the
+# the timing keys (a coupled case's too), the counts of neighbour rebuilds, rebalances and FEM
+# factorisations), and the
 # files named in SERIES (comma-separated: time series, samples) byte for byte. The checkpoint is
 # copied with the files beside it (CHECKPOINT*: a coupled run's CHECKPOINT.fem).
 set -euo pipefail
@@ -50,9 +51,9 @@ python3 - "$work/full/summary.json" "$work/restarted/summary.json" <<'PY'
 import json, sys
 volatile = {"ranks", "wall_time_s", "timed_steps", "timed_loop_s", "particle_steps_per_s",
             "neighbour_rebuilds", "rebalances"}
-# A coupled case's wall times (coupling/README.md, summary keys).
+# A coupled case's wall times and the process's factorisations (coupling/README.md, summary keys).
 coupling_times = {"coupling_fem_s", "coupling_dem_s", "coupling_map_s", "coupling_exchange_s",
-                  "coupling_fem_s_per_window", "coupling_dem_s_per_window"}
+                  "coupling_fem_s_per_window", "coupling_dem_s_per_window", "fem_factorisations"}
 a, b = (json.load(open(f)) for f in sys.argv[1:3])
 def strip(c):  # the coupling keys of one part, or of several ({part: keys})
     for k in list(c):

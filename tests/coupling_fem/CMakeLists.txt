@@ -9,7 +9,8 @@ function(tuberflow_coupling_fem_test source)
   target_link_libraries(${name} tuberflow_coupling_fem tuberflow_fem tuberflow_fem_test_main GTest::gtest)
   DEAL_II_SETUP_TARGET(${name})
   target_compile_options(${name} PRIVATE ${TUBERFLOW_WARNINGS})
-  target_compile_definitions(${name} PRIVATE TUBERFLOW_COUPLING_FEM_WORK_DIR="${_work}")
+  target_compile_definitions(${name} PRIVATE TUBERFLOW_COUPLING_FEM_WORK_DIR="${_work}"
+                                             TUBERFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endfunction()
 
 foreach(t test_fem_surface test_fem_part test_fem_part_ranks)

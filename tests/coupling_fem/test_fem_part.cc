@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 namespace tuberflow::coupling::testing
 {
@@ -168,6 +169,73 @@ TEST(FemPart, DirectPathEqualsCgAmgPath)
     for (unsigned int c = 0; c < 3; ++c)
       EXPECT_NEAR(Ra[c], Rb[c], tolerance * std::hypot(F[0], F[2])) << model;
   }
+}
+
+TEST(FemPart, ModifiedNewtonFollowsFullNewtonUnderAMovingLoad)
+{
+  // The rig's pre-tensioned neo-Hookean strap (inputs/paper1/belt_strap.prm: 999 unknowns, 3 kN,
+  // sagged under its weight) at the coupled rig's FEM step, 2 ms, under 300 N that move along
+  // its top face at 1 m/s, the belt speed (a heap of tubers riding on it), for 0.2 s. Modified
+  // Newton (the file's Tangent update contraction, 0.25: the kept tangent judged by its energy
+  // norm, fem/newton_solver.h) against full Newton (0), both at tol_R = tol_u = 1e-8: max |u_mod
+  // - u_full| <= 1e-6 of max |u|. Measured 1.1e-8; the difference follows the tolerances (9.9e-8
+  // at 1e-7, 9.3e-7 at 1e-6), as it must if both converge to the same steps. The factorisations
+  // are printed, not tested (a cost).
+  constexpr unsigned int steps = 100;
+  constexpr double dt = 2.0e-3, load = 300.0, speed = 1.0, x_start = 0.3, half_width = 0.05;
+  std::ifstream in(std::string(TUBERFLOW_SOURCE_DIR) + "/inputs/paper1/belt_strap.prm");
+  std::stringstream strap;
+  strap << in.rdbuf();
+  ASSERT_FALSE(strap.str().empty());
+  const std::string tolerances = "subsection Nonlinear solver\n set Residual tolerance = 1e-8\n"
+                                 " set Increment tolerance = 1e-8\nend\n";
+  const auto make = [&](const std::string& name, const std::string& extra)
+  {
+    const std::string file =
+        write_part_file(name, strap.str() + tolerances + extra, MPI_COMM_WORLD);
+    FemPartOptions o = options(file, {2});
+    o.time_step = dt;
+    return create_fem_part(o, MPI_COMM_SELF);
+  };
+  const auto modified = make("strap_modified", "");
+  const auto full =
+      make("strap_full", "subsection Nonlinear solver\n set Tangent update contraction = 0\nend\n");
+  const FemSurface& surface = modified->surface();
+  const auto moving_load = [&](const double t) { // on the top-face nodes near x_c(t)
+    std::vector<double> f(3 * surface.n_nodes(), 0.0);
+    std::vector<std::size_t> loaded;
+    for (std::size_t k = 0; k < surface.n_nodes(); ++k)
+      if (std::abs(surface.reference[k][0] - (x_start + speed * t)) <= half_width &&
+          std::abs(surface.reference[k][2]) < 1e-9)
+        loaded.push_back(k);
+    EXPECT_FALSE(loaded.empty()) << "t = " << t;
+    for (const std::size_t k : loaded)
+      f[3 * k + 2] = -load / static_cast<double>(loaded.size());
+    return f;
+  };
+  const unsigned long long start_modified = modified->statistics().factorisations,
+                           start_full = full->statistics().factorisations;
+  double difference = 0.0, scale = 0.0;
+  std::vector<double> u_modified, u_full;
+  for (unsigned int n = 0; n < steps; ++n)
+  {
+    const std::vector<double> f = moving_load(n * dt);
+    for (FemPart* part : {modified.get(), full.get()})
+    {
+      part->set_surface_forces(f);
+      part->advance();
+    }
+    modified->surface_displacement(u_modified);
+    full->surface_displacement(u_full);
+    difference = std::max(difference, max_abs_difference(u_modified, u_full));
+    scale = std::max(scale, max_abs(u_full));
+  }
+  std::cout << "strap, " << steps << " steps: factorisations "
+            << modified->statistics().factorisations - start_modified << " (modified Newton), "
+            << full->statistics().factorisations - start_full
+            << " (full Newton); max |u_mod - u_full| / max |u| = " << difference / scale
+            << std::endl;
+  EXPECT_LE(difference, 1e-6 * scale);
 }
 
 TEST(FemPart, SaveRestoreReproducesTheNextStepsBitwise)

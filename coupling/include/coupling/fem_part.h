@@ -77,6 +77,9 @@ struct FemStepStatistics
   unsigned long long substepped_steps = 0;
   /// Coupled part/Dynamics = linearised: moves of the expansion point since the start [-]
   unsigned long long relinearisations = 0;
+  /// Direct model: numeric factorisations of its step operator or Newton tangent by this
+  /// process (not carried over by a checkpoint) [-]
+  unsigned long long factorisations = 0;
 };
 
 /// An invalid FemPartOptions value that comes from a key of the case (`part Young's modulus`),

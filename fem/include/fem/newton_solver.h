@@ -28,6 +28,7 @@
 // iteration count; the full Newton step corrects that strain in the next iteration.)
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -44,10 +45,11 @@ struct NewtonParameters
   /// Load path = displacements first: the prescribed displacements in the first half of the
   /// load steps, then the loads (load_factors()).
   bool displacements_first = false;
-  /// Replicated model only (modified Newton, replicated_solver.h): the factorised tangent is kept
-  /// across iterations and time steps while every correction reduces the residual at least by
-  /// this factor, ||R_{k+1}|| <= theta_max ||R_k||; otherwise it is reassembled and refactorised
-  /// at the current iterate. 0 = full Newton (new tangent every iteration) [-].
+  /// Replicated model only (modified Newton, replicated_solver.h): the factorised tangent J is
+  /// kept across iterations and time steps while successive corrections contract in its energy
+  /// norm, ||du_{k+1}||_J <= theta_max ||du_k||_J (correction_norm()); otherwise it is
+  /// reassembled and refactorised at the current iterate. 0 = full Newton (new tangent every
+  /// iteration) [-].
   double tangent_update_contraction = 0.25;
   bool verbose = false; ///< ||R||, ||du|| per iteration on rank 0 (set from Output/Verbose)
 
@@ -62,6 +64,23 @@ struct NewtonParameters
   bool converged(double residual, double residual_reference, double increment,
                  double solution) const;
 };
+
+/// The contraction monitor of modified Newton: the norm of a correction du = -J^-1 R in the
+/// energy norm of the kept (symmetric positive definite) tangent J,
+///   ||du||_J = sqrt(du^T J du) = sqrt(-du . R)    (free of charge: J du = -R).
+/// For a linear problem A x = b the corrections obey du_{k+1} = G du_k with G = I - J^-1 A, and G
+/// is self-adjoint in the J inner product: ||du_{k+1}||_J <= rho(G) ||du_k||_J. So a ratio above
+/// theta_max proves that the iteration contracts more slowly than theta_max; the Euclidean
+/// ||R_{k+1}|| / ||R_k|| proves nothing of the sort (it can exceed rho(G), even 1, while the
+/// iteration converges), and judged on it the Paper 1 strap refactorised its tangent in 6 of
+/// 7 steps. (Deuflhard 2011, Newton Methods for Nonlinear Problems, sec. 2.3: affine-conjugate
+/// monitors in the energy norm; tests/fem/test_newton_monitor.cc.) Dirichlet rows (R = 0 there)
+/// do not contribute. [sqrt(N m)]
+template <class VectorType>
+double correction_norm(const VectorType& du, const VectorType& R)
+{
+  return std::sqrt(std::abs(du * R));
+}
 
 /// History of one Newton solve.
 struct NewtonStatistics

@@ -6,15 +6,17 @@
 //   linear model: the step operator A = c_M M + c_K K is constant for a fixed time step, so a
 //     time step is two mat-vecs (the Newmark right-hand side) and two triangular solves;
 //   neo-Hookean model: modified Newton - the factorised tangent J = c_M M + c_D K_0 + c_int K_T(u*)
-//     of an earlier iterate u* is kept across iterations and time steps while the corrections
-//     contract the residual, ||R_{k+1}|| <= theta_max ||R_k|| (Nonlinear solver/Tangent update
-//     contraction); otherwise it is reassembled and refactorised at the current iterate (and if
+//     of an earlier iterate u* is kept across iterations and time steps while successive
+//     corrections contract in its energy norm, ||du_{k+1}||_J <= theta_max ||du_k||_J
+//     (Nonlinear solver/Tangent update contraction; correction_norm() in newton_solver.h);
+//     otherwise it is reassembled and refactorised at the current iterate (and if
 //     the tangent was kept from an earlier step, the step restarts once from its initial guess
 //     with a tangent there, which is the full-Newton path). Converged
 //     by the same test as the distributed Newton (newton_solver.h); a modified Newton iteration
 //     converges linearly with the rate ||J^-1 (J - J(u))|| instead of quadratically, which is
 //     small when the inertia term c_M M dominates J (small time steps) or the deformation changes
-//     little between refactorisations (Dennis & Schnabel 1996, sec. 5.4; Wriggers 2008, sec. 5.1.2).
+//     little between refactorisations (Dennis & Schnabel 1996, sec. 5.4; Wriggers 2008,
+//     sec. 5.1.2).
 // Every rank computes the same numbers in the same order without communication: the results are
 // bitwise identical on every rank and for any number of ranks (the DEM-FEM coupling relies on it).
 // Memory and work grow with the fill of the factor, roughly n^(4/3) for 3D meshes with nested
@@ -190,10 +192,13 @@ private:
   bool residual(double c_M, double c_D, double c_int, const Vector& b, const Vector& u,
                 Vector& R) const;
   void refactorise_tangent(double c_M, double c_D, double c_int, const Vector& u);
-  /// One correction of solve_nonlinear() with the factorised tangent; returns its length s.
-  double newton_correction(double c_M, double c_D, double c_int, const Vector& b,
-                           const Vector& u_D, unsigned int k, Vector& u, Vector& R, Vector& R_new,
-                           Vector& du);
+  /// The correction of solve_nonlinear() at u with the factorised tangent: J du = -R on the free
+  /// dofs, du = u_D - u on the Dirichlet dofs.
+  void newton_correction(const Vector& R, const Vector& u_D, const Vector& u, Vector& du) const;
+  /// u += s du and R_new = R(u), s = 1 halved (at most 8 times) while an element is inverted;
+  /// returns s (k: the iteration, for the message).
+  double apply_correction(double c_M, double c_D, double c_int, const Vector& b, const Vector& du,
+                          unsigned int k, Vector& u, Vector& R_new) const;
   /// solve_nonlinear() of the linearised model: one solve with the factorised step matrix.
   NewtonStatistics solve_linearised(double c_M, double c_D, double c_int, const Vector& b,
                                     const Vector& u_D, Vector& u);
