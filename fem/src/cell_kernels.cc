@@ -2,6 +2,7 @@
 
 #include "fem/neo_hookean.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace tuberflow::fem
@@ -219,6 +220,132 @@ bool hyperelastic_cell(const FEValues<3>& fe_values, const Material& m,
       cell_matrix->add(1.0, s.linear);
   }
   return true;
+}
+
+void ReferenceCellData::reinit(const DoFHandler<3>& dof_handler, const Mapping<3>& mapping,
+                               const Quadrature<3>& quadrature)
+{
+  const FiniteElement<3>& fe = dof_handler.get_fe();
+  n_q = quadrature.size();
+  dofs_per_cell = fe.n_dofs_per_cell();
+  n_base = dofs_per_cell / 3;
+  component.resize(dofs_per_cell);
+  base.resize(dofs_per_cell);
+  std::vector<unsigned int> dof_of_base(n_base); // a cell dof of component 0 for each a
+  for (unsigned int i = 0; i < dofs_per_cell; ++i)
+  {
+    const auto [c, a] = fe.system_to_component_index(i);
+    component[i] = c;
+    base[i] = a;
+    if (c == 0)
+      dof_of_base[a] = i;
+  }
+  const std::size_t cells = dof_handler.get_triangulation().n_active_cells();
+  JxW.assign(cells * n_q, 0.0);
+  grad.assign(cells * n_q * n_base * 3, 0.0);
+  dofs.resize(cells * dofs_per_cell);
+  material.resize(cells);
+  FEValues<3> fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+  std::vector<types::global_dof_index> cell_dofs(dofs_per_cell);
+  std::size_t k = 0;
+  for (const auto& cell : dof_handler.active_cell_iterators())
+  {
+    fe_values.reinit(cell);
+    cell->get_dof_indices(cell_dofs);
+    std::copy(cell_dofs.begin(), cell_dofs.end(), dofs.begin() + k * dofs_per_cell);
+    material[k] = cell->material_id();
+    for (unsigned int q = 0; q < n_q; ++q)
+    {
+      JxW[k * n_q + q] = fe_values.JxW(q);
+      for (unsigned int a = 0; a < n_base; ++a)
+      {
+        const Tensor<1, 3> g = fe_values.shape_grad(dof_of_base[a], q);
+        for (unsigned int J = 0; J < 3; ++J)
+          grad[((k * n_q + q) * n_base + a) * 3 + J] = g[J];
+      }
+    }
+    ++k;
+  }
+}
+
+namespace
+{
+/// The cell's dof values by base function: u_node[a][c] = u_cell[i] for the dof i of (a, c).
+void gather_nodes(const ReferenceCellData& d, const double* u_cell, double (*u_node)[3])
+{
+  for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
+    u_node[d.base[i]][d.component[i]] = u_cell[i];
+}
+
+/// H = Grad u = sum_a u_a (x) Grad N_a at quadrature point q of `cell`.
+Tensor<2, 3> displacement_gradient(const ReferenceCellData& d, const std::size_t cell,
+                                   const unsigned int q, const double (*u_node)[3])
+{
+  const double* g = &d.grad[(cell * d.n_q + q) * d.n_base * 3];
+  double H[3][3] = {};
+  for (unsigned int a = 0; a < d.n_base; ++a, g += 3)
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int J = 0; J < 3; ++J)
+        H[c][J] += u_node[a][c] * g[J];
+  Tensor<2, 3> T;
+  for (unsigned int c = 0; c < 3; ++c)
+    for (unsigned int J = 0; J < 3; ++J)
+      T[c][J] = H[c][J];
+  return T;
+}
+
+/// Upper bound of the scalar base functions per cell (Q2: 27; Q3: 64).
+constexpr unsigned int max_base = 64;
+} // namespace
+
+bool hyperelastic_cell_force(const ReferenceCellData& d, const std::size_t cell,
+                             const Material& material, const double* u_cell, const double c_int,
+                             double* f_cell)
+{
+  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_force: degree above 3"));
+  const NeoHookean law(material);
+  const Tensor<2, 3> I = unit_symmetric_tensor<3>();
+  double u_node[max_base][3], f_node[max_base][3] = {};
+  gather_nodes(d, u_cell, u_node);
+  for (unsigned int q = 0; q < d.n_q; ++q)
+  {
+    const Tensor<2, 3> H = displacement_gradient(d, cell, q, u_node);
+    // J > 0 everywhere: -1 < J - 1 (NeoHookean::volume_change avoids round-off in 1 + H).
+    if (!(NeoHookean::volume_change(H) > -1.0))
+      return false;
+    const Tensor<2, 3> P_t = c_int * d.JxW[cell * d.n_q + q] *
+                             ((I + H) * static_cast<Tensor<2, 3>>(law.second_piola_kirchhoff(H)));
+    double P[3][3];
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int J = 0; J < 3; ++J)
+        P[c][J] = P_t[c][J];
+    // f_a,c += P[c] . Grad N_a
+    const double* g = &d.grad[(cell * d.n_q + q) * d.n_base * 3];
+    for (unsigned int a = 0; a < d.n_base; ++a, g += 3)
+      for (unsigned int c = 0; c < 3; ++c)
+        f_node[a][c] += P[c][0] * g[0] + P[c][1] * g[1] + P[c][2] * g[2];
+  }
+  for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
+    f_cell[i] = f_node[d.base[i]][d.component[i]];
+  return true;
+}
+
+double hyperelastic_cell_energy(const ReferenceCellData& d, const std::size_t cell,
+                                const Material& material, const double* u_cell)
+{
+  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_energy: degree above 3"));
+  const NeoHookean law(material);
+  double u_node[max_base][3];
+  gather_nodes(d, u_cell, u_node);
+  double energy = 0.0;
+  for (unsigned int q = 0; q < d.n_q; ++q)
+  {
+    const Tensor<2, 3> H = displacement_gradient(d, cell, q, u_node);
+    // An inverted element has no stored energy: NaN on every rank after the sum.
+    energy += NeoHookean::volume_change(H) > -1.0 ? law.energy_density(H) * d.JxW[cell * d.n_q + q]
+                                                  : std::numeric_limits<double>::quiet_NaN();
+  }
+  return energy;
 }
 
 double hyperelastic_cell_energy(const FEValues<3>& fe_values, const Material& material,

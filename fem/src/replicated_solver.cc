@@ -101,7 +101,10 @@ void ReplicatedElasticSolver::setup()
   dirichlet_mass_rows_ = restrict_rows(mass_, false);
   dirichlet_stiffness_rows_ = restrict_rows(stiffness_, false);
   if (model_ != MaterialModel::linear)
+  {
     tangent_matrix_.reinit(pattern_);
+    reference_.reinit(dof_handler_, mapping_, quadrature);
+  }
   operator_c_M_ = operator_c_K_ = -1.0;
   tangent_ = TangentState();
 }
@@ -298,22 +301,16 @@ bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f
     return true;
   }
   f.reinit(dof_handler_.n_dofs());
-  const QGauss<3> quadrature(fe_.degree + 1);
-  FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
-  const unsigned int n = fe_.n_dofs_per_cell();
-  Vector cell_force(n), u_cell(n);
-  std::vector<types::global_dof_index> dofs(n);
-  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
-  HyperelasticScratch scratch;
-  const FEValuesExtractors::Vector displacement(0);
-  for (const auto& cell : dof_handler_.active_cell_iterators())
+  const unsigned int n = reference_.dofs_per_cell;
+  std::vector<double> u_cell(n), cell_force(n); // the cell loop allocates nothing else
+  for (std::size_t cell = 0; cell < reference_.n_cells(); ++cell)
   {
-    fe_values.reinit(cell);
-    fe_values[displacement].get_function_gradients(u, grad_u);
-    if (!hyperelastic_cell(fe_values, materials_.at(cell->material_id()), grad_u, u_cell, 0.0, 0.0,
-                           1.0, cell_force, nullptr, scratch))
+    const types::global_dof_index* dofs = &reference_.dofs[cell * n];
+    for (unsigned int i = 0; i < n; ++i)
+      u_cell[i] = u[dofs[i]];
+    if (!hyperelastic_cell_force(reference_, cell, materials_.at(reference_.material[cell]),
+                                 u_cell.data(), 1.0, cell_force.data()))
       return false;
-    cell->get_dof_indices(dofs);
     for (unsigned int i = 0; i < n; ++i)
       f[dofs[i]] += cell_force[i];
   }
@@ -615,16 +612,15 @@ double ReplicatedElasticSolver::strain_energy(const Vector& u) const
     du -= linear_u0_;
     return linear_w0_ + linear_f0_ * du + 0.5 * linear_tangent_.matrix_scalar_product(du, du);
   }
-  const QGauss<3> quadrature(fe_.degree + 1);
-  FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
-  std::vector<Tensor<2, 3>> grad_u(quadrature.size());
-  const FEValuesExtractors::Vector displacement(0);
+  const unsigned int n = reference_.dofs_per_cell;
+  std::vector<double> u_cell(n);
   double energy = 0.0;
-  for (const auto& cell : dof_handler_.active_cell_iterators())
+  for (std::size_t cell = 0; cell < reference_.n_cells(); ++cell)
   {
-    fe_values.reinit(cell);
-    fe_values[displacement].get_function_gradients(u, grad_u);
-    energy += hyperelastic_cell_energy(fe_values, materials_.at(cell->material_id()), grad_u);
+    for (unsigned int i = 0; i < n; ++i)
+      u_cell[i] = u[reference_.dofs[cell * n + i]];
+    energy += hyperelastic_cell_energy(reference_, cell, materials_.at(reference_.material[cell]),
+                                       u_cell.data());
   }
   return energy;
 }

@@ -19,7 +19,8 @@ function(tuberflow_fem_test source)
 endfunction()
 
 foreach(t test_cantilever_static test_cantilever_dynamics test_surface_interface test_parameters
-          test_parallel test_hyperelastic test_linearised test_newton_monitor)
+          test_parallel test_hyperelastic test_linearised test_newton_monitor
+          test_cell_kernels)
   tuberflow_fem_test(${t})
 endforeach()
 target_link_libraries(fem_test_newton_monitor Eigen3::Eigen)
@@ -33,13 +34,15 @@ add_test(NAME fem.parameters COMMAND fem_test_parameters)
 add_test(NAME fem.hyperelastic COMMAND fem_test_hyperelastic)
 add_test(NAME fem.linearised COMMAND fem_test_linearised)
 add_test(NAME fem.newton_monitor COMMAND fem_test_newton_monitor)
+add_test(NAME fem.cell_kernels COMMAND fem_test_cell_kernels)
 add_test(NAME fem.surface_interface_2ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_surface_interface>)
 add_test(NAME fem.parallel_1_vs_2_ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_parallel>)
 add_test(NAME fem.parallel_1_vs_3_ranks
          COMMAND ${MPIEXEC_EXECUTABLE} --allow-run-as-root --oversubscribe -np 3 $<TARGET_FILE:fem_test_parallel>)
 
 set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
-                     fem.parameters fem.hyperelastic fem.linearised fem.newton_monitor PROPERTIES LABELS "fem" TIMEOUT 120)
+                     fem.parameters fem.hyperelastic fem.linearised fem.newton_monitor
+                     fem.cell_kernels PROPERTIES LABELS "fem" TIMEOUT 120)
 
 # Bad value of Material model/Model through the driver: exit code 2, the message names the key
 # (with its subsection) and the allowed values, and nothing is written.

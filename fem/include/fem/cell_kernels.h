@@ -10,7 +10,9 @@
 
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
+#include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -80,6 +82,38 @@ bool hyperelastic_cell(const dealii::FEValues<3>& fe_values, const Material& mat
                        const dealii::Vector<double>& u_cell, double c_M, double c_D, double c_int,
                        dealii::Vector<double>& cell_force, dealii::FullMatrix<double>* cell_matrix,
                        HyperelasticScratch& scratch);
+
+/// The reference configuration's quadrature data of every cell, computed once: JxW and the
+/// gradients Grad N_a of the scalar base functions (a = 0..26 for Q2) at each quadrature point.
+/// The total-Lagrangian internal force and energy need nothing else, and the replicated model
+/// evaluates them several times per time step: FEValues::reinit and get_function_gradients for
+/// the 81 vector-valued functions cost more than the neo-Hookean law itself. Memory: n_q n_a 3
+/// doubles per cell (17.5 kB for Q2), for the small parts the replicated model is for.
+struct ReferenceCellData
+{
+  unsigned int n_q = 0, n_base = 0, dofs_per_cell = 0;
+  /// Of cell dof i of the FESystem: its component c_i and scalar base function a_i.
+  std::vector<unsigned int> component, base;
+  std::vector<double> JxW;                           ///< [cell][q] [m^3]
+  std::vector<double> grad;                          ///< [cell][q][a][J], Grad N_a [1/m]
+  std::vector<dealii::types::global_dof_index> dofs; ///< [cell][i]
+  std::vector<dealii::types::material_id> material;  ///< [cell]
+
+  /// The data of every active cell of `dof_handler` (one FESystem of 3 equal components).
+  void reinit(const dealii::DoFHandler<3>& dof_handler, const dealii::Mapping<3>& mapping,
+              const dealii::Quadrature<3>& quadrature);
+  std::size_t n_cells() const { return material.size(); }
+};
+
+/// c_int f_int,e of cell `cell` at its dof values u_cell (dofs_per_cell values) into f_cell:
+/// f_int,i = int P[c_i] . Grad N_{a_i} dV with P = F S and F = I + sum_i u_i e_{c_i} (x) Grad
+/// N_{a_i} (the equations of hyperelastic_cell()). Returns false if det F <= 0 somewhere.
+bool hyperelastic_cell_force(const ReferenceCellData& data, std::size_t cell,
+                             const Material& material, const double* u_cell, double c_int,
+                             double* f_cell);
+/// int W(F) dV of cell `cell` (NaN if det F <= 0 somewhere), by the cached gradients.
+double hyperelastic_cell_energy(const ReferenceCellData& data, std::size_t cell,
+                                const Material& material, const double* u_cell);
 
 /// int W(F) dV of one cell (NaN if det F <= 0 somewhere: an inverted element has no energy).
 double hyperelastic_cell_energy(const dealii::FEValues<3>& fe_values, const Material& material,

@@ -24,6 +24,7 @@
 //
 // Dirichlet conditions: the factorised operators are the free-free blocks A_ff; u = w + u_D with
 // A_ff w_f = b_f - A_fD u_D (the lifting uses the stored Dirichlet columns of A).
+#include "fem/cell_kernels.h"
 #include "fem/linear_solver.h"
 #include "fem/material.h"
 #include "fem/newton_solver.h"
@@ -217,6 +218,7 @@ private:
   dealii::SparsityPattern pattern_;
   Matrix mass_, stiffness_;
   Matrix tangent_matrix_; ///< neo-Hookean: K_T, then the Newton matrix (reused storage)
+  ReferenceCellData reference_; ///< neo-Hookean: the cells' quadrature data (force, energy)
   std::vector<DirichletDof> dirichlet_dofs_;
   std::vector<bool> is_dirichlet_;
   SparseRows dirichlet_mass_rows_, dirichlet_stiffness_rows_;
