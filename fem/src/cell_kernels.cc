@@ -294,15 +294,16 @@ Tensor<2, 3> displacement_gradient(const ReferenceCellData& d, const std::size_t
   return T;
 }
 
-/// Upper bound of the scalar base functions per cell (Q2: 27; Q3: 64).
-constexpr unsigned int max_base = 64;
+/// Upper bound of the scalar base functions per cell: (p + 1)^3 for the largest degree p = 4
+/// that Discretisation/Polynomial degree allows (fem_case.cc; Q2: 27).
+constexpr unsigned int max_base = 125;
 } // namespace
 
 bool hyperelastic_cell_force(const ReferenceCellData& d, const std::size_t cell,
                              const Material& material, const double* u_cell, const double c_int,
                              double* f_cell)
 {
-  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_force: degree above 3"));
+  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_force: degree above 4"));
   const NeoHookean law(material);
   const Tensor<2, 3> I = unit_symmetric_tensor<3>();
   double u_node[max_base][3], f_node[max_base][3] = {};
@@ -333,7 +334,7 @@ bool hyperelastic_cell_force(const ReferenceCellData& d, const std::size_t cell,
 double hyperelastic_cell_energy(const ReferenceCellData& d, const std::size_t cell,
                                 const Material& material, const double* u_cell)
 {
-  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_energy: degree above 3"));
+  AssertThrow(d.n_base <= max_base, ExcMessage("hyperelastic_cell_energy: degree above 4"));
   const NeoHookean law(material);
   double u_node[max_base][3];
   gather_nodes(d, u_cell, u_node);

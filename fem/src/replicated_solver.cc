@@ -44,6 +44,18 @@ std::string history(const std::vector<double>& values)
     s << (k ? ", " : "") << values[k];
   return s.str();
 }
+
+/// The error of a Newton solve that ran out of corrections: its residual history and advice.
+NewtonError not_converged(const NewtonParameters& newton, const NewtonStatistics& stats)
+{
+  std::ostringstream msg;
+  msg.precision(3);
+  msg << "fem: modified Newton did not converge in Nonlinear solver/Max iterations = "
+      << newton.max_iterations << " iterations: ||R|| = " << stats.residual_norms.back()
+      << " N (allowed <= " << newton.residual_tolerance * stats.residual_reference
+      << " N); ||R|| history " << history(stats.residual_norms) << "; " << newton_advice;
+  return NewtonError(msg.str());
+}
 } // namespace
 
 double SparseRows::weighted_row_sum(const std::vector<double>& weights, const Vector<double>& x) const
@@ -537,15 +549,7 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
   for (unsigned int k = 0;; ++k)
   {
     if (k == newton_.max_iterations)
-    {
-      std::ostringstream msg;
-      msg.precision(3);
-      msg << "fem: modified Newton did not converge in Nonlinear solver/Max iterations = "
-          << newton_.max_iterations << " iterations: ||R|| = " << stats.residual_norms.back()
-          << " N (allowed <= " << newton_.residual_tolerance * stats.residual_reference
-          << " N); ||R|| history " << history(stats.residual_norms) << "; " << newton_advice;
-      throw NewtonError(msg.str());
-    }
+      throw not_converged(newton_, stats);
     // Full Newton (theta_max = 0): a new tangent at every iterate, the first too.
     if (theta_max == 0.0 || tangent_.version == 0 || tangent_.c_M != c_M || tangent_.c_D != c_D ||
         tangent_.c_int != c_int)

@@ -30,14 +30,15 @@ using tuberflow::fem::Material;
 struct DistortedMesh
 {
   Triangulation<3> tria;
-  FESystem<3> fe{FE_Q<3>(2), 3};
+  FESystem<3> fe;
   MappingQ1<3> mapping;
   DoFHandler<3> dofs;
-  QGauss<3> quadrature{3};
+  QGauss<3> quadrature;
   Material materials[2];
   Vector<double> u;
 
-  DistortedMesh()
+  explicit DistortedMesh(const unsigned int degree = 2)
+      : fe(FE_Q<3>(degree), 3), quadrature(degree + 1)
   {
     GridGenerator::subdivided_hyper_rectangle(tria, {3, 2, 1}, Point<3>(0, 0, 0),
                                               Point<3>(0.3, 0.1, 0.05));
@@ -105,9 +106,13 @@ double force_difference(const DistortedMesh& s)
 
 TEST(CachedCellKernels, ForceAndEnergyEqualTheFEValuesPath)
 {
-  // The same integrals in another order of summation: 1e-12 relative (round-off).
-  const DistortedMesh s;
-  EXPECT_LT(force_difference(s), 1e-12);
+  // The same integrals in another order of summation: 1e-12 relative (round-off), for every
+  // degree Discretisation/Polynomial degree allows (1..4; the coupled parts use Q2).
+  for (unsigned int degree = 1; degree <= 4; ++degree)
+  {
+    const DistortedMesh s(degree);
+    EXPECT_LT(force_difference(s), 1e-12) << "degree " << degree;
+  }
 }
 
 TEST(CachedCellKernels, ForceIsTheDerivativeOfTheEnergy)
