@@ -72,10 +72,11 @@ struct NewtonParameters
 /// is self-adjoint in the J inner product: ||du_{k+1}||_J <= rho(G) ||du_k||_J. So a ratio above
 /// theta_max proves that the iteration contracts more slowly than theta_max; the Euclidean
 /// ||R_{k+1}|| / ||R_k|| proves nothing of the sort (it can exceed rho(G), even 1, while the
-/// iteration converges), and judged on it the Paper 1 strap refactorised its tangent in 6 of
-/// 7 steps. (Deuflhard 2011, Newton Methods for Nonlinear Problems, sec. 2.3: affine-conjugate
-/// monitors in the energy norm; tests/fem/test_newton_monitor.cc.) Dirichlet rows (R = 0 there)
-/// do not contribute. [sqrt(N m)]
+/// iteration converges), and judged on it the Paper 1 strap renewed its tangent more than once
+/// per step (1,765 factorisations in 1,541 steps of a 3 s rig run; 296 by this monitor).
+/// (Deuflhard 2011, Newton Methods for Nonlinear Problems, ch. 2: the affine-conjugate,
+/// energy-norm monitors of convex problems; tests/fem/test_newton_monitor.cc.) Dirichlet rows
+/// (R = 0 there) do not contribute. [sqrt(N m)]
 template <class VectorType>
 double correction_norm(const VectorType& du, const VectorType& R)
 {
