@@ -45,6 +45,23 @@ std::string history(const std::vector<double>& values)
   return s.str();
 }
 
+/// Adds a correction of length `step` and the residual R_new it left to `stats` (R_ref grows
+/// with the largest ||R||); returns ||R_new||, or throws if it is not finite.
+double record_correction(const double step, const Vector<double>& du, const Vector<double>& R_new,
+                         NewtonStatistics& stats)
+{
+  ++stats.iterations;
+  stats.step_lengths.push_back(step);
+  stats.increment_norms.push_back(step * du.l2_norm());
+  const double res_new = R_new.l2_norm();
+  stats.residual_norms.push_back(res_new);
+  stats.residual_reference = std::max(stats.residual_reference, res_new);
+  if (!std::isfinite(res_new))
+    throw NewtonError("fem: Newton residual is not finite (" + history(stats.residual_norms) +
+                      "); " + newton_advice);
+  return res_new;
+}
+
 /// The error of a Newton solve that ran out of corrections: its residual history and advice.
 NewtonError not_converged(const NewtonParameters& newton, const NewtonStatistics& stats)
 {
@@ -574,15 +591,7 @@ NewtonStatistics ReplicatedElasticSolver::solve_nonlinear(const double c_M, cons
       norm = correction_norm(du, R);
     }
     const double step = apply_correction(c_M, c_D, c_int, b, du, k, u, R_new);
-    ++stats.iterations;
-    stats.step_lengths.push_back(step);
-    stats.increment_norms.push_back(step * du.l2_norm());
-    const double res_new = R_new.l2_norm();
-    stats.residual_norms.push_back(res_new);
-    stats.residual_reference = std::max(stats.residual_reference, res_new);
-    if (!std::isfinite(res_new))
-      throw NewtonError("fem: Newton residual is not finite (" + history(stats.residual_norms) +
-                        "); " + newton_advice);
+    const double res_new = record_correction(step, du, R_new, stats);
     if (newton_.converged(res_new, stats.residual_reference, stats.increment_norms.back(),
                           u.l2_norm()))
       return stats;
