@@ -243,9 +243,11 @@ void ReferenceCellData::reinit(const DoFHandler<3>& dof_handler, const Mapping<3
   const std::size_t cells = dof_handler.get_triangulation().n_active_cells();
   JxW.assign(cells * n_q, 0.0);
   grad.assign(cells * n_q * n_base * 3, 0.0);
+  mass.assign(cells * n_base * n_base, 0.0);
   dofs.resize(cells * dofs_per_cell);
   material.resize(cells);
-  FEValues<3> fe_values(mapping, fe, quadrature, update_gradients | update_JxW_values);
+  FEValues<3> fe_values(mapping, fe, quadrature,
+                        update_values | update_gradients | update_JxW_values);
   std::vector<types::global_dof_index> cell_dofs(dofs_per_cell);
   std::size_t k = 0;
   for (const auto& cell : dof_handler.active_cell_iterators())
@@ -262,6 +264,9 @@ void ReferenceCellData::reinit(const DoFHandler<3>& dof_handler, const Mapping<3
         const Tensor<1, 3> g = fe_values.shape_grad(dof_of_base[a], q);
         for (unsigned int J = 0; J < 3; ++J)
           grad[((k * n_q + q) * n_base + a) * 3 + J] = g[J];
+        const double N_a = fe_values.shape_value(dof_of_base[a], q) * fe_values.JxW(q);
+        for (unsigned int b = 0; b < n_base; ++b)
+          mass[(k * n_base + a) * n_base + b] += N_a * fe_values.shape_value(dof_of_base[b], q);
       }
     }
     ++k;
@@ -329,6 +334,24 @@ bool hyperelastic_cell_force(const ReferenceCellData& d, const std::size_t cell,
   for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
     f_cell[i] = f_node[d.base[i]][d.component[i]];
   return true;
+}
+
+void add_cell_inertia(const ReferenceCellData& d, const std::size_t cell, const double c_M,
+                      const double density, const double* u_cell, double* f_cell)
+{
+  AssertThrow(d.n_base <= max_base, ExcMessage("add_cell_inertia: degree above 4"));
+  double u_node[max_base][3];
+  gather_nodes(d, u_cell, u_node);
+  const double* m = &d.mass[cell * d.n_base * d.n_base];
+  for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
+  {
+    const double* m_a = m + d.base[i] * d.n_base;
+    const unsigned int c = d.component[i];
+    double sum = 0.0;
+    for (unsigned int b = 0; b < d.n_base; ++b)
+      sum += m_a[b] * u_node[b][c];
+    f_cell[i] += c_M * density * sum;
+  }
 }
 
 double hyperelastic_cell_energy(const ReferenceCellData& d, const std::size_t cell,

@@ -318,15 +318,22 @@ SolveStatistics ReplicatedElasticSolver::solve_mass(const double c_M, const Vect
   return stats;
 }
 
-bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f) const
+bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f,
+                                                      const double c_int, const double c_M) const
 {
-  if (linearised_) // f_int(u_0) + K_T(u_0) (u - u_0)
+  if (linearised_) // c_int (f_int(u_0) + K_T(u_0) (u - u_0)) + c_M M u
   {
     Vector du = u;
     du -= linear_u0_;
     f.reinit(dof_handler_.n_dofs());
     linear_tangent_.vmult(f, du);
     f += linear_f0_;
+    f *= c_int;
+    if (c_M != 0.0)
+    {
+      mass_.vmult(du, u);
+      f.add(c_M, du);
+    }
     return true;
   }
   f.reinit(dof_handler_.n_dofs());
@@ -337,9 +344,12 @@ bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f
     const types::global_dof_index* dofs = &reference_.dofs[cell * n];
     for (unsigned int i = 0; i < n; ++i)
       u_cell[i] = u[dofs[i]];
-    if (!hyperelastic_cell_force(reference_, cell, materials_.at(reference_.material[cell]),
-                                 u_cell.data(), 1.0, cell_force.data()))
+    const Material& material = materials_.at(reference_.material[cell]);
+    if (!hyperelastic_cell_force(reference_, cell, material, u_cell.data(), c_int,
+                                 cell_force.data()))
       return false;
+    if (c_M != 0.0)
+      add_cell_inertia(reference_, cell, c_M, material.density, u_cell.data(), cell_force.data());
     for (unsigned int i = 0; i < n; ++i)
       f[dofs[i]] += cell_force[i];
   }
@@ -379,17 +389,11 @@ bool ReplicatedElasticSolver::assemble_tangent(const Vector& u)
 bool ReplicatedElasticSolver::residual(const double c_M, const double c_D, const double c_int,
                                        const Vector& b, const Vector& u, Vector& R) const
 {
-  if (!assemble_internal_force(u, R))
+  if (!assemble_internal_force(u, R, c_int, c_M))
     return false;
-  R *= c_int;
-  Vector tmp = make_vector();
-  if (c_M != 0.0)
-  {
-    mass_.vmult(tmp, u);
-    R.add(c_M, tmp);
-  }
   if (c_D != 0.0)
   {
+    Vector tmp = make_vector();
     stiffness_.vmult(tmp, u);
     R.add(c_D, tmp);
   }

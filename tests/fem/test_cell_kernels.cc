@@ -1,7 +1,8 @@
 // The replicated model's cached cell kernels (fem/cell_kernels.h, ReferenceCellData): the
 // neo-Hookean internal force and energy from the reference gradients stored once, against the
-// FEValues path of the distributed model (hyperelastic_cell, hyperelastic_cell_energy), and the
-// force against the derivative of the energy (f_int = dW/du, central differences). On a
+// FEValues path of the distributed model (hyperelastic_cell, hyperelastic_cell_energy), the
+// force against the derivative of the energy (f_int = dW/du, central differences), and the
+// inertia from the cached scalar mass against the assembled consistent mass. On a
 // randomly distorted Q2 mesh (non-affine cells: the Jacobian varies within a cell) at a
 // displacement with |Grad u| ~ 0.05, two materials.
 #include "fem/cell_kernels.h"
@@ -16,6 +17,8 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/tria.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
 
 #include <gtest/gtest.h>
 
@@ -112,6 +115,56 @@ TEST(CachedCellKernels, ForceAndEnergyEqualTheFEValuesPath)
   {
     const DistortedMesh s(degree);
     EXPECT_LT(force_difference(s), 1e-12) << "degree " << degree;
+  }
+}
+
+TEST(CachedCellKernels, InertiaIsTheConsistentMassProduct)
+{
+  // add_cell_inertia (rho m (x) I from the cached scalar m_ab) against M_e u_e with M_e the mass
+  // of linear_cell_matrices (assembled dof by dof from FEValues, as the model's mass matrix),
+  // cell by cell, at every allowed degree: 1e-12 relative (round-off). Also the total mass:
+  // sum of the rigid translation's inertia, 1 . M_e e_x = rho V_e.
+  for (unsigned int degree = 1; degree <= 4; ++degree)
+  {
+    const DistortedMesh s(degree);
+    tuberflow::fem::ReferenceCellData data;
+    data.reinit(s.dofs, s.mapping, s.quadrature);
+    FEValues<3> fe_values(s.mapping, s.fe, s.quadrature,
+                          update_values | update_gradients | update_JxW_values);
+    const unsigned int n = s.fe.n_dofs_per_cell();
+    FullMatrix<double> mass(n, n), stiffness(n, n);
+    std::vector<types::global_dof_index> dofs(n);
+    Vector<double> u_cell(n), Mu(n);
+    constexpr double c_M = 2.5e5; // [1/s^2], a step coefficient 1 / (beta dt^2) of dt ~ 4 ms
+    double difference = 0.0, scale = 0.0, mass_x = 0.0, rho_V = 0.0;
+    std::size_t k = 0;
+    for (const auto& cell : s.dofs.active_cell_iterators())
+    {
+      fe_values.reinit(cell);
+      const Material& m = s.materials[cell->material_id()];
+      tuberflow::fem::linear_cell_matrices(fe_values, m, mass, stiffness);
+      cell->get_dof_indices(dofs);
+      for (unsigned int i = 0; i < n; ++i)
+        u_cell[i] = s.u[dofs[i]];
+      mass.vmult(Mu, u_cell);
+      std::vector<double> f(n, 1.0), e_x(n, 0.0), f_x(n, 0.0); // f starts at 1: it adds
+      tuberflow::fem::add_cell_inertia(data, k, c_M, m.density, u_cell.data(), f.data());
+      for (unsigned int i = 0; i < n; ++i)
+      {
+        difference = std::max(difference, std::abs(f[i] - 1.0 - c_M * Mu[i]));
+        scale = std::max(scale, std::abs(c_M * Mu[i]));
+        e_x[i] = data.component[i] == 0 ? 1.0 : 0.0;
+      }
+      tuberflow::fem::add_cell_inertia(data, k, 1.0, m.density, e_x.data(), f_x.data());
+      for (unsigned int i = 0; i < n; ++i)
+        mass_x += f_x[i];
+      for (unsigned int q = 0; q < s.quadrature.size(); ++q)
+        rho_V += m.density * fe_values.JxW(q);
+      ++k;
+    }
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LT(difference / scale, 1e-12) << "degree " << degree;
+    EXPECT_NEAR(mass_x, rho_V, 1e-12 * rho_V) << "degree " << degree;
   }
 }
 

@@ -87,8 +87,12 @@ bool hyperelastic_cell(const dealii::FEValues<3>& fe_values, const Material& mat
 /// gradients Grad N_a of the scalar base functions (a = 0..26 for Q2) at each quadrature point.
 /// The total-Lagrangian internal force and energy need nothing else, and the replicated model
 /// evaluates them several times per time step: FEValues::reinit and get_function_gradients for
-/// the 81 vector-valued functions cost more than the neo-Hookean law itself. Memory: n_q n_a 3
-/// doubles per cell (17.5 kB for Q2), for the small parts the replicated model is for.
+/// the 81 vector-valued functions cost more than the neo-Hookean law itself. Beside them the
+/// scalar mass m_ab = int N_a N_b dV: the consistent mass of each component is rho m, so the
+/// inertia of a residual is a dense 27 x 27 product per cell and component (cell_inertia())
+/// instead of a product with the assembled matrix, which also stores the zero couplings between
+/// components. Memory: n_q n_a 3 + n_a^2 doubles per cell (23 kB for Q2), for the small parts
+/// the replicated model is for.
 struct ReferenceCellData
 {
   unsigned int n_q = 0, n_base = 0, dofs_per_cell = 0;
@@ -96,6 +100,7 @@ struct ReferenceCellData
   std::vector<unsigned int> component, base;
   std::vector<double> JxW;                           ///< [cell][q] [m^3]
   std::vector<double> grad;                          ///< [cell][q][a][J], Grad N_a [1/m]
+  std::vector<double> mass;                          ///< [cell][a][b], int N_a N_b dV [m^3]
   std::vector<dealii::types::global_dof_index> dofs; ///< [cell][i]
   std::vector<dealii::types::material_id> material;  ///< [cell]
 
@@ -111,6 +116,11 @@ struct ReferenceCellData
 bool hyperelastic_cell_force(const ReferenceCellData& data, std::size_t cell,
                              const Material& material, const double* u_cell, double c_int,
                              double* f_cell);
+/// f_cell += c_M M_e u_cell, M_e = rho m (x) I the consistent mass of cell `cell` (rho its
+/// material's density [kg/m^3]): f_i += c_M rho sum_b m_{a_i b} u_(b, c_i). c_M: the time
+/// integrator's coefficient of M [1/s^2], u_cell [m], f_cell [N].
+void add_cell_inertia(const ReferenceCellData& data, std::size_t cell, double c_M, double density,
+                      const double* u_cell, double* f_cell);
 /// int W(F) dV of cell `cell` (NaN if det F <= 0 somewhere), by the cached gradients.
 double hyperelastic_cell_energy(const ReferenceCellData& data, std::size_t cell,
                                 const Material& material, const double* u_cell);

@@ -184,8 +184,10 @@ private:
   /// c_M M u = b (u = u_D on the Dirichlet dofs) by Jacobi-preconditioned CG (the initial
   /// acceleration; not worth a factorisation).
   SolveStatistics solve_mass(double c_M, const Vector& b, const Vector& u_D, Vector& u) const;
-  /// f_int(u) (all dofs) by the cell loop; false if det F <= 0 anywhere.
-  bool assemble_internal_force(const Vector& u, Vector& f) const;
+  /// f = c_int f_int(u) + c_M M u (all dofs) by the cell loop (the inertia from the cells'
+  /// cached mass, add_cell_inertia()); false if det F <= 0 anywhere.
+  bool assemble_internal_force(const Vector& u, Vector& f, double c_int = 1.0,
+                               double c_M = 0.0) const;
   /// K_T(u) (unconstrained) into `tangent_matrix_`; false if det F <= 0 anywhere.
   bool assemble_tangent(const Vector& u);
   /// Residual R = c_M M u + c_D K u + c_int f_int(u) - b on the free dofs (0 on Dirichlet dofs);
