@@ -36,6 +36,10 @@ constexpr double station_xi[RodBeltGeometry::carrier_stations] = {0.0, -0.774596
                                                                   0.77459666924148338};
 constexpr double station_weight[RodBeltGeometry::carrier_stations] = {8.0 / 18.0, 5.0 / 18.0,
                                                                       5.0 / 18.0};
+/// Widening of a triangle's projected box (CarrierIndex::box), relative to its extent: far above
+/// what locate()'s barycentric tolerance (1e-12) lets a point lie outside the triangle, so the
+/// box test never rejects a triangle the barycentric test would accept.
+constexpr double box_margin = 1e-9;
 
 /// The carrier's rest extent across the strand (eta) and normal to it (w), widened by reach;
 /// along the strand its deformed projection decides (a stretched strap reaches farther).
@@ -102,13 +106,24 @@ void project_and_bin(const MeshGeometry& m, const Vec3& origin, const Vec3& t, c
   for (std::size_t k = 0; k < n_bins; ++k)
     ix.start[k + 1] += ix.start[k];
   ix.tri.resize(ix.start.back());
+  ix.box.resize(4 * ix.tri.size());
   ix.fill.assign(ix.start.begin(), ix.start.end() - 1);
   for (const std::int32_t q : ix.facing)
   {
     const auto& tri = m.triangles[q];
     const double a = ix.sigma[tri[0]], b = ix.sigma[tri[1]], c = ix.sigma[tri[2]];
-    for (std::size_t k = bin_of(std::min({a, b, c})); k <= bin_of(std::max({a, b, c})); ++k)
-      ix.tri[ix.fill[k]++] = q;
+    const double s_lo = std::min({a, b, c}), s_hi = std::max({a, b, c});
+    const double e_lo = std::min({ix.eta[tri[0]], ix.eta[tri[1]], ix.eta[tri[2]]});
+    const double e_hi = std::max({ix.eta[tri[0]], ix.eta[tri[1]], ix.eta[tri[2]]});
+    const double margin = box_margin * ((s_hi - s_lo) + (e_hi - e_lo));
+    for (std::size_t k = bin_of(s_lo); k <= bin_of(s_hi); ++k)
+    {
+      const std::uint32_t entry = ix.fill[k]++;
+      ix.tri[entry] = q;
+      double* box = &ix.box[4 * entry];
+      box[0] = s_lo - margin, box[1] = s_hi + margin, box[2] = e_lo - margin,
+      box[3] = e_hi + margin;
+    }
   }
 }
 
@@ -131,6 +146,9 @@ Station locate(const MeshGeometry& m, const CarrierIndex& ix, double sigma, doub
   constexpr double inside_tolerance = 1e-12; // on an edge shared by two triangles: either
   for (std::uint32_t k = ix.start[b]; k < ix.start[b + 1]; ++k)
   {
+    const double* box = &ix.box[4 * k];
+    if (sigma < box[0] || sigma > box[1] || eta < box[2] || eta > box[3])
+      continue; // the triangle's projection lies beside the station
     const std::int32_t q = ix.tri[k];
     const auto& tri = m.triangles[q];
     const double s0 = ix.sigma[tri[0]], e0 = ix.eta[tri[0]];

@@ -14,6 +14,7 @@
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -101,6 +102,7 @@ ReplicatedElasticSolver::ReplicatedElasticSolver(const Triangulation<3>& triangu
 
 void ReplicatedElasticSolver::setup()
 {
+  force_valid_ = false;
   for (const auto& cell : triangulation_.active_cell_iterators())
     if (materials_.count(cell->material_id()) == 0)
       throw InputError(missing_material_message(cell->material_id()));
@@ -337,23 +339,54 @@ bool ReplicatedElasticSolver::assemble_internal_force(const Vector& u, Vector& f
     return true;
   }
   f.reinit(dof_handler_.n_dofs());
+  force_valid_ = false;
+  force_.reinit(dof_handler_.n_dofs());
   const unsigned int n = reference_.dofs_per_cell;
-  std::vector<double> u_cell(n), cell_force(n); // the cell loop allocates nothing else
+  // (the cell loop allocates nothing else)
+  std::vector<double> u_cell(n), cell_force(n), cell_inertia(n);
   for (std::size_t cell = 0; cell < reference_.n_cells(); ++cell)
   {
     const types::global_dof_index* dofs = &reference_.dofs[cell * n];
     for (unsigned int i = 0; i < n; ++i)
       u_cell[i] = u[dofs[i]];
     const Material& material = materials_.at(reference_.material[cell]);
-    if (!hyperelastic_cell_force(reference_, cell, material, u_cell.data(), c_int,
-                                 cell_force.data()))
+    if (!hyperelastic_cell_force(reference_, cell, material, u_cell.data(), 1.0, cell_force.data()))
       return false;
+    std::fill(cell_inertia.begin(), cell_inertia.end(), 0.0);
     if (c_M != 0.0)
-      add_cell_inertia(reference_, cell, c_M, material.density, u_cell.data(), cell_force.data());
+      add_cell_inertia(reference_, cell, c_M, material.density, u_cell.data(), cell_inertia.data());
     for (unsigned int i = 0; i < n; ++i)
-      f[dofs[i]] += cell_force[i];
+    {
+      force_[dofs[i]] += cell_force[i];
+      f[dofs[i]] += c_int * cell_force[i] + cell_inertia[i];
+    }
   }
+  force_u_ = u;
+  force_valid_ = true;
   return true;
+}
+
+void ReplicatedElasticSolver::mass_vmult(Vector& dst, const Vector& src) const
+{
+  if (model_ == MaterialModel::linear) // no cached cell data
+  {
+    mass_.vmult(dst, src);
+    return;
+  }
+  dst.reinit(dof_handler_.n_dofs());
+  const unsigned int n = reference_.dofs_per_cell;
+  std::vector<double> src_cell(n), dst_cell(n);
+  for (std::size_t cell = 0; cell < reference_.n_cells(); ++cell)
+  {
+    const types::global_dof_index* dofs = &reference_.dofs[cell * n];
+    for (unsigned int i = 0; i < n; ++i)
+      src_cell[i] = src[dofs[i]];
+    std::fill(dst_cell.begin(), dst_cell.end(), 0.0);
+    add_cell_inertia(reference_, cell, 1.0, materials_.at(reference_.material[cell]).density,
+                     src_cell.data(), dst_cell.data());
+    for (unsigned int i = 0; i < n; ++i)
+      dst[dofs[i]] += dst_cell[i];
+  }
 }
 
 bool ReplicatedElasticSolver::assemble_tangent(const Vector& u)
@@ -615,6 +648,12 @@ void ReplicatedElasticSolver::internal_force(const Vector& u, Vector& f) const
     stiffness_.vmult(f, u);
     return;
   }
+  if (!linearised_ && force_valid_ && force_u_.size() == u.size() &&
+      std::equal(u.begin(), u.end(), force_u_.begin()))
+  {
+    f = force_; // the very numbers the cell loop would give at this u
+    return;
+  }
   if (!assemble_internal_force(u, f))
     throw NewtonError("fem: internal force requested for an inverted element (det F <= 0)");
 }
@@ -644,6 +683,8 @@ double ReplicatedElasticSolver::strain_energy(const Vector& u) const
 
 double ReplicatedElasticSolver::kinetic_energy(const Vector& v) const
 {
-  return 0.5 * mass_.matrix_scalar_product(v, v);
+  Vector Mv = make_vector();
+  mass_vmult(Mv, v);
+  return 0.5 * (v * Mv);
 }
 } // namespace tuberflow::fem

@@ -6,6 +6,9 @@
 //  - the linearised strap under a uniform transverse load sags as a tensioned clamped beam with
 //    the prestress of the static state (beam-string theory), and the full neo-Hookean strap as
 //    that beam with the tension raised by its own sag: the linearisation drops exactly that.
+// And two shortcuts of the replicated model on the same strap: its mass product by the cells'
+// cached mass is the assembled matrix's, and the internal force it remembers from its last cell
+// loop is the force at that state, never at another.
 #include "fem/fem_case.h"
 #include "fem/part_geometry.h"
 #include "fem/replicated_solver.h"
@@ -18,6 +21,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <sstream>
 
 namespace
@@ -249,3 +253,54 @@ TEST(Linearised, StrapSagsAsTheBeamStringOfItsPrestress)
   EXPECT_GT(d_linear / d_stretching - 1.0, 3.0 * tolerance) << "the theories must differ";
 }
 } // namespace
+
+TEST(ReplicatedModel, CellMassProductIsTheAssembledMatrix)
+{
+  // mass_vmult (rho m (x) I per cell) against the CSR product of the assembled consistent mass,
+  // and the kinetic energy against 1/2 v.M v: 1e-12 relative (round-off), at a random v.
+  StretchedStrap s(Strap{});
+  const ReplicatedElasticSolver& solver = *s.solver;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  dealii::Vector<double> v = solver.make_vector(), by_cells = solver.make_vector(),
+                         by_matrix = solver.make_vector();
+  for (double& x : v)
+    x = uniform(rng); // [m/s]
+  solver.mass_vmult(by_cells, v);
+  solver.mass_matrix().vmult(by_matrix, v);
+  const double scale = by_matrix.linfty_norm();
+  by_cells -= by_matrix;
+  EXPECT_LT(by_cells.linfty_norm(), 1e-12 * scale);
+  const double T = 0.5 * solver.mass_matrix().matrix_scalar_product(v, v);
+  EXPECT_NEAR(solver.kinetic_energy(v), T, 1e-12 * T);
+}
+
+TEST(ReplicatedModel, RememberedInternalForceBelongsToItsState)
+{
+  // internal_force() at the state of the last cell loop returns the remembered force. A state
+  // one dof and delta = 1 nm away must get its own force: at that dof it differs by
+  // K_T,ii delta, at least half of K_0,ii delta at the 1 % pre-stretch (round-off: 1e-14 of the
+  // 50 N tension, far below); a state evaluated again after another gets the same bits.
+  StretchedStrap s(Strap{});
+  const ReplicatedElasticSolver& solver = *s.solver;
+  std::size_t free_dof = 0;
+  while (solver.is_dirichlet(free_dof))
+    ++free_dof;
+  dealii::Vector<double> u_a = s.u0, u_b = s.u0;
+  constexpr double delta = 1e-9; // [m]
+  u_b[free_dof] += delta;
+  dealii::Vector<double> f_a = solver.make_vector(), f_b = solver.make_vector(),
+                         f_a_again = solver.make_vector(), f_b_again = solver.make_vector();
+  solver.internal_force(u_a, f_a);
+  solver.internal_force(u_b, f_b);
+  EXPECT_GT(std::abs(f_b[free_dof] - f_a[free_dof]),
+            0.5 * solver.stiffness_matrix().diag_element(free_dof) * delta);
+  solver.internal_force(u_a, f_a_again);
+  solver.internal_force(u_a, f_a_again); // from memory
+  solver.internal_force(u_b, f_b_again);
+  for (unsigned int i = 0; i < f_a.size(); ++i)
+  {
+    ASSERT_EQ(f_a[i], f_a_again[i]) << "dof " << i;
+    ASSERT_EQ(f_b[i], f_b_again[i]) << "dof " << i;
+  }
+}

@@ -143,6 +143,10 @@ struct RodBeltGeometry
     double sigma0 = 0, bin = 0;        ///< first bin's start and bin width [m]
     std::vector<std::uint32_t> start;  ///< CSR over bins
     std::vector<std::int32_t> tri;
+    /// Per entry of `tri`: its projection's box (sigma_lo, sigma_hi, eta_lo, eta_hi), widened by
+    /// box_margin of its extent, so that locate() skips the triangles that cannot contain the
+    /// station before the barycentric test (most of a bin's: two triangles of ~8 can) [m]
+    std::vector<double> box;
     std::vector<std::uint32_t> fill;   ///< scratch
   };
   std::vector<CarrierIndex> carrier_index;

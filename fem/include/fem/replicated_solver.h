@@ -103,6 +103,10 @@ public:
   MaterialModel model() const { return model_; }
   const NewtonParameters& newton_parameters() const { return newton_; }
   const Matrix& mass_matrix() const { return mass_; }
+  /// dst = M src: neo-Hookean by the cells' cached mass (add_cell_inertia(), a third of the
+  /// work of the assembled matrix, which also stores the zero couplings between components);
+  /// linear by the matrix.
+  void mass_vmult(Vector& dst, const Vector& src) const;
   const Matrix& stiffness_matrix() const { return stiffness_; } ///< K = K_0
   const std::vector<DirichletDof>& dirichlet_dofs() const { return dirichlet_dofs_; }
   bool is_dirichlet(dealii::types::global_dof_index i) const { return is_dirichlet_[i]; }
@@ -130,7 +134,9 @@ public:
   NewtonStatistics solve_nonlinear(double c_M, double c_D, double c_int, const Vector& b,
                                    const DirichletValues& dirichlet, Vector& u);
 
-  /// f = f_int(u) on all dofs: K u (linear) or int P : Grad N dV (neo-Hookean).
+  /// f = f_int(u) on all dofs: K u (linear) or int P : Grad N dV (neo-Hookean). The
+  /// neo-Hookean force of the last residual is remembered: at the same u (bit for bit, e.g. the
+  /// converged state, whose f_int the next step's right-hand side needs) it is not recomputed.
   void internal_force(const Vector& u, Vector& f) const;
   /// 1/2 u.K u (linear) or int W(F) dV (neo-Hookean) [J]; 1/2 v.M v [J].
   double strain_energy(const Vector& u) const;
@@ -221,6 +227,10 @@ private:
   Matrix mass_, stiffness_;
   Matrix tangent_matrix_; ///< neo-Hookean: K_T, then the Newton matrix (reused storage)
   ReferenceCellData reference_; ///< neo-Hookean: the cells' quadrature data (force, energy)
+  /// The f_int of assemble_internal_force()'s last cell loop and the u it was evaluated at
+  /// (internal_force() reuses it at that u); force_valid_ false until the first loop.
+  mutable Vector force_u_, force_;
+  mutable bool force_valid_ = false;
   std::vector<DirichletDof> dirichlet_dofs_;
   std::vector<bool> is_dirichlet_;
   SparseRows dirichlet_mass_rows_, dirichlet_stiffness_rows_;
