@@ -135,20 +135,25 @@ struct Station
   double dw_dsigma = 0; ///< its slope along the strand [-]
 };
 
-/// The highest projected triangle containing (sigma, eta); triangle -1 if none.
-Station locate(const MeshGeometry& m, const CarrierIndex& ix, double sigma, double eta)
+/// For each of the carrier_stations points (sigma, eta[j]) across the strap at one station
+/// sigma: the highest projected triangle containing it (triangle -1 if none). One pass over the
+/// station's bin serves all points.
+void locate(const MeshGeometry& m, const CarrierIndex& ix, double sigma,
+            const double (&eta)[RodBeltGeometry::carrier_stations],
+            Station (&st)[RodBeltGeometry::carrier_stations])
 {
-  Station st;
+  for (Station& s : st)
+    s = Station{};
   const double pos = (sigma - ix.sigma0) / ix.bin;
   if (pos < 0 || pos >= static_cast<double>(ix.start.size() - 1))
-    return st;
+    return;
   const std::size_t b = static_cast<std::size_t>(pos);
   constexpr double inside_tolerance = 1e-12; // on an edge shared by two triangles: either
   for (std::uint32_t k = ix.start[b]; k < ix.start[b + 1]; ++k)
   {
     const double* box = &ix.box[4 * k];
-    if (sigma < box[0] || sigma > box[1] || eta < box[2] || eta > box[3])
-      continue; // the triangle's projection lies beside the station
+    if (sigma < box[0] || sigma > box[1])
+      continue; // the triangle's projection lies before or after the station
     const std::int32_t q = ix.tri[k];
     const auto& tri = m.triangles[q];
     const double s0 = ix.sigma[tri[0]], e0 = ix.eta[tri[0]];
@@ -157,19 +162,24 @@ Station locate(const MeshGeometry& m, const CarrierIndex& ix, double sigma, doub
     const double det = s1 * e2 - s2 * e1; // twice the signed projected area
     if (std::abs(det) <= 1e-12 * (s1 * s1 + e1 * e1 + s2 * s2 + e2 * e2))
       continue; // a side face, edge-on in the projection
-    const double ds = sigma - s0, de = eta - e0;
-    const double l1 = (ds * e2 - s2 * de) / det, l2 = (s1 * de - ds * e1) / det, l0 = 1.0 - l1 - l2;
-    if (l0 < -inside_tolerance || l1 < -inside_tolerance || l2 < -inside_tolerance)
-      continue;
-    const double w = l0 * ix.w[tri[0]] + l1 * ix.w[tri[1]] + l2 * ix.w[tri[2]];
-    if (st.triangle >= 0 && w <= st.w)
-      continue;
-    // d lambda_1 / d sigma = e2 / det, d lambda_2 / d sigma = -e1 / det
-    const double w0 = ix.w[tri[0]];
-    st.triangle = q, st.lambda = Vec3{l0, l1, l2}, st.w = w;
-    st.dw_dsigma = ((ix.w[tri[1]] - w0) * e2 - (ix.w[tri[2]] - w0) * e1) / det;
+    for (int j = 0; j < RodBeltGeometry::carrier_stations; ++j)
+    {
+      if (eta[j] < box[2] || eta[j] > box[3])
+        continue; // beside this point
+      const double ds = sigma - s0, de = eta[j] - e0;
+      const double l1 = (ds * e2 - s2 * de) / det, l2 = (s1 * de - ds * e1) / det;
+      const double l0 = 1.0 - l1 - l2;
+      if (l0 < -inside_tolerance || l1 < -inside_tolerance || l2 < -inside_tolerance)
+        continue;
+      const double w = l0 * ix.w[tri[0]] + l1 * ix.w[tri[1]] + l2 * ix.w[tri[2]];
+      if (st[j].triangle >= 0 && w <= st[j].w)
+        continue;
+      // d lambda_1 / d sigma = e2 / det, d lambda_2 / d sigma = -e1 / det
+      const double w0 = ix.w[tri[0]];
+      st[j].triangle = q, st[j].lambda = Vec3{l0, l1, l2}, st[j].w = w;
+      st[j].dw_dsigma = ((ix.w[tri[1]] - w0) * e2 - (ix.w[tri[2]] - w0) * e1) / det;
+    }
   }
-  return st;
 }
 
 /// The strap under a rod lying across it at station sigma: the Gauss averages over the stations
@@ -185,9 +195,14 @@ StrapUnderRod strap_under_rod(const MeshGeometry& m, const CarrierIndex& ix, dou
                               const Vec3& t, const Vec3& up, RodBeltGeometry::CarrierPoint& cp)
 {
   StrapUnderRod r;
+  double eta[RodBeltGeometry::carrier_stations];
+  for (int a = 0; a < RodBeltGeometry::carrier_stations; ++a)
+    eta[a] = ix.eta_mid + station_xi[a] * ix.half_width;
+  Station stations[RodBeltGeometry::carrier_stations];
+  locate(m, ix, sigma, eta, stations);
   for (int a = 0; a < RodBeltGeometry::carrier_stations; ++a)
   {
-    const Station st = locate(m, ix, sigma, ix.eta_mid + station_xi[a] * ix.half_width);
+    const Station& st = stations[a];
     if (st.triangle < 0)
     {
       r.on_strap = false;

@@ -340,18 +340,19 @@ void add_cell_inertia(const ReferenceCellData& d, const std::size_t cell, const 
                       const double density, const double* u_cell, double* f_cell)
 {
   AssertThrow(d.n_base <= max_base, ExcMessage("add_cell_inertia: degree above 4"));
-  double u_node[max_base][3];
+  double u_node[max_base][3], m_u[max_base][3];
   gather_nodes(d, u_cell, u_node);
   const double* m = &d.mass[cell * d.n_base * d.n_base];
-  for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
+  for (unsigned int a = 0; a < d.n_base; ++a) // (m u)_a for the three components in one pass
   {
-    const double* m_a = m + d.base[i] * d.n_base;
-    const unsigned int c = d.component[i];
-    double sum = 0.0;
+    const double* m_a = m + a * d.n_base;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
     for (unsigned int b = 0; b < d.n_base; ++b)
-      sum += m_a[b] * u_node[b][c];
-    f_cell[i] += c_M * density * sum;
+      s0 += m_a[b] * u_node[b][0], s1 += m_a[b] * u_node[b][1], s2 += m_a[b] * u_node[b][2];
+    m_u[a][0] = s0, m_u[a][1] = s1, m_u[a][2] = s2;
   }
+  for (unsigned int i = 0; i < d.dofs_per_cell; ++i)
+    f_cell[i] += c_M * density * m_u[d.base[i]][d.component[i]];
 }
 
 double hyperelastic_cell_energy(const ReferenceCellData& d, const std::size_t cell,
