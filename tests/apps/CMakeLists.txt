@@ -314,10 +314,15 @@ if(TARGET tuberflow_fem_plugin)
   # validation workflow's numeric compliance parameter): the tension halves with it and the sag
   # nearly doubles (39.7 against 20.5 mm in theory); a key that did not reach the FEM part would
   # leave the sag at 20 mm, 49 % below the theory the test compares with.
-  # One OpenMP thread per rank in a coupled run: CHOLMOD's 4 compiled-in threads capped by the
-  # plugin loader (fem_threads.sh; against the same run with the user's OMP_THREAD_LIMIT=4).
+  # One OpenMP thread per rank in a coupled run: the plugin loader caps the OpenMP runtime the
+  # plugin brings (libgomp, with SuiteSparse) before it is loaded (fem_threads.sh: the limit
+  # libgomp read, without settings, with OMP_NUM_THREADS and with the user's OMP_THREAD_LIMIT).
+  add_executable(omp_limit_probe omp_limit_probe.cc)
+  target_link_libraries(omp_limit_probe PRIVATE tuberflow_coupling)
+  target_compile_options(omp_limit_probe PRIVATE ${TUBERFLOW_WARNINGS})
   add_test(NAME coupling_one_thread_per_rank
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_threads.sh ${EXE} ${DATA}/rig_compliant.prm ${WORK}/fem_threads)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_threads.sh $<TARGET_FILE:omp_limit_probe>
+                   $<TARGET_FILE:tuberflow_fem_plugin>)
   set_tests_properties(coupling_one_thread_per_rank PROPERTIES LABELS "coupling;regression")
   add_test(NAME rig_compliant_belt_sag_modulus
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compliant_sag.sh ${EXE} ${WORK}/compliant_sag_modulus 5e7)

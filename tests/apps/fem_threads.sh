@@ -1,26 +1,24 @@
 #!/usr/bin/env bash
-# usage: fem_threads.sh TUBERFLOW CASE.prm WORKDIR
-# One OpenMP thread per MPI rank in a coupled run (coupling/fem_plugin_loader.h): the largest
-# number of threads of the process during a run of CASE (a coupled case whose FEM part uses the
-# direct solver, i.e. CHOLMOD, which starts 4 OpenMP threads unless capped), polled every 50 ms,
-# must stay below that of the same run with OMP_THREAD_LIMIT=4 set by the user (which the
-# loader keeps): that run shows the probe sees CHOLMOD's threads, so the test can fail.
+# usage: fem_threads.sh PROBE PLUGIN.so
+# One OpenMP thread per MPI rank in a coupled run (coupling/fem_plugin_loader.cc): the plugin
+# brings libgomp (with SuiteSparse), which reads its thread limit when it is loaded, so the
+# loader sets OMP_THREAD_LIMIT before dlopen unless the user set it. The probe loads the plugin
+# the same way and prints the limit libgomp read (omp_get_thread_limit). Expected: 1 without
+# OpenMP settings (libgomp's own default is no limit, 2147483647: a loader that set nothing
+# fails here), the first level of OMP_NUM_THREADS if it is set (3; "2,1" -> 2), and the user's
+# OMP_THREAD_LIMIT untouched (4).
 set -euo pipefail
-exe=$1 case_file=$2 work=$3
-rm -rf "$work" && mkdir -p "$work"
-peak_threads() { # peak_threads OUT [ENV=V ...]: runs the case, prints the peak thread count
-  local out=$1; shift
-  env OMP_NUM_THREADS=1 "$@" "$exe" run "$case_file" --output "$work/$out" > "$work/$out.log" 2>&1 &
-  local pid=$! peak=0 n
-  while kill -0 "$pid" 2> /dev/null; do
-    n=$(ls "/proc/$pid/task" 2> /dev/null | wc -l)
-    [ "$n" -gt "$peak" ] && peak=$n
-    sleep 0.05
-  done
-  wait "$pid" || { cat "$work/$out.log"; exit 1; }
-  echo "$peak"
+probe=$1 plugin=$2
+check() { # check EXPECTED [ENV=V ...]
+  local expected=$1; shift
+  local got
+  got=$(env -u OMP_NUM_THREADS -u OMP_THREAD_LIMIT "$@" "$probe" "$plugin")
+  echo "fem_threads: ${*:-(no OpenMP settings)} -> thread limit $got (expected $expected)"
+  [ "$got" = "$expected" ] || { echo "FAIL"; exit 1; }
 }
-capped=$(peak_threads default)
-uncapped=$(peak_threads limit4 OMP_THREAD_LIMIT=4)
-echo "fem_threads: peak threads $capped (default) against $uncapped (OMP_THREAD_LIMIT=4)"
-[ "$uncapped" -ge $((capped + 3)) ] || { echo "FAIL: the default run had CHOLMOD's extra threads (or the probe saw none)"; exit 1; }
+check 1
+check 3 OMP_NUM_THREADS=3
+check 2 OMP_NUM_THREADS=2,1
+check 1 OMP_NUM_THREADS=0
+check 4 OMP_THREAD_LIMIT=4
+check 4 OMP_THREAD_LIMIT=4 OMP_NUM_THREADS=1
