@@ -23,7 +23,19 @@ struct SparseCholesky::Data
   std::size_t n = 0;
   double flops = 0.0;
 
-  Data() { cholmod_l_start(&common); }
+  Data()
+  {
+    cholmod_l_start(&common);
+    // Simplicial LL' (row by row), not supernodal (dense BLAS blocks), for every matrix: the
+    // replicated model's parts are thin and small, their supernodes tiny, and the simplicial
+    // factorisation measured faster on every bundled part (a full-Newton step, fem_part_bench:
+    // Paper 1 strap, 999 dofs, 4.0 -> 3.5 ms; the strap refined to 10,875 dofs, 114 -> 98 ms;
+    // Paper 2 blade, 1,377 dofs, 32 -> 24 ms; coupling belt, 6,471 dofs, the same). LL', the
+    // kind of factor the supernodal one was; a non-positive pivot stops it with
+    // CHOLMOD_NOT_POSDEF (tests/fem/test_sparse_cholesky.cc).
+    common.supernodal = CHOLMOD_SIMPLICIAL;
+    common.final_ll = 1;
+  }
   ~Data()
   {
     cholmod_l_free_dense(&X, &common);

@@ -20,7 +20,7 @@ endfunction()
 
 foreach(t test_cantilever_static test_cantilever_dynamics test_surface_interface test_parameters
           test_parallel test_hyperelastic test_linearised test_newton_monitor
-          test_cell_kernels)
+          test_cell_kernels test_sparse_cholesky)
   tuberflow_fem_test(${t})
 endforeach()
 target_link_libraries(fem_test_newton_monitor Eigen3::Eigen)
@@ -35,6 +35,7 @@ add_test(NAME fem.hyperelastic COMMAND fem_test_hyperelastic)
 add_test(NAME fem.linearised COMMAND fem_test_linearised)
 add_test(NAME fem.newton_monitor COMMAND fem_test_newton_monitor)
 add_test(NAME fem.cell_kernels COMMAND fem_test_cell_kernels)
+add_test(NAME fem.sparse_cholesky COMMAND fem_test_sparse_cholesky)
 add_test(NAME fem.surface_interface_2ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_surface_interface>)
 add_test(NAME fem.parallel_1_vs_2_ranks COMMAND ${_fem_mpirun} $<TARGET_FILE:fem_test_parallel>)
 add_test(NAME fem.parallel_1_vs_3_ranks
@@ -42,7 +43,7 @@ add_test(NAME fem.parallel_1_vs_3_ranks
 
 set_tests_properties(fem.cantilever_static fem.cantilever_dynamics fem.surface_interface
                      fem.parameters fem.hyperelastic fem.linearised fem.newton_monitor
-                     fem.cell_kernels PROPERTIES LABELS "fem" TIMEOUT 120)
+                     fem.cell_kernels fem.sparse_cholesky PROPERTIES LABELS "fem" TIMEOUT 120)
 
 # Bad value of Material model/Model through the driver: exit code 2, the message names the key
 # (with its subsection) and the allowed values, and nothing is written.
