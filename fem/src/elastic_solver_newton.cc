@@ -21,15 +21,6 @@ using namespace dealii;
 
 namespace
 {
-std::string history(const std::vector<double>& values)
-{
-  std::ostringstream s;
-  s.precision(3);
-  for (std::size_t k = 0; k < values.size(); ++k)
-    s << (k ? ", " : "") << values[k];
-  return s.str();
-}
-
 /// A correction that inverts an element is halved at most this many times.
 constexpr unsigned int max_step_halvings = 8;
 
@@ -75,7 +66,7 @@ NewtonError not_converged(const NewtonParameters& newton, const double residual,
       << " N (allowed <= " << newton.residual_tolerance * stats.residual_reference
       << " N), last ||du|| = " << stats.increment_norms.back()
       << " m (allowed <= " << newton.increment_tolerance * u_norm << " m); ||R|| history "
-      << history(stats.residual_norms) << "; " << newton_advice;
+      << stats.residual_history() << "; " << newton_advice;
   return NewtonError(msg.str());
 }
 } // namespace
@@ -210,12 +201,7 @@ NewtonStatistics ElasticSolver::solve_nonlinear(const double c_M, const double c
     require_no_inverted_element(valid, k);
     force -= b_free; // R(u_k) on the free dofs
     rhs += b_free;
-    const double residual = force.l2_norm();
-    stats.residual_norms.push_back(residual);
-    stats.residual_reference = std::max(stats.residual_reference, residual);
-    if (!std::isfinite(residual))
-      throw NewtonError("fem: Newton residual is not finite (" + history(stats.residual_norms) +
-                        "); " + newton_advice);
+    const double residual = stats.add_residual(force.l2_norm(), newton_advice);
     const double u_norm = u.l2_norm();
     if (newton_.verbose)
       print_iterate(pcout_, k, residual, stats);

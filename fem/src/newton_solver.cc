@@ -1,7 +1,9 @@
 #include "fem/newton_solver.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -72,5 +74,22 @@ void NewtonParameters::load_factors(const unsigned int k, double& s_dirichlet, d
   const unsigned int n_d = load_steps / 2; // >= 1
   s_dirichlet = std::min(1.0, double(k) / n_d);
   s_load = k <= n_d ? 0.0 : double(k - n_d) / (n - n_d);
+}
+double NewtonStatistics::add_residual(const double norm, const char* advice)
+{
+  residual_norms.push_back(norm);
+  residual_reference = std::max(residual_reference, norm);
+  if (!std::isfinite(norm))
+    throw NewtonError("fem: Newton residual is not finite (" + residual_history() + "); " + advice);
+  return norm;
+}
+
+std::string NewtonStatistics::residual_history() const
+{
+  std::ostringstream s;
+  s.precision(3);
+  for (std::size_t k = 0; k < residual_norms.size(); ++k)
+    s << (k ? ", " : "") << residual_norms[k];
+  return s.str();
 }
 } // namespace tuberflow::fem

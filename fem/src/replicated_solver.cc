@@ -37,15 +37,6 @@ constexpr const char* newton_advice =
   "raise Nonlinear solver/Max iterations, lower Nonlinear solver/Tangent update contraction "
   "(0 = full Newton) or use a smaller Time/Time step";
 
-std::string history(const std::vector<double>& values)
-{
-  std::ostringstream s;
-  s.precision(3);
-  for (std::size_t k = 0; k < values.size(); ++k)
-    s << (k ? ", " : "") << values[k];
-  return s.str();
-}
-
 /// Adds a correction of length `step` and the residual R_new it left to `stats` (R_ref grows
 /// with the largest ||R||); returns ||R_new||, or throws if it is not finite.
 double record_correction(const double step, const Vector<double>& du, const Vector<double>& R_new,
@@ -54,13 +45,7 @@ double record_correction(const double step, const Vector<double>& du, const Vect
   ++stats.iterations;
   stats.step_lengths.push_back(step);
   stats.increment_norms.push_back(step * du.l2_norm());
-  const double res_new = R_new.l2_norm();
-  stats.residual_norms.push_back(res_new);
-  stats.residual_reference = std::max(stats.residual_reference, res_new);
-  if (!std::isfinite(res_new))
-    throw NewtonError("fem: Newton residual is not finite (" + history(stats.residual_norms) +
-                      "); " + newton_advice);
-  return res_new;
+  return stats.add_residual(R_new.l2_norm(), newton_advice);
 }
 
 /// The error of a Newton solve that ran out of corrections: its residual history and advice.
@@ -71,7 +56,7 @@ NewtonError not_converged(const NewtonParameters& newton, const NewtonStatistics
   msg << "fem: modified Newton did not converge in Nonlinear solver/Max iterations = "
       << newton.max_iterations << " iterations: ||R|| = " << stats.residual_norms.back()
       << " N (allowed <= " << newton.residual_tolerance * stats.residual_reference
-      << " N); ||R|| history " << history(stats.residual_norms) << "; " << newton_advice;
+      << " N); ||R|| history " << stats.residual_history() << "; " << newton_advice;
   return NewtonError(msg.str());
 }
 } // namespace

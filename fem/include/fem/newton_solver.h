@@ -92,6 +92,12 @@ struct NewtonStatistics
   std::vector<double> residual_norms;  ///< ||R(u_k)||, k = 0 .. iterations [N]
   std::vector<double> increment_norms; ///< ||s du_k||, k = 0 .. iterations - 1 [m]
   double residual_reference = 0.0;     ///< R_ref at the end [N]
+
+  /// Records ||R(u_k)|| = `norm` [N] (R_ref grows with the largest) and returns it; a norm that
+  /// is not finite throws NewtonError with the residual history and `advice` (what to change).
+  double add_residual(double norm, const char* advice);
+  /// "r_0, r_1, ..." (3 significant digits), for messages.
+  std::string residual_history() const;
 };
 
 /// Newton did not converge within Nonlinear solver/Max iterations, or an element was inverted
