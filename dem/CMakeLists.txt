@@ -31,3 +31,9 @@ target_compile_features(tuberflow_dem PUBLIC cxx_std_17)
 # compiler emits the bare square-root instruction without a branch to the libm error path. The
 # values are the same bits (IEEE sqrt is correctly rounded either way).
 set_source_files_properties(src/solver.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# Writes src/beta_table_data.h (the exact restitution map's stored table): run it after changing
+# the contact ODE or the table's grid (the test Adaptive.StoredBetaTableIsTheIntegratedOne).
+add_executable(tuberflow_generate_beta_table tools/generate_beta_table.cc)
+target_link_libraries(tuberflow_generate_beta_table PRIVATE tuberflow_dem)
+target_compile_options(tuberflow_generate_beta_table PRIVATE ${TUBERFLOW_WARNINGS})

@@ -1,5 +1,6 @@
 #include "dem/restitution.h"
 
+#include "beta_table_data.h"
 #include "dem/memo.h"
 
 #include <algorithm>
@@ -113,22 +114,39 @@ BetaTable::BetaTable(RestitutionMapping mapping, bool limit_normal_force) : mapp
 {
   if (mapping == RestitutionMapping::edem)
     return; // analytic
+  // The exact map's e(beta) on the grid beta_k = -4 k / n, as BetaTable::integrated() computes it
+  // (beta_table_data.h holds its output; the test Adaptive.StoredBetaTableIsTheIntegratedOne
+  // compares the two). Stored, because the 401 ODE solves cost ~0.25 s at every start.
+  const double* e = limit_normal_force ? beta_table_data::limited : beta_table_data::unlimited;
+  constexpr int n = beta_table_data::n;
+  beta_.resize(n + 1), e_.assign(e, e + n + 1);
+  for (int k = 0; k <= n; ++k)
+    beta_[static_cast<std::size_t>(n - k)] = -4.0 * k / n; // e ascending
+}
+
+BetaTable BetaTable::integrated(RestitutionMapping mapping, bool limit_normal_force)
+{
+  BetaTable table;
+  table.mapping_ = mapping;
+  if (mapping == RestitutionMapping::edem)
+    return table; // analytic
   // Forward solves e(beta) on a grid of beta in [-4, 0] (e from ~0.01 to 1), inverted by
   // interpolation: one ODE solve per point instead of a bisection per contact.
   // Solved from beta = 0 towards -4: e falls monotonically with the damping, so once a contact
   // sticks (e = 0: without the force limit from beta = -1 on) every stronger damping sticks too
   // and is not integrated (each of those solves creeps to the step bound).
-  const int n = 400;
-  beta_.resize(n + 1), e_.resize(n + 1);
+  constexpr int n = beta_table_data::n;
+  table.beta_.resize(n + 1), table.e_.resize(n + 1);
   bool sticking = false;
   for (int k = 0; k <= n; ++k)
   {
     const double beta = -4.0 * k / n;
     const auto slot = static_cast<std::size_t>(n - k); // e ascending
-    beta_[slot] = beta;
-    e_[slot] = sticking ? 0.0 : hertz_restitution_from_beta(beta, limit_normal_force, 4e-4);
-    sticking = e_[slot] == 0.0;
+    table.beta_[slot] = beta;
+    table.e_[slot] = sticking ? 0.0 : hertz_restitution_from_beta(beta, limit_normal_force, 4e-4);
+    sticking = table.e_[slot] == 0.0;
   }
+  return table;
 }
 
 double BetaTable::operator()(double e) const

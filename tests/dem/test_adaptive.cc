@@ -149,6 +149,27 @@ TEST(Adaptive, SharedBetaTableIsTheFreshTable)
   }
 }
 
+// The stored table (dem/src/beta_table_data.h, which every run uses) is the one the contact ODE
+// gives today: a changed ODE, step or grid without a regenerated table fails here. 1e-12 in e
+// admits only rounding (a build with -march=native may contract to FMA); the table's own error
+// against the exact map is ~1e-9 from RK4 and ~1e-4 in beta from the interpolation.
+TEST(Adaptive, StoredBetaTableIsTheIntegratedOne)
+{
+  for (const bool limit : {true, false})
+  {
+    const BetaTable stored(RestitutionMapping::exact, limit);
+    const BetaTable integrated = BetaTable::integrated(RestitutionMapping::exact, limit);
+    ASSERT_EQ(stored.restitutions().size(), integrated.restitutions().size());
+    for (std::size_t i = 0; i < stored.restitutions().size(); ++i)
+      ASSERT_NEAR(stored.restitutions()[i], integrated.restitutions()[i], 1e-12)
+          << "limit = " << limit << ", entry " << i
+          << ": regenerate with build/dem/tuberflow_generate_beta_table > "
+             "dem/src/beta_table_data.h";
+    for (const double e : {0.05, 0.3, 0.5, 0.77, 0.95})
+      EXPECT_NEAR(stored(e), integrated(e), 1e-11) << "e = " << e;
+  }
+}
+
 // Without the force limit the Tsuji dashpot on a Hertz spring gives exactly the EDEM map,
 // e = exp(beta pi / sqrt(1 - beta^2)) for -1 < beta <= 0, and no rebound (the contact sticks)
 // for beta <= -1. The exact table without the limit must reproduce it (to its interpolation

@@ -41,11 +41,16 @@ class BetaTable
 {
 public:
   BetaTable() = default;
+  /// The table for (mapping, limit_normal_force) from the values integrated() gives, stored in
+  /// dem/src/beta_table_data.h (written by tuberflow_generate_beta_table).
   BetaTable(RestitutionMapping mapping, bool limit_normal_force);
-  /// The table for (mapping, limit_normal_force), built once per process and shared (401 ODE
-  /// solves, ~0.3 s: a sweep or validation loop runs hundreds of cases in one process).
+  /// The exact map's table computed now: 401 ODE solves (RK4, h = 4e-4), ~0.25 s.
+  static BetaTable integrated(RestitutionMapping mapping, bool limit_normal_force);
+  /// The table for (mapping, limit_normal_force), made once per process and shared.
   static std::shared_ptr<const BetaTable> shared(RestitutionMapping mapping, bool limit_normal_force);
   double operator()(double e) const;
+  /// The tabulated e(beta_k), ascending (empty for the analytic edem map).
+  const std::vector<double>& restitutions() const { return e_; }
 
 private:
   RestitutionMapping mapping_ = RestitutionMapping::edem;
