@@ -12,6 +12,25 @@ namespace tuberflow::dem
 {
 namespace
 {
+/// ceil(x) and floor(x) as integers, |x| < 2^62: the same values as std::ceil and std::floor
+/// without their libm call (the x86-64 baseline has no rounding instruction), for the rod
+/// windows of every sphere near a rod belt in every step.
+inline long long integer_ceil(double x)
+{
+  const long long t = static_cast<long long>(x); // towards zero
+  return t + (static_cast<double>(t) < x ? 1 : 0);
+}
+inline long long integer_floor(double x)
+{
+  const long long t = static_cast<long long>(x);
+  return t - (static_cast<double>(t) > x ? 1 : 0);
+}
+/// kk mod n in [0, n).
+inline int wrapped(long long kk, int n)
+{
+  const long long k = kk % n;
+  return static_cast<int>(k < 0 ? k + n : k);
+}
 double clamp(double v, double lo, double hi) { return std::max(lo, std::min(v, hi)); }
 
 /// Fills the hit from the closest point q of a solid touched from outside (q != p); the callers
@@ -319,8 +338,7 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
   const double h = f.total / n_rods;          // pitch()
   const double base = path.phase + offset;
   int n = 0;
-  const auto test = [&](long long kk) {
-    const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
+  const auto test = [&](int k) { // rod k in [0, n_rods)
     Vec3 c, v, w;
     rod_state(f, k, c, v, w);
     CylinderGeometry rod{c, path.plane_normal, rod_radius, half_width};
@@ -344,18 +362,18 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
     const double sigma = dot(p - path.c1, f.u), height = dot(p - path.c1, f.m);
     if (std::abs(height - path.radius) <= D + max_offset && sigma > -D && sigma < f.L + D)
     {
-      const long long k_lo = static_cast<long long>(std::ceil((std::max(sigma - D, 0.0) - base) / h));
-      const long long k_hi = static_cast<long long>(std::floor((std::min(sigma + D, f.L) - base) / h));
-      for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
+      const long long k_lo = integer_ceil((std::max(sigma - D, 0.0) - base) / h);
+      const long long k_hi = integer_floor((std::min(sigma + D, f.L) - base) / h);
+      int k = wrapped(k_lo, n_rods);
+      for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk, k = k + 1 == n_rods ? 0 : k + 1)
       {
         if (base + static_cast<double>(kk) * h >= f.L) // s = L is the arc's (below)
           continue;
         // The rod's centre is at height R + offset_k along m: farther than D in height alone
         // (the common case on a sagging strap, whose max_offset widened the gate above) is no hit.
-        const int k = static_cast<int>(((kk % n_rods) + n_rods) % n_rods);
         if (std::abs(height - path.radius - dot(rod_offset[k], f.m)) > D)
           continue;
-        test(kk);
+        test(k);
       }
     }
     // No arc or lower-strand rod within D: the point is farther than D from both sprockets'
@@ -372,11 +390,12 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
   if (dist > D || dist < -D)
     return n;
   const double half_window = dist >= 0 ? 0.5 * 3.14159265358979323846 * D : f.total;
-  long long k_lo = static_cast<long long>(std::ceil((s - half_window - base) / h));
-  long long k_hi = static_cast<long long>(std::floor((s + half_window - base) / h));
+  long long k_lo = integer_ceil((s - half_window - base) / h);
+  long long k_hi = integer_floor((s + half_window - base) / h);
   if (k_hi - k_lo + 1 > n_rods)
     k_lo = 0, k_hi = n_rods - 1;
-  for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk)
+  int k = wrapped(k_lo, n_rods);
+  for (long long kk = k_lo; kk <= k_hi && n < max_hits; ++kk, k = k + 1 == n_rods ? 0 : k + 1)
   {
     if (compliant)
     {
@@ -385,7 +404,7 @@ int RodBeltGeometry::closest_all(const Vec3& p, double reach, WallHit* hits, int
       if (sp < f.L) // the upper strand: found above
         continue;
     }
-    test(kk);
+    test(k);
   }
   return n;
 }
