@@ -407,9 +407,11 @@ inline double* carry_history(const WallHistory& old, std::size_t& cursor, WallHi
 
 // The pieces of the wall loop (wall_forces) are always inlined, as those of the pair loop.
 
-/// A sphere on an edge or vertex shared by several triangles touches the surface once: keeps an
-/// edge/vertex hit only if no face hit and no earlier hit has the same point (sphere radius r);
-/// returns the number kept, compacted in order.
+/// A sphere on an edge or vertex shared by several triangles touches the surface once: of the
+/// hits with the same point (sphere radius r) it keeps one, the first face hit or, without one,
+/// the first hit; returns the number kept, compacted in order. Two triangles can both report a
+/// face hit on their shared edge (a barycentric coordinate of +-1 ulp on either side, e.g. with
+/// FMA contraction): the second is dropped too.
 [[gnu::always_inline]] inline int distinct_mesh_hits(WallHit* hits, int n_hits, double r)
 {
   int kept = 0;
@@ -417,7 +419,7 @@ inline double* carry_history(const WallHistory& old, std::size_t& cursor, WallHi
   {
     bool duplicate = false;
     for (int b = 0; b < n_hits && !duplicate; ++b)
-      if (b != a && !hits[a].face && (hits[b].face || b < a) &&
+      if (b != a && (hits[a].face ? hits[b].face && b < a : hits[b].face || b < a) &&
           norm2(hits[a].point - hits[b].point) < 1e-18 + 1e-12 * r * r)
         duplicate = true;
     if (!duplicate)

@@ -4,6 +4,7 @@
 #include "test_util.h"
 
 #include <cmath>
+#include <utility>
 
 using namespace tuberflow::dem;
 using namespace tuberflow::dem::test;
@@ -40,7 +41,7 @@ struct Drop
   double max_force = 0, rebound = 0;
 };
 
-Drop drop(bool mesh, const Vec3& x0, int* max_contacts = nullptr)
+Drop drop(bool mesh, const Vec3& x0, int* max_contacts = nullptr, MeshGeometry surface = square())
 {
   System s;
   const int m = s.material("ball", E, nu, rho);
@@ -49,7 +50,7 @@ Drop drop(bool mesh, const Vec3& x0, int* max_contacts = nullptr)
   s.params.time_step = 0.02 * rayleigh_time(R, s.materials[m]);
   s.params.skin = 1e-3;
   if (mesh)
-    s.walls.emplace_back("mesh", square(), w, Kinematics{});
+    s.walls.emplace_back("mesh", std::move(surface), w, Kinematics{});
   else
     s.walls.emplace_back("plane", PlaneGeometry{{0, 0, 0}, {0, 0, 1}}, w, Kinematics{});
   s.sphere(1, m, R, x0, {0, 0, -1.0});
@@ -79,6 +80,23 @@ TEST(Walls, MeshFaceAndSharedEdgeImpactsMatchThePlane)
   EXPECT_NEAR(face.rebound / plane.rebound, 1.0, 1e-9);
   EXPECT_NEAR(edge.max_force / plane.max_force, 1.0, 1e-6) << "edge shared by two triangles counts once";
   EXPECT_NEAR(edge.rebound / plane.rebound, 1.0, 1e-6);
+  EXPECT_EQ(contacts, 1);
+}
+
+// Two triangles that both report a face hit at one point touch once: here a facet listed twice
+// (as STL exports can hold), its vertices in another order. The same happens on a shared edge
+// when the barycentric coordinate rounds to +1 ulp on both sides (FMA contraction in a
+// -march=native build made the test above count the diagonal twice: 2 contacts, +25 % force).
+TEST(Walls, CoincidentFaceHitsCountOnce)
+{
+  const Drop plane = drop(false, {0.03, -0.05, R + 1e-4});
+  MeshGeometry doubled = square();
+  doubled.triangles.push_back({2, 0, 1}); // triangle 0 again
+  doubled.vertices = doubled.body_vertices;
+  int contacts = 0;
+  const Drop twice = drop(true, {0.03, -0.05, R + 1e-4}, &contacts, doubled);
+  EXPECT_NEAR(twice.max_force / plane.max_force, 1.0, 1e-9);
+  EXPECT_NEAR(twice.rebound / plane.rebound, 1.0, 1e-9);
   EXPECT_EQ(contacts, 1);
 }
 
