@@ -80,13 +80,16 @@ struct Ratios
 
 Ratios iterate(const Problem& p, const int iterations)
 {
+  // The residual is updated, R_k+1 = R_k + A du_k (x_0 = 0: R_0 = -b), not recomputed as
+  // A x_k - b: the same in exact arithmetic, but A x_k - b cancels, losing ~eps cond(A) ||b|| /
+  // ||R_k||, 1e-6 relative after 30 iterations at cond 1e4 (a -march=native build's monitor
+  // exceeded rho(G) by 2e-6 that way). The update keeps R_k to ~eps cond(J) relative.
   const Eigen::LLT<MatrixXd> J(p.J);
-  VectorXd x = VectorXd::Zero(p.b.size());
+  VectorXd R = -p.b;
   Ratios r;
   double last_norm = 0, last_residual = 0;
   for (int k = 0; k < iterations; ++k)
   {
-    const VectorXd R = p.A * x - p.b;
     const VectorXd du = J.solve(-R);
     const double norm = tuberflow::fem::correction_norm(to_dealii(du), to_dealii(R));
     if (k > 0)
@@ -96,7 +99,7 @@ Ratios iterate(const Problem& p, const int iterations)
     }
     last_norm = norm;
     last_residual = R.norm();
-    x += du;
+    R += p.A * du;
   }
   return r;
 }
@@ -117,28 +120,35 @@ TEST(NewtonMonitor, CorrectionNormIsTheKeptTangentsEnergyNorm)
 TEST(NewtonMonitor, RatioNeverExceedsTheContractionRateAndTendsToIt)
 {
   // 20 random problems, n = 40, A's condition number 1e4, J^-1 A eigenvalues 1 / (1 +- 0.4)
-  // (rho(G) 0.54-0.67), 30 iterations (the norms fall by ~1e-6, far above round-off):
-  //  - the monitor's ratio never exceeds rho(G) (1e-6 relative: the accuracy of the generalized
-  //    eigenvalues), so a ratio above theta_max proves that the kept tangent contracts more
-  //    slowly than theta_max;
+  // (rho(G) 0.54-0.67), 30 iterations (the norms fall by ~1e-6; the residual updated, see
+  // iterate()):
+  //  - the monitor's ratio never exceeds rho(G) (1e-9 relative, far above the generalized
+  //    eigenvalues' ~eps cond(J) and the updated residual's round-off; measured: at most
+  //    rho(G) (1 - 1e-11)), so a ratio above theta_max proves that the kept tangent contracts
+  //    more slowly than theta_max;
   //  - after 30 iterations (a power method) it is within 5 % of rho(G) (measured: at most
   //    3.9 %): it measures the rate, it does not only bound it;
   //  - the Euclidean residual ratio exceeds rho(G) in some iteration of most problems (the old
   //    monitor's false alarms), at least once over all 20.
   std::mt19937 rng(2026);
   int residual_exceeds = 0;
+  double largest_excess = -1.0; // max of monitor / rho - 1
   for (int trial = 0; trial < 20; ++trial)
   {
     const Problem p = random_problem(40, 0.4, rng);
     ASSERT_LT(p.rho, 1.0);
     const Ratios r = iterate(p, 30);
     for (std::size_t k = 0; k < r.monitor.size(); ++k)
-      EXPECT_LE(r.monitor[k], p.rho * (1.0 + 1e-6)) << "trial " << trial << " k " << k + 1;
+    {
+      EXPECT_LE(r.monitor[k], p.rho * (1.0 + 1e-9)) << "trial " << trial << " k " << k + 1;
+      largest_excess = std::max(largest_excess, r.monitor[k] / p.rho - 1.0);
+    }
     EXPECT_NEAR(r.monitor.back(), p.rho, 0.05 * p.rho) << "trial " << trial;
     if (*std::max_element(r.residual.begin(), r.residual.end()) > p.rho)
       ++residual_exceeds;
   }
-  std::cout << "the residual ratio exceeded rho(G) in " << residual_exceeds << " of 20 problems"
+  std::cout << "the residual ratio exceeded rho(G) in " << residual_exceeds
+            << " of 20 problems; the monitor's largest ratio / rho(G) - 1: " << largest_excess
             << std::endl;
   EXPECT_GE(residual_exceeds, 1);
 }
