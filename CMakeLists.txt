@@ -35,10 +35,18 @@ option(TUBERFLOW_WITH_FEM "Build the deal.II finite-element library fem/ and its
 # Flags for our own targets. deal_ii_initialize_cached_variables() empties CMAKE_CXX_FLAGS_RELEASE
 # (deal.II's macro adds its flags only to targets set up with deal_ii_setup_target), so the DEM
 # library states its optimisation level itself.
-option(TUBERFLOW_NATIVE "Optimise for this machine's CPU (-march=native)" OFF)
+# TUBERFLOW_NATIVE: the machine's instruction set, without contracting a * b + c into fused
+# multiply-adds. GCC contracts by default with -march=native wherever it sees fit, so the same
+# expression at two places (a pair seen from either rank, a step after a restart) rounds
+# differently: 6 bitwise rank and restart tests failed that way (all pass with the contraction
+# off). A native build is bitwise the same across ranks and restarts, not bitwise the default
+# build (README, "Native build").
+option(TUBERFLOW_NATIVE "Optimise for this machine's CPU (-march=native -ffp-contract=off)" OFF)
 set(TUBERFLOW_WARNINGS -Wall -Wextra
-    $<$<CONFIG:Release>:-O3 -DNDEBUG> $<$<CONFIG:Debug>:-O0 -g>
-    $<$<BOOL:${TUBERFLOW_NATIVE}>:-march=native>)
+    $<$<CONFIG:Release>:-O3 -DNDEBUG> $<$<CONFIG:Debug>:-O0 -g>)
+if(TUBERFLOW_NATIVE)
+  list(APPEND TUBERFLOW_WARNINGS -march=native -ffp-contract=off)
+endif()
 
 # Sanitizers for every target of this project (libraries, executables, tests; not the prebuilt
 # libraries they link): TUBERFLOW_SANITIZE=address,undefined compiles and links with
