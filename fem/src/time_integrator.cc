@@ -4,8 +4,6 @@
 #include "fem/modal_model.h"
 #include "fem/replicated_solver.h"
 
-#include <type_traits>
-
 namespace tuberflow::fem
 {
 using dealii::ParameterHandler;
@@ -137,16 +135,6 @@ SolveStatistics TimeIntegratorT<Solver>::initialize(State& state, const Vector& 
 
 namespace
 {
-/// dst = M src: the replicated model's product by its cells' cached mass, else the matrix's.
-template <typename Solver, typename Vector>
-void mass_product(const Solver& solver, Vector& dst, const Vector& src)
-{
-  if constexpr (std::is_same_v<Solver, ReplicatedElasticSolver>)
-    solver.mass_vmult(dst, src);
-  else
-    solver.mass_matrix().vmult(dst, src);
-}
-
 /// The right-hand side of a step's equation for u_{n+1} (the parts of a_{n+1}, v_{n+1}
 /// independent of u_{n+1}: a_star, v_star; Rayleigh damping alpha_R, beta_R).
 template <typename Solver, typename Vector>
@@ -177,7 +165,7 @@ Vector step_rhs(Solver& solver, const GeneralizedAlphaCoefficients& c, const dou
   Vector rhs = solver.make_vector(), tmp = solver.make_vector();
   rhs.equ(1.0 - af, f_np1);
   rhs.add(af, f_n);
-  mass_product(solver, tmp, m_arg);
+  solver.mass_vmult(tmp, m_arg);
   rhs.add(-1.0, tmp);
   if (beta_R != 0.0 || (linear && af != 0.0)) // else k_arg = 0 (e.g. undamped Newmark)
   {

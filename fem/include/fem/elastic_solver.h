@@ -72,6 +72,8 @@ public:
   MaterialModel model() const { return model_; }
   const NewtonParameters& newton_parameters() const { return newton_; }
   const MatrixType& mass_matrix() const { return mass_; }
+  /// dst = M src (the integrators' mass product; ReplicatedElasticSolver's uses its cells).
+  void mass_vmult(VectorType& dst, const VectorType& src) const { mass_.vmult(dst, src); }
   /// K (= K_0 of the neo-Hookean model: its tangent at u = 0).
   const MatrixType& stiffness_matrix() const { return stiffness_; }
   dealii::TimerOutput& timer() { return timer_; }

@@ -55,6 +55,7 @@ public:
   Vector make_vector() const { return Vector(size()); }
   MaterialModel model() const { return MaterialModel::linear; }
   const Matrix& mass_matrix() const { return mass_; }      ///< M_r = T^T M T
+  void mass_vmult(Vector& dst, const Vector& src) const { mass_.vmult(dst, src); } ///< M_r src
   const Matrix& stiffness_matrix() const { return stiffness_; } ///< K_r = T^T K T
   void internal_force(const Vector& z, Vector& f) const { stiffness_.vmult(f, z); }
   /// (c_M M_r + c_K K_r) z = b with z_i = dirichlet[i] for the static coordinates i < m.
