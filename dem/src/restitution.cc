@@ -117,9 +117,12 @@ BetaTable::BetaTable(RestitutionMapping mapping, bool limit_normal_force) : mapp
   // The exact map's e(beta) on the grid beta_k = -4 k / n, as BetaTable::integrated() computes it
   // (beta_table_data.h holds its output; the test Adaptive.StoredBetaTableIsTheIntegratedOne
   // compares the two). Stored, because the 401 ODE solves cost ~0.25 s at every start.
-  const double* e = limit_normal_force ? beta_table_data::limited : beta_table_data::unlimited;
-  constexpr int n = beta_table_data::n;
-  beta_.resize(n + 1), e_.assign(e, e + n + 1);
+  namespace data = beta_table_data;
+  const double* e = limit_normal_force ? data::limited : data::unlimited;
+  const int sticking = limit_normal_force ? data::limited_sticking : data::unlimited_sticking;
+  constexpr int n = data::n;
+  beta_.resize(n + 1), e_.assign(static_cast<std::size_t>(sticking), 0.0); // e = 0: sticks
+  e_.insert(e_.end(), e, e + (n + 1 - sticking));
   for (int k = 0; k <= n; ++k)
     beta_[static_cast<std::size_t>(n - k)] = -4.0 * k / n; // e ascending
 }

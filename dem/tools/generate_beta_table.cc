@@ -15,11 +15,22 @@ void print_table(const char* name, const char* what, bool limit_normal_force)
   using tuberflow::dem::RestitutionMapping;
   const BetaTable t = BetaTable::integrated(RestitutionMapping::exact, limit_normal_force);
   const auto& e = t.restitutions();
-  std::printf("/// %s:\n/// e at beta = -4 (n - i) / n, i = 0..n (ascending) [-]\n", what);
-  std::printf("constexpr double %s[n + 1] = {\n", name);
-  for (std::size_t i = 0; i < e.size(); ++i)
-    std::printf("%s%a,%s", i % 4 == 0 ? "  " : " ", e[i],
-                i % 4 == 3 || i + 1 == e.size() ? "\n" : "");
+  // The sticking contacts (e = 0) come first in ascending e: counted, not listed.
+  std::size_t sticking = 0;
+  while (sticking < e.size() && e[sticking] == 0.0)
+    ++sticking;
+  std::printf(
+      "/// %s:\n/// e at beta = -4 (n - i) / n, i = 0..n (ascending) [-]; the first %s_sticking\n"
+      "/// entries are 0 (the contact sticks), the rest listed\n",
+      what, name);
+  std::printf("constexpr int %s_sticking = %zu;\n", name, sticking);
+  std::printf("constexpr double %s[n + 1 - %s_sticking] = {\n", name, name);
+  for (std::size_t i = sticking; i < e.size(); ++i)
+  {
+    const std::size_t j = i - sticking;
+    std::printf("%s%a,%s", j % 4 == 0 ? "  " : " ", e[i],
+                j % 4 == 3 || i + 1 == e.size() ? "\n" : "");
+  }
   std::printf("};\n");
 }
 } // namespace
